@@ -1,0 +1,21 @@
+# blendmetric::core — geometry, rigs, features, experiment, learning. No OpenGL or UI.
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+
+# Shipped presets and metrics are embedded so an installed binary needs no data path.
+file(GLOB EMBEDDED_ASSETS CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/assets/presets/*.json ${PROJECT_SOURCE_DIR}/assets/metrics/*.json)
+set(EMBED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp)
+add_custom_command(
+  OUTPUT ${EMBED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBED_CPP} -DROOT=${PROJECT_SOURCE_DIR}/assets
+          "-DFILES=${EMBEDDED_ASSETS}" -P ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
+  DEPENDS ${EMBEDDED_ASSETS} ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
+  COMMENT "Embedding assets")
+
+add_library(blendmetric_core ${CORE_SOURCES} ${EMBED_CPP})
+add_library(blendmetric::core ALIAS blendmetric_core)
+target_include_directories(blendmetric_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(blendmetric_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE OpenMeshCore Ceres::ceres nlohmann_json::nlohmann_json)
+target_compile_definitions(blendmetric_core PUBLIC BLENDMETRIC_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,190 @@
+#include "blendmetric/geometry/mesh_io.h"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "blendmetric/io/atomic_file.h"
+#include "blendmetric/io/input_error.h"
+
+namespace blendmetric {
+namespace {
+
+constexpr size_t kMaxLine = 1 << 16;
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// Splits [begin, end) at whitespace into at most `max` tokens.
+struct Tokens {
+  std::vector<std::string_view> items;
+  void split(const char* begin, const char* end) {
+    items.clear();
+    const char* p = begin;
+    while (p < end) {
+      while (p < end && is_space(*p)) ++p;
+      const char* s = p;
+      while (p < end && !is_space(*p)) ++p;
+      if (p > s) items.emplace_back(s, static_cast<size_t>(p - s));
+    }
+  }
+};
+
+bool to_double(std::string_view s, double& v) {
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (b < e && *b == '+') ++b;
+  auto [ptr, ec] = std::from_chars(b, e, v);
+  return ec == std::errc() && ptr == e;
+}
+
+bool to_long(std::string_view s, long& v) {
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && ptr == s.data() + s.size() && !s.empty();
+}
+
+}  // namespace
+
+Mesh parse_obj(const std::string& text, const std::string& file) {
+  std::vector<double> coords;
+  std::vector<int> offsets{0};
+  std::vector<long> face_index;  // raw 1-based (positive) or resolved indices
+  std::vector<long> face_line;   // line of each face, for range errors
+  Tokens tok;
+  long line = 0;
+  const char* p = text.data();
+  const char* end = p + text.size();
+  while (p < end) {
+    const char* eol = static_cast<const char*>(memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (!eol) eol = end;
+    ++line;
+    if (static_cast<size_t>(eol - p) > kMaxLine) throw InputError(file, line, "line too long");
+    tok.split(p, eol);
+    p = eol + 1;
+    if (tok.items.empty() || tok.items[0][0] == '#') continue;
+    const std::string_view key = tok.items[0];
+    if (key == "v") {
+      if (tok.items.size() < 4) throw InputError(file, line, "vertex needs 3 coordinates");
+      for (int k = 1; k <= 3; ++k) {
+        double v = 0;
+        if (!to_double(tok.items[k], v)) {
+          throw InputError(file, line, "bad vertex coordinate '" + std::string(tok.items[k]) + "'");
+        }
+        if (!std::isfinite(v)) throw InputError(file, line, "non-finite vertex coordinate");
+        coords.push_back(v);
+      }
+      if (coords.size() / 3 > static_cast<size_t>(INT32_MAX / 2)) {
+        throw InputError(file, line, "too many vertices");
+      }
+    } else if (key == "f") {
+      if (tok.items.size() < 4) throw InputError(file, line, "face needs at least 3 vertices");
+      const long nv = static_cast<long>(coords.size() / 3);
+      for (size_t k = 1; k < tok.items.size(); ++k) {
+        std::string_view s = tok.items[k];
+        s = s.substr(0, s.find('/'));
+        long idx = 0;
+        if (!to_long(s, idx) || idx == 0) {
+          throw InputError(file, line, "bad face index '" + std::string(tok.items[k]) + "'");
+        }
+        if (idx < 0) {  // relative to the vertices read so far
+          idx = nv + idx + 1;
+          if (idx <= 0) throw InputError(file, line, "relative face index out of range");
+        }
+        face_index.push_back(idx);
+      }
+      offsets.push_back(static_cast<int>(face_index.size()));
+      face_line.push_back(line);
+    }
+    // vt, vn, vp, g, o, s, l, usemtl, mtllib and unknown statements carry nothing we use.
+  }
+
+  Mesh mesh;
+  const long nv = static_cast<long>(coords.size() / 3);
+  if (nv == 0) throw InputError(file, 0, "mesh has no vertices");
+  if (face_line.empty()) throw InputError(file, 0, "mesh has no faces");
+  mesh.vertices = Eigen::Map<Positions>(coords.data(), nv, 3);
+  mesh.polygon_offsets = std::move(offsets);
+  mesh.polygon_indices.resize(face_index.size());
+  for (size_t f = 0; f + 1 < mesh.polygon_offsets.size(); ++f) {
+    for (int k = mesh.polygon_offsets[f]; k < mesh.polygon_offsets[f + 1]; ++k) {
+      const long idx = face_index[k];
+      if (idx > nv) {
+        throw InputError(file, face_line[f],
+                         "face index " + std::to_string(idx) + " out of range (" +
+                             std::to_string(nv) + " vertices)");
+      }
+      mesh.polygon_indices[k] = static_cast<int>(idx - 1);
+    }
+  }
+  triangulate_polygons(mesh);
+  return mesh;
+}
+
+Mesh read_mesh(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".obj") {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path.string(), 0, "cannot open file");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) throw InputError(path.string(), 0, "read error");
+    return parse_obj(buffer.str(), path.string());
+  }
+  if (!std::filesystem::exists(path)) throw InputError(path.string(), 0, "cannot open file");
+  OpenMesh::PolyMesh_ArrayKernelT<> om;
+  if (!OpenMesh::IO::read_mesh(om, path.string())) {
+    throw InputError(path.string(), 0, "OpenMesh cannot read this mesh");
+  }
+  Mesh mesh;
+  mesh.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
+  for (auto v : om.vertices()) {
+    const auto& q = om.point(v);
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(q[k])) {
+        throw InputError(path.string(), 0, "non-finite coordinate at vertex " + std::to_string(v.idx()));
+      }
+      mesh.vertices(v.idx(), k) = q[k];
+    }
+  }
+  for (auto f : om.faces()) {
+    for (auto v : om.fv_range(f)) mesh.polygon_indices.push_back(v.idx());
+    mesh.polygon_offsets.push_back(static_cast<int>(mesh.polygon_indices.size()));
+  }
+  if (mesh.num_vertices() == 0) throw InputError(path.string(), 0, "mesh has no vertices");
+  if (mesh.num_polygons() == 0) throw InputError(path.string(), 0, "mesh has no faces");
+  triangulate_polygons(mesh);
+  return mesh;
+}
+
+void write_obj(const std::filesystem::path& path, const Mesh& mesh) {
+  write_obj(path, mesh, mesh.vertices);
+}
+
+void write_obj(const std::filesystem::path& path, const Mesh& mesh, const Positions& positions) {
+  AtomicFile file(path);
+  auto& out = file.stream();
+  std::string buf;
+  char tmp[96];
+  for (Eigen::Index i = 0; i < positions.rows(); ++i) {
+    const int n = std::snprintf(tmp, sizeof tmp, "v %.9g %.9g %.9g\n", positions(i, 0),
+                                positions(i, 1), positions(i, 2));
+    buf.append(tmp, static_cast<size_t>(n));
+  }
+  for (int f = 0; f < mesh.num_polygons(); ++f) {
+    buf += 'f';
+    for (int k = mesh.polygon_offsets[f]; k < mesh.polygon_offsets[f + 1]; ++k) {
+      buf += ' ';
+      buf += std::to_string(mesh.polygon_indices[k] + 1);
+    }
+    buf += '\n';
+  }
+  out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+  file.commit();
+}
+
+}  // namespace blendmetric

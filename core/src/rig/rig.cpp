@@ -1,0 +1,84 @@
+#include "blendmetric/rig/rig.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "blendmetric/io/input_error.h"
+
+namespace blendmetric {
+
+const char* to_string(WeightConstraint c) {
+  return c == WeightConstraint::kSimplex ? "simplex" : "box";
+}
+
+WeightConstraint parse_constraint(const std::string& text, const std::string& field) {
+  if (text == "simplex") return WeightConstraint::kSimplex;
+  if (text == "box") return WeightConstraint::kBox;
+  throw InputError(field + ": constraint must be 'simplex' or 'box', got '" + text + "'");
+}
+
+int Rig::target_index(const std::string& name) const {
+  for (int k = 0; k < num_targets(); ++k) {
+    if (target_names[k] == name) return k;
+  }
+  return -1;
+}
+
+void add_target(Rig& rig, const std::string& name, const Positions& target_positions) {
+  const Eigen::Index n3 = 3 * static_cast<Eigen::Index>(rig.num_vertices());
+  const Eigen::Index k = rig.deltas.cols();
+  if (rig.deltas.rows() != n3) rig.deltas.resize(n3, 0);
+  rig.deltas.conservativeResize(n3, k + 1);
+  const Positions d = target_positions - rig.neutral.vertices;
+  rig.deltas.col(k) = Eigen::Map<const Eigen::VectorXd>(d.data(), n3);
+  rig.target_names.push_back(name);
+}
+
+void blend(const Rig& rig, const Eigen::VectorXd& weights, Positions& out) {
+  out.resize(rig.num_vertices(), 3);
+  Eigen::Map<Eigen::VectorXd> flat(out.data(), out.size());
+  flat = Eigen::Map<const Eigen::VectorXd>(rig.neutral.vertices.data(),
+                                           rig.neutral.vertices.size());
+  if (rig.num_targets() > 0) flat.noalias() += rig.deltas * weights;
+}
+
+Positions blend(const Rig& rig, const Eigen::VectorXd& weights) {
+  Positions out;
+  blend(rig, weights, out);
+  return out;
+}
+
+void check_weights(const Rig& rig, const Eigen::VectorXd& w, const std::string& field) {
+  if (w.size() != rig.num_targets()) {
+    throw InputError(field + ": expected " + std::to_string(rig.num_targets()) +
+                     " weights, got " + std::to_string(w.size()));
+  }
+  constexpr double tol = 1e-9;
+  for (Eigen::Index k = 0; k < w.size(); ++k) {
+    if (!std::isfinite(w[k])) throw InputError(field + ": weight " + std::to_string(k + 1) + " is not finite");
+    if (w[k] < -tol || w[k] > 1 + tol) {
+      throw InputError(field + ": weight '" + rig.target_names[k] + "' = " + std::to_string(w[k]) +
+                       " outside [0,1]");
+    }
+  }
+  if (rig.constraint == WeightConstraint::kSimplex && w.sum() > 1 + 1e-6) {
+    throw InputError(field + ": weights sum to " + std::to_string(w.sum()) +
+                     ", above 1 (the rig's constraint is simplex)");
+  }
+}
+
+Eigen::VectorXd project_weights(const Rig& rig, const Eigen::VectorXd& w) {
+  Eigen::VectorXd box = w.cwiseMax(0.0).cwiseMin(1.0);
+  if (rig.constraint == WeightConstraint::kBox || box.sum() <= 1.0) return box;
+  // Projection onto {0 <= x <= 1, sum x = 1}: x = clamp(w - tau, 0, 1) with tau found by
+  // bisection on the monotone sum (exact to machine precision after 100 halvings).
+  double lo = w.minCoeff() - 1.0, hi = w.maxCoeff();
+  for (int it = 0; it < 100; ++it) {
+    const double tau = 0.5 * (lo + hi);
+    const double s = (w.array() - tau).cwiseMax(0.0).cwiseMin(1.0).sum();
+    (s > 1.0 ? lo : hi) = tau;
+  }
+  return (w.array() - hi).cwiseMax(0.0).cwiseMin(1.0).matrix();
+}
+
+}  // namespace blendmetric

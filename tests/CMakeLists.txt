@@ -1,0 +1,15 @@
+# One test binary for the whole suite (fewer links on a 2-core machine); the sources
+# mirror core/src and app/.
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(blendmetric_tests ${TEST_SOURCES})
+target_include_directories(blendmetric_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(blendmetric_tests PRIVATE blendmetric::core GTest::gtest GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(blendmetric_tests PRIVATE
+  BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")
+add_dependencies(blendmetric_tests blendmetric)
+include(GoogleTest)
+gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60)
