@@ -1,9 +1,29 @@
+// blendmetric: every step of the pipeline from the command line.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "blendmetric/io/input_error.h"
+#include "cli_common.h"
+
 int main(int argc, char** argv) {
-  CLI::App app{"blendmetric"};
+  CLI::App app{"blendmetric — perceptual distances between facial blendshapes"};
   app.set_version_flag("--version", std::string("blendmetric ") + BLENDMETRIC_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  app.require_subcommand(1);
+  blendmetric::cli::register_rig_commands(app);
+  blendmetric::cli::register_feature_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const blendmetric::InputError& e) {
+    std::cerr << "blendmetric: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "blendmetric: internal error: " << e.what() << "\n";
+    return 1;
+  }
   return 0;
 }

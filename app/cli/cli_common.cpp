@@ -1,0 +1,103 @@
+#include "cli_common.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "blendmetric/io/csv.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/rig/derived_targets.h"
+#include "blendmetric/rig/rig_io.h"
+
+namespace blendmetric::cli {
+
+void add_rig_args(CLI::App& cmd, RigArgs& args) {
+  cmd.add_option("rig", args.rig,
+                 "Rig folder, its rig.json, an ICT-FaceKit folder, or 'sample-face' (default)");
+  cmd.add_option("--derive", args.derive,
+                 "Replace the targets by derived targets: a preset file or a shipped preset "
+                 "name (facs-emotions)");
+}
+
+Rig load_rig_args(const RigArgs& args) {
+  Rig rig = load_rig(args.rig);
+  if (!args.derive.empty()) rig = derive_targets(rig, load_derived_preset(args.derive));
+  return rig;
+}
+
+void add_feature_args(CLI::App& cmd, FeatureArgs& args) {
+  cmd.add_option("--landmark-count", args.landmark_count, "Use the K most varying vertices as landmarks");
+  cmd.add_option("--landmark-threshold", args.landmark_threshold,
+                 "Use vertices whose displacement variance (unit-box units^2) exceeds T");
+  cmd.add_option("--landmark-share", args.landmark_share,
+                 "Share of feature-region vertices used as landmarks (default 0.18, the paper's 382/2126)");
+  cmd.add_option("--landmarks", args.landmarks_file,
+                 "File with explicit landmark vertex indices (0-based, whitespace or comma separated)");
+  cmd.add_flag("--per-model-normalization", args.per_model,
+               "Normalise each expression by its own bounding box (the paper's literal rule)");
+  cmd.add_option("--curvature-radius", args.radius_factor,
+                 "Curvature ball radius in mean edge lengths (default 2)");
+}
+
+FeatureOptions feature_options(const FeatureArgs& args, Rig& rig) {
+  FeatureOptions o;
+  o.landmarks.count = args.landmark_count;
+  o.landmarks.threshold = args.landmark_threshold;
+  o.landmarks.share = args.landmark_share;
+  o.per_model_normalization = args.per_model;
+  o.curvature_radius_factor = args.radius_factor;
+  if (!(args.radius_factor > 0)) throw InputError("--curvature-radius: must be positive");
+  if (!(args.landmark_share > 0 && args.landmark_share <= 1)) {
+    throw InputError("--landmark-share: must be in (0, 1]");
+  }
+  if (!args.landmarks_file.empty()) {
+    std::ifstream in(args.landmarks_file);
+    if (!in) throw InputError(args.landmarks_file, 0, "cannot open file");
+    std::string token;
+    std::vector<int> ids;
+    long line = 1;
+    char ch;
+    std::string cur;
+    auto flush = [&]() {
+      if (cur.empty()) return;
+      double v;
+      if (!parse_finite_double(cur, v) || v < 0 || v >= rig.num_vertices() || v != static_cast<int>(v)) {
+        throw InputError(args.landmarks_file, line, "'" + cur + "' is not a vertex index below " +
+                                                        std::to_string(rig.num_vertices()));
+      }
+      ids.push_back(static_cast<int>(v));
+      cur.clear();
+    };
+    while (in.get(ch)) {
+      if (ch == ',' || ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r') {
+        flush();
+        if (ch == '\n') ++line;
+      } else {
+        cur += ch;
+      }
+    }
+    flush();
+    if (ids.empty()) throw InputError(args.landmarks_file, 0, "no landmark indices");
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    rig.landmarks = ids;
+  }
+  return o;
+}
+
+Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v;
+    if (!parse_finite_double(item, v)) {
+      throw InputError(option + ": '" + item + "' is not a finite number");
+    }
+    values.push_back(v);
+  }
+  Eigen::VectorXd w = Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  check_weights(rig, w, option);
+  return w;
+}
+
+}  // namespace blendmetric::cli

@@ -1,0 +1,41 @@
+// Options and helpers shared by the blendmetric subcommands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/rig/rig.h"
+
+namespace blendmetric::cli {
+
+// The optional RIG positional (a rig folder, its rig.json, an ICT-FaceKit folder, or
+// "sample-face", the default) and --derive PRESET.
+struct RigArgs {
+  std::string rig = "sample-face";
+  std::string derive;
+};
+void add_rig_args(CLI::App& cmd, RigArgs& args);
+Rig load_rig_args(const RigArgs& args);
+
+// Feature-extraction options (landmark rule, normalisation, curvature radius).
+struct FeatureArgs {
+  int landmark_count = 0;
+  double landmark_threshold = 0;
+  double landmark_share = 382.0 / 2126.0;
+  std::string landmarks_file;
+  bool per_model = false;
+  double radius_factor = 2.0;
+};
+void add_feature_args(CLI::App& cmd, FeatureArgs& args);
+// Options for `rig`; an explicit --landmarks file is stored into rig.landmarks.
+FeatureOptions feature_options(const FeatureArgs& args, Rig& rig);
+
+// Parses "w1,w2,..." and checks it against the rig (length, finiteness, constraint).
+Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& option);
+
+// The subcommands; each registers itself on `app`.
+void register_rig_commands(CLI::App& app);       // sample-face, info, blend
+void register_feature_commands(CLI::App& app);   // features, curvature, saliency
+
+}  // namespace blendmetric::cli

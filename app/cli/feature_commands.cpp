@@ -1,0 +1,169 @@
+// features, curvature, saliency.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "blendmetric/features/feature_ranges.h"
+#include "blendmetric/features/surface_fields.h"
+#include "blendmetric/geometry/mesh_io.h"
+#include "blendmetric/io/atomic_file.h"
+#include "blendmetric/io/csv.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/rig/expression_set.h"
+#include "cli_common.h"
+#include "progress.h"
+
+namespace blendmetric::cli {
+namespace {
+
+// Features of every row, on up to two threads (one extractor each).
+Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eigen::MatrixXd& weights) {
+  const Eigen::Index m = weights.rows();
+  Eigen::MatrixXd out(m, kNumFeatures);
+  const unsigned threads = static_cast<unsigned>(std::min<Eigen::Index>(
+      std::max(1u, std::thread::hardware_concurrency()), std::max<Eigen::Index>(1, m / 4)));
+  Progress progress("features", static_cast<long>(m));
+  std::atomic<long> done{0};
+  auto work = [&](unsigned t) {
+    FeatureExtractor fx(rig, opt);
+    for (Eigen::Index i = t; i < m; i += threads) {
+      out.row(i) = fx.compute(weights.row(i).transpose()).transpose();
+      const long d = ++done;
+      if (t == 0) progress.step(d);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  progress.step(static_cast<long>(m));
+  return out;
+}
+
+void write_table(const std::string& path, const std::vector<std::string>& header,
+                 const std::vector<std::string>& ids, const Eigen::MatrixXd& values) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    for (size_t c = 0; c < header.size(); ++c) out << (c ? "," : "") << header[c];
+    out << '\n';
+    char buf[40];
+    for (Eigen::Index i = 0; i < values.rows(); ++i) {
+      out << csv_escape(ids[static_cast<size_t>(i)]);
+      for (Eigen::Index j = 0; j < values.cols(); ++j) {
+        std::snprintf(buf, sizeof buf, ",%.12g", values(i, j));
+        out << buf;
+      }
+      out << '\n';
+    }
+  });
+}
+
+std::vector<std::string> vertex_ids(Eigen::Index n) {
+  std::vector<std::string> ids(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) ids[static_cast<size_t>(i)] = std::to_string(i);
+  return ids;
+}
+
+// Fields of a raw mesh with the default ball (radius_factor mean edge lengths) and the
+// paper's saliency epsilon.
+const SurfaceFields& analyze(const Mesh& mesh, SurfaceAnalyzer& analyzer, double radius_factor,
+                             bool with_saliency) {
+  SurfaceFieldOptions opt;
+  opt.curvature.radius = 0;
+  opt.curvature.radius_factor = radius_factor;
+  opt.compute_saliency = with_saliency;
+  return analyzer.compute(mesh.vertices, opt);
+}
+
+}  // namespace
+
+void register_feature_commands(CLI::App& app) {
+  {
+    auto* cmd = app.add_subcommand("features", "Compute the paper's 55 features per expression (section 3.5)");
+    auto rig_args = std::make_shared<RigArgs>();
+    auto feat = std::make_shared<FeatureArgs>();
+    auto weights = std::make_shared<std::string>();
+    auto expressions = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    auto normalize = std::make_shared<bool>(false);
+    auto ranges_out = std::make_shared<std::string>();
+    add_rig_args(*cmd, *rig_args);
+    add_feature_args(*cmd, *feat);
+    auto* w = cmd->add_option("--weights", *weights, "One expression: comma-separated weights");
+    auto* e = cmd->add_option("--expressions", *expressions, "Expression set CSV: id,<target names>");
+    w->excludes(e);
+    cmd->add_flag("--normalize", *normalize, "Min-max normalise each feature to [0,1] over the expressions");
+    cmd->add_option("--ranges-out", *ranges_out, "With --normalize: save the ranges as JSON");
+    cmd->add_option("-o,--output", *out, "Output CSV: id,<55 feature names>")->required();
+    cmd->callback([=] {
+      Rig rig = load_rig_args(*rig_args);
+      const FeatureOptions opt = feature_options(*feat, rig);
+      ExpressionSet set;
+      if (!expressions->empty()) {
+        set = read_expression_set(*expressions, rig);
+      } else if (!weights->empty()) {
+        set.ids = {"expression"};
+        set.weights = parse_weights(*weights, rig, "--weights").transpose();
+      } else {
+        throw InputError("features: give --weights or --expressions");
+      }
+      Eigen::MatrixXd values = compute_all(rig, opt, set.weights);
+      if (*normalize) {
+        const FeatureRanges ranges = fit_ranges(values, feature_names());
+        apply_ranges(ranges, values);
+        if (!ranges_out->empty()) {
+          write_file_atomically(*ranges_out, [&](std::ostream& o) {
+            o << "{\n  \"format\": \"blendmetric-feature-ranges\",\n  \"version\": 1,\n  \"features\": [\n";
+            for (int j = 0; j < kNumFeatures; ++j) {
+              o << "    {\"name\": \"" << ranges.names[j] << "\", \"min\": " << ranges.min[j]
+                << ", \"max\": " << ranges.max[j] << "}" << (j + 1 < kNumFeatures ? ",\n" : "\n");
+            }
+            o << "  ]\n}\n";
+          });
+        }
+      }
+      std::vector<std::string> header{"id"};
+      header.insert(header.end(), feature_names().begin(), feature_names().end());
+      write_table(*out, header, set.ids, values);
+      std::cout << "wrote " << *out << ": " << set.size() << " expressions x " << kNumFeatures << " features\n";
+    });
+  }
+  {
+    auto* cmd = app.add_subcommand("curvature", "Per-vertex normal-cycle principal curvatures of a mesh (Eq. 2)");
+    auto mesh_path = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    auto radius = std::make_shared<double>(2.0);
+    cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")->required();
+    cmd->add_option("--radius", *radius, "Ball radius in mean edge lengths (default 2)");
+    cmd->add_option("-o,--output", *out, "Output CSV: vertex,k_min,k_max,mean,gaussian")->required();
+    cmd->callback([=] {
+      if (!(*radius > 0)) throw InputError("--radius: must be positive");
+      const Mesh mesh = read_mesh(*mesh_path);
+      SurfaceAnalyzer analyzer(mesh.triangles, mesh.num_vertices());
+      const SurfaceFields& f = analyze(mesh, analyzer, *radius, false);
+      Eigen::MatrixXd v(mesh.num_vertices(), 4);
+      v << f.curvature.k_min, f.curvature.k_max, f.k_mean, f.k_gauss;
+      write_table(*out, {"vertex", "k_min", "k_max", "mean", "gaussian"}, vertex_ids(v.rows()), v);
+      std::cout << "wrote " << *out << ": " << v.rows() << " vertices\n";
+    });
+  }
+  {
+    auto* cmd = app.add_subcommand("saliency", "Per-vertex mesh saliency (Lee et al. 2005, Eq. 3)");
+    auto mesh_path = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    auto radius = std::make_shared<double>(2.0);
+    cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")->required();
+    cmd->add_option("--curvature-radius", *radius, "Curvature ball radius in mean edge lengths (default 2)");
+    cmd->add_option("-o,--output", *out, "Output CSV: vertex,saliency")->required();
+    cmd->callback([=] {
+      if (!(*radius > 0)) throw InputError("--curvature-radius: must be positive");
+      const Mesh mesh = read_mesh(*mesh_path);
+      SurfaceAnalyzer analyzer(mesh.triangles, mesh.num_vertices());
+      const SurfaceFields& f = analyze(mesh, analyzer, *radius, true);
+      write_table(*out, {"vertex", "saliency"}, vertex_ids(mesh.num_vertices()), f.saliency);
+      std::cout << "wrote " << *out << ": " << mesh.num_vertices() << " vertices\n";
+    });
+  }
+}
+
+}  // namespace blendmetric::cli

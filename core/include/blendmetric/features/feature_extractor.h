@@ -1,0 +1,81 @@
+// The paper's 55 descriptive features of an expression (section 3.5): five statistics
+// (mean, var, skew, kurt, median) of eleven per-landmark attributes (displacement
+// x/y/z from the neutral, unit normal x/y/z, k_min, k_max, k_mean, k_gauss, saliency),
+// named "<attribute>.<statistic>", attribute-major.
+//
+// Preprocessing: by default one unit-box transform per rig, computed from the neutral's
+// feature region, is applied to every expression, so displacements are true
+// deformations; `per_model_normalization` applies the paper's literal per-model
+// normalisation (each expression centred and scaled by its own bounding box).
+// Curvature and saliency are computed on the feature region's triangles and sampled at
+// the landmarks; the curvature ball radius and saliency epsilon are fixed per rig from
+// the normalised neutral, so every expression is measured with the same ruler.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "blendmetric/features/landmarks.h"
+#include "blendmetric/features/surface_fields.h"
+#include "blendmetric/rig/rig.h"
+
+namespace blendmetric {
+
+struct FeatureOptions {
+  bool per_model_normalization = false;
+  LandmarkOptions landmarks;
+  // Ball radius of Eq. 2 as a multiple of the normalised neutral's mean edge length.
+  double curvature_radius_factor = 2.0;
+  // Saliency scales and suppression; epsilon <= 0 means 0.3% of the normalised
+  // neutral region's bounding-box diagonal (the paper's epsilon).
+  SaliencyOptions saliency;
+};
+
+inline constexpr int kNumFeatures = 55;
+
+// The 55 feature names in order.
+const std::vector<std::string>& feature_names();
+
+class FeatureExtractor {
+ public:
+  // Prepares the feature region, landmarks and per-rig transform. The rig must outlive
+  // the extractor.
+  explicit FeatureExtractor(const Rig& rig, const FeatureOptions& options = {});
+
+  // Features of the blend of `weights` (Eq. 1). Not thread-safe: one extractor per thread.
+  Eigen::VectorXd compute(const Eigen::VectorXd& weights);
+  // Features of a face with the rig's vertex count and order (full-mesh positions).
+  Eigen::VectorXd compute_positions(const Positions& positions);
+
+  const std::vector<int>& landmarks() const { return landmarks_; }  // full-mesh indices
+  const std::vector<int>& region() const { return region_; }        // full-mesh indices
+  const UnitBoxTransform& transform() const { return transform_; }
+  // Fields of the last computation on the region's vertices (local order of region()).
+  const SurfaceFields& last_fields() const { return analyzer_.fields(); }
+  const SurfaceFieldOptions& surface_options() const { return surface_options_; }
+
+ private:
+  Eigen::VectorXd features_from_region(const Positions& region_positions);
+
+  const Rig& rig_;
+  FeatureOptions options_;
+  std::vector<int> region_;           // full-mesh indices of region vertices
+  std::vector<int> landmark_local_;   // landmark indices into region_
+  std::vector<int> landmarks_;
+  UnitBoxTransform transform_;
+  Positions neutral_region_;          // region positions, unnormalised
+  Positions neutral_normalized_;      // region positions under transform_
+  Positions neutral_own_normalized_;  // region positions under their own unit box
+  Eigen::MatrixXd region_deltas_;     // 3R x n
+  SurfaceAnalyzer analyzer_;
+  SurfaceFieldOptions surface_options_;
+  // Scratch buffers reused by compute().
+  Positions scratch_positions_, scratch_normalized_;
+  std::vector<double> attribute_, median_scratch_;
+};
+
+// Triangles of `triangles` whose three vertices are all in `region` (sorted), with
+// indices renumbered to positions in `region`.
+Triangles region_triangles(const Triangles& triangles, const std::vector<int>& region, int num_vertices);
+
+}  // namespace blendmetric

@@ -1,0 +1,38 @@
+// An expression set: named weight vectors of a rig, one per row of a CSV file with the
+// header `id,<target names>`. Target columns may come in any order; a target without a
+// column has weight 0.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "blendmetric/rig/rig.h"
+
+namespace blendmetric {
+
+struct ExpressionSet {
+  std::vector<std::string> ids;
+  Eigen::MatrixXd weights;  // one row per expression, one column per rig target
+  // Extra numeric columns kept by name (e.g. "emo_happy"), one row per expression.
+  std::vector<std::string> extra_names;
+  Eigen::MatrixXd extra;
+
+  int size() const { return static_cast<int>(ids.size()); }
+  int index_of(const std::string& id) const;  // -1 if absent
+};
+
+// Reads an expression set for `rig`. Columns that are not rig targets are an error
+// naming the column, unless they match one of `extra_patterns` (globs with '*', e.g.
+// "emo_*"), in which case they are kept in `extra`. Every weight row must satisfy the
+// rig's constraint; ids must be unique and non-empty. Errors name file, line, column.
+ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig,
+                                  const std::vector<std::string>& extra_patterns = {});
+
+// Writes `id,<target names>` rows atomically.
+void write_expression_set(const std::filesystem::path& path, const Rig& rig, const ExpressionSet& set);
+
+// Glob match with '*' (any run) and '?' (one character).
+bool glob_match(const std::string& pattern, const std::string& text);
+
+}  // namespace blendmetric

@@ -1,0 +1,46 @@
+// Loading and saving rigs.
+//
+// On disk a rig is a folder with `rig.json`:
+//   {
+//     "format": "blendmetric-rig", "version": 1, "name": "my-face",
+//     "neutral": "neutral.obj",
+//     "targets": [{"name": "happy", "file": "happy.obj"}, ...],
+//     "constraint": "simplex" | "box",
+//     "feature_region": [[first, last], ...],   // optional inclusive vertex ranges
+//     "landmarks": [i, j, ...]                   // optional explicit landmark vertices
+//   }
+// or, for targets derived from another rig:
+//   { "format": "blendmetric-rig", "version": 1, "base": "../ict-facekit",
+//     "derive": "facs-emotions" | "my-preset.json", ... }
+// Paths are relative to the rig folder. An ICT-FaceKit folder (holding
+// `FaceXModel/generic_neutral_mesh.obj`, or that folder itself) loads as it is.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "blendmetric/rig/rig.h"
+
+namespace blendmetric {
+
+// Loads a rig from a folder, its rig.json, an ICT-FaceKit folder, or the name
+// "sample-face" (the built-in face). Throws InputError naming the file and field.
+Rig load_rig(const std::filesystem::path& path);
+
+// Loads an ICT-FaceKit folder: 53 ARKit-named targets, box constraint, feature region
+// = the face area (vertices 0-9408).
+Rig load_ict_facekit(const std::filesystem::path& folder);
+// True if `folder` looks like an ICT-FaceKit folder (or its FaceXModel/).
+bool is_ict_facekit(const std::filesystem::path& folder);
+
+// Writes the rig as a folder (neutral.obj, one OBJ per target, rig.json). The folder is
+// assembled under a temporary name and renamed into place, so a failure leaves nothing.
+// Throws InputError if `folder` exists and is not empty.
+void save_rig(const Rig& rig, const std::filesystem::path& folder);
+
+// Parses inclusive ranges [[a,b],...] or a flat index list into sorted unique indices,
+// each below `num_vertices`; `field` names the JSON field in errors.
+std::vector<int> parse_vertex_set(const std::string& json_text, int num_vertices,
+                                  const std::string& field);
+
+}  // namespace blendmetric

@@ -1,0 +1,141 @@
+#include "blendmetric/features/feature_extractor.h"
+
+#include <cmath>
+#include <numeric>
+
+#include "blendmetric/features/statistics.h"
+
+namespace blendmetric {
+namespace {
+
+const char* const kAttributes[] = {"disp_x",   "disp_y",   "disp_z", "normal_x",
+                                   "normal_y", "normal_z", "k_min",  "k_max",
+                                   "k_mean",   "k_gauss",  "saliency"};
+const char* const kStatistics[] = {"mean", "var", "skew", "kurt", "median"};
+
+std::vector<int> all_vertices(int n) {
+  std::vector<int> v(static_cast<size_t>(n));
+  std::iota(v.begin(), v.end(), 0);
+  return v;
+}
+
+Positions gather_rows(const Positions& p, const std::vector<int>& rows) {
+  Positions out(static_cast<Eigen::Index>(rows.size()), 3);
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = p.row(rows[i]);
+  return out;
+}
+
+double mean_edge(const Positions& p, const MeshTopology& topo) {
+  if (topo.edges.empty()) return 0;
+  double sum = 0;
+  for (const auto& e : topo.edges) sum += (p.row(e[0]) - p.row(e[1])).norm();
+  return sum / static_cast<double>(topo.edges.size());
+}
+
+}  // namespace
+
+const std::vector<std::string>& feature_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const char* a : kAttributes) {
+      for (const char* s : kStatistics) n.push_back(std::string(a) + "." + s);
+    }
+    return n;
+  }();
+  return names;
+}
+
+Triangles region_triangles(const Triangles& triangles, const std::vector<int>& region,
+                           int num_vertices) {
+  std::vector<int> local(static_cast<size_t>(num_vertices), -1);
+  for (size_t i = 0; i < region.size(); ++i) local[region[i]] = static_cast<int>(i);
+  std::vector<int> kept;
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
+    if (local[triangles(t, 0)] >= 0 && local[triangles(t, 1)] >= 0 && local[triangles(t, 2)] >= 0) {
+      kept.push_back(static_cast<int>(t));
+    }
+  }
+  Triangles out(static_cast<Eigen::Index>(kept.size()), 3);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    for (int k = 0; k < 3; ++k) out(static_cast<Eigen::Index>(i), k) = local[triangles(kept[i], k)];
+  }
+  return out;
+}
+
+FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options)
+    : rig_(rig),
+      options_(options),
+      region_(rig.feature_region.empty() ? all_vertices(rig.num_vertices()) : rig.feature_region),
+      analyzer_(region_triangles(rig.neutral.triangles, region_, rig.num_vertices()),
+                static_cast<int>(region_.size())) {
+  transform_ = unit_box_transform(rig.neutral.vertices, rig.feature_region);
+  landmarks_ = select_landmarks(rig, transform_, rig.feature_region, options.landmarks);
+  std::vector<int> local(static_cast<size_t>(rig.num_vertices()), -1);
+  for (size_t i = 0; i < region_.size(); ++i) local[region_[i]] = static_cast<int>(i);
+  for (int l : landmarks_) {
+    if (local[l] >= 0) landmark_local_.push_back(local[l]);
+  }
+  neutral_region_ = gather_rows(rig.neutral.vertices, region_);
+  apply_transform(transform_, neutral_region_, neutral_normalized_);
+  apply_transform(unit_box_transform(neutral_region_), neutral_region_, neutral_own_normalized_);
+  const Eigen::Index nr = static_cast<Eigen::Index>(region_.size());
+  region_deltas_.resize(3 * nr, rig.num_targets());
+  for (Eigen::Index i = 0; i < nr; ++i) {
+    region_deltas_.middleRows(3 * i, 3) = rig.deltas.middleRows(3 * region_[i], 3);
+  }
+  surface_options_.curvature.radius =
+      options.curvature_radius_factor * mean_edge(neutral_normalized_, analyzer_.topology());
+  surface_options_.saliency = options.saliency;
+  if (surface_options_.saliency.epsilon <= 0) {
+    const Eigen::RowVector3d extent =
+        neutral_normalized_.colwise().maxCoeff() - neutral_normalized_.colwise().minCoeff();
+    surface_options_.saliency.epsilon = 0.003 * extent.norm();
+  }
+  attribute_.resize(landmark_local_.size());
+}
+
+Eigen::VectorXd FeatureExtractor::compute(const Eigen::VectorXd& weights) {
+  scratch_positions_.resize(neutral_region_.rows(), 3);
+  Eigen::Map<Eigen::VectorXd> flat(scratch_positions_.data(), scratch_positions_.size());
+  flat = Eigen::Map<const Eigen::VectorXd>(neutral_region_.data(), neutral_region_.size());
+  if (rig_.num_targets() > 0) flat.noalias() += region_deltas_ * weights;
+  return features_from_region(scratch_positions_);
+}
+
+Eigen::VectorXd FeatureExtractor::compute_positions(const Positions& positions) {
+  scratch_positions_ = gather_rows(positions, region_);
+  return features_from_region(scratch_positions_);
+}
+
+Eigen::VectorXd FeatureExtractor::features_from_region(const Positions& region_positions) {
+  const Positions* neutral = &neutral_normalized_;
+  if (options_.per_model_normalization) {
+    apply_transform(unit_box_transform(region_positions), region_positions, scratch_normalized_);
+    neutral = &neutral_own_normalized_;
+  } else {
+    apply_transform(transform_, region_positions, scratch_normalized_);
+  }
+  const SurfaceFields& f = analyzer_.compute(scratch_normalized_, surface_options_);
+
+  Eigen::VectorXd out(kNumFeatures);
+  const size_t nl = landmark_local_.size();
+  int slot = 0;
+  auto emit = [&](auto&& value_of) {
+    for (size_t i = 0; i < nl; ++i) attribute_[i] = value_of(landmark_local_[i]);
+    const DescriptiveStatistics s = describe(attribute_.data(), nl, &median_scratch_);
+    out.segment<5>(slot) << s.mean, s.variance, s.skewness, s.kurtosis, s.median;
+    slot += 5;
+  };
+  for (int c = 0; c < 3; ++c) {
+    emit([&](int v) { return scratch_normalized_(v, c) - (*neutral)(v, c); });
+  }
+  for (int c = 0; c < 3; ++c) emit([&](int v) { return f.normals(v, c); });
+  emit([&](int v) { return f.curvature.k_min[v]; });
+  emit([&](int v) { return f.curvature.k_max[v]; });
+  emit([&](int v) { return f.k_mean[v]; });
+  emit([&](int v) { return f.k_gauss[v]; });
+  emit([&](int v) { return f.saliency[v]; });
+  return out;
+}
+
+}  // namespace blendmetric

@@ -1,0 +1,60 @@
+#include "blendmetric/features/landmarks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace blendmetric {
+
+Eigen::VectorXd displacement_variance(const Rig& rig, const UnitBoxTransform& transform) {
+  const int nv = rig.num_vertices();
+  const int n = rig.num_targets();
+  Eigen::VectorXd var = Eigen::VectorXd::Zero(nv);
+  if (n == 0) return var;
+  // Positions are neutral + delta_k (delta_0 = 0), so the variance of positions equals
+  // the variance of the deltas: mean of |d|^2 minus |mean d|^2, over n+1 samples.
+  const double inv = 1.0 / (n + 1);
+  for (int i = 0; i < nv; ++i) {
+    double sq = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d d = rig.deltas.block<3, 1>(3 * i, k);
+      sum += d;
+      sq += d.squaredNorm();
+    }
+    var[i] = std::max(0.0, sq * inv - (sum * inv).squaredNorm());
+  }
+  return var * (transform.scale * transform.scale);
+}
+
+std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transform,
+                                  const std::vector<int>& candidates, const LandmarkOptions& options) {
+  if (!rig.landmarks.empty()) return rig.landmarks;
+  const Eigen::VectorXd var = displacement_variance(rig, transform);
+  std::vector<int> pool = candidates;
+  if (pool.empty()) {
+    pool.resize(static_cast<size_t>(rig.num_vertices()));
+    std::iota(pool.begin(), pool.end(), 0);
+  }
+  std::erase_if(pool, [&](int i) { return !(var[i] > 0); });
+  std::vector<int> out;
+  if (options.count <= 0 && options.threshold > 0) {
+    for (int i : pool) {
+      if (var[i] > options.threshold) out.push_back(i);
+    }
+    return out;
+  }
+  size_t keep = options.count > 0
+                    ? static_cast<size_t>(options.count)
+                    : static_cast<size_t>(std::lround(options.share * static_cast<double>(
+                          candidates.empty() ? rig.num_vertices() : candidates.size())));
+  keep = std::min(keep, pool.size());
+  // Ties broken by vertex index so the selection is deterministic.
+  std::partial_sort(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(keep), pool.end(),
+                    [&](int a, int b) { return var[a] != var[b] ? var[a] > var[b] : a < b; });
+  out.assign(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(keep));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace blendmetric

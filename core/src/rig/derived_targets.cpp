@@ -1,0 +1,89 @@
+#include "blendmetric/rig/derived_targets.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "blendmetric/io/embedded_assets.h"
+#include "blendmetric/io/input_error.h"
+
+namespace blendmetric {
+using nlohmann::json;
+
+DerivedTargetPreset parse_derived_preset(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(source, 0, std::string("invalid JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != "blendmetric-derived-targets") {
+    throw InputError(source, 0, "field 'format' must be \"blendmetric-derived-targets\"");
+  }
+  DerivedTargetPreset p;
+  p.name = j.value("name", source);
+  if (j.contains("constraint")) {
+    if (!j["constraint"].is_string()) throw InputError(source, 0, "field 'constraint' must be a string");
+    p.constraint = parse_constraint(j["constraint"].get<std::string>(), source + ": field 'constraint'");
+  }
+  if (!j.contains("targets") || !j["targets"].is_array() || j["targets"].empty()) {
+    throw InputError(source, 0, "field 'targets' must be a non-empty array");
+  }
+  for (size_t k = 0; k < j["targets"].size(); ++k) {
+    const json& t = j["targets"][k];
+    const std::string field = "targets[" + std::to_string(k) + "]";
+    if (!t.is_object() || !t.contains("name") || !t["name"].is_string() || !t.contains("mix") ||
+        !t["mix"].is_object() || t["mix"].empty()) {
+      throw InputError(source, 0, "field '" + field + "' must be {\"name\": ..., \"mix\": {...}}");
+    }
+    std::vector<std::pair<std::string, double>> mix;
+    for (const auto& [name, c] : t["mix"].items()) {
+      if (!c.is_number() || !std::isfinite(c.get<double>())) {
+        throw InputError(source, 0, "field '" + field + ".mix." + name + "' must be a finite number");
+      }
+      mix.emplace_back(name, c.get<double>());
+    }
+    p.target_names.push_back(t["name"].get<std::string>());
+    p.mix.push_back(std::move(mix));
+  }
+  return p;
+}
+
+DerivedTargetPreset load_derived_preset(const std::string& name_or_path) {
+  if (const std::string* text = find_embedded_asset("presets/" + name_or_path + ".json")) {
+    return parse_derived_preset(*text, name_or_path);
+  }
+  std::ifstream in(name_or_path, std::ios::binary);
+  if (!in) {
+    throw InputError(name_or_path, 0, "no such preset file (shipped presets: facs-emotions)");
+  }
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_derived_preset(s.str(), name_or_path);
+}
+
+Rig derive_targets(const Rig& base, const DerivedTargetPreset& preset) {
+  Eigen::MatrixXd mix = Eigen::MatrixXd::Zero(base.num_targets(),
+                                              static_cast<Eigen::Index>(preset.target_names.size()));
+  for (size_t k = 0; k < preset.mix.size(); ++k) {
+    for (const auto& [name, c] : preset.mix[k]) {
+      const int i = base.target_index(name);
+      if (i < 0) {
+        throw InputError(preset.name, 0, "target '" + preset.target_names[k] + "' mixes '" + name +
+                                             "', which rig '" + base.name + "' does not have");
+      }
+      mix(i, static_cast<Eigen::Index>(k)) += c;
+    }
+  }
+  Rig rig;
+  rig.name = base.name + "+" + preset.name;
+  rig.neutral = base.neutral;
+  rig.target_names = preset.target_names;
+  rig.deltas = base.deltas * mix;
+  rig.constraint = preset.constraint;
+  rig.feature_region = base.feature_region;
+  rig.landmarks = base.landmarks;
+  return rig;
+}
+
+}  // namespace blendmetric

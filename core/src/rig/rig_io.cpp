@@ -1,0 +1,297 @@
+#include "blendmetric/rig/rig_io.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <fstream>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "blendmetric/geometry/mesh_io.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/rig/derived_targets.h"
+#include "blendmetric/rig/sample_face.h"
+
+namespace blendmetric {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kIctFaceLast = 9408;  // ICT-FaceKit face area: vertices 0-9408
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(p.string(), 0, "cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+json parse_json_file(const fs::path& p) {
+  const std::string text = read_text(p);
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(p.string(), 0, std::string("invalid JSON: ") + e.what());
+  }
+}
+
+// Reads the meshes in parallel (parsing dominates loading a 53-target rig).
+std::vector<Mesh> read_meshes(const std::vector<fs::path>& files) {
+  std::vector<Mesh> meshes(files.size());
+  const unsigned threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  std::vector<std::future<void>> jobs;
+  std::atomic<size_t> next{0};
+  for (unsigned t = 0; t < threads; ++t) {
+    jobs.push_back(std::async(std::launch::async, [&] {
+      for (size_t i = next++; i < files.size(); i = next++) meshes[i] = read_mesh(files[i]);
+    }));
+  }
+  std::exception_ptr error;
+  for (auto& j : jobs) {
+    try {
+      j.get();
+    } catch (...) {
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+  return meshes;
+}
+
+Rig assemble(std::string name, const fs::path& neutral_file,
+             const std::vector<std::pair<std::string, fs::path>>& targets) {
+  std::vector<fs::path> files{neutral_file};
+  for (const auto& t : targets) files.push_back(t.second);
+  std::vector<Mesh> meshes = read_meshes(files);
+  Rig rig;
+  rig.name = std::move(name);
+  rig.neutral = std::move(meshes[0]);
+  const Eigen::Index n3 = 3 * static_cast<Eigen::Index>(rig.num_vertices());
+  rig.deltas.resize(n3, static_cast<Eigen::Index>(targets.size()));
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const Mesh& m = meshes[k + 1];
+    if (m.num_vertices() != rig.num_vertices()) {
+      throw InputError(targets[k].second.string(), 0,
+                       "target '" + targets[k].first + "' has " + std::to_string(m.num_vertices()) +
+                           " vertices, the neutral has " + std::to_string(rig.num_vertices()));
+    }
+    const Positions d = m.vertices - rig.neutral.vertices;
+    rig.deltas.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(d.data(), n3);
+    rig.target_names.push_back(targets[k].first);
+  }
+  return rig;
+}
+
+std::vector<int> vertex_set_from_json(const json& j, int num_vertices, const std::string& field) {
+  std::vector<int> out;
+  if (!j.is_array()) throw InputError(field + ": expected an array");
+  for (const auto& item : j) {
+    long a = 0, b = 0;
+    if (item.is_array() && item.size() == 2 && item[0].is_number_integer() &&
+        item[1].is_number_integer()) {
+      a = item[0].get<long>();
+      b = item[1].get<long>();
+    } else if (item.is_number_integer()) {
+      a = b = item.get<long>();
+    } else {
+      throw InputError(field + ": entries must be vertex indices or [first, last] ranges");
+    }
+    if (a < 0 || b < a || b >= num_vertices) {
+      throw InputError(field + ": range [" + std::to_string(a) + ", " + std::to_string(b) +
+                       "] outside the mesh's " + std::to_string(num_vertices) + " vertices");
+    }
+    for (long i = a; i <= b; ++i) out.push_back(static_cast<int>(i));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::string get_string(const json& j, const char* key, const std::string& file) {
+  if (!j.contains(key) || !j[key].is_string()) {
+    throw InputError(file, 0, std::string("field '") + key + "' must be a string");
+  }
+  return j[key].get<std::string>();
+}
+
+Rig load_rig_json(const fs::path& file) {
+  const json j = parse_json_file(file);
+  const std::string f = file.string();
+  if (!j.is_object()) throw InputError(f, 0, "rig.json must be a JSON object");
+  if (j.value("format", "") != "blendmetric-rig") {
+    throw InputError(f, 0, "field 'format' must be \"blendmetric-rig\"");
+  }
+  const fs::path dir = file.parent_path();
+  Rig rig;
+  if (j.contains("base")) {
+    rig = load_rig(dir / get_string(j, "base", f));
+  } else {
+    std::vector<std::pair<std::string, fs::path>> targets;
+    if (!j.contains("targets") || !j["targets"].is_array()) {
+      throw InputError(f, 0, "field 'targets' must be an array of {name, file}");
+    }
+    for (size_t k = 0; k < j["targets"].size(); ++k) {
+      const json& t = j["targets"][k];
+      const std::string field = "targets[" + std::to_string(k) + "]";
+      if (!t.is_object() || !t.contains("name") || !t["name"].is_string() ||
+          !t.contains("file") || !t["file"].is_string()) {
+        throw InputError(f, 0, "field '" + field + "' must be {\"name\": ..., \"file\": ...}");
+      }
+      targets.emplace_back(t["name"].get<std::string>(), dir / t["file"].get<std::string>());
+    }
+    rig = assemble(j.value("name", dir.filename().string()), dir / get_string(j, "neutral", f),
+                   targets);
+  }
+  if (j.contains("derive")) {
+    std::string preset = get_string(j, "derive", f);
+    if (preset.find(".json") != std::string::npos) preset = (dir / preset).string();
+    rig = derive_targets(rig, load_derived_preset(preset));
+  }
+  if (j.contains("name") && j["name"].is_string()) rig.name = j["name"].get<std::string>();
+  if (j.contains("constraint")) {
+    rig.constraint = parse_constraint(get_string(j, "constraint", f), f + ": field 'constraint'");
+  }
+  try {
+    if (j.contains("feature_region")) {
+      rig.feature_region = vertex_set_from_json(j["feature_region"], rig.num_vertices(),
+                                                "field 'feature_region'");
+    }
+    if (j.contains("landmarks")) {
+      rig.landmarks = vertex_set_from_json(j["landmarks"], rig.num_vertices(), "field 'landmarks'");
+    }
+  } catch (const InputError& e) {
+    throw InputError(f, 0, e.what());
+  }
+  std::vector<std::string> names = rig.target_names;
+  std::sort(names.begin(), names.end());
+  for (size_t i = 1; i < names.size(); ++i) {
+    if (names[i] == names[i - 1]) throw InputError(f, 0, "duplicate target name '" + names[i] + "'");
+  }
+  return rig;
+}
+
+// Sorted indices as inclusive [first, last] runs, the compact form of rig.json.
+json as_ranges(const std::vector<int>& sorted) {
+  json out = json::array();
+  for (size_t i = 0; i < sorted.size();) {
+    size_t j = i;
+    while (j + 1 < sorted.size() && sorted[j + 1] == sorted[j] + 1) ++j;
+    out.push_back({sorted[i], sorted[j]});
+    i = j + 1;
+  }
+  return out;
+}
+
+fs::path ict_model_dir(const fs::path& folder) {
+  if (fs::exists(folder / "generic_neutral_mesh.obj")) return folder;
+  return folder / "FaceXModel";
+}
+
+}  // namespace
+
+std::vector<int> parse_vertex_set(const std::string& json_text, int num_vertices,
+                                  const std::string& field) {
+  json j;
+  try {
+    j = json::parse(json_text);
+  } catch (const json::parse_error&) {
+    throw InputError(field + ": invalid JSON");
+  }
+  return vertex_set_from_json(j, num_vertices, field);
+}
+
+bool is_ict_facekit(const fs::path& folder) {
+  return fs::exists(ict_model_dir(folder) / "generic_neutral_mesh.obj");
+}
+
+Rig load_ict_facekit(const fs::path& folder) {
+  const fs::path dir = ict_model_dir(folder);
+  std::vector<std::string> names;
+  const fs::path index = dir / "vertex_indices.json";
+  if (fs::exists(index)) {
+    const json j = parse_json_file(index);
+    if (j.contains("expressions") && j["expressions"].is_array()) {
+      for (const auto& e : j["expressions"]) {
+        if (e.is_string()) names.push_back(e.get<std::string>());
+      }
+    }
+  }
+  if (names.empty()) {  // no index: every OBJ beside the neutral that is an expression
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string stem = entry.path().stem().string();
+      if (entry.path().extension() == ".obj" && stem != "generic_neutral_mesh" &&
+          stem.rfind("identity", 0) != 0 && stem.rfind("PupilDilate", 0) != 0) {
+        names.push_back(stem);
+      }
+    }
+    std::sort(names.begin(), names.end());
+  }
+  std::vector<std::pair<std::string, fs::path>> targets;
+  for (const auto& n : names) targets.emplace_back(n, dir / (n + ".obj"));
+  Rig rig = assemble("ict-facekit", dir / "generic_neutral_mesh.obj", targets);
+  rig.constraint = WeightConstraint::kBox;
+  const int last = std::min(kIctFaceLast, rig.num_vertices() - 1);
+  rig.feature_region.resize(static_cast<size_t>(last) + 1);
+  for (int i = 0; i <= last; ++i) rig.feature_region[i] = i;
+  return rig;
+}
+
+Rig load_rig(const fs::path& path) {
+  if (path == "sample-face") return make_sample_face();
+  if (!fs::exists(path)) throw InputError(path.string(), 0, "no such rig folder or file");
+  if (fs::is_directory(path)) {
+    if (fs::exists(path / "rig.json")) return load_rig_json(path / "rig.json");
+    if (is_ict_facekit(path)) return load_ict_facekit(path);
+    throw InputError(path.string(), 0, "folder has no rig.json and is not an ICT-FaceKit folder");
+  }
+  if (path.extension() == ".json") return load_rig_json(path);
+  throw InputError(path.string(), 0, "a rig is a folder or its rig.json");
+}
+
+void save_rig(const Rig& rig, const fs::path& folder) {
+  if (fs::exists(folder) && !fs::is_empty(folder)) {
+    throw InputError(folder.string(), 0, "output folder exists and is not empty");
+  }
+  const fs::path parent = folder.parent_path().empty() ? fs::path(".") : folder.parent_path();
+  fs::create_directories(parent);
+  const fs::path temp = parent / (folder.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  fs::remove_all(temp);
+  fs::create_directories(temp);
+  try {
+    json j;
+    j["format"] = "blendmetric-rig";
+    j["version"] = 1;
+    j["name"] = rig.name;
+    j["neutral"] = "neutral.obj";
+    j["constraint"] = to_string(rig.constraint);
+    write_obj(temp / "neutral.obj", rig.neutral);
+    json targets = json::array();
+    for (int k = 0; k < rig.num_targets(); ++k) {
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
+      w[k] = 1.0;
+      const std::string file = rig.target_names[k] + ".obj";
+      write_obj(temp / file, rig.neutral, blend(rig, w));
+      targets.push_back({{"name", rig.target_names[k]}, {"file", file}});
+    }
+    j["targets"] = targets;
+    if (!rig.feature_region.empty()) j["feature_region"] = as_ranges(rig.feature_region);
+    if (!rig.landmarks.empty()) j["landmarks"] = rig.landmarks;
+    std::ofstream out(temp / "rig.json");
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out) throw InputError((temp / "rig.json").string(), 0, "write failed");
+    if (fs::exists(folder)) fs::remove(folder);  // empty, checked above
+    fs::rename(temp, folder);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(temp, ec);
+    throw;
+  }
+}
+
+}  // namespace blendmetric

@@ -1,0 +1,68 @@
+#include "blendmetric/geometry/mesh_io.h"
+
+#include <gtest/gtest.h>
+
+#include "blendmetric/io/input_error.h"
+#include "support/cli_runner.h"
+
+namespace blendmetric {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_obj(text, "m.obj");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MeshIo, ReadsTrianglesQuadsAndNgonsKeepingPolygons) {
+  const std::string obj =
+      "# comment\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0.5 0\nvt 0 0\nvn 0 0 1\n"
+      "g part\nf 1/1/1 2/1/1 3/1/1 4/1/1\nf 2//1 5//1 3//1\nf -5 -4 -3\n";
+  const Mesh m = parse_obj(obj, "m.obj");
+  EXPECT_EQ(m.num_vertices(), 5);
+  EXPECT_EQ(m.num_polygons(), 3);
+  EXPECT_EQ(m.num_triangles(), 2 + 1 + 1);  // quad fans into two
+  EXPECT_EQ(m.polygon_offsets, (std::vector<int>{0, 4, 7, 10}));
+  EXPECT_EQ(m.triangles.row(1), Eigen::RowVector3i(0, 2, 3));
+  EXPECT_EQ(m.triangles.row(3), Eigen::RowVector3i(0, 1, 2));  // relative indices
+  EXPECT_DOUBLE_EQ(m.vertices(4, 1), 0.5);
+}
+
+TEST(MeshIo, MalformedInputNamesFileAndLine) {
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 x\n"), "m.obj:2: bad vertex coordinate 'x'");
+  EXPECT_EQ(error_of("v 0 0\n"), "m.obj:1: vertex needs 3 coordinates");
+  EXPECT_EQ(error_of("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "m.obj:1: non-finite vertex coordinate");
+  EXPECT_EQ(error_of("v 0 0 inf\n"), "m.obj:1: non-finite vertex coordinate");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+            "m.obj:4: face index 4 out of range (3 vertices)");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"), "m.obj:4: face needs at least 3 vertices");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 two 3\n"), "m.obj:4: bad face index 'two'");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "m.obj:4: bad face index '0'");
+  EXPECT_EQ(error_of("v 0 0 0\nf -2 -1 -3\n"), "m.obj:2: relative face index out of range");
+  EXPECT_EQ(error_of(""), "m.obj: mesh has no vertices");
+  EXPECT_EQ(error_of("v 0 0 0\n"), "m.obj: mesh has no faces");
+}
+
+TEST(MeshIo, WriteReadRoundTripIsExactToNineDigits) {
+  testing::TempDir dir;
+  const Mesh m = parse_obj("v 0.123456789 1 2\nv 3 4 5\nv 6 7 8.5\nv 1 1 1\nf 1 2 3 4\n", "in.obj");
+  write_obj(dir / "out.obj", m);
+  const Mesh r = read_mesh(dir / "out.obj");
+  EXPECT_EQ(r.polygon_indices, m.polygon_indices);
+  EXPECT_NEAR((r.vertices - m.vertices).cwiseAbs().maxCoeff(), 0.0, 1e-9);
+  // Atomic write leaves no temporary files beside the output.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 1);
+}
+
+TEST(MeshIo, MissingFileIsAnInputError) {
+  EXPECT_THROW(read_mesh("/nonexistent/face.obj"), InputError);
+  EXPECT_THROW(read_mesh("/nonexistent/face.ply"), InputError);
+}
+
+}  // namespace
+}  // namespace blendmetric

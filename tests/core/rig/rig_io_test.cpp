@@ -1,0 +1,101 @@
+#include "blendmetric/rig/rig_io.h"
+
+#include <gtest/gtest.h>
+
+#include "blendmetric/geometry/mesh_io.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/rig/derived_targets.h"
+#include "support/cli_runner.h"
+#include "support/test_rigs.h"
+
+namespace blendmetric {
+namespace {
+
+std::string load_error(const std::filesystem::path& p) {
+  try {
+    load_rig(p);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RigIo, SaveLoadRoundTrip) {
+  testing::TempDir dir;
+  Rig rig = testing::sphere_rig(2);
+  rig.feature_region = {0, 1, 2, 5, 6, 7, 8};
+  save_rig(rig, dir / "rig");
+  const Rig back = load_rig(dir / "rig");
+  EXPECT_EQ(back.target_names, rig.target_names);
+  EXPECT_EQ(back.constraint, rig.constraint);
+  EXPECT_EQ(back.feature_region, rig.feature_region);
+  EXPECT_LT((back.deltas - rig.deltas).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_EQ(load_rig(dir / "rig" / "rig.json").num_targets(), 3);
+  // A second save into the now non-empty folder is refused, leaving it intact.
+  EXPECT_THROW(save_rig(rig, dir / "rig"), InputError);
+  EXPECT_EQ(load_rig(dir / "rig").num_targets(), 3);
+}
+
+TEST(RigIo, BadRigsNameTheFileOrField) {
+  testing::TempDir dir;
+  save_rig(testing::sphere_rig(1), dir / "rig");
+  const auto json = dir / "rig" / "rig.json";
+  // A target with a different vertex count.
+  write_obj(dir / "rig" / "push_x.obj", testing::sphere_rig(0).neutral);
+  EXPECT_NE(load_error(dir / "rig").find("push_x.obj: target 'push_x' has 12 vertices, the neutral has 42"),
+            std::string::npos);
+  testing::write_text(json, "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": 3}");
+  EXPECT_EQ(load_error(dir / "rig"), json.string() + ": field 'targets' must be an array of {name, file}");
+  testing::write_text(json, "{not json");
+  EXPECT_NE(load_error(dir / "rig").find(json.string() + ": invalid JSON"), std::string::npos);
+  testing::write_text(json,
+                      "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": [],"
+                      " \"feature_region\": [[0, 99]]}");
+  EXPECT_NE(load_error(dir / "rig").find("field 'feature_region': range [0, 99] outside"), std::string::npos);
+  testing::write_text(json,
+                      "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": [],"
+                      " \"constraint\": \"cube\"}");
+  EXPECT_NE(load_error(dir / "rig").find("constraint must be 'simplex' or 'box'"), std::string::npos);
+  EXPECT_NE(load_error(dir / "missing").find("no such rig folder"), std::string::npos);
+}
+
+TEST(DerivedTargets, DeltasAreTheWeightedSums) {
+  const Rig base = testing::sphere_rig(2);
+  const auto preset = parse_derived_preset(
+      R"({"format": "blendmetric-derived-targets", "version": 1, "name": "p", "constraint": "box",
+          "targets": [{"name": "both", "mix": {"push_x": 0.5, "pull_y": 2.0}},
+                      {"name": "lift", "mix": {"lift_z": 1.0}}]})",
+      "p.json");
+  const Rig rig = derive_targets(base, preset);
+  ASSERT_EQ(rig.target_names, (std::vector<std::string>{"both", "lift"}));
+  EXPECT_EQ(rig.constraint, WeightConstraint::kBox);
+  const Eigen::VectorXd expected = 0.5 * base.deltas.col(0) + 2.0 * base.deltas.col(1);
+  EXPECT_LT((rig.deltas.col(0) - expected).cwiseAbs().maxCoeff(), 1e-15);
+  const auto bad = parse_derived_preset(
+      R"({"format": "blendmetric-derived-targets", "targets": [{"name": "x", "mix": {"smile": 1}}]})", "bad.json");
+  EXPECT_THROW(derive_targets(base, bad), InputError);
+}
+
+TEST(DerivedTargets, ShippedFacsPresetNamesArkitTargets) {
+  const auto preset = load_derived_preset("facs-emotions");
+  EXPECT_EQ(preset.target_names, (std::vector<std::string>{"happy", "angry", "sad", "surprised", "bored"}));
+  EXPECT_EQ(preset.constraint, WeightConstraint::kSimplex);
+}
+
+TEST(IctFaceKit, LoadsAsRigWith53TargetsAndFaceRegion) {
+  const auto ict = testing::ict_facekit_path();
+  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit not found (set BLENDMETRIC_ICT_FACEKIT or place ../shared/ict-facekit)";
+  const Rig rig = load_rig(ict);
+  EXPECT_EQ(rig.num_targets(), 53);
+  EXPECT_EQ(rig.num_vertices(), 26719);
+  EXPECT_EQ(rig.constraint, WeightConstraint::kBox);
+  EXPECT_EQ(rig.feature_region.size(), 9409u);
+  EXPECT_GE(rig.target_index("mouthSmile_L"), 0);
+  // Every ARKit name the FACS preset mixes exists in ICT-FaceKit.
+  const Rig emotions = derive_targets(rig, load_derived_preset("facs-emotions"));
+  EXPECT_EQ(emotions.num_targets(), 5);
+  EXPECT_GT(emotions.deltas.col(0).norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace blendmetric

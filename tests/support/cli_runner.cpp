@@ -1,0 +1,58 @@
+#include "support/cli_runner.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace blendmetric::testing {
+
+CliResult run_cli(const std::string& args) {
+  TempDir capture;
+  const auto out = capture / "stdout", err = capture / "stderr";
+  const std::string cmd = std::string(BLENDMETRIC_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  path_ = std::filesystem::temp_directory_path() /
+          ("blendmetric-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path ict_facekit_path() {
+  if (const char* env = std::getenv("BLENDMETRIC_ICT_FACEKIT")) {
+    if (std::filesystem::exists(std::filesystem::path(env) / "FaceXModel")) return env;
+  }
+  const auto p = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
+  if (std::filesystem::exists(p / "FaceXModel" / "generic_neutral_mesh.obj")) return p;
+  return {};
+}
+
+}  // namespace blendmetric::testing

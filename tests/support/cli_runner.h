@@ -1,0 +1,36 @@
+// Runs the blendmetric executable in tests and captures its exit code and output.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace blendmetric::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs `blendmetric <args>` (args are shell-quoted by the caller when needed).
+CliResult run_cli(const std::string& args);
+
+// A fresh empty directory under the system temp dir, removed by the destructor.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void write_text(const std::filesystem::path& path, const std::string& text);
+std::string read_text(const std::filesystem::path& path);
+
+// Where ICT-FaceKit is: $BLENDMETRIC_ICT_FACEKIT or ../shared/ict-facekit beside the
+// repository; empty if absent.
+std::filesystem::path ict_facekit_path();
+
+}  // namespace blendmetric::testing
