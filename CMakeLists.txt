@@ -14,6 +14,11 @@ option(BLENDMETRIC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(BLENDMETRIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict false positives inside std::string concatenation
+  # (GCC bug 105329, fixed in 13).
+  add_compile_options(-Wno-restrict)
+endif()
 if(BLENDMETRIC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

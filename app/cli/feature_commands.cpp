@@ -58,6 +58,28 @@ void write_table(const std::string& path, const std::vector<std::string>& header
   });
 }
 
+// A short table of a few telling features, for a terminal (first 12 expressions).
+void print_summary(const std::vector<std::string>& ids, const Eigen::MatrixXd& values) {
+  const char* shown[] = {"disp_y.mean", "disp_z.var", "normal_z.mean", "k_mean.mean", "k_min.skew", "saliency.mean"};
+  std::vector<int> cols;
+  for (const char* name : shown) {
+    cols.push_back(static_cast<int>(std::find(feature_names().begin(), feature_names().end(), name) -
+                                    feature_names().begin()));
+  }
+  size_t width = 10;
+  for (const auto& id : ids) width = std::max(width, id.size() + 2);
+  std::printf("%-*s", static_cast<int>(width), "id");
+  for (const char* name : shown) std::printf("%15s", name);
+  std::printf("\n");
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(values.rows(), 12); ++i) {
+    std::printf("%-*s", static_cast<int>(width), ids[static_cast<size_t>(i)].c_str());
+    for (int c : cols) std::printf("%15.5g", values(i, c));
+    std::printf("\n");
+  }
+  if (values.rows() > 12) std::printf("... %ld more\n", static_cast<long>(values.rows() - 12));
+  std::fflush(stdout);
+}
+
 std::vector<std::string> vertex_ids(Eigen::Index n) {
   std::vector<std::string> ids(static_cast<size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) ids[static_cast<size_t>(i)] = std::to_string(i);
@@ -125,6 +147,7 @@ void register_feature_commands(CLI::App& app) {
       std::vector<std::string> header{"id"};
       header.insert(header.end(), feature_names().begin(), feature_names().end());
       write_table(*out, header, set.ids, values);
+      print_summary(set.ids, values);
       std::cout << "wrote " << *out << ": " << set.size() << " expressions x " << kNumFeatures << " features\n";
     });
   }

@@ -26,3 +26,26 @@ Rig sphere_rig(int levels) {
 }
 
 }  // namespace blendmetric::testing
+
+namespace blendmetric::testing {
+
+Rig grid_rig(int n) {
+  Rig rig;
+  rig.name = "grid-rig";
+  rig.neutral = bump_plane(1.0, n, 0.3, 0.6);
+  const Positions& v = rig.neutral.vertices;
+  const double centers[5][2] = {{-0.5, 0.5}, {0.5, 0.5}, {0, 0}, {-0.5, -0.5}, {0.5, -0.5}};
+  for (int k = 0; k < 5; ++k) {
+    Positions t = v;
+    for (Eigen::Index i = 0; i < v.rows(); ++i) {
+      const double dx = v(i, 0) - centers[k][0], dy = v(i, 1) - centers[k][1];
+      const double g = std::exp(-(dx * dx + dy * dy) / (2 * 0.2 * 0.2));
+      t(i, 2) += 0.1 * g;
+      t(i, k % 2) += 0.03 * g * (k % 3 - 1);
+    }
+    add_target(rig, "t" + std::to_string(k), t);
+  }
+  return rig;
+}
+
+}  // namespace blendmetric::testing

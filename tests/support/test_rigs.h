@@ -12,3 +12,12 @@ namespace blendmetric::testing {
 Rig sphere_rig(int levels = 3);
 
 }  // namespace blendmetric::testing
+
+namespace blendmetric::testing {
+
+// An n x n height-field grid over [-1, 1]^2 (a gentle dome) with five smooth, local
+// targets (Gaussian bumps and a shear at different places); for benchmarks at a chosen
+// vertex count. Simplex constraint.
+Rig grid_rig(int n);
+
+}  // namespace blendmetric::testing

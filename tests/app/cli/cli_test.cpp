@@ -1,0 +1,157 @@
+// The blendmetric command line end to end: a round trip through sample-face, blend
+// and features, and every bad-input case ending with one line, exit code 2 and no output.
+#include <gtest/gtest.h>
+
+#include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/geometry/mesh_io.h"
+#include "blendmetric/io/csv.h"
+#include "blendmetric/rig/rig_io.h"
+#include "support/cli_runner.h"
+
+namespace blendmetric {
+namespace {
+
+using testing::run_cli;
+using testing::TempDir;
+
+int count_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, VersionAndHelp) {
+  const auto v = run_cli("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find("blendmetric "), std::string::npos);
+  for (const char* sub : {"sample-face", "info", "blend", "features", "curvature", "saliency"}) {
+    const auto h = run_cli(std::string(sub) + " --help");
+    EXPECT_EQ(h.exit_code, 0) << sub;
+    EXPECT_NE(h.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, RoundTripSampleFaceBlendFeatures) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("sample-face -o " + (dir / "face").string()).exit_code, 0);
+  const Rig rig = load_rig(dir / "face");
+  ASSERT_EQ(rig.num_targets(), 5);
+  const auto info = run_cli("info " + (dir / "face").string());
+  EXPECT_EQ(info.exit_code, 0);
+  EXPECT_NE(info.out.find("targets        5"), std::string::npos);
+  EXPECT_NE(info.out.find("constraint     simplex"), std::string::npos);
+
+  // blend writes Eq. 1 of the saved rig.
+  const auto b = run_cli("blend " + (dir / "face").string() + " --weights 0.5,0,0,0.25,0 -o " +
+                         (dir / "mix.obj").string());
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  Eigen::VectorXd w(5);
+  w << 0.5, 0, 0, 0.25, 0;
+  const Mesh mix = read_mesh(dir / "mix.obj");
+  EXPECT_LT((mix.vertices - blend(rig, w)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(mix.polygon_indices, rig.neutral.polygon_indices);
+
+  // features of an expressions file: header, ids, and the values the library computes.
+  testing::write_text(dir / "e.csv", "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nx,0.5,0,0,0.25,0\n");
+  const auto f = run_cli("features " + (dir / "face").string() + " --expressions " + (dir / "e.csv").string() +
+                         " -o " + (dir / "f.csv").string());
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const CsvTable t = read_csv(dir / "f.csv");
+  ASSERT_EQ(t.header.size(), 56u);
+  EXPECT_EQ(t.header[0], "id");
+  EXPECT_EQ(t.header[1], "disp_x.mean");
+  EXPECT_EQ(t.header[55], "saliency.median");
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[1][0], "x");
+  FeatureExtractor fx(rig);
+  const Eigen::VectorXd expected = fx.compute(w);
+  for (int j = 0; j < kNumFeatures; ++j) {
+    EXPECT_NEAR(t.number(1, j + 1), expected[j], 1e-9 * (1 + std::abs(expected[j]))) << t.header[j + 1];
+  }
+  // The neutral has zero displacement.
+  EXPECT_EQ(t.number(0, 1), 0.0);
+
+  // --normalize maps each feature to [0, 1] over the rows and saves the ranges.
+  const auto fn = run_cli("features " + (dir / "face").string() + " --expressions " + (dir / "e.csv").string() +
+                          " --normalize --ranges-out " + (dir / "r.json").string() + " -o " + (dir / "fn.csv").string());
+  ASSERT_EQ(fn.exit_code, 0) << fn.err;
+  const CsvTable tn = read_csv(dir / "fn.csv");
+  for (int j = 1; j <= kNumFeatures; ++j) {
+    EXPECT_GE(tn.number(0, j), 0.0);
+    EXPECT_LE(tn.number(1, j), 1.0);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "r.json"));
+
+  // curvature and saliency of the blended OBJ, one row per vertex.
+  ASSERT_EQ(run_cli("curvature " + (dir / "mix.obj").string() + " -o " + (dir / "k.csv").string()).exit_code, 0);
+  const CsvTable k = read_csv(dir / "k.csv");
+  EXPECT_EQ(k.header, (std::vector<std::string>{"vertex", "k_min", "k_max", "mean", "gaussian"}));
+  EXPECT_EQ(static_cast<int>(k.rows.size()), rig.num_vertices());
+  ASSERT_EQ(run_cli("saliency " + (dir / "mix.obj").string() + " -o " + (dir / "s.csv").string()).exit_code, 0);
+  EXPECT_EQ(static_cast<int>(read_csv(dir / "s.csv").rows.size()), rig.num_vertices());
+}
+
+// Runs a failing command: exit code 2, exactly one line on stderr containing `needle`,
+// and no file at `output` (nor a temporary beside it).
+void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output) {
+  const auto r = run_cli(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(output)) << output;
+  for (const auto& e : std::filesystem::directory_iterator(output.parent_path())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+TEST(Cli, BadInputGivesOneLineExitTwoAndNoOutput) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("sample-face -o " + (dir / "face").string()).exit_code, 0);
+  const std::string face = (dir / "face").string();
+  const auto out = dir / "out" / "result.csv";
+  std::filesystem::create_directories(out.parent_path());
+  const std::string o = " -o " + out.string();
+
+  testing::write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 x\nf 1 2 3\n");
+  expect_bad_input("curvature " + (dir / "bad.obj").string() + o, "bad.obj:3: bad vertex coordinate 'x'", out);
+  testing::write_text(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  expect_bad_input("curvature " + (dir / "range.obj").string() + o, "range.obj:4: face index 9 out of range", out);
+  testing::write_text(dir / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  expect_bad_input("saliency " + (dir / "nan.obj").string() + o, "nan.obj:2: non-finite", out);
+  testing::write_text(dir / "empty.obj", "# nothing\n");
+  expect_bad_input("curvature " + (dir / "empty.obj").string() + o, "empty.obj: mesh has no vertices", out);
+  expect_bad_input("curvature " + (dir / "missing.obj").string() + o, "missing.obj: cannot open file", out);
+
+  expect_bad_input("features " + face + " --weights 0.5,0.5" + o, "--weights: expected 5 weights, got 2", out);
+  expect_bad_input("features " + face + " --weights 0.5,0.5,0.5,0,0" + o, "above 1 (the rig's constraint is simplex)", out);
+  expect_bad_input("features " + face + " --weights 0.5,-1,0,0,0" + o, "outside [0,1]", out);
+  expect_bad_input("blend " + face + " --weights 0.5,x,0,0,0 -o " + (dir / "out" / "f.obj").string(),
+                   "'x' is not a finite number", dir / "out" / "f.obj");
+
+  testing::write_text(dir / "e.csv", "id,happy,smirk\na,0.1,0.2\n");
+  expect_bad_input("features " + face + " --expressions " + (dir / "e.csv").string() + o,
+                   "e.csv:1: column 'smirk' is not a target of rig", out);
+  testing::write_text(dir / "e2.csv", "id,happy\na,0.1\nb,1.5\n");
+  expect_bad_input("features " + face + " --expressions " + (dir / "e2.csv").string() + o, "e2.csv:3:", out);
+
+  // A target whose vertex count differs from the neutral's.
+  std::filesystem::copy(face, dir / "face2", std::filesystem::copy_options::recursive);
+  testing::write_text(dir / "face2" / "sad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  expect_bad_input("info " + (dir / "face2").string(), "sad.obj: target 'sad' has 3 vertices", out);
+  expect_bad_input("features " + (dir / "nowhere").string() + " --weights 0" + o, "no such rig folder", out);
+}
+
+TEST(Cli, DegenerateTrianglesAndIsolatedVerticesGiveFiniteFields) {
+  TempDir dir;
+  // A fan with a zero-area triangle (repeated position) and an isolated vertex.
+  testing::write_text(dir / "d.obj",
+                      "v 0 0 0\nv 1 0 0\nv 1 1 0.2\nv 0 1 0\nv 1 1 0.2\nv 5 5 5\n"
+                      "f 1 2 3\nf 1 3 4\nf 2 3 5\nf 1 2 2\n");
+  ASSERT_EQ(run_cli("curvature " + (dir / "d.obj").string() + " -o " + (dir / "k.csv").string()).exit_code, 0);
+  ASSERT_EQ(run_cli("saliency " + (dir / "d.obj").string() + " -o " + (dir / "s.csv").string()).exit_code, 0);
+  const CsvTable k = read_csv(dir / "k.csv");  // read_csv's number() rejects NaN/inf
+  for (size_t r = 0; r < k.rows.size(); ++r) {
+    for (int c = 1; c < 5; ++c) EXPECT_NO_THROW(k.number(r, c));
+  }
+  const CsvTable s = read_csv(dir / "s.csv");
+  for (size_t r = 0; r < s.rows.size(); ++r) EXPECT_NO_THROW(s.number(r, 1));
+}
+
+}  // namespace
+}  // namespace blendmetric

@@ -1,0 +1,57 @@
+// Feature extraction per expression (blend, normals, curvature, saliency, statistics).
+// Run: build/release/tests/benchmarks/blendmetric_benchmarks --benchmark_filter=Features
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/rig/rig_io.h"
+#include "blendmetric/rig/sample_face.h"
+#include "support/test_rigs.h"
+
+namespace blendmetric {
+namespace {
+
+void run(benchmark::State& state, const Rig& rig) {
+  FeatureExtractor fx(rig);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
+  int step = 0;
+  for (auto _ : state) {
+    // Vary the weights so each iteration is a new expression.
+    w.setZero();
+    w[step % rig.num_targets()] = 0.3 + 0.1 * (step % 5);
+    ++step;
+    benchmark::DoNotOptimize(fx.compute(w));
+  }
+  state.counters["vertices"] = rig.num_vertices();
+  state.counters["landmarks"] = static_cast<double>(fx.landmarks().size());
+}
+
+void BM_FeaturesSampleFace(benchmark::State& state) {
+  static const Rig rig = make_sample_face();
+  run(state, rig);
+}
+BENCHMARK(BM_FeaturesSampleFace)->Unit(benchmark::kMillisecond);
+
+void BM_FeaturesGrid(benchmark::State& state) {
+  const Rig rig = testing::grid_rig(static_cast<int>(state.range(0)));
+  run(state, rig);
+}
+// ~10k and ~100k vertices.
+BENCHMARK(BM_FeaturesGrid)->Arg(100)->Arg(316)->Unit(benchmark::kMillisecond);
+
+void BM_FeaturesIctFace(benchmark::State& state) {
+  std::filesystem::path p = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
+  if (const char* env = std::getenv("BLENDMETRIC_ICT_FACEKIT")) p = env;
+  if (!is_ict_facekit(p)) {
+    state.SkipWithError("ICT-FaceKit not found: set BLENDMETRIC_ICT_FACEKIT");
+    return;
+  }
+  static const Rig rig = load_rig(p);
+  run(state, rig);
+}
+BENCHMARK(BM_FeaturesIctFace)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace blendmetric
