@@ -1,0 +1,25 @@
+// Aggregated triplet labels (paper 4.1): for reference B and candidates A, C, r = 1
+// when the majority chose A as closer to B, r = 0 when it chose C.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "blendmetric/rig/expression_set.h"
+
+namespace blendmetric {
+
+struct LabeledTriplet {
+  int ref = 0, a = 0, c = 0;  // row indices into an expression set
+  int r = 0;                  // 1: A is closer to the reference, 0: C is
+  int votes_a = 0, votes_c = 0;
+};
+
+// labels.csv: `ref,a,c,r,votes_a,votes_c` with expression ids.
+void write_labels(const std::filesystem::path& path, const ExpressionSet& expressions,
+                  const std::vector<LabeledTriplet>& labels);
+// Reads labels.csv against an expression set. Errors (unknown ids, r not 0/1, negative
+// votes, repeated expressions in a row) name the file, line and column.
+std::vector<LabeledTriplet> read_labels(const std::filesystem::path& path, const ExpressionSet& expressions);
+
+}  // namespace blendmetric
