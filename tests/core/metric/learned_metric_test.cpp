@@ -1,0 +1,174 @@
+#include "blendmetric/metric/learned_metric.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "blendmetric/io/input_error.h"
+#include "support/cli_runner.h"
+
+namespace blendmetric {
+namespace {
+
+LearnedMetric small_metric() {
+  LearnedMetric m;
+  m.feature_names = {"disp_x.mean", "k_min.skew", "constant"};
+  m.ranges.names = m.feature_names;
+  m.ranges.min = Eigen::Vector3d(0, 10, 7);
+  m.ranges.max = Eigen::Vector3d(2, 30, 7);  // the third feature never varied
+  m.weights = Eigen::Vector3d(4, 1, 9);
+  m.lambda = 0.1;
+  m.observers = "simulated observers";
+  m.rig_fingerprint = "0123456789abcdef";
+  m.software = "blendmetric test";
+  m.training = {812.25, 41, 0.0125, 3, 2033, true};
+  return m;
+}
+
+std::string load_error(const std::string& text) {
+  try {
+    parse_metric(text, "bad/metric.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LearnedMetric, DistanceAppliesTheStoredRangesThenEquationSix) {
+  const LearnedMetric m = small_metric();
+  // Normalised differences (1, 1, 0): sqrt(4 * 1 + 1 * 1) = sqrt(5); the constant
+  // feature contributes nothing whatever its raw values.
+  EXPECT_NEAR(m.distance(Eigen::Vector3d(0, 10, 7), Eigen::Vector3d(2, 30, 100)), std::sqrt(5.0),
+              1e-15);
+  // Half the ranges: (0.5, 0.25) -> sqrt(4 * 0.25 + 0.0625).
+  EXPECT_NEAR(m.distance(Eigen::Vector3d(1, 15, 0), Eigen::Vector3d(2, 20, 0)), std::sqrt(1.0625),
+              1e-15);
+  // Outside the training range the normalisation extrapolates (no clamping).
+  EXPECT_NEAR(m.distance(Eigen::Vector3d(0, 10, 7), Eigen::Vector3d(4, 10, 7)), 4.0, 1e-15);
+  const Eigen::Vector3d f(0.3, 12, 7);
+  EXPECT_EQ(m.distance(f, f), 0.0);
+  EXPECT_NEAR(m.distance_normalized(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.5, 1, 0)),
+              std::sqrt(2.0), 1e-15);
+  EXPECT_THROW(m.distance(Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0)), InputError);
+}
+
+TEST(LearnedMetric, SaveLoadRoundTripIsExact) {
+  testing::TempDir dir;
+  LearnedMetric m = small_metric();
+  m.weights[1] = 1.0 / 3.0;  // not a short decimal
+  m.ranges.min[0] = -0.1;
+  save_metric(m, dir / "metric.json");
+  const LearnedMetric back = load_metric(dir / "metric.json");
+  EXPECT_EQ(back.feature_names, m.feature_names);
+  EXPECT_EQ(back.ranges.names, m.feature_names);
+  EXPECT_EQ(back.ranges.min, m.ranges.min);
+  EXPECT_EQ(back.ranges.max, m.ranges.max);
+  EXPECT_EQ(back.weights, m.weights);
+  EXPECT_EQ(back.lambda, m.lambda);
+  EXPECT_EQ(back.observers, m.observers);
+  EXPECT_EQ(back.rig_fingerprint, m.rig_fingerprint);
+  EXPECT_EQ(back.software, m.software);
+  EXPECT_EQ(back.training.objective, m.training.objective);
+  EXPECT_EQ(back.training.iterations, 41);
+  EXPECT_EQ(back.training.seconds, m.training.seconds);
+  EXPECT_EQ(back.training.nonzero, 3);
+  EXPECT_EQ(back.training.tuples, 2033);
+  EXPECT_TRUE(back.training.converged);
+
+  const auto j = nlohmann::json::parse(testing::read_text(dir / "metric.json"));
+  EXPECT_EQ(j["format"], "blendmetric-metric");
+  EXPECT_EQ(j["version"], 1);
+  // Only the file itself is left: the temporary was renamed into place.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 1);
+}
+
+TEST(LearnedMetric, OptionalFieldsMayBeLeftOut) {
+  const LearnedMetric m = parse_metric(
+      R"({"format": "blendmetric-metric", "version": 1, "feature_names": ["a", "b"],
+          "ranges": {"min": [0, 0], "max": [1, 1]}, "weights": [1, 1], "lambda": 0})",
+      "uniform.json");
+  EXPECT_EQ(m.num_features(), 2);
+  EXPECT_EQ(m.rig_fingerprint, "");
+  EXPECT_NEAR(m.distance(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)), std::sqrt(2.0), 1e-15);
+}
+
+TEST(LearnedMetric, InvalidMetricIsNotSavedAndLeavesTheOldFile) {
+  testing::TempDir dir;
+  const LearnedMetric good = small_metric();
+  save_metric(good, dir / "metric.json");
+  const std::string before = testing::read_text(dir / "metric.json");
+  LearnedMetric bad = good;
+  bad.weights[2] = -1;
+  EXPECT_THROW(save_metric(bad, dir / "metric.json"), InputError);
+  bad = good;
+  bad.weights[0] = std::nan("");
+  EXPECT_THROW(save_metric(bad, dir / "metric.json"), InputError);
+  EXPECT_EQ(testing::read_text(dir / "metric.json"), before);
+  EXPECT_THROW(save_metric(good, dir / "missing-folder" / "metric.json"), InputError);
+}
+
+TEST(LearnedMetric, BadFilesNameTheFileAndField) {
+  using nlohmann::json;
+  testing::TempDir dir;
+  save_metric(small_metric(), dir / "metric.json");
+  const json valid = json::parse(testing::read_text(dir / "metric.json"));
+  struct Case {
+    const char* field;  // expected in the message
+    void (*mutate)(json&);
+  };
+  const Case cases[] = {
+      {"format", [](json& j) { j["format"] = "blendmetric-rig"; }},
+      {"format", [](json& j) { j.erase("format"); }},
+      {"version", [](json& j) { j["version"] = 2; }},
+      {"version", [](json& j) { j["version"] = "1"; }},
+      {"feature_names", [](json& j) { j["feature_names"] = "abc"; }},
+      {"feature_names[1]", [](json& j) { j["feature_names"][1] = 5; }},
+      {"feature_names", [](json& j) { j["feature_names"][1] = j["feature_names"][0]; }},
+      {"feature_names", [](json& j) { j["feature_names"] = json::array(); }},
+      {"weights", [](json& j) { j.erase("weights"); }},
+      {"weights", [](json& j) { j["weights"].erase(2); }},
+      {"weights[1]", [](json& j) { j["weights"][1] = -0.5; }},
+      {"weights[1]", [](json& j) { j["weights"][1] = nullptr; }},  // how NaN is written
+      {"weights[0]", [](json& j) { j["weights"][0] = "4"; }},
+      {"ranges", [](json& j) { j["ranges"] = json::array(); }},
+      {"ranges.max", [](json& j) { j["ranges"].erase("max"); }},
+      {"ranges.min", [](json& j) { j["ranges"]["min"].push_back(1); }},
+      {"ranges[0]", [](json& j) { j["ranges"]["min"][0] = 3; }},  // min > max
+      {"lambda", [](json& j) { j["lambda"] = -0.1; }},
+      {"lambda", [](json& j) { j.erase("lambda"); }},
+      {"objective", [](json& j) { j["objective"] = "low"; }},
+      {"training.iterations", [](json& j) { j["training"]["iterations"] = -1; }},
+      {"training.converged", [](json& j) { j["training"]["converged"] = 1; }},
+      {"rig_fingerprint", [](json& j) { j["rig_fingerprint"] = 12; }},
+      {"provenance.observers", [](json& j) { j["provenance"]["observers"] = json::array(); }},
+  };
+  for (const Case& c : cases) {
+    json j = valid;
+    c.mutate(j);
+    const std::string error = load_error(j.dump());
+    EXPECT_NE(error.find("bad/metric.json: "), std::string::npos) << c.field << ": " << error;
+    EXPECT_NE(error.find(std::string("field '") + c.field + "'"), std::string::npos)
+        << c.field << ": " << error;
+  }
+  // The untouched document loads, so each failure above is the mutation's.
+  EXPECT_EQ(load_error(valid.dump()), "");
+  // A literal NaN is not JSON.
+  std::string text = valid.dump();
+  text.replace(text.find("\"lambda\":0.1"), 12, "\"lambda\":NaN");
+  EXPECT_NE(load_error(text).find("invalid JSON"), std::string::npos);
+  EXPECT_NE(load_error("[1, 2]").find("JSON object"), std::string::npos);
+  testing::write_text(dir / "truncated.json", valid.dump().substr(0, 40));
+  try {
+    load_metric(dir / "truncated.json");
+    ADD_FAILURE() << "truncated file loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated.json"), std::string::npos);
+  }
+  EXPECT_THROW(load_metric(dir / "absent.json"), InputError);
+}
+
+}  // namespace
+}  // namespace blendmetric
