@@ -37,5 +37,6 @@ Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std
 // The subcommands; each registers itself on `app`.
 void register_rig_commands(CLI::App& app);       // sample-face, info, blend
 void register_feature_commands(CLI::App& app);   // features, curvature, saliency
+void register_experiment_commands(CLI::App& app);  // grid, select, triplets
 
 }  // namespace blendmetric::cli

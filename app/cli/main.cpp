@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   blendmetric::cli::register_rig_commands(app);
   blendmetric::cli::register_feature_commands(app);
+  blendmetric::cli::register_experiment_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
