@@ -1,0 +1,107 @@
+// Per-vertex principal curvatures from the normal-cycle curvature tensor of
+// Cohen-Steiner and Morvan, as used by Alliez et al. 2003 ("Anisotropic polygonal
+// remeshing", Eq. 2):
+//
+//   T(v) = 1/|B| * sum over edges e of beta(e) * |e ∩ B| * ebar ebar^T
+//
+// B is the ball of radius r around vertex v, |B| the mesh area inside it, beta(e) the
+// signed dihedral angle at e (positive on a convex edge) and ebar the unit edge
+// direction. The eigenvector of T with the largest tangent eigenvalue is the direction
+// of MINIMUM curvature and that eigenvalue is k_max (and vice versa); the eigenvector
+// closest to the vertex normal is discarded.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "blendmetric/geometry/mesh.h"
+#include "blendmetric/geometry/topology.h"
+
+namespace blendmetric {
+
+struct CurvatureOptions {
+  // Ball radius r of Eq. 2 in mesh units; <= 0 means radius_factor x mean edge length.
+  double radius = 0.0;
+  // 2.3 mean edge lengths h: ~16 vertices and ~30 triangles in the ball. The hard ball
+  // cuts the mesh's edge lines like a Riemann sum of chord lengths, an error that
+  // oscillates with r/h (envelope ~(h/r)^1.5) and jumps where the rim passes a whole
+  // number of line spacings out. On the equilateral and on the square grid, 2.3 h is
+  // 2.6 spacings, a zero of that error between jumps; the usual 2 h sits just past the
+  // jump at 2 spacings. Measured worst median error over the regular test grids: 7% at
+  // 2.0 h, 2.4% at 2.3 h (0.8-1.6% on the finer test meshes). Larger balls reduce it
+  // only slowly while smoothing features (bias ~(r k)^2) and costing more (walk ~r^2).
+  double radius_factor = 2.3;
+};
+
+struct CurvatureField {
+  Eigen::VectorXd k_min, k_max;  // per vertex, 1/length; k_min <= k_max
+  Positions dir_min, dir_max;    // unit tangent principal directions
+  // Extra outputs. ball_area: |B| of Eq. 2 per vertex (length^2), 0 where the ball is
+  // empty. radius: the ball radius r actually used (length).
+  Eigen::VectorXd ball_area;
+  double radius = 0.0;
+};
+
+// Buffers reused between calls so repeated evaluation (one call per expression of a
+// rig) allocates nothing once warm. Contents are an implementation detail.
+struct CurvatureWorkspace {
+  struct EdgeTerm {
+    // [0..5] beta ebar ebar^T (xx, xy, xz, yy, yz, zz; 1/1), [6] the edge's area share
+    // divided by its length (length), [7] its length (length): one 8-wide multiply-add
+    // by the clipped length accumulates the edge's whole contribution.
+    std::array<double, 8> w;
+  };
+  struct Link {  // entry i of topo.vertex_edges: the edge and its other end
+    int vertex, edge;
+  };
+  struct VertexMark {
+    double d2;                       // squared distance to the current ball's centre (length^2)
+    double reach2;                   // longest incident edge, squared (length^2)
+    int measured, queued, expanded;  // equal to the current ball's vertex once done
+  };
+  std::vector<EdgeTerm> edge_terms;
+  std::vector<Link> links;
+  std::vector<VertexMark> marks;
+  std::vector<double> corner_areas;
+  std::vector<int> queue;
+  Positions face_normals, vertex_normals;
+};
+
+// Principal curvatures and directions of every vertex by Eq. 2 above.
+//
+// Inputs:
+//   V        N x 3 vertex positions (length)
+//   F        T x 3 triangles, counter-clockwise seen from outside (outward normals
+//            give positive curvature on convex parts; flipping F flips the signs)
+//   topo     build_topology(F, N)
+//   options  ball radius (length) or radius factor (see CurvatureOptions)
+// Outputs:
+//   out.k_min, out.k_max    N principal curvatures (1/length), k_min <= k_max
+//   out.dir_min, out.dir_max N x 3 unit tangent directions of k_min and k_max, with
+//                           (dir_min, dir_max, normal) right-handed
+//   out.ball_area, out.radius  see CurvatureField
+//
+// The ball is the connected part of the mesh inside the sphere of radius r around v,
+// gathered by a breadth-first walk over edges that meet the ball (so the other side
+// of a thin shell is not mixed in); each edge is clipped exactly against the sphere.
+// |B| splits every triangle's area over its three edges (cotangent weights, clamped to
+// be non-negative on obtuse triangles) and counts the fraction of each edge inside
+// the ball: exact for triangles fully inside, and sampled on the same edges as the
+// numerator so the two discretisation errors cancel on the ball's rim.
+// beta = 0 on boundary and non-manifold edges, on edges next to a degenerate triangle
+// and where the two triangles' orientations disagree. A vertex with an empty ball
+// (isolated, zero radius) gets k = 0; one with no normal also gets zero directions.
+// Cost: O(N x edges per ball); no allocation per vertex, none at all once `workspace`
+// and `out` are warm. Throws std::invalid_argument if topo has another vertex count.
+void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                            const CurvatureOptions& options, CurvatureField& out);
+// Same, reusing `workspace` between calls.
+void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                            const CurvatureOptions& options, CurvatureField& out,
+                            CurvatureWorkspace& workspace);
+
+// Mean length of the unique edges of topo (length); 0 for a mesh without edges.
+double mean_edge_length(const Positions& V, const MeshTopology& topo);
+
+}  // namespace blendmetric

@@ -1,0 +1,269 @@
+#include "blendmetric/geometry/curvature.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "blendmetric/geometry/normals.h"
+
+namespace blendmetric {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+// Slots of CurvatureWorkspace::EdgeTerm::w after the six tensor entries.
+constexpr int kAreaPerLength = 6, kLength = 7;
+
+Vec3 position(const Positions& V, int i) { return V.row(i).transpose(); }
+
+// Areas and unit normals of all triangles, and each triangle's area split over its
+// three corners' opposite edges: corner_areas[3t + k] belongs to the edge opposite
+// corner k. The split is the cotangent one, A = 1/4 sum_k cot(theta_k) |e_k|^2, with
+// negative shares (the edge opposite an obtuse angle) set to zero and the rest scaled
+// back to sum to A, so every share lies in [0, A] even on slivers.
+void triangle_terms(const Positions& V, const Triangles& F, CurvatureWorkspace& ws) {
+  const Eigen::Index nt = F.rows();
+  face_normals(V, F, ws.face_normals);
+  ws.corner_areas.resize(3 * nt);
+  for (Eigen::Index t = 0; t < nt; ++t) {
+    const Vec3 p[3] = {position(V, F(t, 0)), position(V, F(t, 1)), position(V, F(t, 2))};
+    const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    double share[3], total = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+      // 1/4 cot(theta) |opposite|^2 = (u.w) |w - u|^2 / (8 area)
+      share[k] = area > 0 ? std::max(0.0, u.dot(w) * (w - u).squaredNorm() / (8 * area)) : 0;
+      total += share[k];
+    }
+    // A sliver whose shares overflow falls back to equal thirds.
+    const bool ok = total > 0 && std::isfinite(total);
+    for (int k = 0; k < 3; ++k)
+      ws.corner_areas[3 * t + k] = ok ? share[k] * area / total : area / 3;
+  }
+}
+
+// Corner of triangle t opposite edge {a, b}, and whether t runs along the edge a -> b.
+struct EdgeInTriangle {
+  int opposite = -1;
+  bool forward = false;
+};
+EdgeInTriangle locate(const Triangles& F, int t, int a, int b) {
+  EdgeInTriangle r;
+  for (int k = 0; k < 3; ++k) {
+    const int x = F(t, k), y = F(t, (k + 1) % 3);
+    if (x == a && y == b) r.forward = true;
+    if (x != a && x != b) r.opposite = k;
+  }
+  return r;
+}
+
+// Per-edge constants of Eq. 2 that do not depend on the ball (beta ebar ebar^T, the
+// edge's area share per unit length, its length), and per vertex the other ends of its
+// edges and its longest edge squared; clears the per-ball marks.
+void edge_terms(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                CurvatureWorkspace& ws) {
+  const size_t ne = topo.edges.size();
+  ws.edge_terms.resize(ne);
+  ws.marks.assign(topo.num_vertices, {0.0, 0.0, -1, -1, -1});
+  for (size_t e = 0; e < ne; ++e) {
+    const int a = topo.edges[e][0], b = topo.edges[e][1];
+    const int t1 = topo.edge_triangles[e][0], t2 = topo.edge_triangles[e][1];
+    const Vec3 d = position(V, b) - position(V, a);
+    const double length2 = d.squaredNorm();
+    CurvatureWorkspace::EdgeTerm& term = ws.edge_terms[e];
+    term.w.fill(0);
+    term.w[kLength] = std::isfinite(length2) ? std::sqrt(length2) : 0;
+    for (const int x : {a, b}) ws.marks[x].reach2 = std::max(ws.marks[x].reach2, length2);
+    const double length = term.w[kLength];
+    if (length == 0) continue;
+    const Vec3 dir = d / length;
+    double share = 0;
+    const EdgeInTriangle in1 = locate(F, t1, a, b);
+    if (in1.opposite >= 0) share += ws.corner_areas[3 * t1 + in1.opposite];
+    double beta = 0;
+    if (t2 >= 0) {
+      const EdgeInTriangle in2 = locate(F, t2, a, b);
+      if (in2.opposite >= 0) share += ws.corner_areas[3 * t2 + in2.opposite];
+      // Signed angle from n1 to n2 about the edge as t1 runs along it: positive where
+      // the surface turns away from n1 (convex). Orientations that disagree across the
+      // edge make the angle meaningless, so it counts as a crease-free edge then.
+      if (in1.forward != in2.forward) {
+        const Vec3 n1 = ws.face_normals.row(t1).transpose();
+        const Vec3 n2 = ws.face_normals.row(t2).transpose();
+        beta = std::atan2(n1.cross(n2).dot(in1.forward ? dir : Vec3(-dir)), n1.dot(n2));
+      }
+    }
+    term.w = {beta * dir.x() * dir.x(), beta * dir.x() * dir.y(),
+              beta * dir.x() * dir.z(), beta * dir.y() * dir.y(),
+              beta * dir.y() * dir.z(), beta * dir.z() * dir.z(),
+              share / length,           length};
+  }
+  ws.links.resize(topo.vertex_edges.size());
+  for (int v = 0; v < topo.num_vertices; ++v) {
+    for (int i = topo.vertex_edge_offsets[v]; i < topo.vertex_edge_offsets[v + 1]; ++i) {
+      const int e = topo.vertex_edges[i];
+      ws.links[i] = {topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0], e};
+    }
+  }
+}
+
+// Length of the part of edge (u, w) inside the ball |x - c|^2 <= r2, from the squared
+// distances du, dw of its ends to c and its length: with f = p_u - c and d = p_w - p_u,
+// f.d = (dw - du - |d|^2) / 2 and the ball meets the line at s = (-f.d -+ root) / |d|^2.
+double clipped_length(double du, double dw, double length, double r2) {
+  const double length2 = length * length;
+  const double fd = 0.5 * (dw - du - length2);
+  // Both ends outside: the segment meets the ball only if its nearest point is inside.
+  if (du > r2 && dw > r2 && !(-fd > 0 && -fd < length2)) return 0;
+  const double disc = fd * fd - length2 * (du - r2);
+  if (!(disc > 0) || !(length > 0)) return 0;
+  const double root = std::sqrt(disc);
+  const double s0 = std::max(0.0, -fd - root), s1 = std::min(length2, -fd + root);
+  return s1 > s0 ? (s1 - s0) / length : 0;
+}
+
+// Sums the numerator of Eq. 2 (in `sum`: xx, xy, xz, yy, yz, zz) and |B| for the ball of
+// squared radius r2 around vertex v by a breadth-first walk from v over the edges that
+// meet the ball. An edge is handled when the first of its ends is expanded; a vertex
+// is expanded if an edge that meets the ball reaches it and it is inside the ball, or
+// outside but near enough that one of its edges could cross the ball with both ends
+// outside (the segment's nearest point is within r only if d^2 < r^2 + |e|^2).
+double gather_ball(const Positions& V, const MeshTopology& topo, int v, double r2,
+                   CurvatureWorkspace& ws, std::array<double, 6>& sum) {
+  using Acc = Eigen::Array<double, 8, 1>;
+  Acc acc = Acc::Zero();       // local and packed, so it lives in vector registers
+  const double* P = V.data();  // row-major: vertex i at P[3i .. 3i+2]
+  const double cx = P[3 * v], cy = P[3 * v + 1], cz = P[3 * v + 2];
+  CurvatureWorkspace::VertexMark* mark = ws.marks.data();
+  const CurvatureWorkspace::Link* links = ws.links.data();
+  const CurvatureWorkspace::EdgeTerm* terms = ws.edge_terms.data();
+  mark[v].measured = mark[v].queued = v;
+  mark[v].d2 = 0;
+  ws.queue.clear();
+  ws.queue.push_back(v);
+  for (size_t head = 0; head < ws.queue.size(); ++head) {
+    const int u = ws.queue[head];
+    mark[u].expanded = v;
+    const double du = mark[u].d2;
+    const CurvatureWorkspace::Link* end = links + topo.vertex_edge_offsets[u + 1];
+    for (const CurvatureWorkspace::Link* l = links + topo.vertex_edge_offsets[u]; l != end; ++l) {
+      CurvatureWorkspace::VertexMark& m = mark[l->vertex];
+      if (m.expanded == v) continue;  // edge handled from its other end
+      if (m.measured != v) {
+        const double* q = P + 3 * static_cast<size_t>(l->vertex);
+        const double dx = q[0] - cx, dy = q[1] - cy, dz = q[2] - cz;
+        m.measured = v;
+        m.d2 = dx * dx + dy * dy + dz * dz;
+      }
+      const CurvatureWorkspace::EdgeTerm& term = terms[l->edge];
+      // Fully inside (also a zero-length edge inside, which adds nothing but leads on).
+      double inside = term.w[kLength];
+      if (!(du <= r2 && m.d2 <= r2)) {
+        inside = clipped_length(du, m.d2, term.w[kLength], r2);
+        if (!(inside > 0)) continue;
+      }
+      acc += inside * Eigen::Map<const Acc>(term.w.data());  // acc[7] is unused
+      if (m.queued != v && (m.d2 <= r2 || m.d2 < r2 + m.reach2)) {
+        m.queued = v;
+        ws.queue.push_back(l->vertex);
+      }
+    }
+  }
+  std::copy(acc.data(), acc.data() + 6, sum.begin());
+  return acc[kAreaPerLength];
+}
+
+// Any unit tangent pair (t1, t2) with (t1, t2, n) right-handed; n unit.
+void tangent_frame(const Vec3& n, Vec3& t1, Vec3& t2) {
+  const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  t1 = (axis - axis.dot(n) * n).normalized();
+  t2 = n.cross(t1);
+}
+
+}  // namespace
+
+double mean_edge_length(const Positions& V, const MeshTopology& topo) {
+  if (topo.edges.empty()) return 0;
+  double sum = 0;
+  for (const auto& e : topo.edges) sum += (V.row(e[1]) - V.row(e[0])).norm();
+  return sum / static_cast<double>(topo.edges.size());
+}
+
+void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                            const CurvatureOptions& options, CurvatureField& out) {
+  CurvatureWorkspace workspace;
+  normal_cycle_curvature(V, F, topo, options, out, workspace);
+}
+
+void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                            const CurvatureOptions& options, CurvatureField& out,
+                            CurvatureWorkspace& ws) {
+  const int nv = static_cast<int>(V.rows());
+  if (topo.num_vertices != nv || topo.vertex_edge_offsets.size() != static_cast<size_t>(nv) + 1) {
+    throw std::invalid_argument("normal_cycle_curvature: topology built for another mesh");
+  }
+  const double r =
+      options.radius > 0 ? options.radius : options.radius_factor * mean_edge_length(V, topo);
+  out.radius = r > 0 && std::isfinite(r) ? r : 0;
+  const double r2 = out.radius * out.radius;
+  out.k_min.setZero(nv);
+  out.k_max.setZero(nv);
+  out.ball_area.setZero(nv);
+  out.dir_min.setZero(nv, 3);
+  out.dir_max.setZero(nv, 3);
+
+  triangle_terms(V, F, ws);
+  edge_terms(V, F, topo, ws);
+  vertex_normals(V, F, topo, ws.vertex_normals);
+
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  std::array<double, 6> sum{};
+  for (int v = 0; v < nv; ++v) {
+    const Vec3 n = ws.vertex_normals.row(v).transpose();
+    if (n.squaredNorm() == 0) continue;  // isolated or undefined: zero curvature, no frame
+    const double area = r2 > 0 ? gather_ball(V, topo, v, r2, ws, sum) : 0;
+    Vec3 t1, t2;
+    tangent_frame(n, t1, t2);
+    out.dir_min.row(v) = t1.transpose();
+    out.dir_max.row(v) = t2.transpose();
+    if (!(area > 0) || !std::isfinite(area)) continue;
+    out.ball_area[v] = area;
+    Eigen::Matrix3d T;
+    T << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
+    T /= area;
+    if (!T.allFinite()) continue;
+    eigen.computeDirect(T);
+    const Eigen::Vector3d& lambda = eigen.eigenvalues();  // increasing
+    const Eigen::Matrix3d& E = eigen.eigenvectors();
+    int normal = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (std::abs(E.col(k).dot(n)) > std::abs(E.col(normal).dot(n))) normal = k;
+    }
+    const int lo = normal == 0 ? 1 : 0, hi = normal == 2 ? 1 : 2;  // tangent pair, lo < hi
+    // The eigenvector of the larger eigenvalue is the minimum-curvature direction and
+    // that eigenvalue is k_max (and vice versa). The frame is built from the more
+    // tangent of the two, projected onto the tangent plane: the other one can be mixed
+    // with the normal eigenvector when its eigenvalue is near zero. Both choices depend
+    // only on the eigenvectors, which T and -T share, so flipping the orientation gives
+    // the same frame with the roles swapped.
+    const bool from_hi = std::abs(E.col(hi).dot(n)) <= std::abs(E.col(lo).dot(n));
+    const Vec3 e = from_hi ? E.col(hi) : E.col(lo);
+    const Vec3 along = e - e.dot(n) * n;
+    if (along.squaredNorm() > 1e-24) {
+      if (from_hi) {
+        t1 = along.normalized();
+        t2 = n.cross(t1);
+      } else {
+        t2 = along.normalized();
+        t1 = t2.cross(n);
+      }
+    }
+    out.k_min[v] = lambda[lo];
+    out.k_max[v] = lambda[hi];
+    out.dir_min.row(v) = t1.transpose();
+    out.dir_max.row(v) = t2.transpose();
+  }
+}
+
+}  // namespace blendmetric
