@@ -1,0 +1,67 @@
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "blendmetric/geometry/saliency.h"
+#include "blendmetric/geometry/topology.h"
+#include "support/analytic_meshes.h"
+
+namespace blendmetric {
+namespace {
+
+// A smooth, non-constant stand-in for mean curvature (the cost does not depend on it).
+Eigen::VectorXd smooth_field(const Positions& V) {
+  Eigen::VectorXd c(V.rows());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    c[i] = 1 + 0.5 * std::sin(3 * V(i, 0)) * std::cos(2 * V(i, 1)) + 0.3 * V(i, 2);
+  }
+  return c;
+}
+
+void run(benchmark::State& state, const Mesh& m, const SaliencyOptions& options) {
+  const MeshTopology topo = build_topology(m.triangles, m.num_vertices());
+  const Eigen::VectorXd c = smooth_field(m.vertices);
+  SaliencyWorkspace ws;
+  Eigen::VectorXd s;
+  long long visited = 0;
+  for (auto _ : state) {
+    mesh_saliency(m.vertices, topo, c, options, s, &ws);
+    benchmark::DoNotOptimize(s.data());
+  }
+  (void)visited;
+  state.counters["vertices"] = m.num_vertices();
+  state.SetItemsProcessed(state.iterations() * m.num_vertices());
+}
+
+// Default options: epsilon = 0.3% of the bounding-box diagonal, so the neighbours per
+// vertex grow with mesh density (~1.6% of a sphere's vertices lie within 24 epsilon).
+void BM_SaliencyIcosphere(benchmark::State& state) {
+  run(state, testing::icosphere(1.0, static_cast<int>(state.range(0))), SaliencyOptions{});
+}
+BENCHMARK(BM_SaliencyIcosphere)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
+
+// A face-like open sheet: n x n bump plane (2,500 / 10,000 / 99,856 vertices).
+void BM_SaliencyBumpPlane(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  run(state, testing::bump_plane(1.0, n, 0.3, 0.25), SaliencyOptions{});
+}
+BENCHMARK(BM_SaliencyBumpPlane)->Arg(50)->Arg(100)->Arg(316)->Unit(benchmark::kMillisecond);
+
+// Fixed neighbours per vertex: epsilon shrinks with the edge length (halves per level), so
+// this measures the scaling in N at constant neighbourhood size (~40 vertices per ball).
+void BM_SaliencyIcosphereFixedNeighbours(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const Mesh m = testing::icosphere(1.0, level);
+  SaliencyOptions options;
+  options.epsilon = saliency_epsilon(m.vertices) / std::pow(2.0, level - 4);
+  run(state, m, options);
+}
+BENCHMARK(BM_SaliencyIcosphereFixedNeighbours)
+    ->Arg(4)
+    ->Arg(5)
+    ->Arg(6)
+    ->Arg(7)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace blendmetric
