@@ -23,12 +23,10 @@ void run(benchmark::State& state, const Mesh& m, const SaliencyOptions& options)
   const Eigen::VectorXd c = smooth_field(m.vertices);
   SaliencyWorkspace ws;
   Eigen::VectorXd s;
-  long long visited = 0;
   for (auto _ : state) {
     mesh_saliency(m.vertices, topo, c, options, s, &ws);
     benchmark::DoNotOptimize(s.data());
   }
-  (void)visited;
   state.counters["vertices"] = m.num_vertices();
   state.SetItemsProcessed(state.iterations() * m.num_vertices());
 }

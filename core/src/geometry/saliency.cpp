@@ -1,7 +1,6 @@
 #include "blendmetric/geometry/saliency.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -45,32 +44,26 @@ void distinct_multipliers(const std::vector<double>& scales, std::vector<double>
   }
 }
 
-// exp(x) for x in [-700, 0], within a few ulp of std::exp, branch-free so that loops over
-// it vectorise (std::exp is an opaque call). x = n ln2 + r with n integer, |r| <= ln2 / 2;
-// exp(r) by its Taylor polynomial of degree 12 (truncation < 2e-16); 2^n built in the
-// exponent bits.
-inline double exp_nonpositive(double x) {
-  constexpr double kLog2e = 1.4426950408889634074;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
-  constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer in the low bits
-  const double t = x * kLog2e + kShifter;
-  const double n = t - kShifter;
-  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
-  double p = 1.0 / 479001600;
-  p = p * r + 1.0 / 39916800;
-  p = p * r + 1.0 / 3628800;
-  p = p * r + 1.0 / 362880;
-  p = p * r + 1.0 / 40320;
-  p = p * r + 1.0 / 5040;
-  p = p * r + 1.0 / 720;
-  p = p * r + 1.0 / 120;
-  p = p * r + 1.0 / 24;
-  p = p * r + 1.0 / 6;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
-  const std::uint64_t scale = (std::bit_cast<std::uint64_t>(t) + 1023) << 52;
-  return p * std::bit_cast<double>(scale);
+// exp(x) for x in [-2, 0] (the Gaussian inside its 2-sigma ball), relative error < 3e-15,
+// branch-free so that loops over it vectorise (std::exp is an opaque call):
+// exp(x) = (e^(-1/8) exp(y))^8 with y = x / 8 + 1 / 8 in [-1/8, 1/8], exp(y) by its Taylor
+// polynomial of degree 9 (truncation < 3e-16, amplified 8 times by the squarings).
+inline double exp_gaussian(double x) {
+  const double y = x * 0.125 + 0.125;
+  double p = 1.0 / 362880;
+  p = p * y + 1.0 / 40320;
+  p = p * y + 1.0 / 5040;
+  p = p * y + 1.0 / 720;
+  p = p * y + 1.0 / 120;
+  p = p * y + 1.0 / 24;
+  p = p * y + 1.0 / 6;
+  p = p * y + 0.5;
+  p = p * y + 1.0;
+  p = p * y + 1.0;
+  p *= 0.88249690258459540286;  // e^(-1/8)
+  p *= p;
+  p *= p;
+  return p * p;
 }
 
 // Sorts the vertices into cubic cells of side >= h: cell_order lists them cell by cell,
@@ -111,21 +104,20 @@ void bin_vertices(const Positions& V, double h, SaliencyWorkspace& ws) {
   for (int i = 0; i < n; ++i) ws.cell_order[ws.cell_count[ws.vertex_cell[i]]++] = i;
 }
 
-// Adds vertex i's terms to num/den: its own (weight 1 at every sigma) and, for each
-// candidate j > i within the largest ball, w = exp(-|x_j - x_i|^2 / (2 sigma^2)) at every
-// sigma whose ball holds j, to both i and j.
-void accumulate_vertex(int i, const Positions& V, const double* value, const double* mask,
-                       double r2_max, SaliencyWorkspace& ws) {
+// Adds the terms of the vertex of rank r (all indices below are ranks) to num/den: its
+// own (weight 1 at every sigma) and, for each candidate j > r closer than 2 x the largest
+// sigma, w = exp(-|x_j - x_r|^2 / (2 sigma^2)) at every sigma whose ball holds j, to both
+// r and j.
+void accumulate_vertex(int r, int num_cand, double r2_max, SaliencyWorkspace& ws) {
   const int K = static_cast<int>(ws.r2.size());
-  const double ci = value[i], mi = mask[i];
-  double* num_i = ws.num.col(i).data();
-  double* den_i = ws.den.col(i).data();
+  const double cr = ws.value[r], mr = ws.mask[r];
+  double* num_r = ws.num.col(r).data();
+  double* den_r = ws.den.col(r).data();
   for (int k = 0; k < K; ++k) {
-    num_i[k] += ci;
-    den_i[k] += mi;
+    num_r[k] += cr;
+    den_r[k] += mr;
   }
-  const int num_cand = static_cast<int>(ws.cand_j.size());
-  const double px = V(i, 0), py = V(i, 1), pz = V(i, 2);
+  const double px = ws.P(r, 0), py = ws.P(r, 1), pz = ws.P(r, 2);
   const double *cx = ws.cand_x.data(), *cy = ws.cand_y.data(), *cz = ws.cand_z.data();
   double* d2 = ws.cand_d2.data();
   for (int q = 0; q < num_cand; ++q) {
@@ -136,45 +128,47 @@ void accumulate_vertex(int i, const Positions& V, const double* value, const dou
   // sigma whose ball holds them), so that the partners of sigma k are a prefix.
   const int* cj = ws.cand_j.data();
   int* at = ws.nb_at.data();
-  int* shell = ws.nb_shell.data();
+  double* pd2 = ws.nb_w.data();  // scratch until the weights
   int count = 0;
   for (int q = 0; q < num_cand; ++q) {
     at[count] = q;
-    count += (cj[q] > i) & (d2[q] < r2_max);
+    pd2[count] = d2[q];
+    count += (cj[q] > r) & (d2[q] < r2_max);
+  }
+  int* shell = ws.nb_shell.data();
+  for (int p = 0; p < count; ++p) {
+    int sh = 0;
+    for (int k = 0; k + 1 < K; ++k) sh += pd2[p] >= ws.r2[k];
+    shell[p] = sh;
   }
   int* start = ws.shell_start.data();  // K + 1 entries
   std::fill(start, start + K + 1, 0);
-  for (int p = 0; p < count; ++p) {
-    int s = 0;
-    for (int k = 0; k + 1 < K; ++k) s += d2[at[p]] >= ws.r2[k];
-    shell[p] = s;
-    ++start[s + 1];
-  }
+  for (int p = 0; p < count; ++p) ++start[shell[p] + 1];
   for (int k = 0; k < K; ++k) start[k + 1] += start[k];
   double *sd2 = ws.nb_d2.data(), *sc = ws.nb_c.data(), *sm = ws.nb_m.data(), *w = ws.nb_w.data();
   int* sj = ws.nb_j.data();
   for (int p = 0; p < count; ++p) {
     const int slot = start[shell[p]]++;
-    const int q = at[p], j = cj[q];
-    sd2[slot] = d2[q];
+    const int j = cj[at[p]];
+    sd2[slot] = pd2[p];
     sj[slot] = j;
-    sc[slot] = value[j];
-    sm[slot] = mask[j];
+    sc[slot] = ws.value[j];
+    sm[slot] = ws.mask[j];
   }
   // start[k] is now the end of shell k: the partners in the ball of sigma k are [0, start[k]).
   for (int k = 0; k < K; ++k) {
     const int end = start[k];
     const double ak = ws.a[k];
-    for (int p = 0; p < end; ++p) w[p] = exp_nonpositive(-sd2[p] * ak);  // in (-2, 0]
+    for (int p = 0; p < end; ++p) w[p] = exp_gaussian(-sd2[p] * ak);  // in (-2, 0]
     double sum_wc = 0, sum_w = 0;
     for (int p = 0; p < end; ++p) {
       sum_wc += w[p] * sc[p];
       sum_w += w[p] * sm[p];
-      ws.num(k, sj[p]) += w[p] * ci;
-      ws.den(k, sj[p]) += w[p] * mi;
+      ws.num(k, sj[p]) += w[p] * cr;
+      ws.den(k, sj[p]) += w[p] * mr;
     }
-    num_i[k] += sum_wc;
-    den_i[k] += sum_w;
+    num_r[k] += sum_wc;
+    den_r[k] += sum_w;
   }
 }
 
@@ -213,78 +207,70 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
   }
   const double radius = 2 * ws.sigmas[K - 1] * epsilon, r2_max = ws.r2[K - 1];
   const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-  // The grid's cell size only affects speed; the floor keeps its cell indices in range.
-  ws.grid.build(V, std::max(radius, 1e-9 * diagonal));
-  bin_vertices(V, std::max(radius, 1e-9 * diagonal), ws);
-
-  // Sanitised curvature: value and weight mask (0 for a missing, non-finite value).
+  // Work in cell order ("rank" = position in cell_order), so that the vertices a query
+  // touches, and the accumulators it updates, lie close together in memory. The cell size
+  // only affects speed; its floor keeps the grids' cell indices in range.
+  const double cell_size = std::max(radius, 1e-9 * diagonal);
+  bin_vertices(V, cell_size, ws);
+  ws.P.resize(n, 3);
   ws.value.resize(n);
   ws.mask.resize(n);
   double max_abs_c = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double c = mean_curvature[i];
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const int v = ws.cell_order[r];
+    ws.P.row(r) = V.row(v);
+    // A non-finite curvature is missing: value 0 with weight 0.
+    const double c = mean_curvature[v];
     const bool ok = std::isfinite(c);
-    ws.value[i] = ok ? c : 0.0;
-    ws.mask[i] = ok ? 1.0 : 0.0;
+    ws.value[r] = ok ? c : 0.0;
+    ws.mask[r] = ok ? 1.0 : 0.0;
     if (ok) max_abs_c = std::max(max_abs_c, std::abs(c));
   }
-  const double* value = ws.value.data();
-  const double* mask = ws.mask.data();
+  ws.grid.build(ws.P, cell_size);
 
-  // num(k, v) / den(k, v) accumulate sum w C and sum w over the ball of sigma k. Each pair
-  // {i, j} is weighted once, from its lower index, and added to both ends (the weight is
-  // symmetric).
+  // num(k, r) / den(k, r) accumulate sum w C and sum w over the ball of sigma k. Each pair
+  // is weighted once, from its lower rank, and added to both ends (w is symmetric).
   ws.num.setZero(K, n);
   ws.den.setZero(K, n);
+  // A query yields at most n points: with buffers of n the loops below need no bounds
+  // checks, and can store unconditionally and advance by a test (no branch).
+  for (auto* b :
+       {&ws.cand_x, &ws.cand_y, &ws.cand_z, &ws.cand_d2, &ws.nb_d2, &ws.nb_c, &ws.nb_m, &ws.nb_w})
+    b->resize(n);
+  for (auto* b : {&ws.cand_j, &ws.nb_at, &ws.nb_j, &ws.nb_shell}) b->resize(n);
+  int* cand_j = ws.cand_j.data();
+  double *cand_x = ws.cand_x.data(), *cand_y = ws.cand_y.data(), *cand_z = ws.cand_z.data();
   const int num_cells = static_cast<int>(ws.cell_start.size()) - 1;
   for (int cell = 0; cell < num_cells; ++cell) {
     // One query serves every vertex of the cell: a partner within `radius` of a member
-    // lies within radius + rho of the members' box centre c (triangle inequality).
-    const int* members = ws.cell_order.data() + ws.cell_start[cell];
-    const int num_members = ws.cell_start[cell + 1] - ws.cell_start[cell];
-    Eigen::RowVector3d lo = V.row(members[0]), hi = lo;
-    for (int t = 1; t < num_members; ++t) {
-      lo = lo.cwiseMin(V.row(members[t]));
-      hi = hi.cwiseMax(V.row(members[t]));
-    }
-    const Eigen::RowVector3d c = 0.5 * (lo + hi);
-    double rho2 = 0;
-    for (int t = 0; t < num_members; ++t)
-      rho2 = std::max(rho2, (V.row(members[t]) - c).squaredNorm());
-    ws.cand_j.clear();
-    ws.cand_x.clear();
-    ws.cand_y.clear();
-    ws.cand_z.clear();
+    // lies within radius + rho of the members' box centre c (triangle inequality). Ranks
+    // below the cell's are skipped: those pairs were done from their lower end.
+    const int begin = ws.cell_start[cell], end = ws.cell_start[cell + 1];
+    const auto members = ws.P.middleRows(begin, end - begin);
+    const Eigen::RowVector3d c =
+        0.5 * (members.colwise().minCoeff() + members.colwise().maxCoeff());
+    const double rho = std::sqrt((members.rowwise() - c).rowwise().squaredNorm().maxCoeff());
+    int num_cand = 0;
     // (The factor covers the rounding of the grid's distance test.)
-    ws.grid.for_each_within(c, (radius + std::sqrt(rho2)) * (1 + 1e-12), [&](int j, double) {
-      ws.cand_j.push_back(j);
-      ws.cand_x.push_back(V(j, 0));
-      ws.cand_y.push_back(V(j, 1));
-      ws.cand_z.push_back(V(j, 2));
+    ws.grid.for_each_within(c, (radius + rho) * (1 + 1e-12), [&](int j, double) {
+      cand_j[num_cand] = j;
+      cand_x[num_cand] = ws.P(j, 0);
+      cand_y[num_cand] = ws.P(j, 1);
+      cand_z[num_cand] = ws.P(j, 2);
+      num_cand += j >= begin;
     });
-    const int num_cand = static_cast<int>(ws.cand_j.size());
-    if (static_cast<int>(ws.nb_d2.size()) < num_cand) {
-      for (auto* b : {&ws.cand_d2, &ws.nb_d2, &ws.nb_c, &ws.nb_m, &ws.nb_w}) b->resize(num_cand);
-      ws.nb_at.resize(num_cand);
-      ws.nb_j.resize(num_cand);
-      ws.nb_shell.resize(num_cand);
-    }
-    for (int t = 0; t < num_members; ++t) {
-      accumulate_vertex(members[t], V, value, mask, r2_max, ws);
-    }
+    for (int r = begin; r < end; ++r) accumulate_vertex(r, num_cand, r2_max, ws);
   }
+  // Back to vertex order.
   ws.gaussian.resize(K, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (int k = 0; k < K; ++k) {
-      ws.gaussian(k, i) = ws.den(k, i) > 0 ? ws.num(k, i) / ws.den(k, i) : 0.0;
-    }
-  }
   const double floor = kRoundOff * max_abs_c;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double* g = ws.gaussian.col(i).data();
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const int v = ws.cell_order[r];
+    double* g = ws.gaussian.col(v).data();
+    for (int k = 0; k < K; ++k) g[k] = ws.den(k, r) > 0 ? ws.num(k, r) / ws.den(k, r) : 0.0;
     for (int s = 0; s < num_scales; ++s) {
       const double d = std::abs(g[ws.centre_index[s]] - g[ws.surround_index[s]]);
-      maps(i, s) = d > floor ? d : 0.0;
+      maps(v, s) = d > floor ? d : 0.0;
     }
   }
 }

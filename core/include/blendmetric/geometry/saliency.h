@@ -50,14 +50,18 @@ struct SaliencyWorkspace {
   // Per scale (mesh_saliency only): the suppression factor (M_i - m_i)^2; 1 without.
   std::vector<double> scale_weights;
 
-  // Internal buffers.
-  SpatialGrid grid;
+  // Internal buffers. "Rank" r is a vertex's position when sorted by cell; the grid and
+  // the accumulators work on ranks.
+  SpatialGrid grid;                   // over P
   std::vector<double> sigmas, r2, a;  // distinct sigmas / epsilon (ascending); 4 s^2; 1/(2 s^2)
   std::vector<int> centre_index, surround_index;  // per scale: sigma_i, 2 sigma_i in sigmas
-  Eigen::VectorXd value, mask;         // curvature with a non-finite entry as (0, weight 0)
-  Eigen::MatrixXd num, den, gaussian;  // distinct sigmas x N: sum w C, sum w, G(C, sigma)
-  std::vector<int> vertex_cell, cell_count, cell_order, cell_start;  // vertices by cell
-  std::vector<int> cand_j;                                           // one cell's query result
+  std::vector<int> vertex_cell, cell_count;       // binning
+  std::vector<int> cell_order, cell_start;        // cell_order[r] = vertex; cells' first ranks
+  Positions P;                                    // positions by rank
+  Eigen::VectorXd value, mask;  // curvature by rank; a non-finite one as (0, weight 0)
+  Eigen::MatrixXd num, den;     // distinct sigmas x N by rank: sum w C, sum w
+  Eigen::MatrixXd gaussian;     // distinct sigmas x N by vertex: G(C, sigma)
+  std::vector<int> cand_j;      // one cell's query result
   std::vector<double> cand_x, cand_y, cand_z, cand_d2;
   std::vector<int> nb_at, nb_shell, nb_j, shell_start;  // one vertex's partners, by shell
   std::vector<double> nb_d2, nb_c, nb_m, nb_w;
