@@ -232,18 +232,21 @@ TEST(Aggregation, WorkersWithThreeRejectedHitsAreDroppedEntirely) {
 
 TEST(Aggregation, SwappedShowingsCountForOneCanonicalTriplet) {
   Study s;
-  s.show("w1", "h1", 1, 5, false, true);  // shown as listed, picks canonical A
+  s.show("w1", "h1", 1, 5, false, true);  // shown as listed, picks canonical A (panel A)
   s.show("w2", "h2", 1, 5, true, true);   // shown swapped, picks canonical A (panel C)
-  s.show("w3", "h3", 1, 5, true, false);  // shown swapped, picks canonical C (panel A)
+  s.show("w3", "h3", 1, 5, true, true);   // shown swapped, picks canonical A (panel C)
+  s.show("w4", "h4", 1, 5, true, false);  // shown swapped, picks canonical C (panel A)
   ASSERT_EQ(s.rs[1].choice, 'c');
-  ASSERT_EQ(s.rs[2].choice, 'a');
+  ASSERT_EQ(s.rs[2].choice, 'c');
+  ASSERT_EQ(s.rs[3].choice, 'a');
+  ASSERT_EQ(s.rs[3].a, s.e.ids[s.ts[5].c]);
   const AggregationResult r = s.run();
   ASSERT_EQ(r.labels.size(), 1u);
   EXPECT_EQ(r.label_triplet[0], 5);
   EXPECT_EQ(r.labels[0].ref, s.ts[5].ref);
   EXPECT_EQ(r.labels[0].a, s.ts[5].a);
   EXPECT_EQ(r.labels[0].c, s.ts[5].c);
-  EXPECT_EQ(r.labels[0].votes_a, 2);
+  EXPECT_EQ(r.labels[0].votes_a, 3);  // panel letters alone would give 2:2
   EXPECT_EQ(r.labels[0].votes_c, 1);
   EXPECT_EQ(r.labels[0].r, 1);
 }
