@@ -35,7 +35,7 @@ void add_feature_args(CLI::App& cmd, FeatureArgs& args) {
   cmd.add_flag("--per-model-normalization", args.per_model,
                "Normalise each expression by its own bounding box (the paper's literal rule)");
   cmd.add_option("--curvature-radius", args.radius_factor,
-                 "Curvature ball radius in mean edge lengths (default 2)");
+                 "Curvature ball radius in mean edge lengths (default 2.3)");
 }
 
 FeatureOptions feature_options(const FeatureArgs& args, Rig& rig) {

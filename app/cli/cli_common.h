@@ -25,7 +25,7 @@ struct FeatureArgs {
   double landmark_share = 382.0 / 2126.0;
   std::string landmarks_file;
   bool per_model = false;
-  double radius_factor = 2.0;
+  double radius_factor = CurvatureOptions{}.radius_factor;
 };
 void add_feature_args(CLI::App& cmd, FeatureArgs& args);
 // Options for `rig`; an explicit --landmarks file is stored into rig.landmarks.
@@ -38,5 +38,6 @@ Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std
 void register_rig_commands(CLI::App& app);       // sample-face, info, blend
 void register_feature_commands(CLI::App& app);   // features, curvature, saliency
 void register_experiment_commands(CLI::App& app);  // grid, select, triplets
+void register_metric_commands(CLI::App& app);      // learn, distance, matrix
 
 }  // namespace blendmetric::cli

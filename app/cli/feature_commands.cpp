@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "blendmetric/features/feature_ranges.h"
+#include "blendmetric/features/feature_table.h"
 #include "blendmetric/features/surface_fields.h"
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/atomic_file.h"
@@ -43,19 +44,7 @@ Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eig
 
 void write_table(const std::string& path, const std::vector<std::string>& header,
                  const std::vector<std::string>& ids, const Eigen::MatrixXd& values) {
-  write_file_atomically(path, [&](std::ostream& out) {
-    for (size_t c = 0; c < header.size(); ++c) out << (c ? "," : "") << header[c];
-    out << '\n';
-    char buf[40];
-    for (Eigen::Index i = 0; i < values.rows(); ++i) {
-      out << csv_escape(ids[static_cast<size_t>(i)]);
-      for (Eigen::Index j = 0; j < values.cols(); ++j) {
-        std::snprintf(buf, sizeof buf, ",%.12g", values(i, j));
-        out << buf;
-      }
-      out << '\n';
-    }
-  });
+  write_feature_table(path, header[0], FeatureTable{ids, {header.begin() + 1, header.end()}, values});
 }
 
 // A short table of a few telling features, for a terminal (first 12 expressions).
@@ -155,9 +144,9 @@ void register_feature_commands(CLI::App& app) {
     auto* cmd = app.add_subcommand("curvature", "Per-vertex normal-cycle principal curvatures of a mesh (Eq. 2)");
     auto mesh_path = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
-    auto radius = std::make_shared<double>(2.0);
+    auto radius = std::make_shared<double>(CurvatureOptions{}.radius_factor);
     cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")->required();
-    cmd->add_option("--radius", *radius, "Ball radius in mean edge lengths (default 2)");
+    cmd->add_option("--radius", *radius, "Ball radius in mean edge lengths (default 2.3)");
     cmd->add_option("-o,--output", *out, "Output CSV: vertex,k_min,k_max,mean,gaussian")->required();
     cmd->callback([=] {
       if (!(*radius > 0)) throw InputError("--radius: must be positive");
@@ -174,9 +163,9 @@ void register_feature_commands(CLI::App& app) {
     auto* cmd = app.add_subcommand("saliency", "Per-vertex mesh saliency (Lee et al. 2005, Eq. 3)");
     auto mesh_path = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
-    auto radius = std::make_shared<double>(2.0);
+    auto radius = std::make_shared<double>(CurvatureOptions{}.radius_factor);
     cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")->required();
-    cmd->add_option("--curvature-radius", *radius, "Curvature ball radius in mean edge lengths (default 2)");
+    cmd->add_option("--curvature-radius", *radius, "Curvature ball radius in mean edge lengths (default 2.3)");
     cmd->add_option("-o,--output", *out, "Output CSV: vertex,saliency")->required();
     cmd->callback([=] {
       if (!(*radius > 0)) throw InputError("--curvature-radius: must be positive");

@@ -25,13 +25,6 @@ Positions gather_rows(const Positions& p, const std::vector<int>& rows) {
   return out;
 }
 
-double mean_edge(const Positions& p, const MeshTopology& topo) {
-  if (topo.edges.empty()) return 0;
-  double sum = 0;
-  for (const auto& e : topo.edges) sum += (p.row(e[0]) - p.row(e[1])).norm();
-  return sum / static_cast<double>(topo.edges.size());
-}
-
 }  // namespace
 
 const std::vector<std::string>& feature_names() {
@@ -84,7 +77,7 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
     region_deltas_.middleRows(3 * i, 3) = rig.deltas.middleRows(3 * region_[i], 3);
   }
   surface_options_.curvature.radius =
-      options.curvature_radius_factor * mean_edge(neutral_normalized_, analyzer_.topology());
+      options.curvature_radius_factor * mean_edge_length(neutral_normalized_, analyzer_.topology());
   surface_options_.saliency = options.saliency;
   if (surface_options_.saliency.epsilon <= 0) {
     const Eigen::RowVector3d extent =

@@ -24,8 +24,9 @@ namespace blendmetric {
 struct FeatureOptions {
   bool per_model_normalization = false;
   LandmarkOptions landmarks;
-  // Ball radius of Eq. 2 as a multiple of the normalised neutral's mean edge length.
-  double curvature_radius_factor = 2.0;
+  // Ball radius of Eq. 2 as a multiple of the normalised neutral's mean edge length
+  // (the curvature module's default, 2.3).
+  double curvature_radius_factor = CurvatureOptions{}.radius_factor;
   // Saliency scales and suppression; epsilon <= 0 means 0.3% of the normalised
   // neutral region's bounding-box diagonal (the paper's epsilon).
   SaliencyOptions saliency;

@@ -38,6 +38,7 @@ class SurfaceAnalyzer {
   Triangles triangles_;
   MeshTopology topology_;
   SurfaceFields fields_;
+  CurvatureWorkspace curvature_workspace_;
   SaliencyWorkspace saliency_workspace_;
 };
 

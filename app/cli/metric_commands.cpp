@@ -1,0 +1,140 @@
+// learn, distance, matrix: the learned perceptual metric (paper 3.6) and its use.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "blendmetric/experiment/labels.h"
+#include "blendmetric/features/feature_ranges.h"
+#include "blendmetric/features/feature_table.h"
+#include "blendmetric/io/atomic_file.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/metric/expression_metric.h"
+#include "blendmetric/metric/metric_learning.h"
+#include "blendmetric/metric/vertex_distance.h"
+#include "blendmetric/report/svg_charts.h"
+#include "blendmetric/rig/rig_fingerprint.h"
+#include "cli_common.h"
+
+namespace blendmetric::cli {
+namespace {
+
+// The feature rows as an id-only expression set, so labels can name them.
+ExpressionSet ids_of(const FeatureTable& t) {
+  ExpressionSet e;
+  e.ids = t.ids;
+  return e;
+}
+
+}  // namespace
+
+void register_metric_commands(CLI::App& app) {
+  {
+    auto* cmd = app.add_subcommand("learn", "Learn the perceptual metric (Eq. 4-6) from labels and features");
+    auto labels = std::make_shared<std::string>();
+    auto features = std::make_shared<std::string>();
+    auto parametric = std::make_shared<std::string>();
+    auto rig_path = std::make_shared<std::string>();
+    auto observers = std::make_shared<std::string>("unknown observers");
+    auto out = std::make_shared<std::string>();
+    auto lambda = std::make_shared<double>(0.1);
+    auto seed = std::make_shared<unsigned>(1);
+    cmd->add_option("--labels", *labels, "labels.csv: ref,a,c,r,votes_a,votes_c")->required();
+    cmd->add_option("--features", *features, "features.csv: id,<55 features> (raw; normalised here)")->required();
+    cmd->add_option("--lambda", *lambda, "L1 weight of Eq. 4 (default 0.1)");
+    cmd->add_option("--seed", *seed, "Seed of the random initial weights (default 1)");
+    cmd->add_option("--parametric", *parametric,
+                    "Expressions CSV whose weight columns are appended to the features (perceptual + parametric)");
+    cmd->add_option("--rig", *rig_path, "The rig the features came from, fingerprinted into metric.json");
+    cmd->add_option("--observers", *observers,
+                    "Who made the labels, stored as provenance (e.g. 'simulated observers')");
+    cmd->add_option("-o,--output", *out, "Output metric.json")->required();
+    cmd->callback([=] {
+      if (!(*lambda >= 0)) throw InputError("--lambda: must be >= 0");
+      FeatureTable f = read_feature_table(*features, feature_names());
+      if (!parametric->empty()) {
+        const FeatureTable p = read_feature_table(*parametric);
+        Eigen::MatrixXd joined(f.values.rows(), f.values.cols() + p.values.cols());
+        for (size_t i = 0; i < f.ids.size(); ++i) {
+          const int row = p.index_of(f.ids[i]);
+          if (row < 0) throw InputError(*parametric, 0, "no row for expression '" + f.ids[i] + "'");
+          joined.row(static_cast<Eigen::Index>(i)) << f.values.row(static_cast<Eigen::Index>(i)), p.values.row(row);
+        }
+        f.values = joined;
+        f.names.insert(f.names.end(), p.names.begin(), p.names.end());
+      }
+      const auto l = read_labels(*labels, ids_of(f));
+      const FeatureRanges ranges = fit_ranges(f.values, f.names);
+      Eigen::MatrixXd normalized = f.values;
+      apply_ranges(ranges, normalized);
+      MetricLearningOptions opt;
+      opt.lambda = *lambda;
+      opt.seed = *seed;
+      MetricLearningSummary summary;
+      LearnedMetric metric = learn_metric(normalized, l, opt, &summary);
+      metric.feature_names = f.names;
+      metric.ranges = ranges;
+      metric.observers = *observers;
+      if (!rig_path->empty()) metric.rig_fingerprint = rig_fingerprint(load_rig_args(RigArgs{*rig_path, ""}));
+      save_metric(metric, *out);
+      std::printf("objective %.6g after %d iterations in %.3f s; %d of %zu weights non-zero; %zu tuples%s\n",
+                  summary.objective, summary.iterations, summary.seconds, summary.nonzero, f.names.size(), l.size(),
+                  summary.converged ? "" : " (not converged)");
+      std::printf("wrote %s\n", out->c_str());
+    });
+  }
+  {
+    auto* cmd = app.add_subcommand("distance", "Distance between two expressions of a rig");
+    auto rig_args = std::make_shared<RigArgs>();
+    auto feat = std::make_shared<FeatureArgs>();
+    auto metric = std::make_shared<std::string>();
+    auto a = std::make_shared<std::string>();
+    auto b = std::make_shared<std::string>();
+    add_rig_args(*cmd, *rig_args);
+    add_feature_args(*cmd, *feat);
+    cmd->add_option("--metric", *metric, "metric.json of a learned perceptual metric")->required();
+    cmd->add_option("--a", *a, "Weights of the first expression")->required();
+    cmd->add_option("--b", *b, "Weights of the second expression")->required();
+    cmd->callback([=] {
+      Rig rig = load_rig_args(*rig_args);
+      const FeatureOptions opt = feature_options(*feat, rig);
+      const LearnedMetric m = load_metric(*metric);
+      check_metric_matches(m, rig, *metric);
+      const Eigen::VectorXd wa = parse_weights(*a, rig, "--a"), wb = parse_weights(*b, rig, "--b");
+      FeatureExtractor fx(rig, opt);
+      const Eigen::VectorXd fa = metric_input(m, fx.compute(wa), wa, rig, *metric);
+      const Eigen::VectorXd fb = metric_input(m, fx.compute(wb), wb, rig, *metric);
+      std::printf("perceptual  %.6g   (learned from %s)\n", m.distance(fa, fb),
+                  m.observers.empty() ? "unknown observers" : m.observers.c_str());
+      std::printf("euclidean   %.6g   (mean vertex distance, unit-box units)\n", VertexDistance(rig)(wa, wb));
+      std::printf("parametric  %.6g   (distance between weight vectors)\n", (wa - wb).norm());
+    });
+  }
+  {
+    auto* cmd = app.add_subcommand("matrix", "Distance matrix of an expression set (CSV and an SVG heat map)");
+    auto rig_args = std::make_shared<RigArgs>();
+    auto feat = std::make_shared<FeatureArgs>();
+    auto expressions = std::make_shared<std::string>();
+    auto metric = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    add_rig_args(*cmd, *rig_args);
+    add_feature_args(*cmd, *feat);
+    cmd->add_option("expressions", *expressions, "Expressions CSV")->required();
+    cmd->add_option("--metric", *metric, "metric.json, euclidean, parametric, dominant or uniform")->required();
+    cmd->add_option("-o,--output", *out, "Output CSV (an .svg heat map is written beside it)")->required();
+    cmd->callback([=] {
+      Rig rig = load_rig_args(*rig_args);
+      const FeatureOptions opt = feature_options(*feat, rig);
+      const ExpressionSet e = read_expression_set(*expressions, rig);
+      std::string label;
+      const Eigen::MatrixXd d = distance_matrix(rig, e.weights, *metric, opt, &label);
+      write_feature_table(*out, "id", FeatureTable{e.ids, e.ids, d});
+      std::filesystem::path svg = *out;
+      svg.replace_extension(".svg");
+      write_file_atomically(svg, [&](std::ostream& o) { o << svg_heatmap(label, d, e.ids); });
+      std::printf("%s: %d x %d written to %s and %s\n", label.c_str(), e.size(), e.size(), out->c_str(),
+                  svg.c_str());
+    });
+  }
+}
+
+}  // namespace blendmetric::cli

@@ -1,0 +1,83 @@
+#include "blendmetric/metric/expression_metric.h"
+
+#include "blendmetric/features/feature_ranges.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/metric/baseline_distances.h"
+
+namespace blendmetric {
+
+void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::string& source) {
+  const auto& names = feature_names();
+  const size_t nf = names.size();
+  bool ok = m.feature_names.size() == nf || m.feature_names.size() == nf + rig.target_names.size();
+  for (size_t j = 0; ok && j < m.feature_names.size(); ++j) {
+    ok = m.feature_names[j] == (j < nf ? names[j] : rig.target_names[j - nf]);
+  }
+  if (!ok) {
+    throw InputError(source, 0,
+                     "the metric was learned on another feature set (" + std::to_string(m.feature_names.size()) +
+                         " features; this rig gives the 55 features" +
+                         (rig.num_targets() ? " optionally followed by its " + std::to_string(rig.num_targets()) +
+                                                  " target weights"
+                                            : std::string()) +
+                         ")");
+  }
+}
+
+Eigen::VectorXd metric_input(const LearnedMetric& m, const Eigen::VectorXd& features, const Eigen::VectorXd& weights,
+                             const Rig& rig, const std::string& source) {
+  check_metric_matches(m, rig, source);
+  if (m.num_features() == static_cast<int>(features.size())) return features;
+  Eigen::VectorXd x(features.size() + weights.size());
+  x << features, weights;
+  return x;
+}
+
+Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, const std::string& metric,
+                                const FeatureOptions& options, std::string* label) {
+  auto named = [&](const char* l) {
+    if (label) *label = l;
+  };
+  if (metric == "euclidean") {
+    named("Euclidean (mean vertex distance)");
+    return euclidean_distance_matrix(rig, weights);
+  }
+  if (metric == "parametric") {
+    named("Parametric (blend weights)");
+    return parametric_distance_matrix(weights);
+  }
+  if (metric == "dominant") {
+    named("Dominant target");
+    return dominant_target_distance_matrix(weights);
+  }
+  const bool uniform = metric == "uniform";
+  LearnedMetric m;
+  if (!uniform) {
+    m = load_metric(metric);
+    check_metric_matches(m, rig, metric);
+  }
+  FeatureExtractor fx(rig, options);
+  Eigen::MatrixXd f(weights.rows(), kNumFeatures);
+  for (Eigen::Index i = 0; i < weights.rows(); ++i) f.row(i) = fx.compute(weights.row(i).transpose()).transpose();
+  if (uniform) {
+    named("Uniform weight (normalised features)");
+    Eigen::MatrixXd n = f;
+    apply_ranges(fit_ranges(f, feature_names()), n);
+    return weighted_feature_distance_matrix(n, Eigen::VectorXd::Ones(kNumFeatures));
+  }
+  if (label) *label = "Perceptual (learned from " + (m.observers.empty() ? std::string("unknown observers") : m.observers) + ")";
+  const Eigen::Index m_rows = weights.rows();
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m_rows, m_rows);
+  std::vector<Eigen::VectorXd> x(static_cast<size_t>(m_rows));
+  for (Eigen::Index i = 0; i < m_rows; ++i) {
+    x[static_cast<size_t>(i)] = metric_input(m, f.row(i).transpose(), weights.row(i).transpose(), rig, metric);
+  }
+  for (Eigen::Index i = 0; i < m_rows; ++i) {
+    for (Eigen::Index j = i + 1; j < m_rows; ++j) {
+      d(i, j) = d(j, i) = m.distance(x[static_cast<size_t>(i)], x[static_cast<size_t>(j)]);
+    }
+  }
+  return d;
+}
+
+}  // namespace blendmetric
