@@ -373,16 +373,18 @@ Eigen::RowVector3d FaceBuilder::vertex_position(const VertexInfo& v, const Expre
   // Material coordinates: where this point of skin sits on the base surface.
   const double x0 = m0.rho * std::sin(v.phi), y0 = m0.y;
   const double ax = std::abs(x0), sx = x0 < 0 ? -1.0 : 1.0;
-  // Facial features live on the front half only.
-  const bool in_face =
-      (ring.piece == Piece::kSkull || ring.piece == Piece::kFace) && std::cos(v.phi) > 0;
+  // Pieces 1 and 2 are where the skin slides; facial features fade out behind the ears.
+  const bool face_piece = ring.piece == Piece::kSkull || ring.piece == Piece::kFace;
   const double front = smoothstep(-0.1, 0.25, std::cos(v.phi));
+  // Opening profiles of the slits (zero on the back of the head, where |x| is small too).
+  const bool facing = std::cos(v.phi) > 0;
+  const double pe = facing ? slit_profile(ax, eye_) : 0.0;
+  const double pm = facing ? slit_profile(x0, mouth_) : 0.0;
 
   // -- Skin sliding over the skull: displacement (dx, dy) in the front view.
   double dx = 0, dy = 0;
-  if (in_face) {
+  if (face_piece) {
     // Eye opening, upper and lower lids.
-    const double pe = slit_profile(ax, eye_);
     const double ue = (ax - eye_.x_lo) / (eye_.x_hi - eye_.x_lo);
     if (above(v, eye_)) {
       const double open = 0.55 + e.upper_lid;
@@ -401,11 +403,10 @@ Eigen::RowVector3d FaceBuilder::vertex_position(const VertexInfo& v, const Expre
     const double gc = gauss2(ax - 3.9, y0 + 1.6, 1.6, 1.4);
     dy += (0.5 * e.cheek - 0.3 * e.droop) * gc;
     // Mouth corners drag the lips around them.
-    const double gk = gauss2(ax - mouth_.x_hi, y0 - kMouthY, 1.1, 0.9);
+    const double gk = gauss2(ax - mouth_.x_hi, y0 - kMouthY, 1.1, 1.2);
     dy += e.corner_up * gk;
     dx += sx * e.corner_out * gk;
     // Mouth opening (the lips part slightly in the neutral) and pressing.
-    const double pm = slit_profile(x0, mouth_);
     if (above(v, mouth_)) {
       const double d = y0 - kMouthY;
       dy += (0.08 - 0.07 * e.lip_press) * pm * (1 - smoothstep(0.0, 1.2, d));
@@ -415,8 +416,10 @@ Eigen::RowVector3d FaceBuilder::vertex_position(const VertexInfo& v, const Expre
       dy -= (0.08 - 0.07 * e.lip_press + 0.15 * e.lower_lip) * pm * (1 - smoothstep(0.0, 1.2, d));
       dy += 0.18 * e.lip_press * pm * smoothstep(0.0, 0.5, d) * (1 - smoothstep(0.5, 1.5, d));
     }
+    dx *= front;
+    dy *= front;
   }
-  const double phi = v.phi + (in_face ? dx / std::max(m0.rho * std::cos(v.phi), 1.0) : 0.0);
+  const double phi = v.phi + (dx == 0 ? 0.0 : dx / std::max(m0.rho * std::cos(v.phi), 1.0));
   const double y = y0 + dy;
   const double x1 = x0 + dx, ax1 = std::abs(x1);
 
@@ -426,8 +429,9 @@ Eigen::RowVector3d FaceBuilder::vertex_position(const VertexInfo& v, const Expre
   // Brow ridge and forehead.
   d += 0.45 * gauss(y0 - 3.75, 0.6) * (1 - smoothstep(4.5, 6.8, ax));
   d += 0.4 * gauss2(ax - 3.1, y0 - 3.75, 1.5, 0.4);
-  // Upper lid crease.
-  d -= 0.18 * slit_profile(ax, eye_) * gauss(y0 - kEyeY - 0.75, 0.2);
+  // Upper lid crease; skin bunching between brows that are pulled together.
+  d -= 0.18 * pe * gauss(y0 - kEyeY - 0.75, 0.2);
+  d += 0.5 * e.brow_in * gauss2(ax - 0.8, y0 - 3.2, 0.45, 0.6);
   // Nose: dorsum from the nasion to the tip, tip, alae.
   {
     const double t = std::clamp((2.8 - y0) / 5.0, 0.0, 1.0);
@@ -438,31 +442,36 @@ Eigen::RowVector3d FaceBuilder::vertex_position(const VertexInfo& v, const Expre
     d -= 0.25 * gauss2(x0, y0 - 2.7, 0.9, 0.5);
     d += 0.75 * gauss2(ax - 1.4, y0 + 2.9, 0.55, 0.5);
   }
-  // Cheekbones and cheeks.
+  // Cheekbones, cheeks and the nasolabial fold from the nose wing to the mouth corner,
+  // which a smile deepens.
   d += 0.5 * gauss2(ax - 4.8, y0 + 0.2, 1.5, 1.1);
+  {
+    const Eigen::Vector2d a(1.9, -3.1), b(mouth_.x_hi + 0.5, kMouthY - 0.4), q(ax, y0);
+    const double t = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    const double dist = (q - a - t * (b - a)).norm();
+    d -= (0.05 + 0.2 * e.cheek) * gauss(dist, 0.4) * std::sin(kPi * std::min(1.0, 0.15 + t));
+  }
   d += (0.3 + 0.45 * e.cheek - 0.1 * e.droop) * gauss2(ax - 3.9, y0 + 1.6, 1.6, 1.4);
   // Muzzle, lips, mentolabial fold, chin.
   d += 0.9 * gauss2(x0, y0 + 5.6, 2.6, 2.2);
   {
-    const double pm = slit_profile(x0, mouth_);
     const double w = std::pow(pm, 0.6) * (1 - 0.5 * e.lip_press);
-    if (in_face && above(v, mouth_)) {
+    if (face_piece && above(v, mouth_)) {
       d += 0.6 * w * bump((y0 - kMouthY - 0.25) / 0.7);
-    } else if (in_face) {
+    } else if (face_piece) {
       d += (0.65 + 0.2 * e.lower_lip) * w * bump((kMouthY - y0 - 0.3) / 0.85);
     }
-    const bool margin = in_face && v.ring == mouth_.ring;
-    if (margin) d -= 0.12 * pm;
+    if (v.ring == mouth_.ring) d -= 0.12 * pm;  // the lips curl in at the mouth line
   }
   d -= 0.3 * gauss2(x0, y0 + 7.9, 2.0, 0.5);
   d += 0.7 * gauss2(x0, y0 + 9.7, 1.8, 1.1);
-  d -= e.corner_back * gauss2(ax - mouth_.x_hi, y0 - kMouthY, 1.1, 0.9);
+  d -= e.corner_back * gauss2(ax - mouth_.x_hi, y0 - kMouthY, 1.1, 1.2);
   // Eye sockets, eyeballs under the lids (deformed coordinates), tucked lid margins.
   d -= 1.2 * gauss2(ax1 - 3.2, y - 2.4, 1.6, 1.1);
   {
     const double q2 = (std::pow(ax1 - kEyeCentreX, 2) + std::pow(y - kEyeY, 2)) / (1.5 * 1.5);
     if (q2 < 1) d += 0.95 * (1 - q2) * (1 - q2);
-    if (in_face && v.ring == eye_.ring) d -= 0.25 * slit_profile(ax, eye_);
+    if (v.ring == eye_.ring) d -= 0.25 * pe;
   }
   // Temples.
   d -= 0.35 * gauss2(ax1 - 6.4, y - 4.0, 1.2, 1.5);
@@ -475,21 +484,18 @@ Eigen::RowVector3d FaceBuilder::vertex_position(const VertexInfo& v, const Expre
     const double ear = 1.3 * gauss2(u, w, 2.0, 1.1) - 0.45 * gauss2(u + 0.3, w - 0.15, 0.9, 0.45);
     d += ear * smoothstep(4.0, 6.0, ax);
   }
-  double rho;
-  if (in_face) {
-    rho = face_rho(phi, y, phi == v.phi ? v.skull_r : skull_radius(phi)) + d;
-  } else {
-    rho = m0.rho + d;
+  double rho = m0.rho + d;
+  if (face_piece && (dx != 0 || dy != 0)) {
+    rho = face_rho(phi, y, dx == 0 ? v.skull_r : skull_radius(phi)) + d;
   }
-  Eigen::RowVector3d p(rho * std::sin(phi), in_face ? y : m0.y, kAxisZ + rho * std::cos(phi));
+  Eigen::RowVector3d p(rho * std::sin(phi), y, kAxisZ + rho * std::cos(phi));
 
   // -- Jaw rotation about the hinge in front of the ears.
   if (e.jaw != 0) {
     double s = 0;
     const double wa = 1 - smoothstep(0.7, 1.8, std::abs(v.phi));
-    if (in_face) {
+    if (face_piece) {
       s = (1 - smoothstep(kMouthY - 2.0, kMouthY + 1.0, y0)) * wa;
-      const double pm = slit_profile(x0, mouth_);
       const double q = above(v, mouth_) ? 1 - smoothstep(0.0, 2.0, y0 - kMouthY)
                                         : 1 - smoothstep(0.0, 2.0, kMouthY - y0);
       s = above(v, mouth_) ? s * (1 - pm * q) : s + (1 - s) * pm * q;
