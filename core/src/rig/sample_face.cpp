@@ -9,7 +9,14 @@
 namespace blendmetric {
 namespace {
 
-// The head is designed in centimetres and scaled to decimetres on output.
+// How the head is made: rings of vertices around a vertical axis (a grid in azimuth and
+// height, closed at the crown by rings of 9, 18 and 36 vertices and open at the neck)
+// lie on a smooth base surface; facial features are smooth analytic functions that
+// push the surface along rho and slide the skin over it; the eye openings and the
+// mouth are rows of the grid cut open. Every target is the same generator evaluated
+// with a few expression controls changed, so targets share the topology by design.
+//
+// All lengths below are centimetres; the output is scaled to decimetres.
 constexpr double kOutputScale = 0.1;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -34,8 +41,8 @@ double hermite(double p0, double p1, double m0, double m1, double t) {
 // The surface is a union of meridian curves (rho, y) in the half-planes at azimuth phi
 // around the vertical axis x = 0, z = kAxisZ (phi = 0 looks along +z, phi > 0 is +x).
 // Each meridian is simple and stays off the axis, so the base surface is embedded.
-// Meridian pieces: 1) crown to cheekbone level, an ellipse arc; 2) down to the jaw line,
-// rho a Hermite function of y; 3) under the jaw to the top of the neck, a planar
+// Meridian pieces: 1) crown to cheekbone level, a superellipse arc; 2) down to the jaw
+// line, rho a Hermite function of y; 3) under the jaw to the top of the neck, a planar
 // Hermite curve; 4) the neck, straight down to the open stump.
 constexpr double kAxisZ = -0.5;
 constexpr double kYc = 0.5;         // end of piece 1 (widest level of the skull)
@@ -100,12 +107,11 @@ Meridian base_meridian(Piece piece, double param, double phi) {
       return {face_rho(phi, y, skull_radius(phi)), y};
     }
     case Piece::kUnderJaw: {  // param: t in [0, 1] from the jaw line to the neck
-      const double dy = jaw_y(level_cos(phi)) - kYc;
-      const double ds = jaw_slope(c);
-      const double len = std::hypot(ds, dy);
+      // Leaves the jaw line along piece 2's tangent and enters the neck vertically.
       const Meridian p0{jaw_rho(c), jaw_y(level_cos(phi))}, p1{neck_rho(phi), neck_y(c)};
+      const double dy = p0.y - kYc, ds = jaw_slope(c);
       const double chord = std::hypot(p1.rho - p0.rho, p1.y - p0.y);
-      const double k0 = 1.0 * chord / len, k1 = 0.8 * chord;
+      const double k0 = chord / std::hypot(ds, dy), k1 = 0.8 * chord;
       return {hermite(p0.rho, p1.rho, ds * k0, 0.0, param),
               hermite(p0.y, p1.y, dy * k0, -k1, param)};
     }

@@ -4,8 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <string>
@@ -204,20 +204,26 @@ int count_self_intersections(const Positions& p, const Triangles& t) {
   for (Eigen::Index f = 0; f < n; ++f) {
     for (int k = 0; k < 3; ++k) box[f].extend(Eigen::Vector3d(p.row(t(f, k))));
   }
+  // Bucket the triangles by the grid cells their boxes overlap, then test the pairs
+  // that share a cell.
   const double cell = 0.05;
-  std::map<std::array<long, 3>, std::vector<int>> grid;
+  std::vector<std::pair<std::int64_t, int>> cells;
   for (Eigen::Index f = 0; f < n; ++f) {
-    const Eigen::Vector3d lo = box[f].min() / cell, hi = box[f].max() / cell;
-    for (long x = std::lround(std::floor(lo.x())); x <= std::lround(std::floor(hi.x())); ++x)
-      for (long y = std::lround(std::floor(lo.y())); y <= std::lround(std::floor(hi.y())); ++y)
-        for (long z = std::lround(std::floor(lo.z())); z <= std::lround(std::floor(hi.z())); ++z)
-          grid[{x, y, z}].push_back(static_cast<int>(f));
+    const Eigen::Array3i lo = (box[f].min() / cell).array().floor().cast<int>();
+    const Eigen::Array3i hi = (box[f].max() / cell).array().floor().cast<int>();
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z)
+          cells.emplace_back(((x + 1000LL) * 2000 + (y + 1000)) * 2000 + (z + 1000),
+                             static_cast<int>(f));
   }
+  std::sort(cells.begin(), cells.end());
   std::vector<std::pair<int, int>> hits;
-  for (const auto& [key, list] : grid) {
-    for (size_t i = 0; i < list.size(); ++i) {
-      for (size_t j = i + 1; j < list.size(); ++j) {
-        const int a = list[i], b = list[j];
+  for (size_t begin = 0, end = 0; begin < cells.size(); begin = end) {
+    while (end < cells.size() && cells[end].first == cells[begin].first) ++end;
+    for (size_t i = begin; i < end; ++i) {
+      for (size_t j = i + 1; j < end; ++j) {
+        const int a = cells[i].second, b = cells[j].second;
         if (!box[a].intersects(box[b])) continue;
         bool shared = false;
         for (int u = 0; u < 3; ++u)
