@@ -39,5 +39,6 @@ void register_rig_commands(CLI::App& app);       // sample-face, info, blend
 void register_feature_commands(CLI::App& app);   // features, curvature, saliency
 void register_experiment_commands(CLI::App& app);  // grid, select, triplets
 void register_metric_commands(CLI::App& app);      // learn, distance, matrix
+void register_crowd_commands(CLI::App& app);       // simulate, aggregate
 
 }  // namespace blendmetric::cli
