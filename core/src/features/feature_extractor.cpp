@@ -79,6 +79,9 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   surface_options_.curvature.radius =
       options.curvature_radius_factor * mean_edge_length(neutral_normalized_, analyzer_.topology());
   surface_options_.saliency = options.saliency;
+  // The k_* features need the tensor at the landmarks only (paper 3.5).
+  std::sort(landmark_local_.begin(), landmark_local_.end());
+  surface_options_.curvature.vertices = &landmark_local_;
   if (surface_options_.saliency.epsilon <= 0) {
     const Eigen::RowVector3d extent =
         neutral_normalized_.colwise().maxCoeff() - neutral_normalized_.colwise().minCoeff();

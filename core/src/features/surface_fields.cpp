@@ -1,5 +1,9 @@
 #include "blendmetric/features/surface_fields.h"
 
+#include <algorithm>
+#include <iterator>
+
+#include "blendmetric/geometry/mean_curvature.h"
 #include "blendmetric/geometry/normals.h"
 
 namespace blendmetric {
@@ -10,12 +14,32 @@ SurfaceAnalyzer::SurfaceAnalyzer(const Triangles& triangles, int num_vertices)
 const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
                                               const SurfaceFieldOptions& options) {
   vertex_normals(positions, triangles_, topology_, fields_.normals);
-  normal_cycle_curvature(positions, triangles_, topology_, options.curvature, fields_.curvature,
-                         curvature_workspace_);
+  const bool cotan = options.compute_saliency && options.cotan_saliency_curvature;
+  if (cotan) {
+    cotan_mean_curvature(positions, triangles_, topology_, fields_.normals, fields_.saliency_curvature, &boundary_);
+  }
+  CurvatureOptions curvature = options.curvature;
+  if (curvature.vertices && options.compute_saliency) {
+    // Saliency needs the tensor's mean curvature wherever the cotangent one is missing.
+    tensor_vertices_.clear();
+    if (cotan) {
+      std::set_union(curvature.vertices->begin(), curvature.vertices->end(), boundary_.begin(), boundary_.end(),
+                     std::back_inserter(tensor_vertices_));
+      curvature.vertices = &tensor_vertices_;
+    } else {
+      curvature.vertices = nullptr;
+    }
+  }
+  normal_cycle_curvature(positions, triangles_, topology_, curvature, fields_.curvature, curvature_workspace_);
   fields_.k_mean = 0.5 * (fields_.curvature.k_min + fields_.curvature.k_max);
   fields_.k_gauss = fields_.curvature.k_min.cwiseProduct(fields_.curvature.k_max);
   if (options.compute_saliency) {
-    mesh_saliency(positions, topology_, fields_.k_mean, options.saliency, fields_.saliency,
+    if (cotan) {
+      for (int b : boundary_) fields_.saliency_curvature[b] = fields_.k_mean[b];
+    } else {
+      fields_.saliency_curvature = fields_.k_mean;
+    }
+    mesh_saliency(positions, topology_, fields_.saliency_curvature, options.saliency, fields_.saliency,
                   &saliency_workspace_);
   }
   return fields_;

@@ -219,7 +219,10 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
 
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
   std::array<double, 6> sum{};
-  for (int v = 0; v < nv; ++v) {
+  const int count = options.vertices ? static_cast<int>(options.vertices->size()) : nv;
+  for (int i = 0; i < count; ++i) {
+    const int v = options.vertices ? (*options.vertices)[i] : i;
+    if (v < 0 || v >= nv) throw std::invalid_argument("normal_cycle_curvature: vertex index out of range");
     const Vec3 n = ws.vertex_normals.row(v).transpose();
     if (n.squaredNorm() == 0) continue;  // isolated or undefined: zero curvature, no frame
     const double area = r2 > 0 ? gather_ball(V, topo, v, r2, ws, sum) : 0;

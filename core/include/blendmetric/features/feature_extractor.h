@@ -42,6 +42,9 @@ class FeatureExtractor {
   // Prepares the feature region, landmarks and per-rig transform. The rig must outlive
   // the extractor.
   explicit FeatureExtractor(const Rig& rig, const FeatureOptions& options = {});
+  // Not copyable: the surface options point into the extractor's own landmark list.
+  FeatureExtractor(const FeatureExtractor&) = delete;
+  FeatureExtractor& operator=(const FeatureExtractor&) = delete;
 
   // Features of the blend of `weights` (Eq. 1). Not thread-safe: one extractor per thread.
   Eigen::VectorXd compute(const Eigen::VectorXd& weights);

@@ -11,8 +11,15 @@
 namespace blendmetric {
 
 struct SurfaceFieldOptions {
+  // Eq. 2 options; with `curvature.vertices` set the tensor is evaluated only there
+  // (and at boundary vertices, which saliency needs), the rest of k_min/k_max is 0.
   CurvatureOptions curvature;
+  // The mean curvature that saliency smooths: the cotangent-Laplacian estimate at
+  // interior vertices (as Lee et al. used a local estimator) with the Eq. 2 tensor on
+  // the boundary; false uses the Eq. 2 tensor everywhere (slower, needs it at every
+  // vertex).
   SaliencyOptions saliency;
+  bool cotan_saliency_curvature = true;
   bool compute_saliency = true;
 };
 
@@ -22,6 +29,7 @@ struct SurfaceFields {
   Eigen::VectorXd k_mean;  // (k_min + k_max) / 2
   Eigen::VectorXd k_gauss; // k_min * k_max
   Eigen::VectorXd saliency;
+  Eigen::VectorXd saliency_curvature;  // the mean curvature saliency smoothed
 };
 
 class SurfaceAnalyzer {
@@ -40,6 +48,7 @@ class SurfaceAnalyzer {
   SurfaceFields fields_;
   CurvatureWorkspace curvature_workspace_;
   SaliencyWorkspace saliency_workspace_;
+  std::vector<int> boundary_, tensor_vertices_;
 };
 
 }  // namespace blendmetric
