@@ -1,0 +1,57 @@
+// `blendmetric experiment`: the paper's whole study from the expression grid to the
+// report, on simulated observers or on given expressions and judgments.
+//
+// Steps: grid (3.3) -> uniform-by-distance selection -> triplets without imperceptible
+// pairs (3.4) -> responses (SIMULATED observers, or a given responses.csv) -> quality
+// control and labels (4.1) -> the 55 features (3.5) -> Table 1 over repeated seeded
+// splits with cross-validated lambda (4.1-4.2) -> the metric learned on all labels ->
+// Table 2 correlations -> MDS + k-means clustering accuracy (4.4.2, Eq. 7) -> report.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "blendmetric/evaluation/metric_evaluation.h"
+#include "blendmetric/experiment/aggregation.h"
+#include "blendmetric/experiment/simulated_observers.h"
+#include "blendmetric/features/feature_extractor.h"
+
+namespace blendmetric {
+
+struct ExperimentOptions {
+  unsigned long seed = 1;
+  double grid_step = 0.1;
+  int count = 28;
+  double min_distance = 0.001;
+  // Given data instead of generated and simulated (empty: generate / simulate).
+  std::filesystem::path expressions_file;
+  std::filesystem::path responses_file;
+  std::filesystem::path clusters_file;  // experimental clusters CSV: id,cluster
+  // Columns of the expressions file that form the parametric description (globs, e.g.
+  // "emo_*"); empty means the rig's own target weights.
+  std::vector<std::string> parametric_columns;
+  std::string observers;  // provenance text; default says "simulated observers"
+  SimulationOptions simulation;
+  AggregationOptions aggregation;
+  EvaluationOptions evaluation;
+  FeatureOptions features;
+};
+
+struct ExperimentSummary {
+  int expressions = 0, triplets = 0, labels = 0, responses = 0;
+  EvaluationResult evaluation;
+  double seconds = 0;
+  std::filesystem::path index_html;
+};
+
+// Runs everything and writes the report folder `out_dir` (index.html, figures as SVG,
+// every table as CSV, metric.json, labels, quality report). The folder is assembled
+// under a temporary name and renamed into place; an existing `out_dir` is replaced only
+// if it is empty or an earlier experiment report. `progress(stage, fraction)`
+// reports the stage by name.
+ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& options, const std::filesystem::path& out_dir,
+                                 const std::function<void(const std::string&, double)>& progress = {});
+
+}  // namespace blendmetric
