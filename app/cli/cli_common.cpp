@@ -10,9 +10,24 @@
 
 namespace blendmetric::cli {
 
-void add_rig_args(CLI::App& cmd, RigArgs& args) {
-  cmd.add_option("rig", args.rig,
-                 "Rig folder, its rig.json, an ICT-FaceKit folder, or 'sample-face' (default)");
+void add_rig_args(CLI::App& cmd, RigArgs& args, const std::vector<std::pair<std::string*, std::string>>& files) {
+  const char* rig_help = "Rig folder, its rig.json, an ICT-FaceKit folder, or 'sample-face' (default)";
+  if (files.empty()) {
+    cmd.add_option("rig", args.rig, rig_help);
+  } else {
+    std::string names = "[RIG]", help = std::string("[RIG] ") + rig_help;
+    for (const auto& f : files) {
+      names += " " + f.second;
+      help += "; then " + f.second;
+    }
+    const int n = static_cast<int>(files.size());
+    cmd.add_option("positionals", args.positionals, help)->expected(n, n + 1)->required()->type_name(names);
+    cmd.parse_complete_callback([&args, files] {
+      size_t k = 0;
+      if (args.positionals.size() > files.size()) args.rig = args.positionals[k++];
+      for (const auto& f : files) *f.first = args.positionals[k++];
+    });
+  }
   cmd.add_option("--derive", args.derive,
                  "Replace the targets by derived targets: a preset file or a shipped preset "
                  "name (facs-emotions)");

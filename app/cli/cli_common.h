@@ -14,8 +14,12 @@ namespace blendmetric::cli {
 struct RigArgs {
   std::string rig = "sample-face";
   std::string derive;
+  std::vector<std::string> positionals;  // [RIG] FILE... when files follow the rig
 };
-void add_rig_args(CLI::App& cmd, RigArgs& args);
+// Adds [RIG] and --derive. `files` are required positionals after the optional RIG
+// (e.g. expressions.csv): given one value fewer than rig + files, the RIG is left out.
+void add_rig_args(CLI::App& cmd, RigArgs& args,
+                  const std::vector<std::pair<std::string*, std::string>>& files = {});
 Rig load_rig_args(const RigArgs& args);
 
 // Feature-extraction options (landmark rule, normalisation, curvature radius).

@@ -29,8 +29,7 @@ void register_crowd_commands(CLI::App& app) {
     auto expressions = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto opt = std::make_shared<SimulationOptions>();
-    add_rig_args(*cmd, *rig_args);
-    cmd->add_option("triplets", *triplets, "triplets.csv: triplet,ref,a,c")->required();
+    add_rig_args(*cmd, *rig_args, {{triplets.get(), "triplets.csv"}});
     cmd->add_option("--expressions", *expressions, "The expressions CSV the triplets name")->required();
     cmd->add_option("--votes", opt->votes_per_triplet, "Votes per triplet (default 20)");
     cmd->add_option("--observers", opt->observers, "Pool of simulated observers (default 173, as in the paper)");

@@ -53,8 +53,7 @@ void register_experiment_commands(CLI::App& app) {
     auto expressions = std::make_shared<std::string>();
     auto min_distance = std::make_shared<double>(0.001);
     auto out = std::make_shared<std::string>();
-    add_rig_args(*cmd, *rig_args);
-    cmd->add_option("expressions", *expressions, "Expressions CSV")->required();
+    add_rig_args(*cmd, *rig_args, {{expressions.get(), "expressions.csv"}});
     cmd->add_option("--min-distance", *min_distance,
                     "Drop triplets with a pair closer than this mean vertex distance (unit-box units; default 0.001)");
     cmd->add_option("-o,--output", *out, "Output CSV: triplet,ref,a,c")->required();

@@ -74,7 +74,7 @@ void register_metric_commands(CLI::App& app) {
       metric.feature_names = f.names;
       metric.ranges = ranges;
       metric.observers = *observers;
-      if (!rig_path->empty()) metric.rig_fingerprint = rig_fingerprint(load_rig_args(RigArgs{*rig_path, ""}));
+      if (!rig_path->empty()) metric.rig_fingerprint = rig_fingerprint(load_rig_args(RigArgs{*rig_path, "", {}}));
       save_metric(metric, *out);
       std::printf("objective %.6g after %d iterations in %.3f s; %d of %zu weights non-zero; %zu tuples%s\n",
                   summary.objective, summary.iterations, summary.seconds, summary.nonzero, f.names.size(), l.size(),
@@ -116,9 +116,8 @@ void register_metric_commands(CLI::App& app) {
     auto expressions = std::make_shared<std::string>();
     auto metric = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
-    add_rig_args(*cmd, *rig_args);
+    add_rig_args(*cmd, *rig_args, {{expressions.get(), "expressions.csv"}});
     add_feature_args(*cmd, *feat);
-    cmd->add_option("expressions", *expressions, "Expressions CSV")->required();
     cmd->add_option("--metric", *metric, "metric.json, euclidean, parametric, dominant or uniform")->required();
     cmd->add_option("-o,--output", *out, "Output CSV (an .svg heat map is written beside it)")->required();
     cmd->callback([=] {

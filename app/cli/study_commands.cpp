@@ -75,10 +75,9 @@ void register_study_commands(CLI::App& app) {
     auto labels = std::make_shared<std::string>();
     auto params = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>();
-    add_rig_args(*cmd, *rig_args);
+    add_rig_args(*cmd, *rig_args, {{expressions.get(), "expressions.csv"}});
     add_feature_args(*cmd, *feat);
     add_eval_args(*cmd, *ev);
-    cmd->add_option("expressions", *expressions, "Expressions CSV the labels name")->required();
     cmd->add_option("--labels", *labels, "labels.csv")->required();
     cmd->add_option("--parametric-columns", *params,
                     "Expression columns forming the parametric description (globs, e.g. 'emo_*'; default: the "
