@@ -322,10 +322,13 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
                                mapped, cluster_names, e.ids, flagged));
         clustering_html << "<tr><td>" << m.name << "</td><td>" << fmt("%.1f", acc) << "%</td></tr>\n";
       }
-      clustering_html << "</table>\n<p>Experimental clusters: " << html_escape(cluster_source) << ".</p>\n";
+      clustering_html << "</table>\n<p>Experimental clusters: " << html_escape(cluster_source)
+                      << ". k-means (k = " << k << ", seeded, 20 restarts) on the 2D classical MDS embedding of each "
+                      << "metric; clusters matched one-to-one to the categories in the best way.</p>\n<div class=\"row\">";
       for (const auto& m : metrics) {
-        clustering_html << "<img src=\"mds_" << m.file << ".svg\" alt=\"MDS " << m.name << "\">\n";
+        clustering_html << "<img src=\"mds_" << m.file << ".svg\" alt=\"MDS " << m.name << "\">";
       }
+      clustering_html << "</div>\n";
       csv << '\n';
       for (size_t i = 0; i < experimental.size(); ++i) {
         csv << csv_escape(e.ids[i]) << ',' << cluster_names[experimental[i]];
@@ -345,6 +348,7 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
          "<style>body{font-family:Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;color:#222;padding:0 1em}"
          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}"
          "th{background:#f3f3f3}.note{background:#fff6d6;border:1px solid #e6c84f;padding:.6em 1em}"
+         ".row{display:flex;flex-wrap:wrap;gap:8px}.row img{width:32%;min-width:300px}"
          "img{max-width:100%;margin:.5em 0}pre{background:#f7f7f7;padding:1em;overflow:auto}</style></head><body>\n";
     h << "<h1>Blendmetric experiment report</h1>\n<p>Rig <b>" << html_escape(rig.name) << "</b> ("
       << rig.num_vertices() << " vertices, " << rig.num_targets() << " targets, " << to_string(rig.constraint)
@@ -371,8 +375,8 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     h << "<h2>Table 2: correlation of distance matrices</h2>\n<table><tr><th>Pair</th><th>Pearson</th><th>Spearman</th></tr>\n"
       << t2html.str() << "</table>\n";
     h << "<h2>Feature weights (Fig. 8)</h2>\n<img src=\"weights.svg\" alt=\"feature weights\">\n";
-    h << "<h2>Distance matrices (Fig. 10)</h2>\n<img src=\"heatmap_euclidean.svg\" alt=\"Euclidean\">\n"
-         "<img src=\"heatmap_parametric.svg\" alt=\"parametric\">\n<img src=\"heatmap_perceptual.svg\" alt=\"perceptual\">\n";
+    h << "<h2>Distance matrices (Fig. 10)</h2>\n<div class=\"row\"><img src=\"heatmap_euclidean.svg\" alt=\"Euclidean\">"
+         "<img src=\"heatmap_parametric.svg\" alt=\"parametric\"><img src=\"heatmap_perceptual.svg\" alt=\"perceptual\"></div>\n";
     h << "<h2>Clustering (Fig. 14, Eq. 7)</h2>\n" << clustering_html.str();
     h << "<h2>Quality control</h2>\n<pre>" << html_escape(quality_report_text(agg.report)) << "</pre>\n";
     h << "<h2>Files</h2>\n<p>expressions.csv, " << (given ? "" : "triplets.csv, responses.csv, qualification.csv, ")

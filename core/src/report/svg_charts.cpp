@@ -48,7 +48,7 @@ std::string svg_bar_chart(const std::string& title, const std::vector<std::strin
                           const std::string& unit) {
   const int n = static_cast<int>(values.size());
   const int left = 170, bar_h = 22, top = 40, plot_w = 360;
-  const int w = left + plot_w + 90, h = top + n * bar_h + 40;
+  const int w = left + plot_w + 150, h = top + n * bar_h + 40;
   double vmax = 0;
   for (int i = 0; i < n; ++i) vmax = std::max(vmax, values[i] + (errors.empty() ? 0 : errors[i]));
   if (!(vmax > 0)) vmax = 1;
@@ -68,8 +68,14 @@ std::string svg_bar_chart(const std::string& title, const std::vector<std::strin
         << y + 11 << "\" stroke=\"black\" stroke-width=\"1.5\"/>\n";
       end = hi;
     }
-    s << "<text x=\"" << num(left + end + 5) << "\" y=\"" << y + 15 << "\">" << num(values[i])
-      << (errors.empty() ? "" : " ± " + num(errors[i])) << xml_escape(unit) << "</text>\n";
+    char value[64];
+    if (errors.empty()) {
+      std::snprintf(value, sizeof value, "%.4g", values[i]);
+    } else {
+      std::snprintf(value, sizeof value, "%.2f ± %.2f", values[i], errors[i]);
+    }
+    s << "<text x=\"" << num(left + end + 5) << "\" y=\"" << y + 15 << "\">" << value << xml_escape(unit)
+      << "</text>\n";
   }
   s << "<line x1=\"" << left << "\" x2=\"" << left << "\" y1=\"" << top << "\" y2=\"" << top + n * bar_h
     << "\" stroke=\"#333\"/>\n</svg>\n";
@@ -110,17 +116,19 @@ std::string svg_heatmap(const std::string& title, const Eigen::MatrixXd& m, cons
 std::string svg_scatter(const std::string& title, const Eigen::MatrixXd& xy, const std::vector<int>& group,
                         const std::vector<std::string>& group_names, const std::vector<std::string>& labels,
                         const std::vector<bool>& flagged) {
-  const int w = 520, h = 480, pad = 50;
+  const int w = 560, h = 470, pad = 30, top = 40;
+  const double S = 400;  // square plot: one scale for both axes, as MDS distances demand
   const Eigen::Index n = xy.rows();
-  double x0 = n ? xy.col(0).minCoeff() : 0, x1 = n ? xy.col(0).maxCoeff() : 1;
-  double y0 = n ? xy.col(1).minCoeff() : 0, y1 = n ? xy.col(1).maxCoeff() : 1;
-  const double span = std::max({x1 - x0, y1 - y0, 1e-12});
-  auto px = [&](double x) { return pad + (x - x0) / span * (w - 2 * pad - 100); };
-  auto py = [&](double y) { return h - pad - (y - y0) / span * (h - 2 * pad - 20); };
+  const double x0 = n ? xy.col(0).minCoeff() : 0, x1 = n ? xy.col(0).maxCoeff() : 1;
+  const double y0 = n ? xy.col(1).minCoeff() : 0, y1 = n ? xy.col(1).maxCoeff() : 1;
+  const double span = 1.15 * std::max({x1 - x0, y1 - y0, 1e-12});
+  const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+  auto px = [&](double x) { return pad + S / 2 + (x - cx) / span * S; };
+  auto py = [&](double y) { return top + S / 2 - (y - cy) / span * S; };
   std::ostringstream s;
   open_svg(s, w, h, title);
-  s << "<rect x=\"" << pad - 10 << "\" y=\"" << 30 << "\" width=\"" << w - 2 * pad - 80 << "\" height=\""
-    << h - pad - 20 << "\" fill=\"none\" stroke=\"#ccc\"/>\n";
+  s << "<rect x=\"" << pad << "\" y=\"" << top << "\" width=\"" << S << "\" height=\"" << S
+    << "\" fill=\"none\" stroke=\"#ccc\"/>\n";
   for (Eigen::Index i = 0; i < n; ++i) {
     const int g = group.empty() ? -1 : group[static_cast<size_t>(i)];
     const char* color = g >= 0 ? kPalette[g % 8] : "#999";
@@ -133,7 +141,7 @@ std::string svg_scatter(const std::string& title, const Eigen::MatrixXd& xy, con
       << xml_escape(labels[static_cast<size_t>(i)]) << "</text>\n";
   }
   for (size_t g = 0; g < group_names.size(); ++g) {
-    const int y = 50 + static_cast<int>(g) * 18;
+    const int y = top + 10 + static_cast<int>(g) * 18;
     s << "<circle cx=\"" << w - 110 << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << kPalette[g % 8] << "\"/>\n<text x=\""
       << w - 100 << "\" y=\"" << y + 4 << "\">" << xml_escape(group_names[g]) << "</text>\n";
   }
