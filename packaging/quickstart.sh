@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the main job on the bundled sample face:
-# `blendmetric info` and `blendmetric features` for the neutral and each emotion.
+# `blendmetric info`, the features of the neutral and each emotion, and the whole
+# perception study (`blendmetric experiment`, simulated observers) with its report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./packaging/install-deps.sh
@@ -22,3 +23,4 @@ half-happy-half-surprised,0.5,0,0,0.5,0
 CSV
 "$bin" features --expressions "$out/expressions.csv" -o "$out/features.csv"
 echo "features of every expression: $out/features.csv"
+"$bin" experiment -o "$out/report"
