@@ -5,12 +5,15 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 file(GLOB EMBEDDED_ASSETS CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/assets/presets/*.json ${PROJECT_SOURCE_DIR}/assets/metrics/*.json)
 set(EMBED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp)
+# A CMake list cannot pass through a custom command's argument: join with '|'.
+string(REPLACE ";" "|" EMBEDDED_ASSET_ARG "${EMBEDDED_ASSETS}")
 add_custom_command(
   OUTPUT ${EMBED_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${EMBED_CPP} -DROOT=${PROJECT_SOURCE_DIR}/assets
-          "-DFILES=${EMBEDDED_ASSETS}" -P ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
+          "-DFILES=${EMBEDDED_ASSET_ARG}" -P ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
   DEPENDS ${EMBEDDED_ASSETS} ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
-  COMMENT "Embedding assets")
+  COMMENT "Embedding assets"
+  VERBATIM)
 
 add_library(blendmetric_core ${CORE_SOURCES} ${EMBED_CPP})
 add_library(blendmetric::core ALIAS blendmetric_core)

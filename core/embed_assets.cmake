@@ -1,6 +1,7 @@
 # Writes a C++ file holding each asset (path relative to ROOT) as a string.
 set(content "#include \"blendmetric/io/embedded_assets.h\"\nnamespace blendmetric {\nconst std::vector<EmbeddedAsset>& embedded_assets() {\n  static const std::vector<EmbeddedAsset> assets = {\n")
-foreach(f ${FILES})
+string(REPLACE "|" ";" FILE_LIST "${FILES}")
+foreach(f ${FILE_LIST})
   file(RELATIVE_PATH rel ${ROOT} ${f})
   file(READ ${f} hex HEX)
   string(REGEX REPLACE "([0-9a-f][0-9a-f])" "'\\\\x\\1'," bytes "${hex}")

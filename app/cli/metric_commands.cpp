@@ -91,20 +91,23 @@ void register_metric_commands(CLI::App& app) {
     auto b = std::make_shared<std::string>();
     add_rig_args(*cmd, *rig_args);
     add_feature_args(*cmd, *feat);
-    cmd->add_option("--metric", *metric, "metric.json of a learned perceptual metric")->required();
+    cmd->add_option("--metric", *metric,
+                    "metric.json of a learned perceptual metric (default: the shipped metric learned from an "
+                    "AI-observer panel on ICT-FaceKit)");
     cmd->add_option("--a", *a, "Weights of the first expression")->required();
     cmd->add_option("--b", *b, "Weights of the second expression")->required();
     cmd->callback([=] {
       Rig rig = load_rig_args(*rig_args);
       const FeatureOptions opt = feature_options(*feat, rig);
-      const LearnedMetric m = load_metric(*metric);
-      check_metric_matches(m, rig, *metric);
+      bool refit = false;
+      const LearnedMetric m =
+          adapt_metric(metric->empty() ? default_metric() : load_metric(*metric), rig, opt, &refit);
       const Eigen::VectorXd wa = parse_weights(*a, rig, "--a"), wb = parse_weights(*b, rig, "--b");
       FeatureExtractor fx(rig, opt);
       const Eigen::VectorXd fa = metric_input(m, fx.compute(wa), wa, rig, *metric);
       const Eigen::VectorXd fb = metric_input(m, fx.compute(wb), wb, rig, *metric);
-      std::printf("perceptual  %.6g   (learned from %s)\n", m.distance(fa, fb),
-                  m.observers.empty() ? "unknown observers" : m.observers.c_str());
+      std::printf("perceptual  %.6g   (%s%s)\n", m.distance(fa, fb), metric_provenance(m).c_str(),
+                  refit ? "; feature ranges refit on this rig" : "");
       std::printf("euclidean   %.6g   (mean vertex distance, unit-box units)\n", VertexDistance(rig)(wa, wb));
       std::printf("parametric  %.6g   (distance between weight vectors)\n", (wa - wb).norm());
     });
@@ -114,11 +117,13 @@ void register_metric_commands(CLI::App& app) {
     auto rig_args = std::make_shared<RigArgs>();
     auto feat = std::make_shared<FeatureArgs>();
     auto expressions = std::make_shared<std::string>();
-    auto metric = std::make_shared<std::string>();
+    auto metric = std::make_shared<std::string>("default");
     auto out = std::make_shared<std::string>();
     add_rig_args(*cmd, *rig_args, {{expressions.get(), "expressions.csv"}});
     add_feature_args(*cmd, *feat);
-    cmd->add_option("--metric", *metric, "metric.json, euclidean, parametric, dominant or uniform")->required();
+    cmd->add_option("--metric", *metric,
+                    "metric.json, default (the shipped AI-observer-panel metric; the default), euclidean, "
+                    "parametric, dominant or uniform");
     cmd->add_option("-o,--output", *out, "Output CSV (an .svg heat map is written beside it)")->required();
     cmd->callback([=] {
       Rig rig = load_rig_args(*rig_args);

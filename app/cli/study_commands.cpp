@@ -135,6 +135,8 @@ void register_study_commands(CLI::App& app) {
     cmd->add_option("--observers", *observers, "Who made the given judgments, for the report and metric.json");
     cmd->add_option("--parametric-columns", opt->parametric_columns,
                     "Expression columns forming the parametric description (globs, e.g. 'emo_*')");
+    cmd->add_option("--face", opt->face, "Provenance: the face, stored in metric.json (default: the rig's name)");
+    cmd->add_option("--protocol", opt->protocol, "Provenance: how the judgments were collected");
     cmd->add_option("--clusters", *clusters, "Experimental clusters CSV (id,cluster) for the clustering evaluation");
     cmd->add_option("-o,--output", *out, "Report folder (index.html and the data beside it)")->required();
     cmd->callback([=] {

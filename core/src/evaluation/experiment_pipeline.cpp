@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -200,6 +201,24 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     metric.ranges = fit_ranges(features, feature_names());
     metric.observers = observers;
     metric.rig_fingerprint = rig_fingerprint(rig);
+    metric.face = o.face.empty() ? rig.name : o.face;
+    metric.protocol = !o.protocol.empty() ? o.protocol
+                      : given ? "judgments from " + o.responses_file.filename().string()
+                              : "simulated triplet study: 12-question HITs with 2 swapped controls, " +
+                                    std::to_string(o.simulation.votes_per_triplet) + " votes per triplet";
+    {
+      const std::time_t now = std::time(nullptr);
+      char date[16];
+      std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+      metric.created = date;
+    }
+    double euclid_cv = 0;
+    const double perceptual_cv =
+        cross_validated_accuracy(fn, agg.labels, eo.folds, o.seed, lo, &data.euclidean, &euclid_cv);
+    metric.accuracy = {{"perceptual_cv", perceptual_cv},
+                       {"euclidean_cv", euclid_cv},
+                       {"perceptual_test_mean", ev.table1[4].test.mean},
+                       {"euclidean_test_mean", ev.table1[0].test.mean}};
     save_metric(metric, tmp / "metric.json");
     const Eigen::MatrixXd D_perc = weighted_feature_distance_matrix(fn, metric.weights);
     const Eigen::MatrixXd D_param = parametric_distance_matrix(params);

@@ -1,5 +1,7 @@
 #include "blendmetric/evaluation/metric_evaluation.h"
 
+#include <numeric>
+
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/baseline_distances.h"
@@ -30,6 +32,21 @@ Eigen::MatrixXd normalized_features(const Eigen::MatrixXd& raw) {
   Eigen::MatrixXd f = raw;
   apply_ranges(fit_ranges(raw, std::vector<std::string>(static_cast<size_t>(raw.cols()))), f);
   return f;
+}
+
+double cross_validated_accuracy(const Eigen::MatrixXd& f, const std::vector<LabeledTriplet>& labels, int folds,
+                                unsigned long seed, const MetricLearningOptions& learning, const Eigen::MatrixXd* baseline,
+                                double* baseline_accuracy) {
+  std::vector<int> all(labels.size());
+  std::iota(all.begin(), all.end(), 0);
+  double acc = 0, base = 0;
+  const auto split = k_folds(all, folds, seed);
+  for (const Split& fold : split) {
+    acc += learned_accuracy(f, labels, fold.train, fold.test, learning.lambda, learning);
+    if (baseline) base += prediction_accuracy(*baseline, labels, fold.test);
+  }
+  if (baseline_accuracy) *baseline_accuracy = base / static_cast<double>(split.size());
+  return acc / static_cast<double>(split.size());
 }
 
 EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o,

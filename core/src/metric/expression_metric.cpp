@@ -2,7 +2,9 @@
 
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/embedded_assets.h"
 #include "blendmetric/metric/baseline_distances.h"
+#include "blendmetric/rig/rig_fingerprint.h"
 
 namespace blendmetric {
 
@@ -22,6 +24,43 @@ void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::str
                                             : std::string()) +
                          ")");
   }
+}
+
+LearnedMetric default_metric() {
+  const std::string* text = find_embedded_asset("metrics/ict-panel-v1.json");
+  if (!text) throw InputError("the default metric is missing from this build");
+  return parse_metric(*text, "default metric (ict-panel-v1)");
+}
+
+std::string metric_provenance(const LearnedMetric& m) {
+  if (m.observers.empty()) return "learned from unknown observers";
+  if (m.observers.find("AI vision-model") != std::string::npos || m.observers.find("AI-observer") != std::string::npos) {
+    return "learned from an AI-observer panel";
+  }
+  return "learned from " + m.observers;
+}
+
+LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const FeatureOptions& options, bool* refit) {
+  check_metric_matches(metric, rig, "metric");
+  if (refit) *refit = false;
+  if (!metric.rig_fingerprint.empty() && metric.rig_fingerprint == rig_fingerprint(rig)) return metric;
+  LearnedMetric m = metric;
+  FeatureExtractor fx(rig, options);
+  const int n = rig.num_targets();
+  Eigen::MatrixXd f(2 * n + 1, kNumFeatures);
+  f.row(0) = fx.compute(Eigen::VectorXd::Zero(n)).transpose();
+  for (int k = 0; k < n; ++k) {
+    for (int s = 0; s < 2; ++s) {
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+      w[k] = s == 0 ? 0.5 : 1.0;
+      f.row(1 + 2 * k + s) = fx.compute(w).transpose();
+    }
+  }
+  const FeatureRanges r = fit_ranges(f, feature_names());
+  m.ranges.min.head(kNumFeatures) = r.min;
+  m.ranges.max.head(kNumFeatures) = r.max;
+  if (refit) *refit = true;
+  return m;
 }
 
 Eigen::VectorXd metric_input(const LearnedMetric& m, const Eigen::VectorXd& features, const Eigen::VectorXd& weights,
@@ -53,8 +92,9 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
   const bool uniform = metric == "uniform";
   LearnedMetric m;
   if (!uniform) {
-    m = load_metric(metric);
+    m = metric == "default" ? default_metric() : load_metric(metric);
     check_metric_matches(m, rig, metric);
+    m = adapt_metric(m, rig, options);
   }
   FeatureExtractor fx(rig, options);
   Eigen::MatrixXd f(weights.rows(), kNumFeatures);
@@ -65,7 +105,7 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
     apply_ranges(fit_ranges(f, feature_names()), n);
     return weighted_feature_distance_matrix(n, Eigen::VectorXd::Ones(kNumFeatures));
   }
-  if (label) *label = "Perceptual (learned from " + (m.observers.empty() ? std::string("unknown observers") : m.observers) + ")";
+  if (label) *label = "Perceptual (" + metric_provenance(m) + ")";
   const Eigen::Index m_rows = weights.rows();
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m_rows, m_rows);
   std::vector<Eigen::VectorXd> x(static_cast<size_t>(m_rows));

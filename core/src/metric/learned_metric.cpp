@@ -142,10 +142,15 @@ void save_metric(const LearnedMetric& m, const std::filesystem::path& path) {
         {"seconds", t.seconds},
         {"nonzero", t.nonzero},
         {"tuples", t.tuples},
-        {"converged", t.converged}}},
+        {"converged", t.converged},
+        {"seed", t.seed}}},
       {"rig_fingerprint", m.rig_fingerprint},
       {"provenance", {{"observers", m.observers}, {"software", m.software}}},
   };
+  if (!m.face.empty()) j["provenance"]["face"] = m.face;
+  if (!m.protocol.empty()) j["provenance"]["protocol"] = m.protocol;
+  if (!m.created.empty()) j["provenance"]["created"] = m.created;
+  for (const auto& [name, value] : m.accuracy) j["provenance"]["accuracy"][name] = value;
   // dump() writes doubles with the shortest representation that reads back exactly.
   const std::string text = j.dump(2) + "\n";
   write_file_atomically(path, [&](std::ostream& out) { out << text; });
@@ -193,6 +198,7 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
     if (t.contains("iterations"))
       m.training.iterations = in.count(t["iterations"], "training.iterations");
     if (t.contains("seconds")) m.training.seconds = in.number(t["seconds"], "training.seconds");
+    if (t.contains("seed")) m.training.seed = in.count(t["seed"], "training.seed");
     if (t.contains("nonzero")) m.training.nonzero = in.count(t["nonzero"], "training.nonzero");
     if (t.contains("tuples")) m.training.tuples = in.count(t["tuples"], "training.tuples");
     if (t.contains("converged")) {
@@ -207,6 +213,15 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
     if (!p.is_object()) in.fail("provenance", "must be an object");
     if (p.contains("observers")) m.observers = in.text(p["observers"], "provenance.observers");
     if (p.contains("software")) m.software = in.text(p["software"], "provenance.software");
+    if (p.contains("face")) m.face = in.text(p["face"], "provenance.face");
+    if (p.contains("protocol")) m.protocol = in.text(p["protocol"], "provenance.protocol");
+    if (p.contains("created")) m.created = in.text(p["created"], "provenance.created");
+    if (p.contains("accuracy")) {
+      if (!p["accuracy"].is_object()) in.fail("provenance.accuracy", "must be an object");
+      for (const auto& [name, value] : p["accuracy"].items()) {
+        m.accuracy.emplace_back(name, in.number(value, "provenance.accuracy." + name));
+      }
+    }
   }
   validate(m, in);
   return m;

@@ -222,6 +222,7 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
   tr.nonzero = count_nonzero_weights(w);
   tr.tuples = objective.num_triplets();
   tr.converged = ceres_summary.termination_type == ceres::CONVERGENCE;
+  tr.seed = static_cast<int>(options.seed);
   tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (summary != nullptr) {
     static_cast<MetricTraining&>(*summary) = tr;

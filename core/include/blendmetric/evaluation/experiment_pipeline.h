@@ -33,6 +33,8 @@ struct ExperimentOptions {
   // "emo_*"); empty means the rig's own target weights.
   std::vector<std::string> parametric_columns;
   std::string observers;  // provenance text; default says "simulated observers"
+  std::string face;       // provenance: the face (default: the rig's name)
+  std::string protocol;   // provenance: how the judgments were collected
   SimulationOptions simulation;
   AggregationOptions aggregation;
   EvaluationOptions evaluation;

@@ -53,6 +53,13 @@ struct EvaluationResult {
 // perceptual + parametric metric.
 Eigen::MatrixXd normalized_features(const Eigen::MatrixXd& raw);
 
+// Mean k-fold cross-validated accuracy of the perceptual metric over all `labels`
+// (folds seeded by `seed`), each fold learned with `learning`; `euclidean` (optional)
+// receives the accuracy of matrix `baseline` on the same test folds.
+double cross_validated_accuracy(const Eigen::MatrixXd& normalized_features, const std::vector<LabeledTriplet>& labels,
+                                int folds, unsigned long seed, const MetricLearningOptions& learning,
+                                const Eigen::MatrixXd* baseline = nullptr, double* baseline_accuracy = nullptr);
+
 // Runs the protocol; `progress(done, total)` is called after each unit of work.
 EvaluationResult evaluate_metrics(const StudyData& data, const EvaluationOptions& options,
                                   const std::function<void(int, int)>& progress = {});

@@ -19,9 +19,27 @@ Eigen::VectorXd metric_input(const LearnedMetric& metric, const Eigen::VectorXd&
                              const Eigen::VectorXd& weights, const Rig& rig, const std::string& source);
 void check_metric_matches(const LearnedMetric& metric, const Rig& rig, const std::string& source);
 
+// The shipped default metric (assets/metrics/ict-panel-v1.json): learned from the
+// AI-observer panel's 1,800 judgments on the ICT-FaceKit neutral, provenance inside.
+LearnedMetric default_metric();
+// How a metric is named to users: "learned from <observers>", shortened for the
+// AI-observer panel to "learned from an AI-observer panel".
+std::string metric_provenance(const LearnedMetric& metric);
+
+// Applies a metric learned on one face to `rig`. The feature weights carry over; the
+// min-max ranges do not, since the statistics of curvature and displacement depend on
+// the mesh: unless the metric's fingerprint is the rig's own, the ranges are refit on a
+// calibration set of the rig — its neutral and each target at weights 0.5 and 1 — so a
+// range spans the rig's own neutral-to-full-expression variation, as the stored ranges
+// did on the training face. Parametric columns keep their stored ranges. `refit`
+// receives whether the ranges were refit.
+LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const FeatureOptions& options,
+                           bool* refit = nullptr);
+
 // Distance matrix over rows of `weights` by name: "euclidean", "parametric",
-// "dominant", "uniform" (min-max normalised features over these rows, W = I), or a
-// path to metric.json. Indexed [reference][other]. `label` receives a human name.
+// "dominant", "uniform" (min-max normalised features over these rows, W = I), a path
+// to metric.json, or "default" (the shipped metric); learned metrics go through
+// adapt_metric. Indexed [reference][other]. `label` receives a human name.
 Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, const std::string& metric,
                                 const FeatureOptions& options, std::string* label = nullptr);
 

@@ -36,6 +36,7 @@ struct MetricTraining {
   int nonzero = 0;  // weights counted non-zero (see count_nonzero_weights)
   int tuples = 0;   // training triplets
   bool converged = false;
+  int seed = 1;     // seed of the random initial weights
 };
 
 struct LearnedMetric {
@@ -47,6 +48,11 @@ struct LearnedMetric {
   std::string observers;        // who labelled the triplets, free text ("simulated observers")
   std::string rig_fingerprint;  // rig_fingerprint() of the rig the features came from
   std::string software;         // "blendmetric <version>" that learned it
+  std::string face;             // the face the features came from ("ICT-FaceKit neutral")
+  std::string protocol;         // how the judgments were collected
+  std::string created;          // ISO date
+  // Recorded accuracies, e.g. {"perceptual_cv", 0.83}, {"euclidean_cv", 0.80}.
+  std::vector<std::pair<std::string, double>> accuracy;
   MetricTraining training;
 
   int num_features() const { return static_cast<int>(weights.size()); }
