@@ -161,7 +161,7 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(file_name, 0, std::string("invalid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(file_name, 0, "metric.json must be a JSON object");

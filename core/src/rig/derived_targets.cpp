@@ -10,11 +10,11 @@
 namespace blendmetric {
 using nlohmann::json;
 
-DerivedTargetPreset parse_derived_preset(const std::string& text, const std::string& source) {
+static DerivedTargetPreset parse_preset_unchecked(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(source, 0, std::string("invalid JSON: ") + e.what());
   }
   if (!j.is_object() || j.value("format", "") != "blendmetric-derived-targets") {
@@ -47,6 +47,14 @@ DerivedTargetPreset parse_derived_preset(const std::string& text, const std::str
     p.mix.push_back(std::move(mix));
   }
   return p;
+}
+
+DerivedTargetPreset parse_derived_preset(const std::string& text, const std::string& source) {
+  try {
+    return parse_preset_unchecked(text, source);
+  } catch (const json::exception& e) {
+    throw InputError(source, 0, std::string("invalid field: ") + e.what());
+  }
 }
 
 DerivedTargetPreset load_derived_preset(const std::string& name_or_path) {

@@ -35,7 +35,7 @@ json parse_json_file(const fs::path& p) {
   const std::string text = read_text(p);
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(p.string(), 0, std::string("invalid JSON: ") + e.what());
   }
 }
@@ -119,7 +119,7 @@ std::string get_string(const json& j, const char* key, const std::string& file) 
   return j[key].get<std::string>();
 }
 
-Rig load_rig_json(const fs::path& file) {
+Rig load_rig_json_unchecked(const fs::path& file) {
   const json j = parse_json_file(file);
   const std::string f = file.string();
   if (!j.is_object()) throw InputError(f, 0, "rig.json must be a JSON object");
@@ -187,6 +187,15 @@ json as_ranges(const std::vector<int>& sorted) {
   return out;
 }
 
+// Any JSON type mismatch the field checks above did not anticipate is still bad input.
+Rig load_rig_json(const fs::path& file) {
+  try {
+    return load_rig_json_unchecked(file);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), 0, std::string("invalid field: ") + e.what());
+  }
+}
+
 fs::path ict_model_dir(const fs::path& folder) {
   if (fs::exists(folder / "generic_neutral_mesh.obj")) return folder;
   return folder / "FaceXModel";
@@ -199,7 +208,7 @@ std::vector<int> parse_vertex_set(const std::string& json_text, int num_vertices
   json j;
   try {
     j = json::parse(json_text);
-  } catch (const json::parse_error&) {
+  } catch (const json::exception&) {
     throw InputError(field + ": invalid JSON");
   }
   return vertex_set_from_json(j, num_vertices, field);
