@@ -11,6 +11,7 @@
 
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 
 namespace blendmetric {
 namespace {
@@ -128,12 +129,7 @@ Mesh read_mesh(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".obj") {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path.string(), 0, "cannot open file");
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    if (in.bad()) throw InputError(path.string(), 0, "read error");
-    return parse_obj(buffer.str(), path.string());
+    return parse_obj(read_file(path), path.string());
   }
   if (!std::filesystem::exists(path)) throw InputError(path.string(), 0, "cannot open file");
   OpenMesh::PolyMesh_ArrayKernelT<> om;

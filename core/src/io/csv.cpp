@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 
 namespace blendmetric {
 namespace {
@@ -147,11 +148,7 @@ CsvTable parse_csv(const std::string& text, const std::string& file_name) {
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_csv(buffer.str(), path.string());
+  return parse_csv(read_file(path), path.string());
 }
 
 }  // namespace blendmetric

@@ -9,6 +9,7 @@
 
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 
 namespace blendmetric {
 namespace {
@@ -228,11 +229,7 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
 }
 
 LearnedMetric load_metric(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path.string(), 0, "cannot open file");
-  std::ostringstream s;
-  s << file.rdbuf();
-  return parse_metric(s.str(), path.string());
+  return parse_metric(read_file(path), path.string());
 }
 
 }  // namespace blendmetric

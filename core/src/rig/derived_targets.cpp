@@ -6,6 +6,7 @@
 
 #include "blendmetric/io/embedded_assets.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 
 namespace blendmetric {
 using nlohmann::json;
@@ -61,13 +62,10 @@ DerivedTargetPreset load_derived_preset(const std::string& name_or_path) {
   if (const std::string* text = find_embedded_asset("presets/" + name_or_path + ".json")) {
     return parse_derived_preset(*text, name_or_path);
   }
-  std::ifstream in(name_or_path, std::ios::binary);
-  if (!in) {
+  if (!std::filesystem::is_regular_file(name_or_path)) {
     throw InputError(name_or_path, 0, "no such preset file (shipped presets: facs-emotions)");
   }
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_derived_preset(s.str(), name_or_path);
+  return parse_derived_preset(read_file(name_or_path), name_or_path);
 }
 
 Rig derive_targets(const Rig& base, const DerivedTargetPreset& preset) {

@@ -12,6 +12,7 @@
 
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 #include "blendmetric/rig/derived_targets.h"
 #include "blendmetric/rig/sample_face.h"
 
@@ -23,16 +24,8 @@ namespace {
 
 constexpr int kIctFaceLast = 9408;  // ICT-FaceKit face area: vertices 0-9408
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string(), 0, "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 json parse_json_file(const fs::path& p) {
-  const std::string text = read_text(p);
+  const std::string text = read_file(p);
   try {
     return json::parse(text);
   } catch (const json::exception& e) {
