@@ -32,6 +32,10 @@ struct CurvatureOptions {
   // 2.0 h, 2.4% at 2.3 h (0.8-1.6% on the finer test meshes). Larger balls reduce it
   // only slowly while smoothing features (bias ~(r k)^2) and costing more (walk ~r^2).
   double radius_factor = 2.3;
+  // When set, only these vertices are computed; the others get zero curvature and
+  // frames (feature extraction needs the tensor at landmarks only). Must outlive the
+  // call.
+  const std::vector<int>* vertices = nullptr;
 };
 
 struct CurvatureField {
