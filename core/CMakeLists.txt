@@ -22,3 +22,7 @@ target_link_libraries(blendmetric_core
   PUBLIC Eigen3::Eigen
   PRIVATE OpenMeshCore Ceres::ceres nlohmann_json::nlohmann_json)
 target_compile_definitions(blendmetric_core PUBLIC BLENDMETRIC_VERSION="${PROJECT_VERSION}")
+
+# OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized inside libstdc++
+# when sanitizers are on (a false positive in the package's headers, not our code).
+set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
