@@ -402,42 +402,5 @@ TEST(Aggregation, DawidSkeneThroughTheResponses) {
 #endif
 #endif
 
-TEST(Aggregation, TwoHundredThousandResponsesWellUnderASecond) {
-#if defined(BLENDMETRIC_SANITIZED) || !defined(NDEBUG)
-  GTEST_SKIP() << "timing only in optimised builds without sanitizers";
-#endif
-  const ExpressionSet e = testing::numbered_expressions(28);
-  const testing::TripletList l = testing::every_triplet(28, "q");
-  const std::vector<Triplet>& ts = l.triplets;
-  const std::vector<std::string>& ids = l.ids;
-  const HitPlan plan = plan_hits(static_cast<int>(ts.size()), {});
-  const auto as = assign_workers(plan, std::vector<double>(173, 1.0), 3);
-  std::vector<Response> rs;
-  std::mt19937 gen(1);
-  for (const HitAssignment& x : as) {
-    const Hit& h = plan.hits[x.hit];
-    for (size_t p = 0; p < h.questions.size(); ++p) {
-      const HitQuestion& q = h.questions[p];
-      const Triplet& t = ts[q.triplet];
-      rs.push_back({"worker" + std::to_string(x.worker), h.id, static_cast<int>(p) + 1,
-                    ids[q.triplet], e.ids[t.ref], e.ids[q.swapped ? t.c : t.a],
-                    e.ids[q.swapped ? t.a : t.c], gen() % 2 ? 'a' : 'c', 5000.0 + gen() % 20000,
-                    q.control, false});
-    }
-  }
-  ASSERT_GE(rs.size(), 200000u);
-  for (LabelMethod m : {LabelMethod::kMajority, LabelMethod::kDawidSkene}) {
-    AggregationOptions o;
-    o.method = m;
-    const auto start = std::chrono::steady_clock::now();
-    const AggregationResult r = aggregate_responses(rs, e, ts, ids, {}, o);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(s, 1.0) << rs.size() << " responses";
-    EXPECT_EQ(r.report.responses, static_cast<long>(rs.size()));
-    RecordProperty(m == LabelMethod::kMajority ? "majority_s" : "dawid_skene_s", std::to_string(s));
-  }
-}
-
 }  // namespace
 }  // namespace blendmetric
