@@ -1,6 +1,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 
 #include "blendmetric/geometry/saliency.h"
 #include "blendmetric/geometry/topology.h"
@@ -32,18 +33,36 @@ void run(benchmark::State& state, const Mesh& m, const SaliencyOptions& options)
 }
 
 // Default options: epsilon = 0.3% of the bounding-box diagonal, so the neighbours per
-// vertex grow with mesh density (~1.6% of a sphere's vertices lie within 24 epsilon).
+// vertex grow with mesh density (~1.6% of a sphere's vertices lie within 24 epsilon); the
+// sigmas whose balls hold over max_exact_neighbours (256) vertices on average are averaged
+// by cells, so the time per vertex stays roughly constant. Levels 4-7: 2,562 / 10,242 /
+// 40,962 / 163,842 vertices.
 void BM_SaliencyIcosphere(benchmark::State& state) {
   run(state, testing::icosphere(1.0, static_cast<int>(state.range(0))), SaliencyOptions{});
 }
-BENCHMARK(BM_SaliencyIcosphere)->Arg(4)->Arg(5)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SaliencyIcosphere)->Arg(4)->Arg(5)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
 
-// A face-like open sheet: n x n bump plane (2,500 / 10,000 / 99,856 vertices).
+// A face-like open sheet: n x n bump plane (2,500 / 10,000 / 40,000 / 99,856 vertices).
+void plane_sizes(benchmark::internal::Benchmark* b) {
+  for (const int n : {50, 100, 200, 316}) b->Arg(n);
+  b->Unit(benchmark::kMillisecond);
+}
+
 void BM_SaliencyBumpPlane(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   run(state, testing::bump_plane(1.0, n, 0.3, 0.25), SaliencyOptions{});
 }
-BENCHMARK(BM_SaliencyBumpPlane)->Arg(50)->Arg(100)->Arg(316)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SaliencyBumpPlane)->Apply(plane_sizes);
+
+// The exact path everywhere (max_exact_neighbours = infinity), for comparison: the pairs
+// per vertex grow with N, so the time grows ~N^2 (99,856 vertices take seconds).
+void BM_SaliencyBumpPlaneExact(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  SaliencyOptions options;
+  options.max_exact_neighbours = std::numeric_limits<double>::infinity();
+  run(state, testing::bump_plane(1.0, n, 0.3, 0.25), options);
+}
+BENCHMARK(BM_SaliencyBumpPlaneExact)->Apply(plane_sizes);
 
 // Fixed neighbours per vertex: epsilon shrinks with the edge length (halves per level), so
 // this measures the scaling in N at constant neighbourhood size (~40 vertices per ball).

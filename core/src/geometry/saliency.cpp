@@ -1,10 +1,13 @@
 #include "blendmetric/geometry/saliency.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace blendmetric {
 namespace {
@@ -44,27 +47,29 @@ void distinct_multipliers(const std::vector<double>& scales, std::vector<double>
   }
 }
 
-// exp(x) for x in [-2, 0] (the Gaussian inside its 2-sigma ball), relative error < 3e-15,
-// branch-free so that loops over it vectorise (std::exp is an opaque call):
-// exp(x) = (e^(-1/8) exp(y))^8 with y = x / 8 + 1 / 8 in [-1/8, 1/8], exp(y) by its Taylor
-// polynomial of degree 9 (truncation < 3e-16, amplified 8 times by the squarings).
-inline double exp_gaussian(double x) {
+// scale x exp(x) for x <= 0 near [-2, 0], branch-free so that loops over it vectorise
+// (std::exp is an opaque call): (scale^(1/8) e^(-1/8) exp(y))^8 with y = x / 8 + 1 / 8,
+// exp(y) by its Taylor polynomial of degree kDegree (root8_scale = scale^(1/8)).
+template <int kDegree>
+inline double scaled_exp(double x, double root8_scale) {
   const double y = x * 0.125 + 0.125;
-  double p = 1.0 / 362880;
-  p = p * y + 1.0 / 40320;
-  p = p * y + 1.0 / 5040;
-  p = p * y + 1.0 / 720;
-  p = p * y + 1.0 / 120;
-  p = p * y + 1.0 / 24;
-  p = p * y + 1.0 / 6;
-  p = p * y + 0.5;
-  p = p * y + 1.0;
-  p = p * y + 1.0;
-  p *= 0.88249690258459540286;  // e^(-1/8)
+  double factorial[kDegree + 1] = {1.0};  // exact integers: 1 / d! as the literal would be
+  for (int d = 1; d <= kDegree; ++d) factorial[d] = factorial[d - 1] * d;
+  double p = 1.0 / factorial[kDegree];
+  for (int d = kDegree - 1; d >= 0; --d) p = p * y + 1.0 / factorial[d];
+  p *= root8_scale * 0.88249690258459540286;  // e^(-1/8)
   p *= p;
   p *= p;
   return p * p;
 }
+
+// exp(x) for x in [-2, 0] (the Gaussian inside its 2-sigma ball), relative error < 3e-15:
+// y in [-1/8, 1/8], degree 9 (truncation < 3e-16, amplified 8 times by the squarings).
+inline double exp_gaussian(double x) { return scaled_exp<9>(x, 1.0); }
+
+// exp(x) / 2 for x in [-3, 0], relative error < 2e-7 (ample for the cell approximation):
+// degree 6.
+inline double half_exp(double x) { return scaled_exp<6>(x, 0.91700404320467123174); }  // 2^(-1/8)
 
 // Sorts the vertices into cubic cells of side >= h: cell_order lists them cell by cell,
 // cell_start[c] .. cell_start[c + 1] the non-empty cell c (a counting sort).
@@ -104,12 +109,11 @@ void bin_vertices(const Positions& V, double h, SaliencyWorkspace& ws) {
   for (int i = 0; i < n; ++i) ws.cell_order[ws.cell_count[ws.vertex_cell[i]]++] = i;
 }
 
-// Adds the terms of the vertex of rank r (all indices below are ranks) to num/den: its
-// own (weight 1 at every sigma) and, for each candidate j > r closer than 2 x the largest
-// sigma, w = exp(-|x_j - x_r|^2 / (2 sigma^2)) at every sigma whose ball holds j, to both
-// r and j.
-void accumulate_vertex(int r, int num_cand, double r2_max, SaliencyWorkspace& ws) {
-  const int K = static_cast<int>(ws.r2.size());
+// Adds the terms of the vertex of rank r (all indices below are ranks) to num/den over the
+// first K distinct sigmas: its own (weight 1 at every sigma) and, for each candidate j > r
+// closer than 2 x sigma_(K-1), w = exp(-|x_j - x_r|^2 / (2 sigma^2)) at every sigma whose
+// ball holds j, to both r and j.
+void accumulate_vertex(int r, int K, int num_cand, double r2_max, SaliencyWorkspace& ws) {
   const double cr = ws.value[r], mr = ws.mask[r];
   double* num_r = ws.num.col(r).data();
   double* den_r = ws.den.col(r).data();
@@ -172,62 +176,40 @@ void accumulate_vertex(int r, int num_cand, double r2_max, SaliencyWorkspace& ws
   }
 }
 
-}  // namespace
-
-double saliency_epsilon(const Positions& V) {
-  if (V.rows() == 0) return 0.0;
-  return 0.003 * (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+// The centre of the bounding box of a block of points (rows), and the largest distance of
+// a point from it.
+template <class Block>
+double bounding_ball(const Block& points, Eigen::RowVector3d& centre) {
+  centre = 0.5 * (points.colwise().minCoeff() + points.colwise().maxCoeff());
+  return std::sqrt((points.rowwise() - centre).rowwise().squaredNorm().maxCoeff());
 }
 
-void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvature,
-                          const SaliencyOptions& options, Eigen::MatrixXd& maps,
-                          SaliencyWorkspace* workspace) {
-  SaliencyWorkspace local;
-  SaliencyWorkspace& ws = workspace ? *workspace : local;
+// Sorts the vertices by cell (of side >= cell_size, see bin_vertices), fills P, value and
+// mask by rank and builds the grid over P with that cell size.
+void bin_by_rank(const Positions& V, const Eigen::VectorXd& C, double cell_size,
+                 SaliencyWorkspace& ws) {
   const Eigen::Index n = V.rows();
-  if (mean_curvature.size() != n) {
-    throw std::invalid_argument("mesh saliency: " + std::to_string(mean_curvature.size()) +
-                                " curvature values for " + std::to_string(n) + " vertices");
-  }
-  if (!V.allFinite()) throw std::invalid_argument("mesh saliency: non-finite vertex position");
-  distinct_multipliers(options.scales, ws.sigmas, ws.centre_index, ws.surround_index);
-  const int num_scales = static_cast<int>(options.scales.size());
-  maps.setZero(n, num_scales);
-  const double epsilon = options.epsilon > 0 ? options.epsilon : saliency_epsilon(V);
-  if (n == 0 || num_scales == 0 || !(epsilon > 0) || !std::isfinite(epsilon)) return;
-
-  const int K = static_cast<int>(ws.sigmas.size());
-  ws.r2.resize(K);
-  ws.a.resize(K);
-  ws.shell_start.resize(K + 1);
-  for (int k = 0; k < K; ++k) {
-    const double sigma = ws.sigmas[k] * epsilon;
-    ws.r2[k] = 4 * sigma * sigma;  // the ball |x - v| < 2 sigma
-    ws.a[k] = 1 / (2 * sigma * sigma);
-  }
-  const double radius = 2 * ws.sigmas[K - 1] * epsilon, r2_max = ws.r2[K - 1];
-  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-  // Work in cell order ("rank" = position in cell_order), so that the vertices a query
-  // touches, and the accumulators it updates, lie close together in memory. The cell size
-  // only affects speed; its floor keeps the grids' cell indices in range.
-  const double cell_size = std::max(radius, 1e-9 * diagonal);
   bin_vertices(V, cell_size, ws);
   ws.P.resize(n, 3);
   ws.value.resize(n);
   ws.mask.resize(n);
-  double max_abs_c = 0;
   for (Eigen::Index r = 0; r < n; ++r) {
     const int v = ws.cell_order[r];
     ws.P.row(r) = V.row(v);
     // A non-finite curvature is missing: value 0 with weight 0.
-    const double c = mean_curvature[v];
-    const bool ok = std::isfinite(c);
-    ws.value[r] = ok ? c : 0.0;
+    const bool ok = std::isfinite(C[v]);
+    ws.value[r] = ok ? C[v] : 0.0;
     ws.mask[r] = ok ? 1.0 : 0.0;
-    if (ok) max_abs_c = std::max(max_abs_c, std::abs(c));
   }
   ws.grid.build(ws.P, cell_size);
+}
 
+// The exact sums num/den (by rank) of the first K distinct sigmas, over the pairs closer
+// than radius = 2 sigma_(K-1); the vertices binned by bin_by_rank (any cell size: a cell's
+// query covers radius + the cell's radius).
+void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
+  const int n = static_cast<int>(ws.P.rows());
+  const double r2_max = ws.r2[K - 1];
   // num(k, r) / den(k, r) accumulate sum w C and sum w over the ball of sigma k. Each pair
   // is weighted once, from its lower rank, and added to both ends (w is symmetric).
   ws.num.setZero(K, n);
@@ -246,10 +228,8 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
     // lies within radius + rho of the members' box centre c (triangle inequality). Ranks
     // below the cell's are skipped: those pairs were done from their lower end.
     const int begin = ws.cell_start[cell], end = ws.cell_start[cell + 1];
-    const auto members = ws.P.middleRows(begin, end - begin);
-    const Eigen::RowVector3d c =
-        0.5 * (members.colwise().minCoeff() + members.colwise().maxCoeff());
-    const double rho = std::sqrt((members.rowwise() - c).rowwise().squaredNorm().maxCoeff());
+    Eigen::RowVector3d c;
+    const double rho = bounding_ball(ws.P.middleRows(begin, end - begin), c);
     int num_cand = 0;
     // (The factor covers the rounding of the grid's distance test.)
     ws.grid.for_each_within(c, (radius + rho) * (1 + 1e-12), [&](int j, double) {
@@ -259,15 +239,352 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
       cand_z[num_cand] = ws.P(j, 2);
       num_cand += j >= begin;
     });
-    for (int r = begin; r < end; ++r) accumulate_vertex(r, num_cand, r2_max, ws);
+    for (int r = begin; r < end; ++r) accumulate_vertex(r, K, num_cand, r2_max, ws);
   }
-  // Back to vertex order.
+}
+
+// Estimates, for every distinct sigma k, the mean over the vertices of the number of
+// vertices (itself included) closer than 2 sigma_k: the count around one vertex of each of
+// up to kNeighbourSamples cells of the binning (evenly spread over its non-empty cells, so
+// all of them when there are fewer), weighted by the cell's vertex count. The vertex is
+// chosen by position (below), so the estimate does not depend on the order of the
+// vertices. The binning and grid are bin_by_rank's at cells >= radius, the largest 2 sigma.
+constexpr int kNeighbourSamples = 256;
+
+void estimate_mean_neighbours(double radius, SaliencyWorkspace& ws) {
+  const int K = static_cast<int>(ws.r2.size());
+  const int num_cells = static_cast<int>(ws.cell_start.size()) - 1;
+  const int samples = std::min(num_cells, kNeighbourSamples);
+  ws.mean_neighbours.assign(K, 0.0);
+  ws.neighbour_count.resize(K);
+  double total = 0;
+  for (int s = 0; s < samples; ++s) {
+    const int cell = static_cast<int>(static_cast<std::int64_t>(s) * num_cells / samples);
+    const int begin = ws.cell_start[cell], end = ws.cell_start[cell + 1];
+    // The vertex closest to the centre of the cell's box, the lexicographically smallest
+    // position among equals.
+    Eigen::RowVector3d centre;
+    bounding_ball(ws.P.middleRows(begin, end - begin), centre);
+    int rep = begin;
+    double best = (ws.P.row(begin) - centre).squaredNorm();
+    for (int r = begin + 1; r < end; ++r) {
+      const double d2 = (ws.P.row(r) - centre).squaredNorm();
+      const auto p = ws.P.row(r), q = ws.P.row(rep);
+      if (d2 < best || (d2 == best && std::lexicographical_compare(p.data(), p.data() + 3, q.data(),
+                                                                   q.data() + 3))) {
+        best = d2;
+        rep = r;
+      }
+    }
+    std::fill(ws.neighbour_count.begin(), ws.neighbour_count.end(), 0.0);
+    ws.grid.for_each_within(ws.P.row(rep), radius, [&](int, double d2) {
+      for (int k = 0; k < K; ++k) ws.neighbour_count[k] += d2 < ws.r2[k];
+    });
+    const double weight = end - begin;
+    total += weight;
+    for (int k = 0; k < K; ++k) ws.mean_neighbours[k] += weight * ws.neighbour_count[k];
+  }
+  for (double& m : ws.mean_neighbours) m /= total;
+}
+
+// LSD radix sort of (key, index) pairs on the low `bits` bits of the keys (stable).
+void radix_sort(int bits, SaliencyWorkspace& ws) {
+  constexpr int kDigit = 11;
+  const size_t n = ws.sort_key.size();
+  ws.sort_key_tmp.resize(n);
+  ws.sort_index_tmp.resize(n);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    ws.cell_count.assign((1 << kDigit) + 1, 0);
+    for (const std::uint64_t k : ws.sort_key)
+      ++ws.cell_count[((k >> shift) & ((1 << kDigit) - 1)) + 1];
+    for (int d = 0; d < (1 << kDigit); ++d) ws.cell_count[d + 1] += ws.cell_count[d];
+    for (size_t i = 0; i < n; ++i) {
+      const int slot = ws.cell_count[(ws.sort_key[i] >> shift) & ((1 << kDigit) - 1)]++;
+      ws.sort_key_tmp[slot] = ws.sort_key[i];
+      ws.sort_index_tmp[slot] = ws.sort_index[i];
+    }
+    std::swap(ws.sort_key, ws.sort_key_tmp);
+    std::swap(ws.sort_index, ws.sort_index_tmp);
+  }
+}
+
+// The cell approximation (see the header).
+constexpr double kCellsPerSigma = 2.5;  // aggregation cell side h = sigma / kCellsPerSigma
+constexpr double kRampPerCell = 1;      // width of the soft ball boundary, in cells
+
+// Sorts the vertices by cell of side h, cells grouped by tile (2 x 2 x 2 cells): ws.sort_index
+// in that order, ws.sort_key the keys, whose low 3 bits are the cell within its tile.
+// Returns h, doubled in the unlikely case that the box is over 2^21 cells wide.
+double sort_by_cell(const Positions& V, double h, SaliencyWorkspace& ws) {
+  const int n = static_cast<int>(V.rows());
+  const Eigen::RowVector3d lo = V.colwise().minCoeff();
+  const Eigen::RowVector3d extent = V.colwise().maxCoeff() - lo;
+  constexpr double kMaxCells = 1 << 21;  // per axis: the key's 3 x 20 tile bits + 3
+  while (!((extent.array() / h).floor() < kMaxCells).all()) h *= 2;
+  int bits[3];  // of the tile coordinates
+  for (int c = 0; c < 3; ++c) {
+    bits[c] = static_cast<int>(
+        std::bit_width(static_cast<std::uint64_t>(std::floor(extent[c] / h)) >> 1));
+  }
+  ws.sort_key.resize(n);
+  ws.sort_index.resize(n);
+  for (int i = 0; i < n; ++i) {
+    std::uint64_t tile = 0, sub = 0;
+    for (int c = 2; c >= 0; --c) {
+      const auto idx = std::min(static_cast<std::uint64_t>((V(i, c) - lo[c]) / h),
+                                (std::uint64_t{2} << bits[c]) - 1);
+      tile = (tile << bits[c]) | (idx >> 1);
+      sub = (sub << 1) | (idx & 1);
+    }
+    ws.sort_key[i] = (tile << 3) | sub;
+    ws.sort_index[i] = i;
+  }
+  radix_sort(bits[0] + bits[1] + bits[2] + 3, ws);
+  return h;
+}
+
+// The terms of m candidate sources (positions p, counts n, sums c, first moments f scaled
+// by -2) at the evaluation point e, with d = p - e, W the weight and grad_d W = -2 hw d
+// (see approximate_gaussian): out[0] = n W, out[1] = c W - 2 hw f . d, out[2 + i] =
+// n hw d_i, out[5 + i] = c hw d_i, each an array of m. Branch-free, with unaliased arrays,
+// so that it vectorises: 2 chi = 2 clamp(t, 0, 1) as |t| - |t - 1| + 1, twice its
+// derivative (2 inside the ramp, else 0) from the signs; beyond the ramp chi = 0.
+void cell_terms(int m, double ex, double ey, double ez, double outer2, double inv_width, double a,
+                const double* __restrict px, const double* __restrict py,
+                const double* __restrict pz, const double* __restrict n, const double* __restrict c,
+                const double* __restrict fx, const double* __restrict fy,
+                const double* __restrict fz, double* __restrict out0, double* __restrict out1,
+                double* __restrict out2, double* __restrict out3, double* __restrict out4,
+                double* __restrict out5, double* __restrict out6, double* __restrict out7) {
+  for (int q = 0; q < m; ++q) {
+    const double dx = px[q] - ex, dy = py[q] - ey, dz = pz[q] - ez;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double t = (outer2 - d2) * inv_width;
+    const double chi2 = std::abs(t) - std::abs(t - 1) + 1;
+    const double ramped2 = std::copysign(1.0, t) - std::copysign(1.0, t - 1);
+    // -a d2 >= -3 within the ramp for the default cells; beyond, chi = 0 anyway: clamped
+    // (as (x - 3 + |x + 3|) / 2) only to keep it finite.
+    const double x = -a * d2;
+    const double hg = half_exp(0.5 * (x - 3 + std::abs(x + 3)));  // exp(-a d2) / 2
+    const double w = hg * chi2, hw = hg * (inv_width * ramped2 + a * chi2);
+    const double nhw = n[q] * hw, chw = c[q] * hw;
+    out0[q] = n[q] * w;
+    out1[q] = c[q] * w + hw * (fx[q] * dx + fy[q] * dy + fz[q] * dz);
+    out2[q] = nhw * dx;
+    out3[q] = nhw * dy;
+    out4[q] = nhw * dz;
+    out5[q] = chw * dx;
+    out6[q] = chw * dy;
+    out7[q] = chw * dz;
+  }
+}
+
+// G(C, sigma) by cells at every vertex, into ws.gaussian.row(k); C_lo / C_hi: the range of
+// the finite curvatures.
+void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, int k, double sigma,
+                          double C_lo, double C_hi, SaliencyWorkspace& ws) {
+  const int n = static_cast<int>(V.rows());
+  const double h = sort_by_cell(V, sigma / kCellsPerSigma, ws);
+
+  // Aggregate each cell: its evaluation point e (the centroid of all its vertices) and,
+  // over its finite curvatures, the count, sum of C, centroid m and first moment
+  // sum C (x - m) (the source).
+  ws.box_start.clear();
+  ws.tile_start.clear();
+  for (int i = 0; i < n; ++i) {
+    if (i > 0 && ws.sort_key[i] == ws.sort_key[i - 1]) continue;
+    if (i == 0 || (ws.sort_key[i] >> 3) != (ws.sort_key[i - 1] >> 3)) {
+      ws.tile_start.push_back(static_cast<int>(ws.box_start.size()));
+    }
+    ws.box_start.push_back(i);
+  }
+  const int num_cells = static_cast<int>(ws.box_start.size());
+  const int num_tiles = static_cast<int>(ws.tile_start.size());
+  ws.box_start.push_back(n);
+  ws.tile_start.push_back(num_cells);
+  ws.cell_point.resize(n, 3);  // rows [0, num_cells) used; n keeps the size across sigmas
+  ws.source.resize(num_cells, 3);
+  for (auto* b : {&ws.source_n, &ws.source_c, &ws.source_fx, &ws.source_fy, &ws.source_fz})
+    b->resize(num_cells);
+  int num_sources = 0;
+  for (int cell = 0; cell < num_cells; ++cell) {
+    const int begin = ws.box_start[cell], end = ws.box_start[cell + 1];
+    Eigen::RowVector3d e = Eigen::RowVector3d::Zero(), m = Eigen::RowVector3d::Zero();
+    double count = 0, sum = 0;
+    for (int t = begin; t < end; ++t) {
+      const int v = ws.sort_index[t];
+      e += V.row(v);
+      if (!std::isfinite(C[v])) continue;
+      m += V.row(v);
+      count += 1;
+      sum += C[v];
+    }
+    ws.cell_point.row(cell) = e / (end - begin);
+    if (count == 0) continue;
+    m /= count;
+    double f[3] = {0, 0, 0};
+    for (int t = begin; t < end; ++t) {
+      const int v = ws.sort_index[t];
+      if (!std::isfinite(C[v])) continue;
+      for (int c = 0; c < 3; ++c) f[c] += C[v] * (V(v, c) - m[c]);
+    }
+    ws.source.row(num_sources) = m;
+    ws.source_n[num_sources] = count;
+    ws.source_c[num_sources] = sum;
+    ws.source_fx[num_sources] = -2 * f[0];  // as cell_terms takes them
+    ws.source_fy[num_sources] = -2 * f[1];
+    ws.source_fz[num_sources] = -2 * f[2];
+    ++num_sources;
+  }
+  ws.source.conservativeResize(num_sources, 3);
+
+  // Evaluate G and its gradient at each cell's point from the sources within the soft
+  // ball, and extrapolate linearly to the cell's vertices. With d = m - e: weight
+  // W = exp(-a |d|^2) chi, chi = 1 for |d| <= 2 sigma - ramp / 2, 0 for |d| >= 2 sigma +
+  // ramp / 2, linear in |d|^2 between. A source adds n W to the denominator and
+  // c W + f . grad_d W to the numerator (the first-order Taylor expansion of its vertices'
+  // weights about its centroid); their gradients in e are -n grad_d W and -c grad_d W.
+  const double a = 1 / (2 * sigma * sigma), ramp = kRampPerCell * h;
+  const double inner = 2 * sigma - ramp / 2, outer = 2 * sigma + ramp / 2;
+  const double outer2 = outer * outer, inv_width = 1 / (outer2 - inner * inner);
+  // Grid cells of a quarter of the query radius: the cells a query scans exceed its
+  // ball less than with larger ones (the grid's rows are contiguous, so more cells cost
+  // little).
+  ws.source_grid.build(ws.source, outer / 4);
+  // One query per tile gathers the candidates of all its cells (as in exact_sums).
+  for (auto* b : {&ws.cand_x, &ws.cand_y, &ws.cand_z, &ws.cand_n, &ws.cand_c, &ws.cand_fx,
+                  &ws.cand_fy, &ws.cand_fz}) {
+    b->resize(num_sources);
+  }
+  ws.terms.resize(n, 8);  // rows [0, candidates) used
+  double *px = ws.cand_x.data(), *py = ws.cand_y.data(), *pz = ws.cand_z.data();
+  double *cn = ws.cand_n.data(), *cc = ws.cand_c.data(), *fx = ws.cand_fx.data(),
+         *fy = ws.cand_fy.data(), *fz = ws.cand_fz.data();
+  double* out[8];
+  for (int i = 0; i < 8; ++i) out[i] = ws.terms.col(i).data();
+  for (int tile = 0; tile < num_tiles; ++tile) {
+    const int first = ws.tile_start[tile], last = ws.tile_start[tile + 1];
+    Eigen::RowVector3d centre;
+    const double rho = bounding_ball(ws.cell_point.middleRows(first, last - first), centre);
+    int m = 0;
+    ws.source_grid.for_each_within(centre, (outer + rho) * (1 + 1e-12), [&](int j, double) {
+      px[m] = ws.source(j, 0);
+      py[m] = ws.source(j, 1);
+      pz[m] = ws.source(j, 2);
+      cn[m] = ws.source_n[j];
+      cc[m] = ws.source_c[j];
+      fx[m] = ws.source_fx[j];
+      fy[m] = ws.source_fy[j];
+      fz[m] = ws.source_fz[j];
+      ++m;
+    });
+    for (int cell = first; cell < last; ++cell) {
+      const double ex = ws.cell_point(cell, 0), ey = ws.cell_point(cell, 1),
+                   ez = ws.cell_point(cell, 2);
+      cell_terms(m, ex, ey, ez, outer2, inv_width, a, px, py, pz, cn, cc, fx, fy, fz, out[0],
+                 out[1], out[2], out[3], out[4], out[5], out[6], out[7]);
+      const Eigen::Matrix<double, 1, 8> sums = ws.terms.topRows(m).colwise().sum();
+      const double den = sums[0];
+      double g0 = 0, grad[3] = {0, 0, 0};
+      if (den > 0) {
+        // grad G = (grad num - G grad den) / den, grad num = 2 sum c hw d, grad den =
+        // 2 sum n hw d.
+        g0 = sums[1] / den;
+        for (int i = 0; i < 3; ++i) grad[i] = 2 * (sums[5 + i] - g0 * sums[2 + i]) / den;
+      }
+      for (int t = ws.box_start[cell]; t < ws.box_start[cell + 1]; ++t) {
+        const int v = ws.sort_index[t];
+        const double g =
+            g0 + grad[0] * (V(v, 0) - ex) + grad[1] * (V(v, 1) - ey) + grad[2] * (V(v, 2) - ez);
+        // A weighted mean lies within the range of the values averaged.
+        ws.gaussian(k, v) = den > 0 ? std::clamp(g, C_lo, C_hi) : 0.0;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double saliency_epsilon(const Positions& V) {
+  if (V.rows() == 0) return 0.0;
+  return 0.003 * (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+}
+
+void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvature,
+                          const SaliencyOptions& options, Eigen::MatrixXd& maps,
+                          SaliencyWorkspace* workspace) {
+  SaliencyWorkspace local;
+  SaliencyWorkspace& ws = workspace ? *workspace : local;
+  const Eigen::Index n = V.rows();
+  if (mean_curvature.size() != n) {
+    throw std::invalid_argument("mesh saliency: " + std::to_string(mean_curvature.size()) +
+                                " curvature values for " + std::to_string(n) + " vertices");
+  }
+  if (!V.allFinite()) throw std::invalid_argument("mesh saliency: non-finite vertex position");
+  if (std::isnan(options.max_exact_neighbours)) {
+    throw std::invalid_argument("mesh saliency: max_exact_neighbours is NaN");
+  }
+  distinct_multipliers(options.scales, ws.sigmas, ws.centre_index, ws.surround_index);
+  const int num_scales = static_cast<int>(options.scales.size());
+  maps.setZero(n, num_scales);
+  ws.num_exact = static_cast<int>(ws.sigmas.size());
+  ws.mean_neighbours.assign(ws.sigmas.size(), std::numeric_limits<double>::quiet_NaN());
+  const double epsilon = options.epsilon > 0 ? options.epsilon : saliency_epsilon(V);
+  if (n == 0 || num_scales == 0 || !(epsilon > 0) || !std::isfinite(epsilon)) return;
+
+  const int K = static_cast<int>(ws.sigmas.size());
+  ws.r2.resize(K);
+  ws.a.resize(K);
+  ws.shell_start.resize(K + 1);
+  for (int k = 0; k < K; ++k) {
+    const double sigma = ws.sigmas[k] * epsilon;
+    ws.r2[k] = 4 * sigma * sigma;  // the ball |x - v| < 2 sigma
+    ws.a[k] = 1 / (2 * sigma * sigma);
+  }
+  double radius = 2 * ws.sigmas[K - 1] * epsilon;
+  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  // Work in cell order ("rank" = position in cell_order), so that the vertices a query
+  // touches, and the accumulators it updates, lie close together in memory. The cell size
+  // only affects speed; its floor keeps the grids' cell indices in range.
+  bin_by_rank(V, mean_curvature, std::max(radius, 1e-9 * diagonal), ws);
+  double C_lo = std::numeric_limits<double>::infinity(), C_hi = -C_lo;
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (!std::isfinite(mean_curvature[v])) continue;
+    C_lo = std::min(C_lo, mean_curvature[v]);
+    C_hi = std::max(C_hi, mean_curvature[v]);
+  }
+  const double max_abs_c = C_lo <= C_hi ? std::max(-C_lo, C_hi) : 0.0;
+
+  // The switch: the sigmas whose balls hold at most max_exact_neighbours vertices on
+  // average (a ball never holds more than n) are exact; they are a prefix of `sigmas`.
+  if (static_cast<double>(n) > options.max_exact_neighbours) {
+    estimate_mean_neighbours(radius, ws);
+    while (ws.num_exact > 0 && ws.mean_neighbours[ws.num_exact - 1] > options.max_exact_neighbours)
+      --ws.num_exact;
+  }
+  const int num_exact = ws.num_exact;
+  if (num_exact > 0) {
+    if (num_exact < K) {
+      // Cells of half the radius: fewer candidates per query than the all-exact path's.
+      radius = 2 * ws.sigmas[num_exact - 1] * epsilon;
+      bin_by_rank(V, mean_curvature, std::max(radius / 2, 1e-9 * diagonal), ws);
+    }
+    exact_sums(num_exact, radius, ws);
+  }
   ws.gaussian.resize(K, n);
-  const double floor = kRoundOff * max_abs_c;
-  for (Eigen::Index r = 0; r < n; ++r) {
+  // Back to vertex order.
+  for (Eigen::Index r = 0; r < n && num_exact > 0; ++r) {
     const int v = ws.cell_order[r];
-    double* g = ws.gaussian.col(v).data();
-    for (int k = 0; k < K; ++k) g[k] = ws.den(k, r) > 0 ? ws.num(k, r) / ws.den(k, r) : 0.0;
+    for (int k = 0; k < num_exact; ++k) {
+      ws.gaussian(k, v) = ws.den(k, r) > 0 ? ws.num(k, r) / ws.den(k, r) : 0.0;
+    }
+  }
+  for (int k = num_exact; k < K; ++k) {
+    approximate_gaussian(V, mean_curvature, k, ws.sigmas[k] * epsilon, C_lo, C_hi, ws);
+  }
+  const double floor = kRoundOff * max_abs_c;
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const double* g = ws.gaussian.col(v).data();
     for (int s = 0; s < num_scales; ++s) {
       const double d = std::abs(g[ws.centre_index[s]] - g[ws.surround_index[s]]);
       maps(v, s) = d > floor ? d : 0.0;

@@ -110,6 +110,23 @@ double brute_force_suppress(const Triangles& F, Eigen::VectorXd& s) {
   return (1 - m) * (1 - m);
 }
 
+// Smooth field plus a narrow Gaussian spot (width 0.03) and a narrow ridge (0.02): features
+// of a few edge lengths on the dense meshes below, as curvature has.
+Eigen::VectorXd feature_field(const Positions& V) {
+  Eigen::VectorXd c = smooth_field(V);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double x = V(i, 0), y = V(i, 1);
+    c[i] += 2 * std::exp(-((x - 0.3) * (x - 0.3) + (y + 0.2) * (y + 0.2)) / (2 * 0.03 * 0.03)) +
+            std::exp(-(x + 0.4 * y - 0.2) * (x + 0.4 * y - 0.2) / (2 * 0.02 * 0.02));
+  }
+  return c;
+}
+
+double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::VectorXd x = a.array() - a.mean(), y = b.array() - b.mean();
+  return x.dot(y) / std::sqrt(x.squaredNorm() * y.squaredNorm());
+}
+
 // The rows of V in a random order (faces are not needed for the centre-surround maps):
 // the fast version's cells and its "lower index visits the pair" rule must not depend
 // on the order of the vertices.
@@ -440,6 +457,153 @@ TEST(Saliency, WorkspaceReuseDoesNotChangeResults) {
     EXPECT_EQ(with, without) << n;
     EXPECT_EQ(ws.centre_surround.rows(), m.num_vertices());
   }
+}
+
+// (6) Dense meshes: the sigmas whose balls hold over max_exact_neighbours (256) vertices on
+// average are averaged by cells (see the header); the others stay exact. Against the exact
+// path everywhere: each centre-surround map within 10% rms (relative to its own rms) and
+// correlated > 0.99, the saliency correlated > 0.99 with its maximum where the exact one
+// is (within 4 epsilon, and at >= 95% of the exact maximum). The 10%: the plane's exact
+// maps themselves move by 1-8% rms when its vertices are shifted by +-5% of an edge (2-15%
+// at +-20%); measured here 4-5% (plane) and 2-3% (sphere).
+TEST(Saliency, CellApproximationAgreesWithExactOnDenseMeshes) {
+  struct Case {
+    const char* name;
+    Mesh mesh;
+    Eigen::VectorXd C;
+  };
+  const Mesh plane = testing::bump_plane(1.0, 200, 0.3, 0.25);  // 40,000 vertices
+  const Mesh sphere = testing::icosphere(1.0, 6);               // 40,962
+  const Case cases[] = {{"bump plane", plane, bump_mean_curvature(plane.vertices, 0.3, 0.25)},
+                        {"icosphere", sphere, feature_field(sphere.vertices)}};
+  for (const Case& c : cases) {
+    const Mesh& m = c.mesh;
+    const MeshTopology topo = build_topology(m.triangles, m.num_vertices());
+    SaliencyOptions exact;
+    exact.max_exact_neighbours = std::numeric_limits<double>::infinity();
+    SaliencyWorkspace ws_fast, ws_exact;
+    Eigen::VectorXd fast, slow;
+    mesh_saliency(m.vertices, topo, c.C, SaliencyOptions{}, fast, &ws_fast);
+    mesh_saliency(m.vertices, topo, c.C, exact, slow, &ws_exact);
+    SCOPED_TRACE(c.name);
+    const int K = static_cast<int>(ws_fast.sigmas.size());
+    ASSERT_EQ(K, 8);
+    EXPECT_EQ(ws_exact.num_exact, K);
+    // The approximation is active for the larger sigmas only (plane: sigma 6..12 epsilon,
+    // sphere: 8..12), the switch where the estimated neighbours pass 256.
+    ASSERT_GT(ws_fast.num_exact, 0);
+    ASSERT_LT(ws_fast.num_exact, K);
+    EXPECT_LE(ws_fast.mean_neighbours[ws_fast.num_exact - 1], 256);
+    EXPECT_GT(ws_fast.mean_neighbours[ws_fast.num_exact], 256);
+    // The exact sigmas agree to round-off (summed in another order).
+    const double max_c = c.C.cwiseAbs().maxCoeff();
+    EXPECT_LE(
+        (ws_fast.gaussian.topRows(ws_fast.num_exact) - ws_exact.gaussian.topRows(ws_fast.num_exact))
+            .cwiseAbs()
+            .maxCoeff(),
+        1e-12 * max_c);
+    for (Eigen::Index i = 0; i < ws_fast.centre_surround.cols(); ++i) {
+      const Eigen::VectorXd a = ws_fast.centre_surround.col(i), b = ws_exact.centre_surround.col(i);
+      EXPECT_GT(pearson(a, b), 0.99) << "scale " << i;
+      EXPECT_LT((a - b).norm(), 0.1 * b.norm()) << "scale " << i;
+    }
+    EXPECT_GT(pearson(fast, slow), 0.99);
+    Eigen::Index top_fast, top_slow;
+    fast.maxCoeff(&top_fast);
+    const double top = slow.maxCoeff(&top_slow);
+    EXPECT_GE(slow[top_fast], 0.95 * top);
+    EXPECT_LE((m.vertices.row(top_fast) - m.vertices.row(top_slow)).norm(),
+              4 * saliency_epsilon(m.vertices));
+    EXPECT_TRUE(fast.allFinite());
+    EXPECT_GE(fast.minCoeff(), 0.0);
+  }
+
+  // The switch and the cells do not depend on the order of the vertices (up to round-off).
+  std::vector<int> order;
+  const Positions V = shuffled(plane.vertices, order);
+  const Eigen::VectorXd C = bump_mean_curvature(plane.vertices, 0.3, 0.25);
+  Eigen::VectorXd C_shuffled(C.size());
+  for (Eigen::Index i = 0; i < C.size(); ++i) C_shuffled[i] = C[order[i]];
+  SaliencyWorkspace ws, ws_shuffled;
+  Eigen::MatrixXd maps, maps_shuffled;
+  centre_surround_maps(plane.vertices, C, SaliencyOptions{}, maps, &ws);
+  centre_surround_maps(V, C_shuffled, SaliencyOptions{}, maps_shuffled, &ws_shuffled);
+  EXPECT_EQ(ws.mean_neighbours, ws_shuffled.mean_neighbours);
+  EXPECT_EQ(ws.num_exact, ws_shuffled.num_exact);
+  double worst = 0;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    worst = std::max(worst, (maps_shuffled.row(i) - maps.row(order[i])).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(worst, 1e-12 * maps.maxCoeff());
+}
+
+// On meshes whose balls are small the switch keeps every sigma exact: the results are
+// those of the exact path bit for bit.
+TEST(Saliency, SmallBallsStayExact) {
+  for (const Mesh& m : {testing::bump_plane(1.0, 50, 0.3, 0.25), testing::icosphere(1.0, 4)}) {
+    const MeshTopology topo = build_topology(m.triangles, m.num_vertices());
+    const Eigen::VectorXd C = feature_field(m.vertices);
+    SaliencyOptions exact;
+    exact.max_exact_neighbours = std::numeric_limits<double>::infinity();
+    SaliencyWorkspace ws, ws_exact;
+    Eigen::VectorXd s, s_exact;
+    mesh_saliency(m.vertices, topo, C, SaliencyOptions{}, s, &ws);
+    mesh_saliency(m.vertices, topo, C, exact, s_exact, &ws_exact);
+    EXPECT_EQ(ws.num_exact, static_cast<int>(ws.sigmas.size()));
+    // The estimate ran (N > 256) and found the largest ball well below 256 vertices.
+    EXPECT_LT(ws.mean_neighbours.back(), 100);
+    EXPECT_TRUE(std::is_sorted(ws.mean_neighbours.begin(), ws.mean_neighbours.end()));
+    EXPECT_EQ(ws.centre_surround, ws_exact.centre_surround);
+    EXPECT_EQ(s, s_exact);
+  }
+}
+
+// The cell path: a constant curvature still gives exactly zero maps (every sigma by cells);
+// with missing values the maps stay finite and follow the exact ones (sigmas from 6
+// epsilon by cells), and without any finite curvature the saliency is zero.
+TEST(Saliency, CellPathHandlesConstantAndMissingCurvature) {
+  SaliencyOptions cells;
+  cells.max_exact_neighbours = 0;
+  const Mesh sphere = testing::icosphere(2.5, 5);
+  const MeshTopology sphere_topo = build_topology(sphere.triangles, sphere.num_vertices());
+  SaliencyWorkspace ws;
+  Eigen::VectorXd s;
+  mesh_saliency(sphere.vertices, sphere_topo, Eigen::VectorXd::Constant(sphere.num_vertices(), 0.4),
+                cells, s, &ws);
+  EXPECT_EQ(ws.num_exact, 0);
+  EXPECT_LE((ws.gaussian.array() - 0.4).abs().maxCoeff(), 1e-13);
+  EXPECT_EQ(ws.centre_surround.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(s.cwiseAbs().maxCoeff(), 0.0);
+
+  // Missing values in and around the bump of a 10,000-vertex plane, with the sigmas from
+  // 6 epsilon (balls of ~70 vertices) on by cells.
+  const Mesh m = testing::bump_plane(1.0, 100, 0.3, 0.25);
+  const MeshTopology topo = build_topology(m.triangles, m.num_vertices());
+  Eigen::VectorXd C = bump_mean_curvature(m.vertices, 0.3, 0.25);
+  for (Eigen::Index i = 0; i < C.size(); i += 7) {
+    if (m.vertices.row(i).head<2>().norm() < 0.6) C[i] = std::numeric_limits<double>::quiet_NaN();
+  }
+  SaliencyOptions some_cells, exact;
+  some_cells.max_exact_neighbours = 64;
+  exact.max_exact_neighbours = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd approximate, slow;
+  centre_surround_maps(m.vertices, C, some_cells, approximate, &ws);
+  EXPECT_EQ(ws.num_exact, 4);  // {2, 3, 4, 5} epsilon
+  centre_surround_maps(m.vertices, C, exact, slow);
+  ASSERT_TRUE(approximate.allFinite());
+  for (Eigen::Index i = 0; i < slow.cols(); ++i) {
+    EXPECT_GT(pearson(approximate.col(i), slow.col(i)), 0.99) << "scale " << i;
+    EXPECT_LT((approximate.col(i) - slow.col(i)).norm(), 0.1 * slow.col(i).norm()) << "scale " << i;
+  }
+  mesh_saliency(m.vertices, topo, C, cells, s, &ws);
+  EXPECT_TRUE(s.allFinite());
+  C.setConstant(std::numeric_limits<double>::quiet_NaN());
+  mesh_saliency(m.vertices, topo, C, cells, s, &ws);
+  EXPECT_EQ(s.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(ws.gaussian.cwiseAbs().maxCoeff(), 0.0);
+
+  cells.max_exact_neighbours = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(mesh_saliency(m.vertices, topo, C, cells, s), std::invalid_argument);
 }
 
 }  // namespace
