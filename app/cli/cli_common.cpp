@@ -67,7 +67,6 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig) {
   if (!args.landmarks_file.empty()) {
     std::ifstream in(args.landmarks_file);
     if (!in) throw InputError(args.landmarks_file, 0, "cannot open file");
-    std::string token;
     std::vector<int> ids;
     long line = 1;
     char ch;

@@ -97,9 +97,9 @@ void register_study_commands(CLI::App& app) {
       d.params = params->empty() ? e.weights : e.extra;
       if (!params->empty() && e.extra.cols() == 0) throw InputError("--parametric-columns: no column matches");
       d.labels = read_labels(*labels, e);
-      Progress bar("evaluate", 1);
+      Progress bar("evaluate", 1000);
       const EvaluationResult r = evaluate_metrics(d, eo, [&](int done, int total) {
-        bar.step(static_cast<long>(done) * 1000 / std::max(1, total) / 1000);
+        bar.step(static_cast<long>(done) * 1000 / std::max(1, total));
       });
       print_table1(r);
       if (!out->empty()) {

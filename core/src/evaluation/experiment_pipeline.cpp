@@ -66,8 +66,6 @@ std::vector<int> read_clusters(const fs::path& path, const std::vector<std::stri
   return out;
 }
 
-std::string html_escape(const std::string& s) { return xml_escape(s); }
-
 void prepare_output(const fs::path& out) {
   if (fs::exists(out) && !fs::is_empty(out) && !fs::exists(out / kMarker)) {
     throw InputError(out.string(), 0, "exists and is not an earlier experiment report; choose another folder");
@@ -137,7 +135,6 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
       if (observers.empty()) observers = "observers of " + o.responses_file.filename().string();
     } else {
       triplets = all_triplets(rig, e, o.min_distance);
-      summary.triplets = static_cast<int>(triplets.size());
       char id[32];
       for (size_t t = 0; t < triplets.size(); ++t) {
         std::snprintf(id, sizeof id, "q%04zu", t + 1);
@@ -341,7 +338,7 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
                                mapped, cluster_names, e.ids, flagged));
         clustering_html << "<tr><td>" << m.name << "</td><td>" << fmt("%.1f", acc) << "%</td></tr>\n";
       }
-      clustering_html << "</table>\n<p>Experimental clusters: " << html_escape(cluster_source)
+      clustering_html << "</table>\n<p>Experimental clusters: " << xml_escape(cluster_source)
                       << ". k-means (k = " << k << ", seeded, 20 restarts) on the 2D classical MDS embedding of each "
                       << "metric; clusters matched one-to-one to the categories in the best way.</p>\n<div class=\"row\">";
       for (const auto& m : metrics) {
@@ -369,13 +366,13 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
          "th{background:#f3f3f3}.note{background:#fff6d6;border:1px solid #e6c84f;padding:.6em 1em}"
          ".row{display:flex;flex-wrap:wrap;gap:8px}.row img{width:32%;min-width:300px}"
          "img{max-width:100%;margin:.5em 0}pre{background:#f7f7f7;padding:1em;overflow:auto}</style></head><body>\n";
-    h << "<h1>Blendmetric experiment report</h1>\n<p>Rig <b>" << html_escape(rig.name) << "</b> ("
+    h << "<h1>Blendmetric experiment report</h1>\n<p>Rig <b>" << xml_escape(rig.name) << "</b> ("
       << rig.num_vertices() << " vertices, " << rig.num_targets() << " targets, " << to_string(rig.constraint)
       << " constraint). " << e.size() << " expressions";
     if (grid_count > 0) h << " selected from a grid of " << static_cast<long>(grid_count);
     h << ", " << triplets.size() << " triplets, " << responses.size() << " responses, " << agg.labels.size()
       << " labelled triplets. Seed " << o.seed << "; " << fmt("%.1f", summary.seconds) << " s.</p>\n";
-    h << "<p class=\"note\">Judgments: <b>" << html_escape(observers) << "</b>."
+    h << "<p class=\"note\">Judgments: <b>" << xml_escape(observers) << "</b>."
       << (given ? "" : " These are simulated observers for demonstration and testing, not people.") << "</p>\n";
     h << "<h2>Table 1: prediction accuracy</h2>\n<p>Mean over " << ev.repeats << " seeded 70/30 splits ("
       << ev.train_tuples << " training / " << ev.test_tuples
@@ -397,7 +394,7 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     h << "<h2>Distance matrices (Fig. 10)</h2>\n<div class=\"row\"><img src=\"heatmap_euclidean.svg\" alt=\"Euclidean\">"
          "<img src=\"heatmap_parametric.svg\" alt=\"parametric\"><img src=\"heatmap_perceptual.svg\" alt=\"perceptual\"></div>\n";
     h << "<h2>Clustering (Fig. 14, Eq. 7)</h2>\n" << clustering_html.str();
-    h << "<h2>Quality control</h2>\n<pre>" << html_escape(quality_report_text(agg.report)) << "</pre>\n";
+    h << "<h2>Quality control</h2>\n<pre>" << xml_escape(quality_report_text(agg.report)) << "</pre>\n";
     h << "<h2>Files</h2>\n<p>expressions.csv, " << (given ? "" : "triplets.csv, responses.csv, qualification.csv, ")
       << "labels.csv, quality.json, features.csv, metric.json, weights.csv, table1.csv, table2.csv, "
          "distances_*.csv, clustering.csv and the SVG figures are beside this page.</p>\n</body></html>\n";

@@ -60,7 +60,7 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
   const Eigen::MatrixXd f = normalized_features(d.features);
   Eigen::MatrixXd fp(f.rows(), f.cols() + d.params.cols());
   fp << f, normalized_features(d.params);
-  const Eigen::MatrixXd D_euclid = d.euclidean;
+  const Eigen::MatrixXd& D_euclid = d.euclidean;
   const Eigen::MatrixXd D_param = parametric_distance_matrix(d.params);
   const Eigen::MatrixXd D_dom = dominant_target_distance_matrix(d.params);
   const Eigen::MatrixXd D_uniform = weighted_feature_distance_matrix(f, Eigen::VectorXd::Ones(f.cols()));

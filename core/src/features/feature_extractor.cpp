@@ -13,12 +13,6 @@ const char* const kAttributes[] = {"disp_x",   "disp_y",   "disp_z", "normal_x",
                                    "k_mean",   "k_gauss",  "saliency"};
 const char* const kStatistics[] = {"mean", "var", "skew", "kurt", "median"};
 
-std::vector<int> all_vertices(int n) {
-  std::vector<int> v(static_cast<size_t>(n));
-  std::iota(v.begin(), v.end(), 0);
-  return v;
-}
-
 Positions gather_rows(const Positions& p, const std::vector<int>& rows) {
   Positions out(static_cast<Eigen::Index>(rows.size()), 3);
   for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = p.row(rows[i]);
@@ -58,7 +52,7 @@ Triangles region_triangles(const Triangles& triangles, const std::vector<int>& r
 FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options)
     : rig_(rig),
       options_(options),
-      region_(rig.feature_region.empty() ? all_vertices(rig.num_vertices()) : rig.feature_region),
+      region_(feature_vertices(rig)),
       analyzer_(region_triangles(rig.neutral.triangles, region_, rig.num_vertices()),
                 static_cast<int>(region_.size())) {
   transform_ = unit_box_transform(rig.neutral.vertices, rig.feature_region);
@@ -71,11 +65,7 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   neutral_region_ = gather_rows(rig.neutral.vertices, region_);
   apply_transform(transform_, neutral_region_, neutral_normalized_);
   apply_transform(unit_box_transform(neutral_region_), neutral_region_, neutral_own_normalized_);
-  const Eigen::Index nr = static_cast<Eigen::Index>(region_.size());
-  region_deltas_.resize(3 * nr, rig.num_targets());
-  for (Eigen::Index i = 0; i < nr; ++i) {
-    region_deltas_.middleRows(3 * i, 3) = rig.deltas.middleRows(3 * region_[i], 3);
-  }
+  region_deltas_ = deltas_of(rig, region_);
   surface_options_.curvature.radius =
       options.curvature_radius_factor * mean_edge_length(neutral_normalized_, analyzer_.topology());
   surface_options_.saliency = options.saliency;

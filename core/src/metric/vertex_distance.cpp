@@ -6,16 +6,9 @@
 
 namespace blendmetric {
 
-VertexDistance::VertexDistance(const Rig& rig) : rig_(rig), region_(rig.feature_region) {
-  if (region_.empty()) {
-    region_.resize(static_cast<size_t>(rig.num_vertices()));
-    std::iota(region_.begin(), region_.end(), 0);
-  }
+VertexDistance::VertexDistance(const Rig& rig)
+    : region_(feature_vertices(rig)), region_deltas_(deltas_of(rig, region_)) {
   scale_ = unit_box_transform(rig.neutral.vertices, rig.feature_region).scale;
-  region_deltas_.resize(3 * static_cast<Eigen::Index>(region_.size()), rig.num_targets());
-  for (size_t i = 0; i < region_.size(); ++i) {
-    region_deltas_.middleRows(3 * static_cast<Eigen::Index>(i), 3) = rig.deltas.middleRows(3 * region_[i], 3);
-  }
 }
 
 double VertexDistance::operator()(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {

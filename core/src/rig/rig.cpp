@@ -24,6 +24,21 @@ int Rig::target_index(const std::string& name) const {
   return -1;
 }
 
+std::vector<int> feature_vertices(const Rig& rig) {
+  if (!rig.feature_region.empty()) return rig.feature_region;
+  std::vector<int> all(static_cast<size_t>(rig.num_vertices()));
+  for (int i = 0; i < rig.num_vertices(); ++i) all[static_cast<size_t>(i)] = i;
+  return all;
+}
+
+Eigen::MatrixXd deltas_of(const Rig& rig, const std::vector<int>& vertices) {
+  Eigen::MatrixXd d(3 * static_cast<Eigen::Index>(vertices.size()), rig.num_targets());
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    d.middleRows(3 * static_cast<Eigen::Index>(i), 3) = rig.deltas.middleRows(3 * static_cast<Eigen::Index>(vertices[i]), 3);
+  }
+  return d;
+}
+
 void add_target(Rig& rig, const std::string& name, const Positions& target_positions) {
   const Eigen::Index n3 = 3 * static_cast<Eigen::Index>(rig.num_vertices());
   const Eigen::Index k = rig.deltas.cols();

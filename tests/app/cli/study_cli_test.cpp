@@ -91,7 +91,6 @@ TEST(StudyCli, LearningBadInput) {
   ASSERT_EQ(run_cli("grid --step 0.25 -o " + p("g.csv")).exit_code, 0);
   ASSERT_EQ(run_cli("select --from " + p("g.csv") + " --count 6 -o " + p("e.csv")).exit_code, 0);
   ASSERT_EQ(run_cli("features --expressions " + p("e.csv") + " -o " + p("f.csv")).exit_code, 0);
-  const std::string ids = testing::read_text(dir / "e.csv");
   const CsvTable e = read_csv(dir / "e.csv");
   const std::string a = e.rows[0][0], b = e.rows[1][0], c = e.rows[2][0];
   testing::write_text(dir / "unknown.csv", "ref,a,c,r,votes_a,votes_c\n" + a + "," + b + ",nobody,1,3,1\n");

@@ -11,7 +11,6 @@ namespace blendmetric {
 
 class VertexDistance {
  public:
-  // The rig must outlive this object.
   explicit VertexDistance(const Rig& rig);
   // Mean vertex distance between the blends of weight vectors `a` and `b`, unit-box units.
   double operator()(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
@@ -19,7 +18,6 @@ class VertexDistance {
   double between(const Positions& a, const Positions& b) const;
 
  private:
-  const Rig& rig_;
   std::vector<int> region_;
   Eigen::MatrixXd region_deltas_;  // 3R x n
   double scale_ = 1;

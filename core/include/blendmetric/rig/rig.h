@@ -39,6 +39,12 @@ struct Rig {
   int target_index(const std::string& name) const;
 };
 
+// The feature region's vertices, or every vertex when the rig names no region.
+std::vector<int> feature_vertices(const Rig& rig);
+// The rows of the target deltas for `vertices` (3 per vertex), as a 3|V| x n matrix, so
+// blends restricted to those vertices are one matrix-vector product.
+Eigen::MatrixXd deltas_of(const Rig& rig, const std::vector<int>& vertices);
+
 // Appends a target given its full position set (not a delta).
 void add_target(Rig& rig, const std::string& name, const Positions& target_positions);
 
