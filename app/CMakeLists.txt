@@ -1,1 +1,3 @@
+add_subdirectory(render)
 add_subdirectory(cli)
+add_subdirectory(studio)

@@ -10,7 +10,8 @@ string(REPLACE ";" "|" EMBEDDED_ASSET_ARG "${EMBEDDED_ASSETS}")
 add_custom_command(
   OUTPUT ${EMBED_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${EMBED_CPP} -DROOT=${PROJECT_SOURCE_DIR}/assets
-          "-DFILES=${EMBEDDED_ASSET_ARG}" -P ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
+          "-DFILES=${EMBEDDED_ASSET_ARG}" -DINCLUDE=blendmetric/io/embedded_assets.h
+          -DNAMESPACE=blendmetric -DFUNCTION=embedded_assets -P ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
   DEPENDS ${EMBEDDED_ASSETS} ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
   COMMENT "Embedding assets"
   VERBATIM)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/rig/expression_set.h"
 #include "blendmetric/rig/rig.h"
 
 namespace blendmetric::cli {
@@ -45,5 +46,9 @@ void register_experiment_commands(CLI::App& app);  // grid, select, triplets
 void register_metric_commands(CLI::App& app);      // learn, distance, matrix
 void register_crowd_commands(CLI::App& app);       // simulate, aggregate
 void register_study_commands(CLI::App& app);       // evaluate, experiment
+void register_render_commands(CLI::App& app);      // render, stimuli
+
+// Renders the experiment report's face thumbnails (ExperimentOptions::thumbnails).
+std::vector<std::string> report_thumbnails(const Rig& rig, const ExpressionSet& set, const std::filesystem::path& dir);
 
 }  // namespace blendmetric::cli

@@ -138,6 +138,8 @@ void register_study_commands(CLI::App& app) {
     cmd->add_option("--face", opt->face, "Provenance: the face, stored in metric.json (default: the rig's name)");
     cmd->add_option("--protocol", opt->protocol, "Provenance: how the judgments were collected");
     cmd->add_option("--clusters", *clusters, "Experimental clusters CSV (id,cluster) for the clustering evaluation");
+    auto no_thumbnails = std::make_shared<bool>(false);
+    cmd->add_flag("--no-thumbnails", *no_thumbnails, "Leave the face thumbnails out of the report");
     cmd->add_option("-o,--output", *out, "Report folder (index.html and the data beside it)")->required();
     cmd->callback([=] {
       Rig rig = load_rig_args(*rig_args);
@@ -149,6 +151,7 @@ void register_study_commands(CLI::App& app) {
       o.responses_file = *responses;
       o.clusters_file = *clusters;
       o.observers = *observers;
+      if (!*no_thumbnails) o.thumbnails = report_thumbnails;
       Progress bar("experiment", 1000);
       const ExperimentSummary s = run_experiment(rig, o, *out, [&](const std::string&, double f) {
         bar.step(static_cast<long>(f * 1000));

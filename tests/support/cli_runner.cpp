@@ -1,5 +1,8 @@
 #include "support/cli_runner.h"
 
+#include <gtest/gtest.h>
+#include <algorithm>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -53,6 +56,17 @@ std::filesystem::path ict_facekit_path() {
   const auto p = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
   if (std::filesystem::exists(p / "FaceXModel" / "generic_neutral_mesh.obj")) return p;
   return {};
+}
+
+void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output) {
+  const auto r = run_cli(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(output)) << output;
+  for (const auto& e : std::filesystem::directory_iterator(output.parent_path())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
 }
 
 }  // namespace blendmetric::testing

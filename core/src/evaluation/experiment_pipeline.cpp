@@ -1,6 +1,7 @@
 #include "blendmetric/evaluation/experiment_pipeline.h"
 
-#include <unistd.h>
+#include "blendmetric/io/atomic_folder.h"
+
 
 #include <chrono>
 #include <ctime>
@@ -81,13 +82,8 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     if (progress) progress(s, f);
   };
   prepare_output(out_dir);
-  const fs::path parent = out_dir.parent_path().empty() ? fs::path(".") : out_dir.parent_path();
-  fs::create_directories(parent);
-  const fs::path tmp = parent / (out_dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
   ExperimentSummary summary;
-  try {
+  write_folder_atomically(out_dir, [&](const fs::path& tmp) {
     const bool given = !o.responses_file.empty();
     // 1. Expressions.
     stage("expressions", 0.0);
@@ -109,6 +105,24 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
       param_names = e.extra_names;
     }
     write_expression_set(tmp / "expressions.csv", rig, e);
+    std::vector<std::string> faces;  // thumbnail per expression, relative to the report
+    if (o.thumbnails) {
+      stage("thumbnails", 0.02);
+      fs::create_directories(tmp / "faces");
+      for (const auto& f : o.thumbnails(rig, e, tmp / "faces")) faces.push_back("faces/" + f);
+    }
+    // A row of face thumbnails with their ids, for the expressions `rows`.
+    auto face_strip = [&](const std::vector<int>& rows) {
+      std::ostringstream strip;
+      strip << "<div class=\"faces\">";
+      for (int i : rows) {
+        const std::string id = xml_escape(e.ids[static_cast<size_t>(i)]);
+        strip << "<figure><img src=\"" << xml_escape(faces[static_cast<size_t>(i)]) << "\" alt=\"" << id
+              << "\"><figcaption>" << id << "</figcaption></figure>";
+      }
+      strip << "</div>\n";
+      return strip.str();
+    };
 
     // 2-4. Triplets, responses, labels.
     stage("judgments", 0.05);
@@ -345,6 +359,16 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
         clustering_html << "<img src=\"mds_" << m.file << ".svg\" alt=\"MDS " << m.name << "\">";
       }
       clustering_html << "</div>\n";
+      if (!faces.empty()) {
+        clustering_html << "<h3>Faces by experimental category</h3>\n";
+        for (int c = 0; c < k; ++c) {
+          std::vector<int> rows;
+          for (size_t i = 0; i < experimental.size(); ++i) {
+            if (experimental[i] == c) rows.push_back(static_cast<int>(i));
+          }
+          clustering_html << "<p>" << xml_escape(cluster_names[static_cast<size_t>(c)]) << "</p>\n" << face_strip(rows);
+        }
+      }
       csv << '\n';
       for (size_t i = 0; i < experimental.size(); ++i) {
         csv << csv_escape(e.ids[i]) << ',' << cluster_names[experimental[i]];
@@ -365,7 +389,8 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}"
          "th{background:#f3f3f3}.note{background:#fff6d6;border:1px solid #e6c84f;padding:.6em 1em}"
          ".row{display:flex;flex-wrap:wrap;gap:8px}.row img{width:32%;min-width:300px}"
-         "img{max-width:100%;margin:.5em 0}pre{background:#f7f7f7;padding:1em;overflow:auto}</style></head><body>\n";
+         "img{max-width:100%;margin:.5em 0}.faces{display:flex;flex-wrap:wrap;gap:4px}"
+         ".faces figure{margin:0;width:96px;text-align:center;font-size:11px}.faces img{width:96px;margin:0}pre{background:#f7f7f7;padding:1em;overflow:auto}</style></head><body>\n";
     h << "<h1>Blendmetric experiment report</h1>\n<p>Rig <b>" << xml_escape(rig.name) << "</b> ("
       << rig.num_vertices() << " vertices, " << rig.num_targets() << " targets, " << to_string(rig.constraint)
       << " constraint). " << e.size() << " expressions";
@@ -393,6 +418,12 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     h << "<h2>Feature weights (Fig. 8)</h2>\n<img src=\"weights.svg\" alt=\"feature weights\">\n";
     h << "<h2>Distance matrices (Fig. 10)</h2>\n<div class=\"row\"><img src=\"heatmap_euclidean.svg\" alt=\"Euclidean\">"
          "<img src=\"heatmap_parametric.svg\" alt=\"parametric\"><img src=\"heatmap_perceptual.svg\" alt=\"perceptual\"></div>\n";
+    if (!faces.empty()) {
+      std::vector<int> all(static_cast<size_t>(e.size()));
+      std::iota(all.begin(), all.end(), 0);
+      h << "<p>The faces, in the matrices' order (rendered identically framed by the Studio's renderer):</p>\n"
+        << face_strip(all);
+    }
     h << "<h2>Clustering (Fig. 14, Eq. 7)</h2>\n" << clustering_html.str();
     h << "<h2>Quality control</h2>\n<pre>" << xml_escape(quality_report_text(agg.report)) << "</pre>\n";
     h << "<h2>Files</h2>\n<p>expressions.csv, " << (given ? "" : "triplets.csv, responses.csv, qualification.csv, ")
@@ -400,13 +431,7 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
          "distances_*.csv, clustering.csv and the SVG figures are beside this page.</p>\n</body></html>\n";
     write_text(tmp / "index.html", h.str());
     write_text(tmp / kMarker, "blendmetric experiment report\n");
-    if (fs::exists(out_dir)) fs::remove_all(out_dir);
-    fs::rename(tmp, out_dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  }, [](const fs::path& old) { return fs::exists(old / kMarker); });
   summary.index_html = out_dir / "index.html";
   stage("done", 1.0);
   return summary;

@@ -1,10 +1,13 @@
 #include "blendmetric/experiment/responses.h"
 
+#include "blendmetric/experiment/response_log.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <unordered_map>
@@ -42,16 +45,20 @@ void write_responses(const std::filesystem::path& path, const std::vector<Respon
   }
   write_file_atomically(path, [&](std::ostream& out) {
     out << kResponsesHeader << '\n';
-    char rt[64];
-    for (const Response& r : responses) {
-      // Shortest text that reads back as the same double; empty when unknown.
-      const auto end = std::isfinite(r.rt_ms) ? std::to_chars(rt, rt + sizeof rt, r.rt_ms).ptr : rt;
-      out << csv_escape(r.worker) << ',' << csv_escape(r.hit) << ',' << r.question << ','
-          << csv_escape(r.triplet) << ',' << csv_escape(r.ref) << ',' << csv_escape(r.a) << ','
-          << csv_escape(r.c) << ',' << r.choice << ',' << std::string_view(rt, end - rt) << ','
-          << (r.control ? 1 : 0) << ',' << (r.qualification ? 1 : 0) << '\n';
-    }
+    for (const Response& r : responses) out << format_response_row(r) << '\n';
   });
+}
+
+std::string format_response_row(const Response& r) {
+  char rt[64];
+  // Shortest text that reads back as the same double; empty when unknown.
+  const auto end = std::isfinite(r.rt_ms) ? std::to_chars(rt, rt + sizeof rt, r.rt_ms).ptr : rt;
+  std::ostringstream out;
+  out << csv_escape(r.worker) << ',' << csv_escape(r.hit) << ',' << r.question << ',' << csv_escape(r.triplet) << ','
+      << csv_escape(r.ref) << ',' << csv_escape(r.a) << ',' << csv_escape(r.c) << ',' << r.choice << ','
+      << std::string_view(rt, static_cast<size_t>(end - rt)) << ',' << (r.control ? 1 : 0) << ','
+      << (r.qualification ? 1 : 0);
+  return out.str();
 }
 
 namespace {

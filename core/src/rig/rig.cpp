@@ -82,18 +82,24 @@ void check_weights(const Rig& rig, const Eigen::VectorXd& w, const std::string& 
   }
 }
 
-Eigen::VectorXd project_weights(const Rig& rig, const Eigen::VectorXd& w) {
+Eigen::VectorXd project_capped_simplex(const Eigen::VectorXd& w, double budget) {
   Eigen::VectorXd box = w.cwiseMax(0.0).cwiseMin(1.0);
-  if (rig.constraint == WeightConstraint::kBox || box.sum() <= 1.0) return box;
-  // Projection onto {0 <= x <= 1, sum x = 1}: x = clamp(w - tau, 0, 1) with tau found by
-  // bisection on the monotone sum (exact to machine precision after 100 halvings).
+  if (box.sum() <= budget) return box;
+  if (budget <= 0.0) return Eigen::VectorXd::Zero(w.size());
+  // Projection onto {0 <= x <= 1, sum x = budget}: x = clamp(w - tau, 0, 1) with tau found
+  // by bisection on the monotone sum (exact to machine precision after 100 halvings).
   double lo = w.minCoeff() - 1.0, hi = w.maxCoeff();
   for (int it = 0; it < 100; ++it) {
     const double tau = 0.5 * (lo + hi);
     const double s = (w.array() - tau).cwiseMax(0.0).cwiseMin(1.0).sum();
-    (s > 1.0 ? lo : hi) = tau;
+    (s > budget ? lo : hi) = tau;
   }
   return (w.array() - hi).cwiseMax(0.0).cwiseMin(1.0).matrix();
+}
+
+Eigen::VectorXd project_weights(const Rig& rig, const Eigen::VectorXd& w) {
+  if (rig.constraint == WeightConstraint::kBox) return w.cwiseMax(0.0).cwiseMin(1.0);
+  return project_capped_simplex(w, 1.0);
 }
 
 }  // namespace blendmetric

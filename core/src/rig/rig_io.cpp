@@ -1,6 +1,7 @@
 #include "blendmetric/rig/rig_io.h"
 
-#include <unistd.h>
+#include "blendmetric/io/atomic_folder.h"
+
 
 #include <algorithm>
 #include <atomic>
@@ -256,15 +257,7 @@ Rig load_rig(const fs::path& path) {
 }
 
 void save_rig(const Rig& rig, const fs::path& folder) {
-  if (fs::exists(folder) && !fs::is_empty(folder)) {
-    throw InputError(folder.string(), 0, "output folder exists and is not empty");
-  }
-  const fs::path parent = folder.parent_path().empty() ? fs::path(".") : folder.parent_path();
-  fs::create_directories(parent);
-  const fs::path temp = parent / (folder.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  fs::remove_all(temp);
-  fs::create_directories(temp);
-  try {
+  write_folder_atomically(folder, [&](const fs::path& temp) {
     json j;
     j["format"] = "blendmetric-rig";
     j["version"] = 1;
@@ -287,13 +280,7 @@ void save_rig(const Rig& rig, const fs::path& folder) {
     out << j.dump(2) << "\n";
     out.close();
     if (!out) throw InputError((temp / "rig.json").string(), 0, "write failed");
-    if (fs::exists(folder)) fs::remove(folder);  // empty, checked above
-    fs::rename(temp, folder);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(temp, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace blendmetric

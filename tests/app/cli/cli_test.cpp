@@ -13,8 +13,8 @@ namespace {
 
 using testing::run_cli;
 using testing::TempDir;
+using testing::expect_bad_input;
 
-int count_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 TEST(Cli, VersionAndHelp) {
   const auto v = run_cli("--version");
@@ -89,17 +89,6 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
 
 // Runs a failing command: exit code 2, exactly one line on stderr containing `needle`,
 // and no file at `output` (nor a temporary beside it).
-void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output) {
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-  EXPECT_EQ(count_lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
-  EXPECT_FALSE(std::filesystem::exists(output)) << output;
-  for (const auto& e : std::filesystem::directory_iterator(output.parent_path())) {
-    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
-  }
-}
-
 TEST(Cli, BadInputGivesOneLineExitTwoAndNoOutput) {
   TempDir dir;
   ASSERT_EQ(run_cli("sample-face -o " + (dir / "face").string()).exit_code, 0);

@@ -17,6 +17,7 @@
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/experiment/simulated_observers.h"
 #include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/rig/expression_set.h"
 
 namespace blendmetric {
 
@@ -39,6 +40,11 @@ struct ExperimentOptions {
   AggregationOptions aggregation;
   EvaluationOptions evaluation;
   FeatureOptions features;
+  // Renders one picture per expression into `dir` and returns their file names (one
+  // per expression, in order). Set by the app, which has the renderer (core draws
+  // nothing); empty: the report has no face thumbnails.
+  std::function<std::vector<std::string>(const Rig&, const ExpressionSet&, const std::filesystem::path& dir)>
+      thumbnails;
 };
 
 struct ExperimentSummary {

@@ -59,5 +59,7 @@ void check_weights(const Rig& rig, const Eigen::VectorXd& weights, const std::st
 // Euclidean projection onto the rig's constraint set (box clamp, or the capped simplex
 // {0 <= w <= 1, sum w <= 1}).
 Eigen::VectorXd project_weights(const Rig& rig, const Eigen::VectorXd& weights);
+// Euclidean projection onto {0 <= w <= 1, sum w <= budget} (budget <= 0 gives zeros).
+Eigen::VectorXd project_capped_simplex(const Eigen::VectorXd& weights, double budget);
 
 }  // namespace blendmetric

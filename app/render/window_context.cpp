@@ -1,0 +1,45 @@
+#include "window_context.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <stdexcept>
+
+#include "gl_loader.h"
+
+namespace blendmetric::render {
+
+WindowContext::WindowContext(int width, int height, const std::string& title) {
+  if (!glfwInit()) throw std::runtime_error("GLFW could not initialise (is a display available?)");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+  if (window_ == nullptr) {
+    glfwTerminate();
+    throw std::runtime_error("GLFW could not open a window with an OpenGL 3.3 core context");
+  }
+  make_current();
+  glfwSwapInterval(1);
+  load_gl_functions([](const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); });
+}
+
+WindowContext::~WindowContext() {
+  glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+void WindowContext::make_current() { glfwMakeContextCurrent(window_); }
+
+std::string WindowContext::description() const {
+  return std::string("GLFW: ") + gl_renderer();
+}
+
+bool display_available() {
+  if (!glfwInit()) return false;
+  glfwTerminate();
+  return true;
+}
+
+}  // namespace blendmetric::render

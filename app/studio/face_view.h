@@ -1,0 +1,54 @@
+// One 3D view of a face in the Studio: its own mesh buffers, overlay values and render
+// target, drawn with a camera the views share (side by side, they orbit together).
+#pragma once
+
+#include <memory>
+
+#include "blendmetric/features/vertex_overlay.h"
+#include "render/camera.h"
+#include "render/mesh_renderer.h"
+#include "render/render_target.h"
+
+namespace blendmetric::studio {
+
+struct OverlaySettings {
+  OverlayField field = OverlayField::kNone;
+  bool automatic_range = true;  // robust_range() of the values, else `range`
+  render::ScalarRange range;
+  int isolines = 0;
+  bool wireframe = false, landmarks = false;
+};
+
+class FaceView {
+ public:
+  explicit FaceView(const Rig& rig);
+  // New face positions; the overlay is recomputed on the next draw() when it shows one.
+  void set_positions(const Positions& positions);
+  void set_landmarks(const std::vector<int>& landmarks) { mesh_.set_landmarks(landmarks); }
+  // Renders into the view's texture at width x height. `reference` feeds the distance
+  // overlay (may be null otherwise).
+  void draw(int width, int height, const render::Camera& camera, const OverlaySettings& overlay,
+            const Positions* reference);
+  void invalidate_overlay() { values_stale_ = true; }
+  unsigned texture() const { return target_.texture(); }
+  // The range the last draw mapped its overlay onto, and whether it was signed.
+  const render::ScalarRange& range() const { return range_; }
+  bool signed_overlay() const { return signed_; }
+  const Positions& positions() const { return positions_; }
+  render::Image read_pixels() const { return target_.read_pixels(); }
+
+ private:
+  const Rig& rig_;
+  render::MeshRenderer mesh_;
+  render::RenderTarget target_;
+  SurfaceAnalyzer analyzer_;
+  Positions positions_;
+  Eigen::VectorXd values_;
+  bool values_stale_ = true;
+  OverlayField values_field_ = OverlayField::kNone;
+  const Positions* values_reference_ = nullptr;
+  render::ScalarRange range_;
+  bool signed_ = false;
+};
+
+}  // namespace blendmetric::studio

@@ -1,0 +1,106 @@
+#include "live_distances.h"
+
+#include <cmath>
+#include <limits>
+
+#include "blendmetric/metric/expression_metric.h"
+
+namespace blendmetric::studio {
+
+LiveDistances::LiveDistances(const Rig& rig, LearnedMetric metric, const FeatureOptions& options)
+    : rig_(rig),
+      metric_(std::move(metric)),
+      options_(options),
+      vertex_distance_(rig),
+      extractor_(rig, options),
+      sensitivities_(static_cast<size_t>(rig.num_targets()), std::numeric_limits<double>::quiet_NaN()) {
+  check_metric_matches(metric_, rig, "metric");
+  set_reference(Eigen::VectorXd::Zero(rig.num_targets()));
+  worker_ = std::thread([this] { worker_loop(); });
+}
+
+LiveDistances::~LiveDistances() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+}
+
+void LiveDistances::set_reference(const Eigen::VectorXd& weights) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  reference_weights_ = weights;
+  reference_has_weights_ = true;
+  reference_positions_ = blend(rig_, weights);
+  reference_input_ = metric_input(metric_, extractor_.compute(weights), weights, rig_, "metric");
+}
+
+void LiveDistances::set_reference_positions(const Positions& positions) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  reference_has_weights_ = false;
+  reference_positions_ = positions;
+  reference_weights_ = Eigen::VectorXd::Zero(rig_.num_targets());
+  reference_input_ = metric_input(metric_, extractor_.compute_positions(positions), reference_weights_, rig_, "metric");
+}
+
+double LiveDistances::perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w, const Eigen::VectorXd& reference) const {
+  return metric_.distance(metric_input(metric_, fx.compute(w), w, rig_, "metric"), reference);
+}
+
+DistanceReadout LiveDistances::update(const Eigen::VectorXd& weights) {
+  DistanceReadout r;
+  blend(rig_, weights, current_positions_);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    r.euclidean = vertex_distance_.between(current_positions_, reference_positions_);
+    r.parametric = reference_has_weights_ ? (weights - reference_weights_).norm()
+                                          : std::numeric_limits<double>::quiet_NaN();
+    r.perceptual = perceptual(extractor_, weights, reference_input_);
+    request_ = weights;
+    busy_ = true;
+  }
+  cv_.notify_all();
+  return r;
+}
+
+std::vector<double> LiveDistances::sensitivities() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sensitivities_;
+}
+
+void LiveDistances::wait_idle() const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return !busy_ && !request_; });
+}
+
+void LiveDistances::worker_loop() {
+  FeatureExtractor fx(rig_, options_);
+  constexpr double kStep = 0.02;
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    cv_.wait(lock, [this] { return stop_ || request_.has_value(); });
+    if (stop_) return;
+    const Eigen::VectorXd w = *request_;
+    const Eigen::VectorXd reference = reference_input_;
+    request_.reset();
+    lock.unlock();  // the main thread keeps updating while this runs
+    std::vector<double> result(static_cast<size_t>(w.size()));
+    const double d0 = perceptual(fx, w, reference);
+    bool superseded = false;
+    for (Eigen::Index k = 0; k < w.size() && !superseded; ++k) {
+      Eigen::VectorXd wk = w;
+      const double h = w[k] + kStep <= 1.0 ? kStep : -kStep;
+      wk[k] += h;
+      result[static_cast<size_t>(k)] = (perceptual(fx, wk, reference) - d0) / h;
+      std::lock_guard<std::mutex> check(mutex_);
+      superseded = request_.has_value() || stop_;
+    }
+    lock.lock();
+    if (!superseded) sensitivities_ = std::move(result);
+    busy_ = request_.has_value();
+    cv_.notify_all();
+  }
+}
+
+}  // namespace blendmetric::studio

@@ -1,0 +1,95 @@
+#include "session.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "blendmetric/io/atomic_file.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace blendmetric::studio {
+
+fs::path default_session_path() {
+  if (const char* p = std::getenv("BLENDMETRIC_STUDIO_SESSION"); p && *p) return p;
+  fs::path base;
+  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) {
+    base = x;
+  } else if (const char* h = std::getenv("HOME"); h && *h) {
+    base = fs::path(h) / ".config";
+  } else {
+    base = ".";
+  }
+  return base / "blendmetric" / "studio-session.json";
+}
+
+std::string session_json(const Session& s) {
+  json j;
+  j["format"] = "blendmetric-studio-session";
+  j["version"] = 1;
+  j["rig"] = s.rig;
+  j["weights"] = s.weights;
+  j["reference_weights"] = s.reference_weights;
+  j["reference_file"] = s.reference_file;
+  j["expressions"] = s.expressions;
+  j["metric"] = s.metric;
+  j["overlay"] = s.overlay;
+  j["wireframe"] = s.wireframe;
+  j["landmarks"] = s.landmarks;
+  j["side_by_side"] = s.side_by_side;
+  j["isolines"] = s.isolines;
+  j["recent"] = s.recent;
+  return j.dump(2) + "\n";
+}
+
+Session load_session(const fs::path& path) {
+  Session s;
+  if (!fs::exists(path)) return s;
+  json j;
+  try {
+    j = json::parse(read_file(path));
+  } catch (const json::exception&) {
+    throw InputError(path.string(), 0, "not a JSON session file");
+  }
+  auto field = [&](const char* name, auto& out) {
+    if (!j.contains(name)) return;
+    try {
+      j.at(name).get_to(out);
+    } catch (const json::exception&) {
+      throw InputError(path.string() + ": field '" + name + "' has the wrong type");
+    }
+  };
+  if (j.value("format", "") != "blendmetric-studio-session") {
+    throw InputError(path.string() + ": field 'format' is not blendmetric-studio-session");
+  }
+  field("rig", s.rig);
+  field("weights", s.weights);
+  field("reference_weights", s.reference_weights);
+  field("reference_file", s.reference_file);
+  field("expressions", s.expressions);
+  field("metric", s.metric);
+  field("overlay", s.overlay);
+  field("wireframe", s.wireframe);
+  field("landmarks", s.landmarks);
+  field("side_by_side", s.side_by_side);
+  field("isolines", s.isolines);
+  field("recent", s.recent);
+  return s;
+}
+
+void save_session(const fs::path& path, const Session& session) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  const std::string text = session_json(session);
+  write_file_atomically(path, [&](std::ostream& o) { o << text; });
+}
+
+void add_recent(Session& s, const std::string& path) {
+  s.recent.erase(std::remove(s.recent.begin(), s.recent.end(), path), s.recent.end());
+  s.recent.insert(s.recent.begin(), path);
+  if (s.recent.size() > 10) s.recent.resize(10);
+}
+
+}  // namespace blendmetric::studio

@@ -1,0 +1,39 @@
+// The Studio's session: what is open and how it is set, saved atomically as JSON on exit
+// and by the autosave, restored on start, so neither a crash nor a quit loses work.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace blendmetric::studio {
+
+struct Session {
+  std::string rig = "sample-face";      // as load_rig takes it
+  std::map<std::string, double> weights;  // slider values by target name
+  std::map<std::string, double> reference_weights;  // when the reference is an expression
+  std::string reference_file;           // when the reference is a face file
+  std::string expressions;              // expression set shown in the matrix panel
+  std::string metric;                   // metric.json; empty = the shipped default
+  std::string overlay = "none";
+  bool wireframe = false, landmarks = false, side_by_side = true;
+  int isolines = 0;
+  std::vector<std::string> recent;      // most recent first, at most 10
+};
+
+// Where the session lives by default: $BLENDMETRIC_STUDIO_SESSION, else
+// $XDG_CONFIG_HOME/blendmetric/studio-session.json, else ~/.config/blendmetric/...
+std::filesystem::path default_session_path();
+
+// Reads a session; a missing file gives the defaults. Throws InputError naming the file
+// and field for a malformed one.
+Session load_session(const std::filesystem::path& path);
+// Writes atomically (temporary file, then rename), creating the folder.
+void save_session(const std::filesystem::path& path, const Session& session);
+std::string session_json(const Session& session);
+
+// Puts `path` first in the recent list (no duplicates, at most 10).
+void add_recent(Session& session, const std::string& path);
+
+}  // namespace blendmetric::studio

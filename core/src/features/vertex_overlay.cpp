@@ -1,0 +1,65 @@
+#include "blendmetric/features/vertex_overlay.h"
+
+#include <stdexcept>
+
+#include "blendmetric/io/input_error.h"
+
+namespace blendmetric {
+
+const std::vector<std::string>& overlay_names() {
+  static const std::vector<std::string> names = {"none",    "saliency", "k_mean",       "k_gauss",
+                                                 "k_min",   "k_max",    "displacement", "distance"};
+  return names;
+}
+
+OverlayField parse_overlay(const std::string& name, const std::string& field) {
+  const auto& names = overlay_names();
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<OverlayField>(i);
+  }
+  std::string all;
+  for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+  throw InputError(field + ": unknown overlay '" + name + "' (one of " + all + ")");
+}
+
+const char* to_string(OverlayField f) { return overlay_names()[static_cast<size_t>(f)].c_str(); }
+
+bool overlay_is_signed(OverlayField f) {
+  return f == OverlayField::kMeanCurvature || f == OverlayField::kGaussCurvature ||
+         f == OverlayField::kMinCurvature || f == OverlayField::kMaxCurvature;
+}
+
+Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, const Positions& positions,
+                               const Positions& neutral, const Positions* reference) {
+  switch (field) {
+    case OverlayField::kNone:
+      return {};
+    case OverlayField::kDisplacement:
+      return (positions - neutral).rowwise().norm();
+    case OverlayField::kDistance:
+      if (reference == nullptr || reference->rows() != positions.rows()) {
+        throw std::invalid_argument("overlay 'distance' needs a reference face of the same vertex count");
+      }
+      return (positions - *reference).rowwise().norm();
+    default:
+      break;
+  }
+  SurfaceFieldOptions opt;
+  opt.curvature.radius = 0;  // radius_factor x mean edge length, at every vertex
+  opt.compute_saliency = field == OverlayField::kSaliency;
+  const SurfaceFields& f = analyzer.compute(positions, opt);
+  switch (field) {
+    case OverlayField::kSaliency:
+      return f.saliency;
+    case OverlayField::kMeanCurvature:
+      return f.k_mean;
+    case OverlayField::kGaussCurvature:
+      return f.k_gauss;
+    case OverlayField::kMinCurvature:
+      return f.curvature.k_min;
+    default:
+      return f.curvature.k_max;
+  }
+}
+
+}  // namespace blendmetric

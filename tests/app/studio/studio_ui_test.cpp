@@ -1,0 +1,187 @@
+// Blendmetric Studio driven headlessly: Dear ImGui over OSMesa with synthetic input, checked
+// on the app's state and on rendered pixels.
+#include <GLFW/glfw3.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "blendmetric/experiment/responses.h"
+#include "studio/headless_host.h"
+#include "support/cli_runner.h"
+
+namespace blendmetric::studio {
+namespace {
+
+using testing::TempDir;
+
+StudioOptions options_in(const TempDir& dir) {
+  StudioOptions o;
+  o.session_path = dir / "session.json";
+  return o;
+}
+
+// A Studio on the sample face with four expressions (n, h, s, u) loaded and their
+// matrices computed.
+std::unique_ptr<HeadlessHost> studio_with_expressions(const TempDir& dir) {
+  testing::write_text(dir / "e.csv", "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nh,1,0,0,0,0\ns,0,0,1,0,0\nu,0,0,0,1,0\n");
+  StudioOptions o = options_in(dir);
+  o.expressions = (dir / "e.csv").string();
+  auto host = std::make_unique<HeadlessHost>(1280, 800, o);
+  host->frame();
+  host->app().wait_for_work();
+  return host;
+}
+
+long differing_pixels(const render::Image& a, const render::Image& b, const WidgetRect& r) {
+  long n = 0;
+  for (int y = static_cast<int>(r.y0); y < static_cast<int>(r.y1); ++y) {
+    for (int x = static_cast<int>(r.x0); x < static_cast<int>(r.x1); ++x) {
+      const auto* p = a.pixel(x, y);
+      const auto* q = b.pixel(x, y);
+      if (std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 24) ++n;
+    }
+  }
+  return n;
+}
+
+TEST(StudioUi, DraggingASliderChangesWeightsDistancesAndPixels) {
+  TempDir dir;
+  HeadlessHost host(1280, 800, options_in(dir));
+  host.frame();
+  host.frame();
+  const auto slider = host.app().widget("slider:surprised");
+  const auto view = host.app().widget("view:current");
+  ASSERT_TRUE(slider && view);
+  const render::Image before = host.screenshot();
+  EXPECT_EQ(host.app().distances().perceptual, 0.0);
+  // Drag from the left end to 70% of the slider.
+  host.drag(slider->x0 + 2, slider->cy(), slider->x0 + 0.7f * (slider->x1 - slider->x0), slider->cy());
+  host.frame();
+  const double w = host.app().editor().values()[host.app().rig().target_index("surprised")];
+  EXPECT_GT(w, 0.5);
+  EXPECT_LT(w, 0.85);
+  EXPECT_GT(host.app().distances().perceptual, 0.0);
+  EXPECT_GT(host.app().distances().euclidean, 0.0);
+  EXPECT_NEAR(host.app().distances().parametric, w, 1e-6);  // reference: neutral
+  const render::Image after = host.screenshot();
+  EXPECT_GT(differing_pixels(before, after, *view), 500);  // the jaw dropped on screen
+  // The drag is one undo step.
+  host.app().editor().undo();
+  EXPECT_EQ(host.app().editor().values().sum(), 0.0);
+}
+
+TEST(StudioUi, PinReferenceButtonAndSensitivities) {
+  TempDir dir;
+  StudioOptions o = options_in(dir);
+  o.weights = "0.5,0,0,0,0";
+  HeadlessHost host(1280, 800, o);
+  host.frame();
+  host.frame();
+  EXPECT_GT(host.app().distances().perceptual, 0.0);
+  const auto pin = host.app().widget("button:pin");
+  ASSERT_TRUE(pin);
+  host.click(pin->cx(), pin->cy());
+  host.frame();
+  EXPECT_NEAR(host.app().distances().perceptual, 0.0, 1e-12);
+  EXPECT_EQ(host.app().reference_weights()[0], 0.5);
+  host.app().wait_for_work();
+  const auto s = host.app().sensitivities();
+  ASSERT_EQ(s.size(), 5u);
+  for (double v : s) EXPECT_TRUE(std::isfinite(v));
+  // At the reference the distance is at its minimum 0 and every weight is below 0.98, so
+  // every (forward) difference quotient is >= 0; and some weight matters.
+  for (double v : s) EXPECT_GE(v, 0.0);
+  EXPECT_GT(*std::max_element(s.begin(), s.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }), 0.0);
+}
+
+TEST(StudioUi, MatrixCellClickLoadsThePair) {
+  TempDir dir;
+  auto hosted = studio_with_expressions(dir);
+  HeadlessHost& host = *hosted;
+  ASSERT_EQ(host.app().matrices().perceptual.rows(), 4);
+  // The perceptual matrix is symmetric with a zero diagonal.
+  const Eigen::MatrixXd& P = host.app().matrices().perceptual;
+  EXPECT_LT((P - P.transpose()).norm(), 1e-9);
+  EXPECT_EQ(P.diagonal().norm(), 0.0);
+  // Open the Expressions tab, then click cell (reference h = row 1, other u = column 3).
+  host.frame();  // laid out without the progress bar
+  const auto tab = host.app().widget("tab:Expressions");
+  ASSERT_TRUE(tab);
+  host.click(tab->cx(), tab->cy());
+  host.frame();
+  const auto m = host.app().widget("matrix");
+  ASSERT_TRUE(m);
+  const float cell = (m->x1 - m->x0) / 4;
+  host.click(m->x0 + 3.5f * cell, m->y0 + 1.5f * cell);
+  host.frame();
+  EXPECT_EQ(host.app().reference_weights()[0], 1.0);  // h
+  EXPECT_EQ(host.app().editor().values()[3], 1.0);     // u
+  EXPECT_NEAR(host.app().distances().perceptual, P(1, 3), 1e-9);
+}
+
+TEST(StudioUi, JudgeModeAppendsDurableResponsesByKey) {
+  TempDir dir;
+  auto hosted = studio_with_expressions(dir);
+  HeadlessHost& host = *hosted;
+  const auto responses = dir / "responses.csv";
+  host.app().start_judging("", responses.string(), 3);
+  ASSERT_TRUE(host.app().judge_session());
+  host.frame();
+  host.key_press(GLFW_KEY_LEFT);
+  host.frame();
+  host.frame();
+  // The first answer is on disk before the second question is answered.
+  std::vector<Response> r = read_responses(responses);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].choice, 'a');
+  EXPECT_EQ(r[0].worker, "local");
+  EXPECT_TRUE(std::isfinite(r[0].rt_ms));
+  host.key_press(GLFW_KEY_RIGHT);
+  host.frame();
+  host.frame();
+  const auto c = host.app().widget("button:judge-c");
+  ASSERT_TRUE(c);
+  host.click(c->cx(), c->cy());
+  r = read_responses(responses);
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[1].choice, 'c');
+  EXPECT_EQ(r[2].choice, 'c');
+  EXPECT_EQ(host.app().judge_session()->current(), nullptr);
+}
+
+TEST(StudioUi, SessionIsSavedAndRestored) {
+  TempDir dir;
+  {
+    HeadlessHost host(1024, 700, options_in(dir));
+    host.frame();
+    host.app().editor().set(1, 0.4);
+    host.app().overlay().field = OverlayField::kMeanCurvature;
+    host.frame();
+  }  // closing saves
+  ASSERT_TRUE(std::filesystem::exists(dir / "session.json"));
+  HeadlessHost again(1024, 700, options_in(dir));
+  again.frame();
+  EXPECT_DOUBLE_EQ(again.app().editor().values()[1], 0.4);
+  EXPECT_EQ(again.app().overlay().field, OverlayField::kMeanCurvature);
+  // A corrupt session does not stop the Studio: it starts fresh and says why.
+  testing::write_text(dir / "bad.json", "{not json");
+  StudioOptions o;
+  o.session_path = dir / "bad.json";
+  HeadlessHost fresh(1024, 700, o);
+  fresh.frame();
+  EXPECT_NE(fresh.app().status().find("bad.json"), std::string::npos);
+}
+
+TEST(StudioUi, ScreenshotCommandWritesTheWholeUi) {
+  TempDir dir;
+  const auto png = dir / "ui.png";
+  const std::string cmd = std::string(BLENDMETRIC_STUDIO) + " --screenshot " + png.string() +
+                          " --size 1024x640 --weights 0,0.8,0,0,0 --overlay k_mean > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ASSERT_TRUE(std::filesystem::exists(png));
+  EXPECT_GT(std::filesystem::file_size(png), 20000u);
+}
+
+}  // namespace
+}  // namespace blendmetric::studio
