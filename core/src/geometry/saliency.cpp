@@ -12,6 +12,9 @@
 namespace blendmetric {
 namespace {
 
+// Cell side of the exact path's binning, as a fraction of its radius (speed only).
+constexpr double kExactCellPerRadius = 0.5;
+
 // Centre-surround differences at most this fraction of max|C| are averaging round-off.
 constexpr double kRoundOff = 1e-10;
 
@@ -109,70 +112,84 @@ void bin_vertices(const Positions& V, double h, SaliencyWorkspace& ws) {
   for (int i = 0; i < n; ++i) ws.cell_order[ws.cell_count[ws.vertex_cell[i]]++] = i;
 }
 
-// Adds the terms of the vertex of rank r (all indices below are ranks) to num/den over the
-// first K distinct sigmas: its own (weight 1 at every sigma) and, for each candidate j > r
-// closer than 2 x sigma_(K-1), w = exp(-|x_j - x_r|^2 / (2 sigma^2)) at every sigma whose
-// ball holds j, to both r and j.
-void accumulate_vertex(int r, int K, int num_cand, double r2_max, SaliencyWorkspace& ws) {
-  const double cr = ws.value[r], mr = ws.mask[r];
-  double* num_r = ws.num.col(r).data();
-  double* den_r = ws.den.col(r).data();
+// Adds the terms of the vertex of rank r (all indices below are ranks) to the sums of the
+// first K distinct sigmas: its own (weight 1 at every sigma) and, for each partner j > r
+// closer than 2 x sigma_(K-1) -- the later members of its own cell (ranks r + 1 .. end - 1)
+// and the cell's query candidates beyond it (ranks >= end) -- w = exp(-|x_j - x_r|^2 /
+// (2 sigma^2)) at every sigma whose ball holds j, to both r and j. ws.sums holds, per
+// rank, (sum w C, sum w) of each sigma side by side, and ws.value_mask (C, weight) per
+// rank, so that a pair's updates touch few cache lines.
+void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, SaliencyWorkspace& ws) {
+  const double* vm = ws.value_mask.data();
+  const double cr = vm[2 * r], mr = vm[2 * r + 1];
+  double* sums = ws.sums.data();
+  const size_t stride = 2 * static_cast<size_t>(K);
+  double* own = sums + stride * r;
   for (int k = 0; k < K; ++k) {
-    num_r[k] += cr;
-    den_r[k] += mr;
+    own[2 * k] += cr;
+    own[2 * k + 1] += mr;
   }
-  const double px = ws.P(r, 0), py = ws.P(r, 1), pz = ws.P(r, 2);
-  const double *cx = ws.cand_x.data(), *cy = ws.cand_y.data(), *cz = ws.cand_z.data();
-  double* d2 = ws.cand_d2.data();
-  for (int q = 0; q < num_cand; ++q) {
-    const double dx = cx[q] - px, dy = cy[q] - py, dz = cz[q] - pz;
-    d2[q] = dx * dx + dy * dy + dz * dz;
-  }
-  // Partners, compacted without branches; then counting-sorted by shell (the smallest
-  // sigma whose ball holds them), so that the partners of sigma k are a prefix.
-  const int* cj = ws.cand_j.data();
-  int* at = ws.nb_at.data();
+  const double* P = ws.P.data();  // row-major: rank i at P[3i .. 3i + 2]
+  const double px = P[3 * r], py = P[3 * r + 1], pz = P[3 * r + 2];
+  // Partners, compacted without branches (buffers of n entries: no bounds checks).
+  int* pj = ws.nb_at.data();
   double* pd2 = ws.nb_w.data();  // scratch until the weights
   int count = 0;
-  for (int q = 0; q < num_cand; ++q) {
-    at[count] = q;
-    pd2[count] = d2[q];
-    count += (cj[q] > r) & (d2[q] < r2_max);
+  for (int j = r + 1; j < end; ++j) {
+    const double dx = P[3 * j] - px, dy = P[3 * j + 1] - py, dz = P[3 * j + 2] - pz;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    pj[count] = j;
+    pd2[count] = d2;
+    count += d2 < r2_max;
   }
-  int* shell = ws.nb_shell.data();
-  for (int p = 0; p < count; ++p) {
-    int sh = 0;
-    for (int k = 0; k + 1 < K; ++k) sh += pd2[p] >= ws.r2[k];
-    shell[p] = sh;
+  const double *cx = ws.cand_x.data(), *cy = ws.cand_y.data(), *cz = ws.cand_z.data();
+  const int* cj = ws.cand_j.data();
+  for (int q = 0; q < num_cand; ++q) {
+    const double dx = cx[q] - px, dy = cy[q] - py, dz = cz[q] - pz;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    pj[count] = cj[q];
+    pd2[count] = d2;
+    count += d2 < r2_max;
+  }
+  // Counting sort by shell (the smallest sigma whose ball holds the partner), so that the
+  // partners of sigma k are a prefix.
+  // (64-bit shells, as wide as the distances, so that the loop vectorises.)
+  std::int64_t* shell = ws.nb_shell.data();
+  std::fill(shell, shell + count, 0);
+  for (int k = 0; k + 1 < K; ++k) {
+    const double t = ws.r2[k];
+    for (int p = 0; p < count; ++p) shell[p] += pd2[p] >= t;
   }
   int* start = ws.shell_start.data();  // K + 1 entries
   std::fill(start, start + K + 1, 0);
   for (int p = 0; p < count; ++p) ++start[shell[p] + 1];
   for (int k = 0; k < K; ++k) start[k + 1] += start[k];
-  double *sd2 = ws.nb_d2.data(), *sc = ws.nb_c.data(), *sm = ws.nb_m.data(), *w = ws.nb_w.data();
-  int* sj = ws.nb_j.data();
+  double *sd2 = ws.nb_d2.data(), *scm = ws.nb_cm.data(), *w = ws.nb_w.data();
+  size_t* soff = ws.nb_offset.data();
   for (int p = 0; p < count; ++p) {
     const int slot = start[shell[p]]++;
-    const int j = cj[at[p]];
+    const int j = pj[p];
     sd2[slot] = pd2[p];
-    sj[slot] = j;
-    sc[slot] = ws.value[j];
-    sm[slot] = ws.mask[j];
+    soff[slot] = stride * static_cast<size_t>(j);
+    scm[2 * slot] = vm[2 * j];
+    scm[2 * slot + 1] = vm[2 * j + 1];
   }
   // start[k] is now the end of shell k: the partners in the ball of sigma k are [0, start[k]).
   for (int k = 0; k < K; ++k) {
-    const int end = start[k];
+    const int ball = start[k];
     const double ak = ws.a[k];
-    for (int p = 0; p < end; ++p) w[p] = exp_gaussian(-sd2[p] * ak);  // in (-2, 0]
+    for (int p = 0; p < ball; ++p) w[p] = exp_gaussian(-sd2[p] * ak);  // in (-2, 0]
     double sum_wc = 0, sum_w = 0;
-    for (int p = 0; p < end; ++p) {
-      sum_wc += w[p] * sc[p];
-      sum_w += w[p] * sm[p];
-      ws.num(k, sj[p]) += w[p] * cr;
-      ws.den(k, sj[p]) += w[p] * mr;
+    double* at_k = sums + 2 * k;
+    for (int p = 0; p < ball; ++p) {
+      sum_wc += w[p] * scm[2 * p];
+      sum_w += w[p] * scm[2 * p + 1];
+      double* to = at_k + soff[p];
+      to[0] += w[p] * cr;
+      to[1] += w[p] * mr;
     }
-    num_r[k] += sum_wc;
-    den_r[k] += sum_w;
+    own[2 * k] += sum_wc;
+    own[2 * k + 1] += sum_w;
   }
 }
 
@@ -184,49 +201,50 @@ double bounding_ball(const Block& points, Eigen::RowVector3d& centre) {
   return std::sqrt((points.rowwise() - centre).rowwise().squaredNorm().maxCoeff());
 }
 
-// Sorts the vertices by cell (of side >= cell_size, see bin_vertices), fills P, value and
-// mask by rank and builds the grid over P with that cell size.
+// Sorts the vertices by cell (of side >= cell_size, see bin_vertices), fills P and
+// value_mask by rank and builds the grid over P with that cell size.
 void bin_by_rank(const Positions& V, const Eigen::VectorXd& C, double cell_size,
                  SaliencyWorkspace& ws) {
   const Eigen::Index n = V.rows();
   bin_vertices(V, cell_size, ws);
   ws.P.resize(n, 3);
-  ws.value.resize(n);
-  ws.mask.resize(n);
+  ws.value_mask.resize(2 * static_cast<size_t>(n));
   for (Eigen::Index r = 0; r < n; ++r) {
     const int v = ws.cell_order[r];
     ws.P.row(r) = V.row(v);
     // A non-finite curvature is missing: value 0 with weight 0.
     const bool ok = std::isfinite(C[v]);
-    ws.value[r] = ok ? C[v] : 0.0;
-    ws.mask[r] = ok ? 1.0 : 0.0;
+    ws.value_mask[2 * r] = ok ? C[v] : 0.0;
+    ws.value_mask[2 * r + 1] = ok ? 1.0 : 0.0;
   }
   ws.grid.build(ws.P, cell_size);
 }
 
-// The exact sums num/den (by rank) of the first K distinct sigmas, over the pairs closer
-// than radius = 2 sigma_(K-1); the vertices binned by bin_by_rank (any cell size: a cell's
-// query covers radius + the cell's radius).
+// The exact sums (by rank, in ws.sums) of the first K distinct sigmas, over the pairs
+// closer than radius = 2 sigma_(K-1); the vertices binned by bin_by_rank (any cell size: a
+// cell's query covers radius + the cell's radius).
 void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
   const int n = static_cast<int>(ws.P.rows());
   const double r2_max = ws.r2[K - 1];
-  // num(k, r) / den(k, r) accumulate sum w C and sum w over the ball of sigma k. Each pair
-  // is weighted once, from its lower rank, and added to both ends (w is symmetric).
-  ws.num.setZero(K, n);
-  ws.den.setZero(K, n);
-  // A query yields at most n points: with buffers of n the loops below need no bounds
-  // checks, and can store unconditionally and advance by a test (no branch).
-  for (auto* b :
-       {&ws.cand_x, &ws.cand_y, &ws.cand_z, &ws.cand_d2, &ws.nb_d2, &ws.nb_c, &ws.nb_m, &ws.nb_w})
-    b->resize(n);
-  for (auto* b : {&ws.cand_j, &ws.nb_at, &ws.nb_j, &ws.nb_shell}) b->resize(n);
+  // Each pair is weighted once, from its lower rank, and added to both ends (w is
+  // symmetric).
+  ws.sums.assign(2 * static_cast<size_t>(K) * n, 0.0);
+  // A vertex has at most n partners and a query yields at most n points: with buffers of
+  // n the loops need no bounds checks, and can store unconditionally and advance by a
+  // test (no branch).
+  for (auto* b : {&ws.cand_x, &ws.cand_y, &ws.cand_z, &ws.nb_d2, &ws.nb_w}) b->resize(n);
+  for (auto* b : {&ws.cand_j, &ws.nb_at}) b->resize(n);
+  ws.nb_shell.resize(n);
+  ws.nb_cm.resize(2 * static_cast<size_t>(n));
+  ws.nb_offset.resize(n);
   int* cand_j = ws.cand_j.data();
   double *cand_x = ws.cand_x.data(), *cand_y = ws.cand_y.data(), *cand_z = ws.cand_z.data();
   const int num_cells = static_cast<int>(ws.cell_start.size()) - 1;
   for (int cell = 0; cell < num_cells; ++cell) {
     // One query serves every vertex of the cell: a partner within `radius` of a member
-    // lies within radius + rho of the members' box centre c (triangle inequality). Ranks
-    // below the cell's are skipped: those pairs were done from their lower end.
+    // lies within radius + rho of the members' box centre c (triangle inequality). Only
+    // ranks beyond the cell are kept: pairs with lower ranks were done from their lower
+    // end, and the cell's own members are visited directly.
     const int begin = ws.cell_start[cell], end = ws.cell_start[cell + 1];
     Eigen::RowVector3d c;
     const double rho = bounding_ball(ws.P.middleRows(begin, end - begin), c);
@@ -237,9 +255,9 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
       cand_x[num_cand] = ws.P(j, 0);
       cand_y[num_cand] = ws.P(j, 1);
       cand_z[num_cand] = ws.P(j, 2);
-      num_cand += j >= begin;
+      num_cand += j >= end;
     });
-    for (int r = begin; r < end; ++r) accumulate_vertex(r, K, num_cand, r2_max, ws);
+    for (int r = begin; r < end; ++r) accumulate_vertex(r, end, K, num_cand, r2_max, ws);
   }
 }
 
@@ -543,10 +561,6 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
   }
   double radius = 2 * ws.sigmas[K - 1] * epsilon;
   const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-  // Work in cell order ("rank" = position in cell_order), so that the vertices a query
-  // touches, and the accumulators it updates, lie close together in memory. The cell size
-  // only affects speed; its floor keeps the grids' cell indices in range.
-  bin_by_rank(V, mean_curvature, std::max(radius, 1e-9 * diagonal), ws);
   double C_lo = std::numeric_limits<double>::infinity(), C_hi = -C_lo;
   for (Eigen::Index v = 0; v < n; ++v) {
     if (!std::isfinite(mean_curvature[v])) continue;
@@ -555,20 +569,23 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
   }
   const double max_abs_c = C_lo <= C_hi ? std::max(-C_lo, C_hi) : 0.0;
 
+  // Work in cell order ("rank" = position in cell_order), so that the vertices a query
+  // touches, and the accumulators it updates, lie close together in memory. The cell size
+  // only affects speed; its floor keeps the grids' cell indices in range.
   // The switch: the sigmas whose balls hold at most max_exact_neighbours vertices on
   // average (a ball never holds more than n) are exact; they are a prefix of `sigmas`.
   if (static_cast<double>(n) > options.max_exact_neighbours) {
+    bin_by_rank(V, mean_curvature, std::max(radius, 1e-9 * diagonal), ws);
     estimate_mean_neighbours(radius, ws);
     while (ws.num_exact > 0 && ws.mean_neighbours[ws.num_exact - 1] > options.max_exact_neighbours)
       --ws.num_exact;
   }
   const int num_exact = ws.num_exact;
   if (num_exact > 0) {
-    if (num_exact < K) {
-      // Cells of half the radius: fewer candidates per query than the all-exact path's.
-      radius = 2 * ws.sigmas[num_exact - 1] * epsilon;
-      bin_by_rank(V, mean_curvature, std::max(radius / 2, 1e-9 * diagonal), ws);
-    }
+    // Cells smaller than the radius: a cell's query (radius + the cell's radius) then
+    // yields fewer candidates per member.
+    radius = 2 * ws.sigmas[num_exact - 1] * epsilon;
+    bin_by_rank(V, mean_curvature, std::max(radius * kExactCellPerRadius, 1e-9 * diagonal), ws);
     exact_sums(num_exact, radius, ws);
   }
   ws.gaussian.resize(K, n);
@@ -576,7 +593,8 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
   for (Eigen::Index r = 0; r < n && num_exact > 0; ++r) {
     const int v = ws.cell_order[r];
     for (int k = 0; k < num_exact; ++k) {
-      ws.gaussian(k, v) = ws.den(k, r) > 0 ? ws.num(k, r) / ws.den(k, r) : 0.0;
+      const double* sr = ws.sums.data() + 2 * (static_cast<size_t>(num_exact) * r + k);
+      ws.gaussian(k, v) = sr[1] > 0 ? sr[0] / sr[1] : 0.0;
     }
   }
   for (int k = num_exact; k < K; ++k) {

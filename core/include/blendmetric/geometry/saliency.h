@@ -11,12 +11,15 @@
 //
 // Exact path. The distinct sigmas (default {2,3,4,5,6,8,10,12} epsilon) are averaged in one
 // pass over the pairs of vertices closer than R = 2 x the largest sigma. Vertices are binned
-// into cells of side R; one SpatialGrid query per cell (radius R + the cell's radius) yields
-// the candidates of all its vertices. Each pair is weighted once, from its lower index, and
-// added to both ends, with one exp per distinct sigma whose ball holds it (a vectorisable
-// polynomial within a few ulp of std::exp). Cost: O(pairs within R) time, O(N x distinct
-// sigmas) memory, no allocation per vertex. With the default epsilon (relative to the
-// bounding box) a ball holds a fixed fraction of the vertices, so this alone is O(N^2).
+// into cells of side R / 2; one SpatialGrid query per cell (radius R + the cell's radius)
+// yields the candidates of all its vertices beyond the cell, its own later members are
+// visited directly. Each pair is weighted once, from its lower index, and added to both
+// ends, with one exp per distinct sigma whose ball holds it (a vectorisable polynomial
+// within a few ulp of std::exp); (sum w C, sum w) of all sigmas of a vertex are stored
+// side by side, so a pair's updates touch one or two cache lines. Cost: O(pairs within
+// R) time, O(N x distinct sigmas) memory, no allocation per vertex. With the default epsilon
+// (relative to the bounding box) a ball holds a fixed fraction of the vertices, so this alone is
+// O(N^2).
 //
 // Switch. The mean number of vertices per ball (itself included) of each sigma is estimated
 // from up to 256 sample vertices (the most central of a cell of side R, cells evenly
@@ -107,13 +110,16 @@ struct SaliencyWorkspace {
   std::vector<int> vertex_cell, cell_count;       // binning
   std::vector<int> cell_order, cell_start;        // cell_order[r] = vertex; cells' first ranks
   Positions P;                                    // positions by rank
-  Eigen::VectorXd value, mask;  // curvature by rank; a non-finite one as (0, weight 0)
-  Eigen::MatrixXd num, den;     // distinct sigmas x N by rank: sum w C, sum w
-  Eigen::MatrixXd gaussian;     // distinct sigmas x N by vertex: G(C, sigma)
-  std::vector<int> cand_j;      // one cell's query result
-  std::vector<double> cand_x, cand_y, cand_z, cand_d2, cand_n, cand_c, cand_fx, cand_fy, cand_fz;
-  std::vector<int> nb_at, nb_shell, nb_j, shell_start;  // one vertex's partners, by shell
-  std::vector<double> nb_d2, nb_c, nb_m, nb_w;
+  // Per rank (C, weight), a non-finite C as (0, 0); per rank and exact sigma (sum w C,
+  // sum w), side by side.
+  std::vector<double> value_mask, sums;
+  Eigen::MatrixXd gaussian;  // distinct sigmas x N by vertex: G(C, sigma)
+  std::vector<int> cand_j;   // one cell's query result
+  std::vector<double> cand_x, cand_y, cand_z, cand_n, cand_c, cand_fx, cand_fy, cand_fz;
+  std::vector<int> nb_at, shell_start;  // one vertex's partners, by shell
+  std::vector<std::int64_t> nb_shell;
+  std::vector<double> nb_d2, nb_cm, nb_w;
+  std::vector<size_t> nb_offset;
   std::vector<int> component, stack;  // local-maximum plateaus
   // The switch, for the last call: the first num_exact distinct sigmas were exact, the
   // others by cells; mean_neighbours the estimated mean vertices per ball of each (NaN
