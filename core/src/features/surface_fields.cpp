@@ -19,6 +19,7 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
     cotan_mean_curvature(positions, triangles_, topology_, fields_.normals, fields_.saliency_curvature, &boundary_);
   }
   CurvatureOptions curvature = options.curvature;
+  curvature.normals = &fields_.normals;  // the same vertex_normals(), computed once
   if (curvature.vertices && options.compute_saliency) {
     // Saliency needs the tensor's mean curvature wherever the cotangent one is missing.
     tensor_vertices_.clear();

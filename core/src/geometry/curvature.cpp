@@ -17,30 +17,34 @@ constexpr int kAreaPerLength = 6, kLength = 7;
 
 Vec3 position(const Positions& V, int i) { return V.row(i).transpose(); }
 
-// Areas and unit normals of all triangles, and each triangle's area split over its
-// three corners' opposite edges: corner_areas[3t + k] belongs to the edge opposite
-// corner k. The split is the cotangent one, A = 1/4 sum_k cot(theta_k) |e_k|^2, with
-// negative shares (the edge opposite an obtuse angle) set to zero and the rest scaled
-// back to sum to A, so every share lies in [0, A] even on slivers.
-void triangle_terms(const Positions& V, const Triangles& F, CurvatureWorkspace& ws) {
-  const Eigen::Index nt = F.rows();
-  face_normals(V, F, ws.face_normals);
-  ws.corner_areas.resize(3 * nt);
-  for (Eigen::Index t = 0; t < nt; ++t) {
-    const Vec3 p[3] = {position(V, F(t, 0)), position(V, F(t, 1)), position(V, F(t, 2))};
-    const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
-    double share[3], total = 0;
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
-      // 1/4 cot(theta) |opposite|^2 = (u.w) |w - u|^2 / (8 area)
-      share[k] = area > 0 ? std::max(0.0, u.dot(w) * (w - u).squaredNorm() / (8 * area)) : 0;
-      total += share[k];
-    }
-    // A sliver whose shares overflow falls back to equal thirds.
-    const bool ok = total > 0 && std::isfinite(total);
-    for (int k = 0; k < 3; ++k)
-      ws.corner_areas[3 * t + k] = ok ? share[k] * area / total : area / 3;
+// The unit normal of triangle t (as face_normals computes it) and its area split over its
+// three corners' opposite edges: corner_areas[3t + k] belongs to the edge opposite corner
+// k. The split is the cotangent one, A = 1/4 sum_k cot(theta_k) |e_k|^2, with negative
+// shares (the edge opposite an obtuse angle) set to zero and the rest scaled back to sum
+// to A, so every share lies in [0, A] even on slivers. Computed once per call, when an
+// edge of t is first needed.
+void ensure_triangle_terms(const Positions& V, const Triangles& F, int t, CurvatureWorkspace& ws) {
+  if (ws.triangle_done[t]) return;
+  ws.triangle_done[t] = 1;
+  const Vec3 p[3] = {position(V, F(t, 0)), position(V, F(t, 1)), position(V, F(t, 2))};
+  const Vec3 cross = (p[1] - p[0]).cross(p[2] - p[0]);
+  const double length = cross.norm();
+  if (length > 0 && std::isfinite(length)) {
+    ws.face_normals.row(t) = (cross / length).transpose();
+  } else {
+    ws.face_normals.row(t).setZero();
   }
+  const double area = 0.5 * length;
+  double share[3], total = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+    // 1/4 cot(theta) |opposite|^2 = (u.w) |w - u|^2 / (8 area)
+    share[k] = area > 0 ? std::max(0.0, u.dot(w) * (w - u).squaredNorm() / (8 * area)) : 0;
+    total += share[k];
+  }
+  // A sliver whose shares overflow falls back to equal thirds.
+  const bool ok = total > 0 && std::isfinite(total);
+  for (int k = 0; k < 3; ++k) ws.corner_areas[3 * t + k] = ok ? share[k] * area / total : area / 3;
 }
 
 // Corner of triangle t opposite edge {a, b}, and whether t runs along the edge a -> b.
@@ -58,47 +62,71 @@ EdgeInTriangle locate(const Triangles& F, int t, int a, int b) {
   return r;
 }
 
-// Per-edge constants of Eq. 2 that do not depend on the ball (beta ebar ebar^T, the
-// edge's area share per unit length, its length), and per vertex the other ends of its
-// edges and its longest edge squared; clears the per-ball marks.
-void edge_terms(const Positions& V, const Triangles& F, const MeshTopology& topo,
-                CurvatureWorkspace& ws) {
-  const size_t ne = topo.edges.size();
-  ws.edge_terms.resize(ne);
-  ws.marks.assign(topo.num_vertices, {0.0, 0.0, -1, -1, -1});
-  for (size_t e = 0; e < ne; ++e) {
-    const int a = topo.edges[e][0], b = topo.edges[e][1];
-    const int t1 = topo.edge_triangles[e][0], t2 = topo.edge_triangles[e][1];
-    const Vec3 d = position(V, b) - position(V, a);
-    const double length2 = d.squaredNorm();
-    CurvatureWorkspace::EdgeTerm& term = ws.edge_terms[e];
-    term.w.fill(0);
-    term.w[kLength] = std::isfinite(length2) ? std::sqrt(length2) : 0;
-    for (const int x : {a, b}) ws.marks[x].reach2 = std::max(ws.marks[x].reach2, length2);
-    const double length = term.w[kLength];
-    if (length == 0) continue;
-    const Vec3 dir = d / length;
-    double share = 0;
-    const EdgeInTriangle in1 = locate(F, t1, a, b);
-    if (in1.opposite >= 0) share += ws.corner_areas[3 * t1 + in1.opposite];
-    double beta = 0;
-    if (t2 >= 0) {
-      const EdgeInTriangle in2 = locate(F, t2, a, b);
-      if (in2.opposite >= 0) share += ws.corner_areas[3 * t2 + in2.opposite];
-      // Signed angle from n1 to n2 about the edge as t1 runs along it: positive where
-      // the surface turns away from n1 (convex). Orientations that disagree across the
-      // edge make the angle meaningless, so it counts as a crease-free edge then.
-      if (in1.forward != in2.forward) {
-        const Vec3 n1 = ws.face_normals.row(t1).transpose();
-        const Vec3 n2 = ws.face_normals.row(t2).transpose();
-        beta = std::atan2(n1.cross(n2).dot(in1.forward ? dir : Vec3(-dir)), n1.dot(n2));
-      }
+// The constants of Eq. 2 of edge e that do not depend on the ball (beta ebar ebar^T, the
+// edge's area share per unit length, its length), computed once per call, when a ball
+// first reaches the edge: the features need the tensor at a subset of the vertices, and
+// only the edges near them are ever used.
+const CurvatureWorkspace::EdgeTerm& edge_term(const Positions& V, const Triangles& F,
+                                              const MeshTopology& topo, int e,
+                                              CurvatureWorkspace& ws) {
+  CurvatureWorkspace::EdgeTerm& term = ws.edge_terms[e];
+  if (ws.edge_done[e]) return term;
+  ws.edge_done[e] = 1;
+  const int a = topo.edges[e][0], b = topo.edges[e][1];
+  const int t1 = topo.edge_triangles[e][0], t2 = topo.edge_triangles[e][1];
+  const Vec3 d = position(V, b) - position(V, a);
+  const double length2 = d.squaredNorm();
+  term.w.fill(0);
+  term.w[kLength] = std::isfinite(length2) ? std::sqrt(length2) : 0;
+  const double length = term.w[kLength];
+  if (length == 0) return term;
+  const Vec3 dir = d / length;
+  double share = 0;
+  ensure_triangle_terms(V, F, t1, ws);
+  const EdgeInTriangle in1 = locate(F, t1, a, b);
+  if (in1.opposite >= 0) share += ws.corner_areas[3 * t1 + in1.opposite];
+  double beta = 0;
+  if (t2 >= 0) {
+    ensure_triangle_terms(V, F, t2, ws);
+    const EdgeInTriangle in2 = locate(F, t2, a, b);
+    if (in2.opposite >= 0) share += ws.corner_areas[3 * t2 + in2.opposite];
+    // Signed angle from n1 to n2 about the edge as t1 runs along it: positive where
+    // the surface turns away from n1 (convex). Orientations that disagree across the
+    // edge make the angle meaningless, so it counts as a crease-free edge then.
+    if (in1.forward != in2.forward) {
+      const Vec3 n1 = ws.face_normals.row(t1).transpose();
+      const Vec3 n2 = ws.face_normals.row(t2).transpose();
+      beta = std::atan2(n1.cross(n2).dot(in1.forward ? dir : Vec3(-dir)), n1.dot(n2));
     }
-    term.w = {beta * dir.x() * dir.x(), beta * dir.x() * dir.y(),
-              beta * dir.x() * dir.z(), beta * dir.y() * dir.y(),
-              beta * dir.y() * dir.z(), beta * dir.z() * dir.z(),
-              share / length,           length};
   }
+  term.w = {beta * dir.x() * dir.x(), beta * dir.x() * dir.y(),
+            beta * dir.x() * dir.z(), beta * dir.y() * dir.y(),
+            beta * dir.y() * dir.z(), beta * dir.z() * dir.z(),
+            share / length,           length};
+  return term;
+}
+
+// The longest edge at vertex u, squared (computed once per call, when first needed).
+double reach2(const Positions& V, const MeshTopology& topo, int u, CurvatureWorkspace& ws) {
+  CurvatureWorkspace::VertexMark& m = ws.marks[u];
+  if (m.reach2 >= 0) return m.reach2;
+  double longest = 0;
+  for (int i = topo.vertex_edge_offsets[u]; i < topo.vertex_edge_offsets[u + 1]; ++i) {
+    const double length2 = (V.row(ws.links[i].vertex) - V.row(u)).squaredNorm();
+    longest = std::max(longest, length2);  // (a NaN length is left out)
+  }
+  return m.reach2 = longest;
+}
+
+// Per call: clears the per-ball marks and the lazily computed terms, and lists per vertex
+// the other ends of its edges.
+void reset_terms(const Triangles& F, const MeshTopology& topo, CurvatureWorkspace& ws) {
+  ws.edge_terms.resize(topo.edges.size());
+  ws.edge_done.assign(topo.edges.size(), 0);
+  ws.triangle_done.assign(F.rows(), 0);
+  ws.face_normals.resize(F.rows(), 3);
+  ws.corner_areas.resize(3 * F.rows());
+  ws.marks.assign(topo.num_vertices, {0.0, -1.0, -1, -1, -1});
   ws.links.resize(topo.vertex_edges.size());
   for (int v = 0; v < topo.num_vertices; ++v) {
     for (int i = topo.vertex_edge_offsets[v]; i < topo.vertex_edge_offsets[v + 1]; ++i) {
@@ -129,15 +157,14 @@ double clipped_length(double du, double dw, double length, double r2) {
 // is expanded if an edge that meets the ball reaches it and it is inside the ball, or
 // outside but near enough that one of its edges could cross the ball with both ends
 // outside (the segment's nearest point is within r only if d^2 < r^2 + |e|^2).
-double gather_ball(const Positions& V, const MeshTopology& topo, int v, double r2,
-                   CurvatureWorkspace& ws, std::array<double, 6>& sum) {
+double gather_ball(const Positions& V, const Triangles& F, const MeshTopology& topo, int v,
+                   double r2, CurvatureWorkspace& ws, std::array<double, 6>& sum) {
   using Acc = Eigen::Array<double, 8, 1>;
   Acc acc = Acc::Zero();       // local and packed, so it lives in vector registers
   const double* P = V.data();  // row-major: vertex i at P[3i .. 3i+2]
   const double cx = P[3 * v], cy = P[3 * v + 1], cz = P[3 * v + 2];
   CurvatureWorkspace::VertexMark* mark = ws.marks.data();
   const CurvatureWorkspace::Link* links = ws.links.data();
-  const CurvatureWorkspace::EdgeTerm* terms = ws.edge_terms.data();
   mark[v].measured = mark[v].queued = v;
   mark[v].d2 = 0;
   ws.queue.clear();
@@ -156,7 +183,7 @@ double gather_ball(const Positions& V, const MeshTopology& topo, int v, double r
         m.measured = v;
         m.d2 = dx * dx + dy * dy + dz * dz;
       }
-      const CurvatureWorkspace::EdgeTerm& term = terms[l->edge];
+      const CurvatureWorkspace::EdgeTerm& term = edge_term(V, F, topo, l->edge, ws);
       // Fully inside (also a zero-length edge inside, which adds nothing but leads on).
       double inside = term.w[kLength];
       if (!(du <= r2 && m.d2 <= r2)) {
@@ -164,7 +191,7 @@ double gather_ball(const Positions& V, const MeshTopology& topo, int v, double r
         if (!(inside > 0)) continue;
       }
       acc += inside * Eigen::Map<const Acc>(term.w.data());  // acc[7] is unused
-      if (m.queued != v && (m.d2 <= r2 || m.d2 < r2 + m.reach2)) {
+      if (m.queued != v && (m.d2 <= r2 || m.d2 < r2 + reach2(V, topo, l->vertex, ws))) {
         m.queued = v;
         ws.queue.push_back(l->vertex);
       }
@@ -213,9 +240,12 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
   out.dir_min.setZero(nv, 3);
   out.dir_max.setZero(nv, 3);
 
-  triangle_terms(V, F, ws);
-  edge_terms(V, F, topo, ws);
-  vertex_normals(V, F, topo, ws.vertex_normals);
+  reset_terms(F, topo, ws);
+  if (options.normals && options.normals->rows() != nv) {
+    throw std::invalid_argument("normal_cycle_curvature: normals for another mesh");
+  }
+  if (!options.normals) vertex_normals(V, F, topo, ws.vertex_normals);
+  const Positions& normals = options.normals ? *options.normals : ws.vertex_normals;
 
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
   std::array<double, 6> sum{};
@@ -223,9 +253,9 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
   for (int i = 0; i < count; ++i) {
     const int v = options.vertices ? (*options.vertices)[i] : i;
     if (v < 0 || v >= nv) throw std::invalid_argument("normal_cycle_curvature: vertex index out of range");
-    const Vec3 n = ws.vertex_normals.row(v).transpose();
+    const Vec3 n = normals.row(v).transpose();
     if (n.squaredNorm() == 0) continue;  // isolated or undefined: zero curvature, no frame
-    const double area = r2 > 0 ? gather_ball(V, topo, v, r2, ws, sum) : 0;
+    const double area = r2 > 0 ? gather_ball(V, F, topo, v, r2, ws, sum) : 0;
     Vec3 t1, t2;
     tangent_frame(n, t1, t2);
     out.dir_min.row(v) = t1.transpose();

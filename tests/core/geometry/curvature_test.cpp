@@ -421,6 +421,39 @@ TEST(Curvature, WorkspaceReuseIsDeterministic) {
   EXPECT_EQ(f.ball_area, fresh_squashed.field.ball_area);
 }
 
+// Only the edges that the requested balls reach are evaluated, and the caller may supply
+// the vertex normals: at the requested vertices the results are those of the full
+// computation bit for bit, and a reused workspace holds no stale terms from a previous
+// subset (each call evaluates the edges of its own balls).
+TEST(Curvature, SubsetWithSuppliedNormalsEqualsFullComputation) {
+  const Solved full = solve(small_torus());
+  const Mesh& m = full.mesh;
+  Positions normals;
+  vertex_normals(m.vertices, m.triangles, full.topo, normals);
+  CurvatureWorkspace ws;
+  CurvatureField f;
+  std::vector<int> first = {0, 7, 40, 41, 42, 100};
+  std::vector<int> second;
+  for (int v = 3; v < m.num_vertices(); v += 11) second.push_back(v);
+  for (const std::vector<int>* subset : {&first, &second}) {
+    CurvatureOptions options;
+    options.vertices = subset;
+    options.normals = &normals;
+    normal_cycle_curvature(m.vertices, m.triangles, full.topo, options, f, ws);
+    for (int v : *subset) {
+      EXPECT_EQ(f.k_min[v], full.field.k_min[v]) << v;
+      EXPECT_EQ(f.k_max[v], full.field.k_max[v]) << v;
+      EXPECT_EQ(f.ball_area[v], full.field.ball_area[v]) << v;
+      EXPECT_EQ(f.dir_min.row(v), full.field.dir_min.row(v)) << v;
+    }
+  }
+  CurvatureOptions wrong;
+  const Positions too_few = normals.topRows(3);
+  wrong.normals = &too_few;
+  EXPECT_THROW(normal_cycle_curvature(m.vertices, m.triangles, full.topo, wrong, f, ws),
+               std::invalid_argument);
+}
+
 // ---------------------------------------------------------------------------------
 // Neighbourhood and robustness
 

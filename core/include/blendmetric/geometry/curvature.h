@@ -36,6 +36,9 @@ struct CurvatureOptions {
   // frames (feature extraction needs the tensor at landmarks only). Must outlive the
   // call.
   const std::vector<int>* vertices = nullptr;
+  // When set, the unit vertex normals of V as vertex_normals() computes them (N x 3),
+  // e.g. already computed by the caller; otherwise they are computed here.
+  const Positions* normals = nullptr;
 };
 
 struct CurvatureField {
@@ -68,6 +71,9 @@ struct CurvatureWorkspace {
   std::vector<Link> links;
   std::vector<VertexMark> marks;
   std::vector<double> corner_areas;
+  // Per call, computed when a ball first reaches them: edge terms, triangle normals and
+  // corner areas (only the edges near the requested vertices are ever needed).
+  std::vector<char> edge_done, triangle_done;
   std::vector<int> queue;
   Positions face_normals, vertex_normals;
 };
@@ -96,8 +102,10 @@ struct CurvatureWorkspace {
 // beta = 0 on boundary and non-manifold edges, on edges next to a degenerate triangle
 // and where the two triangles' orientations disagree. A vertex with an empty ball
 // (isolated, zero radius) gets k = 0; one with no normal also gets zero directions.
-// Cost: O(N x edges per ball); no allocation per vertex, none at all once `workspace`
-// and `out` are warm. Throws std::invalid_argument if topo has another vertex count.
+// Only the edges that the requested balls reach are evaluated (edge terms, dihedral
+// angles, corner areas). Cost: O(N x edges per ball); no allocation per vertex, none at
+// all once `workspace` and `out` are warm. Throws std::invalid_argument if topo has
+// another vertex count, or options.normals another row count.
 void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
                             const CurvatureOptions& options, CurvatureField& out);
 // Same, reusing `workspace` between calls.
