@@ -1,5 +1,6 @@
 #include "blendmetric/features/feature_extractor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -30,6 +31,21 @@ const std::vector<std::string>& feature_names() {
     return n;
   }();
   return names;
+}
+
+AttributeMask attributes_used(const Eigen::VectorXd& w) {
+  AttributeMask m{};
+  for (int j = 0; j < std::min<int>(kNumFeatures, static_cast<int>(w.size())); ++j) {
+    if (w[j] > 0) m[static_cast<size_t>(j / kNumStatistics)] = true;
+  }
+  return m;
+}
+
+FeatureOptions options_for(const FeatureOptions& options, const AttributeMask& a) {
+  FeatureOptions o = options;
+  o.compute_curvature = options.compute_curvature && (a[kKMin] || a[kKMax] || a[kKMean] || a[kKGauss]);
+  o.compute_saliency = options.compute_saliency && a[kSaliency];
+  return o;
 }
 
 Triangles region_triangles(const Triangles& triangles, const std::vector<int>& region,
@@ -77,7 +93,9 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
         neutral_normalized_.colwise().maxCoeff() - neutral_normalized_.colwise().minCoeff();
     surface_options_.saliency.epsilon = 0.003 * extent.norm();
   }
-  attribute_.resize(landmark_local_.size());
+  surface_options_.compute_curvature = options.compute_curvature;
+  surface_options_.compute_saliency = options.compute_saliency;
+  attributes_.resize(static_cast<Eigen::Index>(landmark_local_.size()), kNumAttributes);
 }
 
 Eigen::VectorXd FeatureExtractor::compute(const Eigen::VectorXd& weights) {
@@ -103,24 +121,24 @@ Eigen::VectorXd FeatureExtractor::features_from_region(const Positions& region_p
   }
   const SurfaceFields& f = analyzer_.compute(scratch_normalized_, surface_options_);
 
-  Eigen::VectorXd out(kNumFeatures);
-  const size_t nl = landmark_local_.size();
-  int slot = 0;
-  auto emit = [&](auto&& value_of) {
-    for (size_t i = 0; i < nl; ++i) attribute_[i] = value_of(landmark_local_[i]);
-    const DescriptiveStatistics s = describe(attribute_.data(), nl, &median_scratch_);
-    out.segment<5>(slot) << s.mean, s.variance, s.skewness, s.kurtosis, s.median;
-    slot += 5;
-  };
-  for (int c = 0; c < 3; ++c) {
-    emit([&](int v) { return scratch_normalized_(v, c) - (*neutral)(v, c); });
+  const Eigen::Index nl = static_cast<Eigen::Index>(landmark_local_.size());
+  for (Eigen::Index i = 0; i < nl; ++i) {
+    const int v = landmark_local_[static_cast<size_t>(i)];
+    for (int c = 0; c < 3; ++c) {
+      attributes_(i, kDispX + c) = scratch_normalized_(v, c) - (*neutral)(v, c);
+      attributes_(i, kNormalX + c) = f.normals(v, c);
+    }
+    attributes_(i, kKMin) = f.curvature.k_min[v];
+    attributes_(i, kKMax) = f.curvature.k_max[v];
+    attributes_(i, kKMean) = f.k_mean[v];
+    attributes_(i, kKGauss) = f.k_gauss[v];
+    attributes_(i, kSaliency) = options_.compute_saliency ? f.saliency[v] : 0.0;
   }
-  for (int c = 0; c < 3; ++c) emit([&](int v) { return f.normals(v, c); });
-  emit([&](int v) { return f.curvature.k_min[v]; });
-  emit([&](int v) { return f.curvature.k_max[v]; });
-  emit([&](int v) { return f.k_mean[v]; });
-  emit([&](int v) { return f.k_gauss[v]; });
-  emit([&](int v) { return f.saliency[v]; });
+  Eigen::VectorXd out(kNumFeatures);
+  for (int a = 0; a < kNumAttributes; ++a) {
+    const DescriptiveStatistics s = describe(attributes_.col(a).data(), static_cast<size_t>(nl), &median_scratch_);
+    out.segment<kNumStatistics>(kNumStatistics * a) << s.mean, s.variance, s.skewness, s.kurtosis, s.median;
+  }
   return out;
 }
 

@@ -19,6 +19,8 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
     cotan_mean_curvature(positions, triangles_, topology_, fields_.normals, fields_.saliency_curvature, &boundary_);
   }
   CurvatureOptions curvature = options.curvature;
+  static const std::vector<int> kNone;
+  if (!options.compute_curvature) curvature.vertices = &kNone;
   if (curvature.vertices && options.compute_saliency) {
     // Saliency needs the tensor's mean curvature wherever the cotangent one is missing.
     tensor_vertices_.clear();
@@ -30,7 +32,16 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
       curvature.vertices = nullptr;
     }
   }
-  normal_cycle_curvature(positions, triangles_, topology_, curvature, fields_.curvature, curvature_workspace_);
+  if (curvature.vertices && curvature.vertices->empty()) {
+    const Eigen::Index n = positions.rows();
+    fields_.curvature.k_min.setZero(n);
+    fields_.curvature.k_max.setZero(n);
+    fields_.curvature.ball_area.setZero(n);
+    fields_.curvature.dir_min.setZero(n, 3);
+    fields_.curvature.dir_max.setZero(n, 3);
+  } else {
+    normal_cycle_curvature(positions, triangles_, topology_, curvature, fields_.curvature, curvature_workspace_);
+  }
   fields_.k_mean = 0.5 * (fields_.curvature.k_min + fields_.curvature.k_max);
   fields_.k_gauss = fields_.curvature.k_min.cwiseProduct(fields_.curvature.k_max);
   if (options.compute_saliency) {

@@ -45,7 +45,9 @@ LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const Fe
   if (refit) *refit = false;
   if (!metric.rig_fingerprint.empty() && metric.rig_fingerprint == rig_fingerprint(rig)) return metric;
   LearnedMetric m = metric;
-  FeatureExtractor fx(rig, options);
+  // Only the fields the metric weighs are computed; the others keep their stored ranges.
+  const AttributeMask used = attributes_used(metric.weights);
+  FeatureExtractor fx(rig, options_for(options, used));
   const int n = rig.num_targets();
   Eigen::MatrixXd f(2 * n + 1, kNumFeatures);
   f.row(0) = fx.compute(Eigen::VectorXd::Zero(n)).transpose();
@@ -57,8 +59,11 @@ LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const Fe
     }
   }
   const FeatureRanges r = fit_ranges(f, feature_names());
-  m.ranges.min.head(kNumFeatures) = r.min;
-  m.ranges.max.head(kNumFeatures) = r.max;
+  for (int j = 0; j < kNumFeatures; ++j) {
+    if (!used[static_cast<size_t>(j / kNumStatistics)]) continue;
+    m.ranges.min[j] = r.min[j];
+    m.ranges.max[j] = r.max[j];
+  }
   if (refit) *refit = true;
   return m;
 }

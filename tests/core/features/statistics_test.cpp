@@ -59,5 +59,34 @@ TEST(Statistics, ConstantAndEmptyInputsStayFinite) {
   EXPECT_EQ(describe(&one, 1).variance, 0.0);
 }
 
+// The closed-form gradient against central differences of describe() itself, on
+// skewed values of both parities (the median's derivative picks the middle value(s)).
+TEST(Statistics, GradientMatchesCentralDifferences) {
+  for (const size_t n : {9u, 10u}) {
+    std::vector<double> v(n);
+    for (size_t i = 0; i < n; ++i) v[i] = std::exp(0.3 * static_cast<double>(i)) + 0.1 * std::sin(7.0 * i);
+    StatisticsGradient g;
+    describe_gradient(v.data(), n, g);
+    const double h = 1e-6;
+    for (size_t i = 0; i < n; ++i) {
+      std::vector<double> a = v, b = v;
+      a[i] += h;
+      b[i] -= h;
+      const auto sa = describe(a.data(), n), sb = describe(b.data(), n);
+      EXPECT_NEAR(g.mean[i], (sa.mean - sb.mean) / (2 * h), 1e-7);
+      EXPECT_NEAR(g.variance[i], (sa.variance - sb.variance) / (2 * h), 1e-6);
+      EXPECT_NEAR(g.skewness[i], (sa.skewness - sb.skewness) / (2 * h), 1e-6);
+      EXPECT_NEAR(g.kurtosis[i], (sa.kurtosis - sb.kurtosis) / (2 * h), 1e-6);
+      EXPECT_NEAR(g.median[i], (sa.median - sb.median) / (2 * h), 1e-6);
+    }
+  }
+  // Constant values: skewness and kurtosis are defined as 0, and so are their gradients.
+  std::vector<double> c(5, 2.0);
+  StatisticsGradient g;
+  describe_gradient(c.data(), c.size(), g);
+  for (double x : g.skewness) EXPECT_EQ(x, 0.0);
+  EXPECT_DOUBLE_EQ(std::accumulate(g.median.begin(), g.median.end(), 0.0), 1.0);
+}
+
 }  // namespace
 }  // namespace blendmetric

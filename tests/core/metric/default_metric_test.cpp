@@ -55,13 +55,19 @@ TEST(DefaultMetric, RefitRangesOnTheSampleFaceSeparateWeakFromFullExpressions) {
     full[k] = 1.0;
     EXPECT_LT(m.distance(f0, fx.compute(weak)), m.distance(f0, fx.compute(full))) << rig.target_names[k];
   }
-  // The calibration features land inside [0, 1] under the refit ranges.
+  // The calibration features land inside [0, 1] under the refit ranges (those of the
+  // attributes the metric weighs: the others keep their stored ranges, not computed).
   Eigen::VectorXd full = Eigen::VectorXd::Zero(5);
   full[1] = 1.0;
   Eigen::VectorXd x = fx.compute(full);
+  const LearnedMetric stored = default_metric();
+  const AttributeMask used = attributes_used(stored.weights);
   for (int j = 0; j < kNumFeatures; ++j) {
     const double span = m.ranges.max[j] - m.ranges.min[j];
-    if (span > 0) {
+    if (!used[static_cast<size_t>(j / kNumStatistics)]) {
+      EXPECT_EQ(m.ranges.min[j], stored.ranges.min[j]);
+      EXPECT_EQ(m.ranges.max[j], stored.ranges.max[j]);
+    } else if (span > 0) {
       EXPECT_GE((x[j] - m.ranges.min[j]) / span, -1e-9) << feature_names()[j];
       EXPECT_LE((x[j] - m.ranges.max[j]) / span, 1e-9) << feature_names()[j];
     }

@@ -12,6 +12,7 @@
 // the normalised neutral, so every expression is measured with the same ruler.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,29 @@ struct FeatureOptions {
   // Saliency scales and suppression; epsilon <= 0 means 0.3% of the normalised
   // neutral region's bounding-box diagonal (the paper's epsilon).
   SaliencyOptions saliency;
+  // false skips the Eq. 2 tensor (the k_* features are then 0) or saliency (the
+  // saliency features are 0): for callers whose metric gives those features no weight,
+  // such as the fitting assistant evaluating one expression per solver step.
+  bool compute_curvature = true;
+  bool compute_saliency = true;
 };
+
+// The eleven per-landmark attributes, in feature order (feature 5a+s is statistic s of
+// attribute a).
+enum LandmarkAttribute {
+  kDispX, kDispY, kDispZ, kNormalX, kNormalY, kNormalZ, kKMin, kKMax, kKMean, kKGauss, kSaliency,
+};
+inline constexpr int kNumAttributes = 11;
+inline constexpr int kNumStatistics = 5;
+
+// A subset of the kNumAttributes attributes.
+using AttributeMask = std::array<bool, kNumAttributes>;
+// The attributes with a non-zero weight on any of their five statistics (weights: a
+// metric's diagonal; entries past kNumFeatures are ignored).
+AttributeMask attributes_used(const Eigen::VectorXd& feature_weights);
+// `options` computing only the fields `attributes` need (no Eq. 2 tensor without k_*,
+// no saliency without the saliency attribute); the other features come out 0.
+FeatureOptions options_for(const FeatureOptions& options, const AttributeMask& attributes);
 
 inline constexpr int kNumFeatures = 55;
 
@@ -57,6 +80,22 @@ class FeatureExtractor {
   // Fields of the last computation on the region's vertices (local order of region()).
   const SurfaceFields& last_fields() const { return analyzer_.fields(); }
   const SurfaceFieldOptions& surface_options() const { return surface_options_; }
+  const SurfaceAnalyzer& analyzer() const { return analyzer_; }
+  const FeatureOptions& options() const { return options_; }
+  // Landmarks as indices into region(), sorted.
+  const std::vector<int>& landmark_local() const { return landmark_local_; }
+  // Region positions of the last computation after preprocessing, and the neutral's
+  // under the same rule (the displacement features are their difference).
+  const Positions& last_normalized() const { return scratch_normalized_; }
+  const Positions& neutral_normalized() const {
+    return options_.per_model_normalization ? neutral_own_normalized_ : neutral_normalized_;
+  }
+  // Target deltas of the region, 3R x n (row 3i+c: coordinate c of region vertex i),
+  // before preprocessing.
+  const Eigen::MatrixXd& region_deltas() const { return region_deltas_; }
+  // The attribute values of the last computation: landmarks x kNumAttributes, row i for
+  // landmark_local()[i]; the features are the statistics of its columns.
+  const Eigen::MatrixXd& last_attributes() const { return attributes_; }
 
  private:
   Eigen::VectorXd features_from_region(const Positions& region_positions);
@@ -75,7 +114,8 @@ class FeatureExtractor {
   SurfaceFieldOptions surface_options_;
   // Scratch buffers reused by compute().
   Positions scratch_positions_, scratch_normalized_;
-  std::vector<double> attribute_, median_scratch_;
+  Eigen::MatrixXd attributes_;  // landmarks x kNumAttributes, column-major
+  std::vector<double> median_scratch_;
 };
 
 // Triangles of `triangles` whose three vertices are all in `region` (sorted), with

@@ -20,4 +20,22 @@ struct DescriptiveStatistics {
 // median's partial sort.
 DescriptiveStatistics describe(const double* values, size_t n, std::vector<double>* scratch = nullptr);
 
+// Gradient of the five statistics of describe() with respect to each value, for
+// gradient-based fitting (the fitting assistant differentiates features through them).
+//
+// Inputs:
+//   values  n values
+// Outputs:
+//   mean, variance, skewness, kurtosis, median  each n entries (resized): d stat / d value_i.
+//   Where describe() returns 0 in place of NaN (zero spread) skewness and kurtosis get a
+//   zero gradient; the median's is 1 at the middle value (1/2 at each of the two middle
+//   values for even n), the one-sided derivative that nth_element's choice among tied
+//   values gives.
+// `index_scratch` (optional) avoids an allocation.
+struct StatisticsGradient {
+  std::vector<double> mean, variance, skewness, kurtosis, median;
+};
+void describe_gradient(const double* values, size_t n, StatisticsGradient& out,
+                       std::vector<int>* index_scratch = nullptr);
+
 }  // namespace blendmetric

@@ -21,6 +21,9 @@ struct SurfaceFieldOptions {
   SaliencyOptions saliency;
   bool cotan_saliency_curvature = true;
   bool compute_saliency = true;
+  // false: no Eq. 2 tensor except where saliency needs it (k_* are 0 elsewhere), for
+  // callers that do not use the curvature fields (a metric without k_* weights).
+  bool compute_curvature = true;
 };
 
 struct SurfaceFields {

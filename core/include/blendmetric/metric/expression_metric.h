@@ -31,7 +31,8 @@ std::string metric_provenance(const LearnedMetric& metric);
 // the mesh: unless the metric's fingerprint is the rig's own, the ranges are refit on a
 // calibration set of the rig — its neutral and each target at weights 0.5 and 1 — so a
 // range spans the rig's own neutral-to-full-expression variation, as the stored ranges
-// did on the training face. Parametric columns keep their stored ranges. `refit`
+// did on the training face. Parametric columns keep their stored ranges, and so do
+// features of zero weight (only the fields the metric uses are computed). `refit`
 // receives whether the ranges were refit.
 LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const FeatureOptions& options,
                            bool* refit = nullptr);
