@@ -62,7 +62,12 @@ LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const Fe
   for (int j = 0; j < kNumFeatures; ++j) {
     if (!used[static_cast<size_t>(j / kNumStatistics)]) continue;
     m.ranges.min[j] = r.min[j];
-    m.ranges.max[j] = r.max[j];
+    // A feature that hardly varies on this rig (the left-right mean displacement of a
+    // symmetric face: a refit range of rounding noise, 1e-20) would have its noise
+    // scaled up by 1 / range; it carries no information here, so it gets an empty
+    // range (every value maps to 0) instead.
+    const double stored = metric.ranges.max[j] - metric.ranges.min[j];
+    m.ranges.max[j] = r.max[j] - r.min[j] <= kNegligibleRangeShare * stored ? r.min[j] : r.max[j];
   }
   if (refit) *refit = true;
   return m;

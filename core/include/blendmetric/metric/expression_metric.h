@@ -32,8 +32,12 @@ std::string metric_provenance(const LearnedMetric& metric);
 // calibration set of the rig — its neutral and each target at weights 0.5 and 1 — so a
 // range spans the rig's own neutral-to-full-expression variation, as the stored ranges
 // did on the training face. Parametric columns keep their stored ranges, and so do
-// features of zero weight (only the fields the metric uses are computed). `refit`
+// features of zero weight (only the fields the metric uses are computed). A feature
+// whose refit range is below kNegligibleRangeShare of its stored one does not vary on
+// this rig (on a symmetric face the mean left-right displacement is rounding noise) and
+// gets an empty range, so it maps to 0 and drops out of the distance. `refit`
 // receives whether the ranges were refit.
+inline constexpr double kNegligibleRangeShare = 1e-6;
 LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const FeatureOptions& options,
                            bool* refit = nullptr);
 
