@@ -21,3 +21,18 @@ namespace blendmetric::testing {
 Rig grid_rig(int n);
 
 }  // namespace blendmetric::testing
+
+namespace blendmetric::testing {
+
+// A height-field grid of n x n vertices over [-1, 1]^2 with `targets` smooth local
+// bumps (Gaussians of width 0.15 on a jittered lattice, each also sliding sideways),
+// for fitting benchmarks at a chosen size. Simplex constraint.
+Rig many_target_grid_rig(int n, int targets);
+
+// The same rig with every triangle split in four at its edge midpoints (a remeshed
+// copy: other vertex count and triangles, the same surface and deformations); the
+// feature region and explicit landmarks are carried over to the original vertices
+// (and midpoints of region edges).
+Rig subdivided_rig(const Rig& rig);
+
+}  // namespace blendmetric::testing

@@ -1,0 +1,149 @@
+// The novice assistant (paper 5.2, Eq. 8): the blend weights whose face is
+// perceptually closest to a reference,
+//
+//   min_w  D(F(w), F_ref) + alpha * ||w||_1   over the rig's constraint set,
+//
+// D the learned metric (Eq. 6) on the 55 features, F(w) the features of the blend of
+// Eq. 1, alpha >= 0 an L1 weight that makes the solution sparse (w >= 0, so ||w||_1 is
+// sum w, linear).
+//
+// Solver: D = |r(w)| with r the metric's weighted feature differences, so Eq. 8 is
+// minimised by majorisation-minimisation: at the current point w_t (D_t = D(w_t)),
+// |r| <= (|r|^2 + D_t^2) / (2 D_t), so each step solves the least-squares problem
+//   min |r(w)|^2 + 2 alpha D_t sum_k w_k
+// and Eq. 8 never increases; with alpha = 0 one step is the whole (least-squares) fit.
+// Each step is Ceres' Levenberg-Marquardt (dense QR) with the Jacobian from
+// FeatureJacobian (exact for displacement and normal features, differenced per target
+// for curvature and saliency), on a parametrisation that satisfies the constraint by
+// construction — box: w_k = sin^2(theta_k); simplex (w >= 0, sum w <= 1): w_k = y_k^2 /
+// |y|^2 with y on the unit sphere of R^(n+1) (Ceres' SphereManifold; the extra
+// coordinate is the slack 1 - sum w) — where the L1 term is a sum of squares too
+// (w_k = q_k^2 with q_k = sin theta_k or y_k / |y|). Exact zeros are reached by a final
+// snap of weights below kSnapThreshold to 0, kept only when it does not raise Eq. 8.
+//
+// Robustness: every candidate start — the caller's initial weights, the geometric
+// least-squares answer when the reference has the rig's topology, the neutral, the
+// centre of the constraint set and each target at full weight — is evaluated; the best
+// `num_starts` of them (the geometric and initial ones always among them) are
+// optimised, and the result is the best point evaluated anywhere, so it is never worse
+// than the best start.
+//
+// Threads: fit_perceptual runs on the calling thread and only reads `rig` and the
+// other inputs; the Studio runs it on a worker thread, watches `progress` and sets
+// `cancel` to stop it (the best weights so far are returned, `cancelled` set).
+#pragma once
+
+#include <Eigen/Core>
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "blendmetric/assistant/feature_jacobian.h"
+#include "blendmetric/assistant/fit_reference.h"
+#include "blendmetric/metric/learned_metric.h"
+
+namespace blendmetric {
+
+inline constexpr double kSnapThreshold = 1e-4;
+
+// Reported after each solver iteration (on the fitting thread).
+struct FitProgress {
+  int start = 0;       // index of the start being optimised, 0-based
+  int num_starts = 0;  // how many are optimised
+  int iteration = 0;   // solver iteration within this start
+  int max_iterations = 0;
+  double best_objective = 0;  // lowest objective of Eq. 8 so far
+  double fraction = 0;        // rough share of the work done, 0..1
+};
+
+struct PerceptualFitOptions {
+  double alpha = 0;               // L1 weight of Eq. 8, >= 0 (distance units per unit weight)
+  int num_starts = 3;             // starts optimised (the best candidates by objective)
+  int max_iterations = 50;        // Levenberg-Marquardt iterations per least-squares step
+  int max_outer_iterations = 20;  // majorisation steps per start (alpha > 0 only)
+  // Ceres stopping rules (on the parametrised problem): relative decrease of the
+  // objective, max-norm of its gradient, relative step size.
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-10;
+  double fd_step = 1e-5;  // forward-difference step of FeatureJacobian (weight units)
+  // Extra starts: the weights the user has now (the "before" of the summary) and a
+  // geometric answer (fit_geometric); both optional, checked against the constraint.
+  std::optional<Eigen::VectorXd> initial_weights;
+  std::optional<Eigen::VectorXd> geometric_start;
+  std::function<void(const FitProgress&)> progress;  // optional
+  const std::atomic<bool>* cancel = nullptr;         // optional; set to true to stop
+};
+
+struct FitStart {
+  std::string name;  // "initial", "geometric", "neutral", "centre", "target:<name>"
+  Eigen::VectorXd weights;
+  double objective = 0;  // Eq. 8 at the start
+  bool optimized = false;
+  double final_objective = 0;  // after optimising from it (= objective if not optimised)
+  int iterations = 0;
+};
+
+struct PerceptualFitSummary {
+  Eigen::VectorXd weights;     // the answer; satisfies the rig's constraint exactly
+  double distance = 0;         // D(F(weights), F_ref), Eq. 6 exactly
+  double distance_before = 0;  // D at initial_weights, or at the neutral without them
+  double objective = 0;        // Eq. 8 at weights
+  double best_start_objective = 0;
+  std::string best_start;  // the start the answer came from
+  double vertex_rms = -1;  // vs. the reference positions (mesh units); -1 without them
+  int nonzero = 0;         // weights > 0
+  int iterations = 0;      // L-BFGS iterations, all starts
+  int evaluations = 0;     // feature evaluations (value and gradient), all starts
+  double seconds = 0;
+  bool converged = false;  // a Ceres tolerance ended the run the answer came from
+  bool cancelled = false;
+  std::string message;  // why the answer's run stopped
+  std::vector<FitStart> starts;
+};
+
+// D and Eq. 8 with the gradient, for the solver and for tests. `metric` must have
+// the 55 features only and already be adapted to `rig` (adapt_metric); `features`
+// options are those the metric was learned with (only the fields it weighs are
+// computed). Not thread-safe (one per thread).
+class PerceptualObjective {
+ public:
+  PerceptualObjective(const Rig& rig, const Eigen::VectorXd& reference_features,
+                      const LearnedMetric& metric, const FeatureOptions& features, double alpha,
+                      double fd_step = 1e-5);
+  // Eq. 6 exactly.
+  double distance(const Eigen::VectorXd& weights);
+  // Eq. 8 with the exact D; with `gradient`, d/dw (n entries; D guarded as
+  // sqrt(D^2 + kDistanceEpsilon) there, so it exists at D = 0).
+  double evaluate(const Eigen::VectorXd& weights, Eigen::VectorXd* gradient = nullptr);
+  // The metric as residuals: r_i = sqrt(W_j) / range_j (f_j(w) - f_ref,j) over the
+  // features j of non-zero weight and range, so D = |r|; with `dr`, dr/dw.
+  void residuals(const Eigen::VectorXd& weights, Eigen::VectorXd& r, Eigen::MatrixXd* dr = nullptr);
+  int num_residuals() const { return static_cast<int>(active_.size()); }
+  int num_targets() const;
+  int evaluations() const { return evaluations_; }
+  const AttributeMask& attributes() const { return attributes_; }
+
+ private:
+  const Rig& rig_;
+  AttributeMask attributes_;
+  FeatureExtractor extractor_;
+  FeatureJacobian jacobian_;
+  std::vector<int> active_;           // features with weight > 0 and a non-empty range
+  std::vector<double> root_weights_;  // sqrt(W_j) / range_j for those
+  Eigen::VectorXd reference_;         // raw reference features
+  Eigen::VectorXd scratch_;
+  Eigen::MatrixXd scratch_jacobian_;
+  double alpha_, fd_step_;
+  int evaluations_ = 0;
+};
+
+// Minimises Eq. 8 (see above). Throws InputError if the metric is not a 55-feature
+// metric, alpha < 0, or a given start violates the constraint.
+PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& reference,
+                                    const LearnedMetric& metric, const FeatureOptions& features,
+                                    const PerceptualFitOptions& options = {});
+
+}  // namespace blendmetric

@@ -1,0 +1,408 @@
+#include "blendmetric/assistant/perceptual_fit.h"
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "blendmetric/assistant/geometric_fit.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/metric/expression_metric.h"
+#include "blendmetric/metric/metric_learning.h"
+
+namespace blendmetric {
+namespace {
+
+// Maps unconstrained (box) or unit-sphere (simplex) parameters to feasible weights.
+class Parametrization {
+ public:
+  Parametrization(WeightConstraint c, int n) : simplex_(c == WeightConstraint::kSimplex), n_(n) {}
+  int size() const { return simplex_ ? n_ + 1 : n_; }
+
+  Eigen::VectorXd weights(const double* p) const {
+    Eigen::VectorXd w(n_);
+    if (simplex_) {
+      const Eigen::Map<const Eigen::VectorXd> y(p, n_ + 1);
+      const double s = y.squaredNorm();
+      for (int k = 0; k < n_; ++k) w[k] = s > 0 ? y[k] * y[k] / s : 0.0;
+    } else {
+      for (int k = 0; k < n_; ++k) w[k] = std::sin(p[k]) * std::sin(p[k]);
+    }
+    return w;
+  }
+
+  // Parameters of a point inside the set near w: starts on the boundary would sit where
+  // the parametrisation's derivative vanishes and never move.
+  Eigen::VectorXd parameters(const Eigen::VectorXd& w) const {
+    constexpr double kInset = 1e-3;
+    Eigen::VectorXd p(size());
+    if (simplex_) {
+      const Eigen::VectorXd inner = (1 - kInset) * w.array() + kInset / (n_ + 1);
+      for (int k = 0; k < n_; ++k) p[k] = std::sqrt(inner[k]);
+      p[n_] = std::sqrt(std::max(kInset / (n_ + 1), 1 - inner.sum()));
+      p.normalize();
+    } else {
+      for (int k = 0; k < n_; ++k)
+        p[k] = std::asin(std::sqrt(std::clamp(w[k], kInset, 1 - kInset)));
+    }
+    return p;
+  }
+
+  // dw/dp, n x size().
+  Eigen::MatrixXd jacobian(const double* p) const {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n_, size());
+    if (simplex_) {
+      // w_k = y_k^2 / S: dw_k/dy_m = 2 y_k [k = m] / S - 2 y_k^2 y_m / S^2.
+      const Eigen::Map<const Eigen::VectorXd> y(p, n_ + 1);
+      const double s = y.squaredNorm();
+      if (!(s > 0)) return J;
+      for (int k = 0; k < n_; ++k) {
+        J.row(k) = (-2 * y[k] * y[k] / (s * s)) * y.transpose();
+        J(k, k) += 2 * y[k] / s;
+      }
+    } else {
+      for (int k = 0; k < n_; ++k) J(k, k) = std::sin(2 * p[k]);
+    }
+    return J;
+  }
+
+  // q with q_k^2 = w_k, smooth in p (box: sin theta_k; simplex: y_k / |y|), so the L1
+  // term sum w_k is the sum of squares of the residuals sqrt(c) q_k; and dq/dp.
+  Eigen::VectorXd root(const double* p, Eigen::MatrixXd* dq) const {
+    Eigen::VectorXd q(n_);
+    if (dq) dq->setZero(n_, size());
+    if (simplex_) {
+      const Eigen::Map<const Eigen::VectorXd> y(p, n_ + 1);
+      const double len = y.norm();
+      for (int k = 0; k < n_; ++k) {
+        q[k] = len > 0 ? y[k] / len : 0.0;
+        if (dq && len > 0) {
+          dq->row(k) = (-y[k] / (len * len * len)) * y.transpose();
+          (*dq)(k, k) += 1 / len;
+        }
+      }
+    } else {
+      for (int k = 0; k < n_; ++k) {
+        q[k] = std::sin(p[k]);
+        if (dq) (*dq)(k, k) = std::cos(p[k]);
+      }
+    }
+    return q;
+  }
+
+ private:
+  bool simplex_;
+  int n_;
+};
+
+// The lowest objective evaluated so far and where.
+struct BestPoint {
+  double objective = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd weights;
+  void offer(const Eigen::VectorXd& w, double f) {
+    if (f < objective) {
+      objective = f;
+      weights = w;
+    }
+  }
+};
+
+// Residuals of the least-squares subproblem  min ||r(w)||^2 + c sum w  (see fit_perceptual):
+// the metric's weighted feature differences, then sqrt(c) q_k(p).
+class Eq8Residuals final : public ceres::CostFunction {
+ public:
+  Eq8Residuals(PerceptualObjective& objective, const Parametrization& param, double c, double alpha,
+               BestPoint& best)
+      : objective_(objective), param_(param), sqrt_c_(std::sqrt(c)), alpha_(alpha), best_(best) {
+    set_num_residuals(objective.num_residuals() + objective.num_targets());
+    mutable_parameter_block_sizes()->push_back(param.size());
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* p = parameters[0];
+    const Eigen::VectorXd w = param_.weights(p);
+    const bool want = jacobians && jacobians[0];
+    objective_.residuals(w, r_, want ? &jr_ : nullptr);
+    const Eigen::Index m = r_.size(), nw = n();
+    if (!r_.allFinite()) return false;
+    const Eigen::VectorXd q = param_.root(p, want ? &dq_ : nullptr);
+    Eigen::Map<Eigen::VectorXd> out(residuals, m + nw);
+    out.head(m) = r_;
+    out.tail(nw) = sqrt_c_ * q;
+    best_.offer(w, r_.norm() + alpha_ * w.sum());
+    if (want) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
+          jacobians[0], m + nw, param_.size());
+      J.topRows(m) = jr_ * param_.jacobian(p);
+      J.bottomRows(nw) = sqrt_c_ * dq_;
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Index n() const { return objective_.num_targets(); }
+  PerceptualObjective& objective_;
+  const Parametrization& param_;
+  double sqrt_c_, alpha_;
+  BestPoint& best_;
+  mutable Eigen::VectorXd r_;
+  mutable Eigen::MatrixXd jr_, dq_;
+};
+
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const PerceptualFitOptions& o, FitProgress& p, const BestPoint& global,
+                   const BestPoint& run)
+      : options_(o), progress_(p), global_(global), run_(run) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (options_.progress) {
+      progress_.iteration = s.iteration;
+      progress_.best_objective = std::min(global_.objective, run_.objective);
+      progress_.fraction =
+          std::min(1.0, (progress_.start +
+                         static_cast<double>(s.iteration) / std::max(1, progress_.max_iterations)) /
+                            std::max(1, progress_.num_starts));
+      options_.progress(progress_);
+    }
+    const bool stop = options_.cancel && options_.cancel->load(std::memory_order_relaxed);
+    return stop ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const PerceptualFitOptions& options_;
+  FitProgress& progress_;
+  const BestPoint &global_, &run_;
+};
+
+Eigen::VectorXd snapped(const Eigen::VectorXd& w) {
+  return (w.array() < kSnapThreshold).select(0.0, w);
+}
+
+}  // namespace
+
+PerceptualObjective::PerceptualObjective(const Rig& rig, const Eigen::VectorXd& reference_features,
+                                         const LearnedMetric& metric,
+                                         const FeatureOptions& features, double alpha,
+                                         double fd_step)
+    : rig_(rig),
+      attributes_(attributes_used(metric.weights)),
+      extractor_(rig, options_for(features, attributes_)),
+      jacobian_(extractor_),
+      reference_(reference_features),
+      alpha_(alpha),
+      fd_step_(fd_step) {
+  check_metric_matches(metric, rig, "metric");
+  if (metric.num_features() != kNumFeatures) {
+    throw InputError("metric: a perceptual + parametric metric (" +
+                     std::to_string(metric.num_features()) +
+                     " features) cannot fit a reference, which has no weights of this rig; use a "
+                     "55-feature metric");
+  }
+  if (reference_features.size() != kNumFeatures)
+    throw InputError("reference: expected 55 features");
+  if (!(alpha >= 0) || !std::isfinite(alpha))
+    throw InputError("alpha: must be a finite number >= 0");
+  for (int j = 0; j < kNumFeatures; ++j) {
+    const double range = metric.ranges.max[j] - metric.ranges.min[j];
+    if (range > 0 && metric.weights[j] > 0) {
+      active_.push_back(j);
+      root_weights_.push_back(std::sqrt(metric.weights[j]) / range);
+    }
+  }
+}
+
+int PerceptualObjective::num_targets() const { return rig_.num_targets(); }
+
+void PerceptualObjective::residuals(const Eigen::VectorXd& weights, Eigen::VectorXd& r,
+                                    Eigen::MatrixXd* dr) {
+  ++evaluations_;
+  const Eigen::VectorXd& f = extractor_.compute(weights);
+  r.resize(num_residuals());
+  for (size_t i = 0; i < active_.size(); ++i) {
+    r[static_cast<Eigen::Index>(i)] = root_weights_[i] * (f[active_[i]] - reference_[active_[i]]);
+  }
+  if (!dr) return;
+  const Eigen::MatrixXd& J = jacobian_.compute(weights, attributes_, fd_step_);
+  dr->resize(num_residuals(), weights.size());
+  for (size_t i = 0; i < active_.size(); ++i)
+    dr->row(static_cast<Eigen::Index>(i)) = root_weights_[i] * J.row(active_[i]);
+}
+
+double PerceptualObjective::distance(const Eigen::VectorXd& weights) {
+  residuals(weights, scratch_, nullptr);
+  return scratch_.norm();
+}
+
+double PerceptualObjective::evaluate(const Eigen::VectorXd& weights, Eigen::VectorXd* gradient) {
+  residuals(weights, scratch_, gradient ? &scratch_jacobian_ : nullptr);
+  const double D = scratch_.norm();
+  if (gradient) {
+    // d||r|| = r^T dr / ||r||, guarded as in metric learning where D = 0.
+    *gradient = scratch_jacobian_.transpose() * scratch_ / std::sqrt(D * D + kDistanceEpsilon);
+    for (Eigen::Index k = 0; k < weights.size(); ++k)
+      (*gradient)[k] += alpha_ * (weights[k] < 0 ? -1.0 : 1.0);
+  }
+  return D + alpha_ * weights.cwiseAbs().sum();
+}
+
+PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& reference,
+                                    const LearnedMetric& metric, const FeatureOptions& features,
+                                    const PerceptualFitOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PerceptualObjective objective(rig, reference.features, metric, features, options.alpha,
+                                options.fd_step);
+  const int n = rig.num_targets();
+  PerceptualFitSummary out;
+
+  // Candidate starts, each evaluated once.
+  std::vector<FitStart> starts;
+  auto add = [&](const std::string& name, const Eigen::VectorXd& w) {
+    FitStart s;
+    s.name = name;
+    s.weights = w;
+    s.objective = s.final_objective = objective.evaluate(w);
+    starts.push_back(std::move(s));
+  };
+  if (options.initial_weights) {
+    check_weights(rig, *options.initial_weights, "initial weights");
+    add("initial", *options.initial_weights);
+  }
+  if (options.geometric_start) {
+    check_weights(rig, *options.geometric_start, "geometric start");
+    add("geometric", *options.geometric_start);
+  }
+  const size_t forced = starts.size();
+  add("neutral", Eigen::VectorXd::Zero(n));
+  if (n > 0) {
+    add("centre", Eigen::VectorXd::Constant(
+                      n, rig.constraint == WeightConstraint::kSimplex ? 1.0 / (n + 1) : 0.5));
+    for (int k = 0; k < n; ++k) add("target:" + rig.target_names[k], Eigen::VectorXd::Unit(n, k));
+  }
+  out.distance_before = objective.distance(options.initial_weights ? *options.initial_weights
+                                                                   : Eigen::VectorXd::Zero(n));
+
+  // The forced starts first, then the best of the others.
+  std::vector<size_t> order(starts.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(forced), order.end(),
+                   [&](size_t a, size_t b) { return starts[a].objective < starts[b].objective; });
+  const size_t runs =
+      n == 0 ? 0 : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
+
+  BestPoint global;
+  std::string best_message = n == 0 ? "no targets" : "";
+  bool best_converged = n == 0, all_converged = true;
+  for (const FitStart& s : starts) global.offer(s.weights, s.objective);
+  std::string best_name = starts[order[0]].name;
+  for (const FitStart& s : starts) {
+    if (s.objective == global.objective) {
+      best_name = s.name;
+      break;
+    }
+  }
+
+  const Parametrization param(rig.constraint, n);
+  FitProgress progress;
+  progress.num_starts = static_cast<int>(runs);
+  progress.max_iterations = options.max_iterations;
+  for (size_t r = 0; r < runs && !out.cancelled; ++r) {
+    FitStart& s = starts[order[r]];
+    BestPoint run;
+    ceres::Solver::Options o;
+    o.linear_solver_type = ceres::DENSE_QR;
+    o.max_num_iterations = options.max_iterations;
+    o.function_tolerance = options.function_tolerance;
+    o.gradient_tolerance = options.gradient_tolerance;
+    o.parameter_tolerance = options.parameter_tolerance;
+    o.logging_type = ceres::SILENT;
+    o.num_threads = 1;
+    progress.start = static_cast<int>(r);
+    ProgressCallback callback(options, progress, global, run);
+    o.callbacks.push_back(&callback);
+    Eigen::VectorXd p = param.parameters(s.weights);
+    ceres::Solver::Summary summary;
+    double previous = s.objective;
+    const int outer = options.alpha > 0 ? std::max(1, options.max_outer_iterations) : 1;
+    s.iterations = 0;
+    for (int t = 0; t < outer; ++t) {
+      const Eigen::VectorXd w = param.weights(p.data());
+      const double c = 2 * options.alpha * std::max(objective.distance(w), 1e-12);
+      ceres::Problem problem;  // owns the cost function and the manifold
+      problem.AddParameterBlock(p.data(), param.size());
+      if (rig.constraint == WeightConstraint::kSimplex) {
+        problem.SetManifold(p.data(), new ceres::SphereManifold<ceres::DYNAMIC>(param.size()));
+      }
+      problem.AddResidualBlock(new Eq8Residuals(objective, param, c, options.alpha, run), nullptr,
+                               p.data());
+      ceres::Solve(o, &problem, &summary);
+      s.iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      if (options.cancel && options.cancel->load()) break;
+      // Majorisation never raises Eq. 8; stop when it no longer lowers it either.
+      if (previous - run.objective <= 1e-10 * (1 + std::abs(run.objective))) break;
+      previous = run.objective;
+    }
+    all_converged = all_converged && summary.termination_type == ceres::CONVERGENCE;
+    out.cancelled = options.cancel && options.cancel->load();
+    s.optimized = true;
+    out.iterations += s.iterations;
+    // The answer of this run: its best point, projected (exact feasibility), and that
+    // point with negligible weights snapped to 0 when this does not cost anything.
+    double f_run = s.objective;
+    Eigen::VectorXd w_run = s.weights;
+    if (run.weights.size() == n) {
+      const Eigen::VectorXd w = project_weights(rig, run.weights);
+      const double f = objective.evaluate(w);
+      if (f < f_run) {
+        f_run = f;
+        w_run = w;
+      }
+    }
+    const Eigen::VectorXd ws = snapped(w_run);
+    if (ws != w_run) {
+      const double fs = objective.evaluate(ws);
+      if (fs <= f_run + 1e-9 * (1 + std::abs(f_run))) {
+        f_run = fs;
+        w_run = ws;
+      }
+    }
+    s.final_objective = f_run;
+    if (f_run < global.objective) {
+      global.objective = f_run;
+      global.weights = w_run;
+      best_name = s.name;
+      best_message = summary.message;
+      best_converged = summary.termination_type == ceres::CONVERGENCE;
+    }
+  }
+
+  out.weights = global.weights;
+  out.objective = global.objective;
+  out.best_start = best_name;
+  out.best_start_objective = std::numeric_limits<double>::infinity();
+  for (const FitStart& s : starts)
+    out.best_start_objective = std::min(out.best_start_objective, s.objective);
+  out.distance = objective.distance(out.weights);
+  out.nonzero = static_cast<int>((out.weights.array() > 0).count());
+  if (reference.has_positions())
+    out.vertex_rms = vertex_rms_error(rig, out.weights, reference.positions, feature_vertices(rig));
+  out.evaluations = objective.evaluations();
+  // When no run improved on a start, the answer is that start and the runs from it
+  // found nothing better: converged means they all stopped on a tolerance.
+  out.converged = best_message.empty() ? all_converged && runs > 0 : best_converged;
+  out.message = out.cancelled          ? "cancelled"
+                : best_message.empty() ? "no run improved on the start '" + best_name + "'"
+                                       : best_message;
+  out.starts = std::move(starts);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options.progress) {
+    progress.fraction = 1;
+    progress.best_objective = out.objective;
+    options.progress(progress);
+  }
+  return out;
+}
+
+}  // namespace blendmetric
