@@ -98,6 +98,8 @@ class Parametrization {
   int n_;
 };
 
+constexpr double kExactCost = 1e-20;  // 1/2 |r|^2, i.e. D below 1.4e-10
+
 // The lowest objective evaluated so far and where.
 struct BestPoint {
   double objective = std::numeric_limits<double>::infinity();
@@ -167,8 +169,11 @@ class ProgressCallback final : public ceres::IterationCallback {
                             std::max(1, progress_.num_starts));
       options_.progress(progress_);
     }
-    const bool stop = options_.cancel && options_.cancel->load(std::memory_order_relaxed);
-    return stop ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+    if (options_.cancel && options_.cancel->load(std::memory_order_relaxed))
+      return ceres::SOLVER_ABORT;
+    // A reference the rig reproduces exactly: relative tolerances never trigger at a
+    // zero residual, so stop once the least-squares cost is at rounding level.
+    return s.cost < kExactCost ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 
  private:
@@ -344,7 +349,9 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
       if (previous - run.objective <= 1e-10 * (1 + std::abs(run.objective))) break;
       previous = run.objective;
     }
-    all_converged = all_converged && summary.termination_type == ceres::CONVERGENCE;
+    const bool run_converged = summary.termination_type == ceres::CONVERGENCE ||
+                               summary.termination_type == ceres::USER_SUCCESS;
+    all_converged = all_converged && run_converged;
     out.cancelled = options.cancel && options.cancel->load();
     s.optimized = true;
     out.iterations += s.iterations;
@@ -374,7 +381,7 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
       global.weights = w_run;
       best_name = s.name;
       best_message = summary.message;
-      best_converged = summary.termination_type == ceres::CONVERGENCE;
+      best_converged = run_converged;
     }
   }
 
