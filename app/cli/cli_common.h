@@ -45,5 +45,6 @@ void register_experiment_commands(CLI::App& app);  // grid, select, triplets
 void register_metric_commands(CLI::App& app);      // learn, distance, matrix
 void register_crowd_commands(CLI::App& app);       // simulate, aggregate
 void register_study_commands(CLI::App& app);       // evaluate, experiment
+void register_assistant_commands(CLI::App& app);   // fit, prune
 
 }  // namespace blendmetric::cli

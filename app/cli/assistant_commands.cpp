@@ -1,0 +1,321 @@
+// fit, prune: the novice assistant (paper 5.2, Eq. 8) and perceptual pruning (5.1).
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "blendmetric/assistant/expression_pruning.h"
+#include "blendmetric/assistant/geometric_fit.h"
+#include "blendmetric/assistant/perceptual_fit.h"
+#include "blendmetric/geometry/mesh_io.h"
+#include "blendmetric/io/atomic_file.h"
+#include "blendmetric/io/csv.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/metric/expression_metric.h"
+#include "blendmetric/rig/expression_set.h"
+#include "blendmetric/rig/rig_io.h"
+#include "cli_common.h"
+#include "progress.h"
+
+namespace blendmetric::cli {
+namespace {
+
+struct FitArgs {
+  RigArgs rig;
+  FeatureArgs features;
+  std::string reference, weights, id, reference_neutral, metric, solver = "perceptual", out,
+                                                                 write_obj;
+  double alpha = 0;
+  int starts = 3;
+};
+
+bool has_extension(const std::string& path, std::initializer_list<const char*> extensions) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* e : extensions) {
+    if (ext == e) return true;
+  }
+  return false;
+}
+
+// The reference named by --reference and its companion options.
+FitReference load_reference(const FitArgs& a, const Rig& rig, const FeatureOptions& opt) {
+  const bool csv = has_extension(a.reference, {".csv"});
+  const bool mesh = has_extension(a.reference, {".obj", ".ply", ".off", ".stl"});
+  if (!csv && !a.id.empty())
+    throw InputError("--id: only with an expressions file (FILE.csv) as --reference");
+  if (!mesh && !a.reference_neutral.empty()) {
+    throw InputError("--reference-neutral: only with a mesh (FACE.obj) as --reference");
+  }
+  if ((csv || mesh) && !a.weights.empty())
+    throw InputError("--weights: only with a rig as --reference");
+  if (csv) {
+    if (a.id.empty()) throw InputError("--id: required with an expressions file as --reference");
+    const ExpressionSet e = read_expression_set(a.reference, rig);
+    const int row = e.index_of(a.id);
+    if (row < 0) throw InputError(a.reference, 0, "no expression with id '" + a.id + "'");
+    FitReference r = reference_from_rig(rig, rig, e.weights.row(row).transpose(), opt, a.reference);
+    r.description = a.reference + " row '" + a.id + "'";
+    return r;
+  }
+  if (mesh) {
+    const Mesh face = read_mesh(a.reference);
+    std::optional<Mesh> neutral;
+    if (!a.reference_neutral.empty()) neutral = read_mesh(a.reference_neutral);
+    return reference_from_mesh(rig, face, neutral ? &*neutral : nullptr, opt, a.reference);
+  }
+  if (a.weights.empty()) throw InputError("--weights: required with a rig as --reference");
+  const Rig source = load_rig(a.reference);
+  return reference_from_rig(rig, source, parse_weights(a.weights, source, "--weights"), opt,
+                            "--weights");
+}
+
+nlohmann::json by_name(const Rig& rig, const Eigen::VectorXd& w) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int k = 0; k < rig.num_targets(); ++k) j[rig.target_names[k]] = w[k];
+  return j;
+}
+
+nlohmann::json or_null(double v) { return v >= 0 ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void run_fit(const FitArgs& a) {
+  if (a.solver != "perceptual" && a.solver != "geometric") {
+    throw InputError("--solver: must be 'perceptual' or 'geometric', got '" + a.solver + "'");
+  }
+  if (!(a.alpha >= 0)) throw InputError("--alpha: must be >= 0");
+  if (a.starts < 1) throw InputError("--starts: must be at least 1");
+  Rig rig = load_rig_args(a.rig);
+  const FeatureOptions opt = feature_options(a.features, rig);
+  const LearnedMetric stored = a.metric.empty() ? default_metric() : load_metric(a.metric);
+  const std::string metric_source = a.metric.empty() ? "default (ict-panel-v1)" : a.metric;
+  check_metric_matches(stored, rig, metric_source);
+  if (stored.num_features() != kNumFeatures) {
+    throw InputError(
+        metric_source, 0,
+        "a perceptual + parametric metric cannot fit a reference; use a 55-feature metric");
+  }
+  const FitReference ref = load_reference(a, rig, opt);
+  bool refit = false;
+  const LearnedMetric metric = adapt_metric(stored, rig, opt, &refit);
+  std::printf("metric: %s%s\n", metric_provenance(metric).c_str(),
+              refit ? "; feature ranges refit on this rig" : "");
+  std::printf("reference: %s\n", ref.description.c_str());
+
+  std::optional<GeometricFitSummary> geometric;
+  if (ref.has_positions()) {
+    geometric = fit_geometric(rig, ref.positions);
+  } else if (a.solver == "geometric") {
+    throw InputError(
+        "--solver geometric: the reference has another topology than the rig, so vertex positions "
+        "cannot be compared; use the perceptual solver");
+  }
+  PerceptualObjective measure(rig, ref.features, metric, opt, 0.0);
+  std::optional<PerceptualFitSummary> perceptual;
+  if (a.solver == "perceptual") {
+    PerceptualFitOptions po;
+    po.alpha = a.alpha;
+    po.num_starts = a.starts;
+    if (geometric) po.geometric_start = geometric->weights;
+    Progress bar("fitting", 1000);
+    po.progress = [&](const FitProgress& p) { bar.step(static_cast<long>(1000 * p.fraction)); };
+    perceptual = fit_perceptual(rig, ref, metric, opt, po);
+  }
+
+  nlohmann::json j;
+  j["format"] = "blendmetric-fit";
+  j["version"] = 1;
+  j["rig"] = rig.name;
+  j["constraint"] = to_string(rig.constraint);
+  j["reference"] = ref.description;
+  j["metric"] = {{"source", metric_source},
+                 {"provenance", metric_provenance(metric)},
+                 {"observers", metric.observers},
+                 {"ranges_refit", refit}};
+  j["solver"] = a.solver;
+  j["alpha"] = a.alpha;
+  j["perceptual_distance_neutral"] = measure.distance(Eigen::VectorXd::Zero(rig.num_targets()));
+  if (perceptual) {
+    const PerceptualFitSummary& p = *perceptual;
+    nlohmann::json starts = nlohmann::json::array();
+    for (const FitStart& s : p.starts) {
+      starts.push_back({{"name", s.name},
+                        {"objective", s.objective},
+                        {"optimized", s.optimized},
+                        {"final_objective", s.final_objective},
+                        {"iterations", s.iterations}});
+    }
+    j["perceptual"] = {{"weights", by_name(rig, p.weights)},
+                       {"perceptual_distance", p.distance},
+                       {"perceptual_distance_before", p.distance_before},
+                       {"objective", p.objective},
+                       {"vertex_rms", or_null(p.vertex_rms)},
+                       {"nonzero", p.nonzero},
+                       {"best_start", p.best_start},
+                       {"best_start_objective", p.best_start_objective},
+                       {"iterations", p.iterations},
+                       {"evaluations", p.evaluations},
+                       {"seconds", p.seconds},
+                       {"converged", p.converged},
+                       {"message", p.message},
+                       {"starts", starts}};
+  } else {
+    j["perceptual"] = nullptr;
+  }
+  double geometric_distance = -1;
+  if (geometric) {
+    geometric_distance = measure.distance(geometric->weights);
+    j["geometric"] = {{"weights", by_name(rig, geometric->weights)},
+                      {"perceptual_distance", geometric_distance},
+                      {"vertex_rms", geometric->vertex_rms},
+                      {"iterations", geometric->iterations},
+                      {"seconds", geometric->seconds},
+                      {"converged", geometric->converged}};
+  } else {
+    j["geometric"] = nullptr;
+  }
+  const Eigen::VectorXd& answer = perceptual ? perceptual->weights : geometric->weights;
+  j["weights"] = by_name(rig, answer);
+  j["perceptual_distance"] = perceptual ? perceptual->distance : geometric_distance;
+
+  // Every output is complete before any is written, and each is written atomically.
+  if (!a.write_obj.empty()) write_obj(a.write_obj, rig.neutral, blend(rig, answer));
+  write_file_atomically(a.out, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+
+  std::printf("%-20s %12s %12s\n", "target", "perceptual", "geometric");
+  for (int k = 0; k < rig.num_targets(); ++k) {
+    std::printf("%-20s %12s %12s\n", rig.target_names[k].c_str(),
+                perceptual ? std::to_string(perceptual->weights[k]).c_str() : "-",
+                geometric ? std::to_string(geometric->weights[k]).c_str() : "-");
+  }
+  if (perceptual) {
+    std::printf(
+        "perceptual fit: distance %.6g (before %.6g), vertex RMS %s, %d iterations, %d "
+        "evaluations, %.3f s%s\n",
+        perceptual->distance, perceptual->distance_before,
+        perceptual->vertex_rms >= 0 ? std::to_string(perceptual->vertex_rms).c_str()
+                                    : "n/a (other topology)",
+        perceptual->iterations, perceptual->evaluations, perceptual->seconds,
+        perceptual->converged ? "" : " (not converged)");
+  }
+  if (geometric) {
+    std::printf("geometric fit:  distance %.6g, vertex RMS %.6g, %d iterations, %.3f s\n",
+                geometric_distance, geometric->vertex_rms, geometric->iterations,
+                geometric->seconds);
+  } else {
+    std::printf("geometric fit:  n/a (the reference has another topology)\n");
+  }
+  std::printf("wrote %s%s%s\n", a.out.c_str(), a.write_obj.empty() ? "" : " and ",
+              a.write_obj.c_str());
+}
+
+struct PruneArgs {
+  RigArgs rig;
+  FeatureArgs features;
+  std::string expressions, metric = "default", out;
+  std::optional<double> threshold;
+  std::optional<int> keep;
+};
+
+void run_prune(const PruneArgs& a) {
+  if (a.threshold.has_value() == a.keep.has_value())
+    throw InputError("prune: give exactly one of --threshold and --keep");
+  Rig rig = load_rig_args(a.rig);
+  const FeatureOptions opt = feature_options(a.features, rig);
+  const ExpressionSet e = read_expression_set(a.expressions, rig);
+  if (e.size() == 0) throw InputError(a.expressions, 0, "no expressions");
+  if (a.threshold && !(*a.threshold >= 0)) throw InputError("--threshold: must be >= 0");
+  if (a.keep && (*a.keep < 1 || *a.keep > e.size())) {
+    throw InputError("--keep: must be between 1 and the number of expressions (" +
+                     std::to_string(e.size()) + ")");
+  }
+  std::string label;
+  const Eigen::MatrixXd d = distance_matrix(rig, e.weights, a.metric, opt, &label);
+  const PruneSummary s =
+      a.threshold ? prune_by_threshold(d, *a.threshold) : prune_to_budget(d, *a.keep);
+
+  ExpressionSet kept;
+  kept.weights.resize(static_cast<Eigen::Index>(s.kept.size()), rig.num_targets());
+  for (size_t i = 0; i < s.kept.size(); ++i) {
+    kept.ids.push_back(e.ids[static_cast<size_t>(s.kept[i])]);
+    kept.weights.row(static_cast<Eigen::Index>(i)) = e.weights.row(s.kept[i]);
+  }
+  std::filesystem::path assignment = a.out;
+  assignment.replace_extension(".assignment.csv");
+  write_expression_set(a.out, rig, kept);
+  write_file_atomically(assignment, [&](std::ostream& o) {
+    o << "id,kept,representative,distance\n";
+    for (int i = 0; i < e.size(); ++i) {
+      const int r = s.representative[static_cast<size_t>(i)];
+      o << csv_escape(e.ids[static_cast<size_t>(i)]) << "," << (r == i ? 1 : 0) << ","
+        << csv_escape(e.ids[static_cast<size_t>(r)]) << "," << s.distance[static_cast<size_t>(i)]
+        << "\n";
+    }
+  });
+  const size_t removed = static_cast<size_t>(e.size()) - s.kept.size();
+  // A stored expression is a mesh's positions: N vertices x 3 float32.
+  const double bytes = static_cast<double>(removed) * rig.num_vertices() * 3 * 4;
+  std::printf("%s\n", label.c_str());
+  std::printf("%s: kept %zu of %d expressions (%s), largest distance to a kept one %.6g\n",
+              a.threshold ? "greedy set cover" : "k-centre", s.kept.size(), e.size(),
+              a.threshold ? ("threshold " + std::to_string(*a.threshold)).c_str()
+                          : ("budget " + std::to_string(*a.keep)).c_str(),
+              s.covering_radius);
+  std::printf(
+      "storage saved: %zu expressions (%.1f%%), %.1f KB as float32 vertex positions (%d vertices "
+      "each)\n",
+      removed, 100.0 * static_cast<double>(removed) / e.size(), bytes / 1024, rig.num_vertices());
+  std::printf("wrote %s and %s\n", a.out.c_str(), assignment.c_str());
+}
+
+}  // namespace
+
+void register_assistant_commands(CLI::App& app) {
+  {
+    auto* cmd = app.add_subcommand(
+        "fit", "Fit the rig's weights to a reference face, perceptually (Eq. 8) and geometrically");
+    auto a = std::make_shared<FitArgs>();
+    add_rig_args(*cmd, a->rig);
+    add_feature_args(*cmd, a->features);
+    cmd->add_option("--reference", a->reference,
+                    "FACE.obj (the rig's topology, or another with --reference-neutral), RIG2 with "
+                    "--weights, "
+                    "or FILE.csv with --id")
+        ->required();
+    cmd->add_option("--weights", a->weights, "Weights of the expression of RIG2 (comma-separated)");
+    cmd->add_option("--id", a->id, "Row of the expressions file to fit");
+    cmd->add_option("--reference-neutral", a->reference_neutral,
+                    "The neutral of a reference mesh of another topology (its features are "
+                    "computed against it)");
+    cmd->add_option("--metric", a->metric,
+                    "metric.json (default: the shipped metric learned from an AI-observer panel on "
+                    "ICT-FaceKit)");
+    cmd->add_option("--alpha", a->alpha,
+                    "L1 weight of Eq. 8 (default 0; larger gives sparser weights)");
+    cmd->add_option("--solver", a->solver,
+                    "perceptual (default; the geometric fit is reported beside it) or geometric");
+    cmd->add_option("--starts", a->starts, "Starts optimised by the perceptual solver (default 3)");
+    cmd->add_option("-o,--output", a->out, "Output fit.json")->required();
+    cmd->add_option("--write-obj", a->write_obj, "Also write the fitted face as an OBJ");
+    cmd->callback([a] { run_fit(*a); });
+  }
+  {
+    auto* cmd = app.add_subcommand(
+        "prune", "Keep a small subset of an expression set that covers it perceptually");
+    auto a = std::make_shared<PruneArgs>();
+    add_rig_args(*cmd, a->rig, {{&a->expressions, "expressions.csv"}});
+    add_feature_args(*cmd, a->features);
+    cmd->add_option("--metric", a->metric,
+                    "metric.json, default (the shipped AI-observer-panel metric; the default), "
+                    "euclidean, parametric, "
+                    "dominant or uniform");
+    cmd->add_option("--threshold", a->threshold,
+                    "Every removed expression lies within T of a kept one (greedy set cover)");
+    cmd->add_option("--keep", a->keep, "Keep K expressions (k-centre)");
+    cmd->add_option("-o,--output", a->out,
+                    "Output kept.csv (an .assignment.csv is written beside it)")
+        ->required();
+    cmd->callback([a] { run_prune(*a); });
+  }
+}
+
+}  // namespace blendmetric::cli
