@@ -1,0 +1,73 @@
+// The fitting assistant: geometric start + perceptual fit (Eq. 8) of one reference.
+// Targets: the 5-target sample face <= 0.5 s; 50 targets of ~10k vertices <= 5 s.
+// Run: build/release/tests/benchmarks/blendmetric_benchmarks --benchmark_filter=Fit
+// The metric is adapted to the rig once, outside the timing (adapt_metric: 2n+1
+// feature evaluations, as the CLI and the Studio do once per rig and metric).
+#include <benchmark/benchmark.h>
+
+#include "blendmetric/assistant/geometric_fit.h"
+#include "blendmetric/assistant/perceptual_fit.h"
+#include "blendmetric/metric/expression_metric.h"
+#include "blendmetric/rig/sample_face.h"
+#include "support/test_rigs.h"
+
+namespace blendmetric {
+namespace {
+
+// A metric on every feature (W = 1), so curvature and saliency are differenced too.
+LearnedMetric all_features() {
+  LearnedMetric m;
+  m.feature_names = feature_names();
+  m.weights = Eigen::VectorXd::Ones(kNumFeatures);
+  m.ranges = {feature_names(), Eigen::VectorXd::Zero(kNumFeatures), Eigen::VectorXd::Ones(kNumFeatures)};
+  return m;
+}
+
+void run(benchmark::State& state, const Rig& rig, const Eigen::VectorXd& truth, const LearnedMetric& stored) {
+  const LearnedMetric metric = adapt_metric(stored, rig, {});
+  const FitReference ref = reference_from_positions(rig, blend(rig, truth), {}, "reference");
+  PerceptualFitSummary fit;
+  for (auto _ : state) {
+    PerceptualFitOptions o;
+    o.geometric_start = fit_geometric(rig, ref.positions).weights;
+    fit = fit_perceptual(rig, ref, metric, {}, o);
+    benchmark::DoNotOptimize(fit.weights.data());
+  }
+  state.counters["distance"] = fit.distance;
+  state.counters["iterations"] = fit.iterations;
+  state.counters["evaluations"] = fit.evaluations;
+  state.counters["max_weight_error"] = (fit.weights - truth).cwiseAbs().maxCoeff();
+}
+
+Eigen::VectorXd sample_truth() {
+  Eigen::VectorXd w(5);
+  w << 0.3, 0.1, 0, 0.25, 0.05;
+  return w;
+}
+
+Eigen::VectorXd grid_truth(int n) {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < n; k += 7) w[k] = 0.05 + 0.01 * (k % 5);
+  return w;
+}
+
+void BM_FitSampleFace(benchmark::State& state) {
+  static const Rig rig = make_sample_face();
+  run(state, rig, sample_truth(), default_metric());
+}
+BENCHMARK(BM_FitSampleFace)->Unit(benchmark::kMillisecond);
+
+void BM_FitSampleFaceAllFeatures(benchmark::State& state) {
+  static const Rig rig = make_sample_face();
+  run(state, rig, sample_truth(), all_features());
+}
+BENCHMARK(BM_FitSampleFaceAllFeatures)->Unit(benchmark::kMillisecond);
+
+void BM_FitGrid50Targets(benchmark::State& state) {
+  static const Rig rig = testing::many_target_grid_rig(100, 50);  // 10,000 vertices
+  run(state, rig, grid_truth(50), default_metric());
+}
+BENCHMARK(BM_FitGrid50Targets)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+}  // namespace blendmetric
