@@ -16,6 +16,8 @@ struct Camera {
   float fov_y = 0.38f;     // vertical field of view, radians (~22 degrees, a portrait lens)
   float scene_radius = 1.0f;  // bounds the clip planes
 
+  bool operator==(const Camera&) const = default;
+
   glm::vec3 eye() const;
   glm::mat4 view() const;
   glm::mat4 projection(float aspect) const;

@@ -1,20 +1,32 @@
 #include "face_view.h"
 
+#include <algorithm>
+
 namespace blendmetric::studio {
 
 FaceView::FaceView(const Rig& rig)
-    : rig_(rig), target_(4), analyzer_(rig.neutral.triangles, rig.num_vertices()), positions_(rig.neutral.vertices) {
+    : rig_(rig), target_(4), fast_target_(1), analyzer_(rig.neutral.triangles, rig.num_vertices()), positions_(rig.neutral.vertices) {
   mesh_.set_mesh(rig.neutral);
 }
 
 void FaceView::set_positions(const Positions& positions) {
   positions_ = positions;
   mesh_.set_positions(positions_);
-  values_stale_ = true;
+  values_stale_ = drawn_stale_ = true;
 }
 
 void FaceView::draw(int width, int height, const render::Camera& camera, const OverlaySettings& overlay,
-                    const Positions* reference) {
+                    const Positions* reference, bool fast) {
+  if (!drawn_stale_ && fast == drawn_fast_ && width == drawn_w_ && height == drawn_h_ && camera == drawn_camera_ &&
+      overlay == drawn_overlay_ && (overlay.field != OverlayField::kDistance || values_reference_ == reference)) {
+    return;  // the texture already shows this
+  }
+  drawn_stale_ = false;
+  drawn_fast_ = fast;
+  drawn_w_ = width;
+  drawn_h_ = height;
+  drawn_camera_ = camera;
+  drawn_overlay_ = overlay;
   render::DrawStyle style;
   style.wireframe = overlay.wireframe;
   style.landmarks = overlay.landmarks;
@@ -34,9 +46,13 @@ void FaceView::draw(int width, int height, const render::Camera& camera, const O
     style.range = range_;
     style.colormap = signed_ ? render::ColorMapKind::kDiverging : render::ColorMapKind::kViridis;
   }
-  target_.begin(width, height, {0.16f, 0.16f, 0.18f, 1.0f});
+  render::RenderTarget& target = fast ? fast_target_ : target_;
+  // Fast frames also draw at half resolution (a quarter of the pixels); the view is
+  // shown stretched until the next still frame redraws it sharp.
+  target.begin(fast ? std::max(1, width / 2) : width, fast ? std::max(1, height / 2) : height,
+               {0.16f, 0.16f, 0.18f, 1.0f});
   mesh_.draw(camera, static_cast<float>(width) / static_cast<float>(height), style);
-  target_.resolve();
+  target.resolve();
 }
 
 }  // namespace blendmetric::studio

@@ -17,6 +17,11 @@ struct OverlaySettings {
   render::ScalarRange range;
   int isolines = 0;
   bool wireframe = false, landmarks = false;
+
+  bool operator==(const OverlaySettings& o) const {
+    return field == o.field && automatic_range == o.automatic_range && range.min == o.range.min &&
+           range.max == o.range.max && isolines == o.isolines && wireframe == o.wireframe && landmarks == o.landmarks;
+  }
 };
 
 class FaceView {
@@ -27,20 +32,24 @@ class FaceView {
   void set_landmarks(const std::vector<int>& landmarks) { mesh_.set_landmarks(landmarks); }
   // Renders into the view's texture at width x height. `reference` feeds the distance
   // overlay (may be null otherwise).
+  // `fast` (while a slider or the camera moves) draws at half resolution without
+  // multisampling, ~16x less fragment work on a software rasteriser; the next still frame
+  // redraws it sharp and smooth.
+  // An unchanged view is not drawn again.
   void draw(int width, int height, const render::Camera& camera, const OverlaySettings& overlay,
-            const Positions* reference);
-  void invalidate_overlay() { values_stale_ = true; }
-  unsigned texture() const { return target_.texture(); }
+            const Positions* reference, bool fast = false);
+  void invalidate_overlay() { values_stale_ = drawn_stale_ = true; }
+  unsigned texture() const { return drawn_fast_ ? fast_target_.texture() : target_.texture(); }
   // The range the last draw mapped its overlay onto, and whether it was signed.
   const render::ScalarRange& range() const { return range_; }
   bool signed_overlay() const { return signed_; }
   const Positions& positions() const { return positions_; }
-  render::Image read_pixels() const { return target_.read_pixels(); }
+  render::Image read_pixels() const { return drawn_fast_ ? fast_target_.read_pixels() : target_.read_pixels(); }
 
  private:
   const Rig& rig_;
   render::MeshRenderer mesh_;
-  render::RenderTarget target_;
+  render::RenderTarget target_, fast_target_;
   SurfaceAnalyzer analyzer_;
   Positions positions_;
   Eigen::VectorXd values_;
@@ -49,6 +58,11 @@ class FaceView {
   const Positions* values_reference_ = nullptr;
   render::ScalarRange range_;
   bool signed_ = false;
+  // What the texture shows, so an unchanged view is not drawn again.
+  bool drawn_stale_ = true, drawn_fast_ = false;
+  int drawn_w_ = 0, drawn_h_ = 0;
+  render::Camera drawn_camera_;
+  OverlaySettings drawn_overlay_;
 };
 
 }  // namespace blendmetric::studio

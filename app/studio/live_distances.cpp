@@ -48,7 +48,7 @@ double LiveDistances::perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w,
   return metric_.distance(metric_input(metric_, fx.compute(w), w, rig_, "metric"), reference);
 }
 
-DistanceReadout LiveDistances::update(const Eigen::VectorXd& weights) {
+DistanceReadout LiveDistances::update(const Eigen::VectorXd& weights, bool with_sensitivities) {
   DistanceReadout r;
   blend(rig_, weights, current_positions_);
   {
@@ -57,11 +57,18 @@ DistanceReadout LiveDistances::update(const Eigen::VectorXd& weights) {
     r.parametric = reference_has_weights_ ? (weights - reference_weights_).norm()
                                           : std::numeric_limits<double>::quiet_NaN();
     r.perceptual = perceptual(extractor_, weights, reference_input_);
+  }
+  if (with_sensitivities) request_sensitivities(weights);
+  return r;
+}
+
+void LiveDistances::request_sensitivities(const Eigen::VectorXd& weights) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
     request_ = weights;
     busy_ = true;
   }
   cv_.notify_all();
-  return r;
 }
 
 std::vector<double> LiveDistances::sensitivities() const {

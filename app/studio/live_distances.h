@@ -41,9 +41,11 @@ class LiveDistances {
   const Positions& reference_positions() const { return reference_positions_; }
 
   // Distances from the blend of `weights` to the reference, on the calling thread
-  // (features of one face and three distances). Also asks the worker for the
-  // sensitivities at `weights` (the newest request replaces an unfinished one).
-  DistanceReadout update(const Eigen::VectorXd& weights);
+  // (features of one face and three distances). With `with_sensitivities` also asks the
+  // worker for the sensitivities at `weights` (the newest request replaces an unfinished
+  // one); the Studio asks only once a drag pauses, so the worker does not compete with it.
+  DistanceReadout update(const Eigen::VectorXd& weights, bool with_sensitivities = true);
+  void request_sensitivities(const Eigen::VectorXd& weights);
 
   // d(perceptual)/d(w_k) by a one-sided difference of step 0.02 into [0, 1], for the
   // last weights whose computation finished; NaN where not yet computed.

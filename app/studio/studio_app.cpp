@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "blendmetric/assistant/fit_reference.h"
 #include "blendmetric/evaluation/clustering.h"
 #include "blendmetric/evaluation/embedding.h"
 #include "blendmetric/features/landmarks.h"
@@ -382,6 +383,49 @@ void StudioApp::judge(char choice) {
   }
 }
 
+void StudioApp::fit_to_reference() {
+  auto result = std::make_shared<FitResult>();
+  const LearnedMetric metric = live_->metric();  // adapted to the rig
+  const Rig& rig = *rig_;
+  const Positions reference = live_->reference_positions();
+  const Eigen::VectorXd start = editor_->effective();
+  const double alpha = fit_alpha_;
+  const std::string label = reference_label_;
+  job_.start(
+      "fit to reference",
+      [=, &rig](JobControl& control) {
+        const FeatureOptions features;
+        const FitReference ref = reference_from_positions(rig, reference, features, label);
+        // The geometric answer first: it is the comparison and the perceptual fit's best start.
+        result->geometric = fit_geometric(rig, reference, GeometricFitOptions{});
+        result->has_geometric = true;
+        FeatureExtractor fx(rig, features);
+        result->geometric_perceptual_distance = metric.distance(fx.compute(result->geometric.weights), ref.features);
+        control.progress = 0.05;
+        PerceptualFitOptions o;
+        o.alpha = alpha;
+        o.initial_weights = start;
+        o.geometric_start = result->geometric.weights;
+        o.cancel = &control.cancel;
+        o.progress = [&control](const FitProgress& p) { control.progress = 0.05 + 0.95 * p.fraction; };
+        result->perceptual = fit_perceptual(rig, ref, metric, features, o);
+      },
+      [this, result] {
+        fit_result_ = *result;
+        showing_geometric_ = false;
+        editor_->set_all(result->perceptual.weights);  // one undo step
+        set_status("fitted: perceptual distance " + format("%.5f", result->perceptual.distance_before) + " -> " +
+                       format("%.5f", result->perceptual.distance) + " in " + format("%.2f s", result->perceptual.seconds),
+                   false);
+      });
+}
+
+void StudioApp::show_geometric_fit(bool geometric) {
+  if (!fit_result_) return;
+  showing_geometric_ = geometric && fit_result_->has_geometric;
+  editor_->set_all(showing_geometric_ ? fit_result_->geometric.weights : fit_result_->perceptual.weights);
+}
+
 void StudioApp::save_mix_as_expression(const std::string& id, const std::string& file) {
   try {
     if (id.empty()) throw InputError("save mix: give the expression an id");
@@ -435,6 +479,8 @@ void StudioApp::save_session_now() {
 
 void StudioApp::wait_for_work() {
   job_.wait();
+  if (live_ && sensitivities_pending_) live_->request_sensitivities(last_weights_);
+  sensitivities_pending_ = false;
   if (live_) live_->wait_idle();
 }
 
@@ -451,9 +497,17 @@ std::optional<WidgetRect> StudioApp::widget(const std::string& name) const {
 
 void StudioApp::apply_weights_change() {
   const Eigen::VectorXd w = editor_->effective();
-  if (w.size() == last_weights_.size() && w == last_weights_) return;
+  if (w.size() == last_weights_.size() && w == last_weights_) {
+    interacting_ = camera_moving_;
+    // The weights rest: now is the time for the sensitivities (not during a drag).
+    if (sensitivities_pending_) live_->request_sensitivities(w);
+    sensitivities_pending_ = false;
+    return;
+  }
   last_weights_ = w;
-  readout_ = live_->update(w);
+  interacting_ = true;
+  readout_ = live_->update(w, false);
+  sensitivities_pending_ = true;
   current_view_->set_positions(blend(*rig_, w));
 }
 
@@ -663,7 +717,7 @@ void StudioApp::draw_face_image(FaceView& view, float w, float h, const char* ca
   const int pw = std::max(16, static_cast<int>(w)), ph = std::max(16, static_cast<int>(h));
   const Positions* reference = &live_->reference_positions();
   camera_.scene_radius = render::front_view(*rig_, 1.0f).scene_radius;
-  view.draw(pw, ph, camera_, overlay_, reference);
+  view.draw(pw, ph, camera_, overlay_, reference, interacting_);
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImGui::Image(as_texture(view.texture()), ImVec2(w, h), ImVec2(0, 1), ImVec2(1, 0));
   widgets_[std::string("view:") + caption] = {p.x, p.y, p.x + w, p.y + h};
@@ -671,6 +725,8 @@ void StudioApp::draw_face_image(FaceView& view, float w, float h, const char* ca
   dl->AddText(ImVec2(p.x + 8, p.y + 6), IM_COL32(230, 230, 230, 255), caption);
   if (interactive && ImGui::IsItemHovered()) {
     const ImGuiIO& io = ImGui::GetIO();
+    camera_moving_ = ImGui::IsMouseDragging(ImGuiMouseButton_Left) || ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
+                     ImGui::IsMouseDragging(ImGuiMouseButton_Middle) || io.MouseWheel != 0;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
       render::orbit(camera_, io.MouseDelta.x * 0.01f, io.MouseDelta.y * 0.01f);
     }
@@ -833,6 +889,7 @@ void StudioApp::draw_distances_tab() {
     line("Parametric (|w - w_ref|)", readout_.parametric, "n/a when the reference is a face file");
     ImGui::EndTable();
   }
+  draw_fit_section();
   ImGui::Separator();
   ImGui::TextUnformatted("Which slider matters: dD/dw per target");
   if (live_->busy()) {
@@ -872,6 +929,52 @@ void StudioApp::draw_distances_tab() {
     }
   }
   ImGui::EndChild();
+}
+
+void StudioApp::draw_fit_section() {
+  ImGui::Separator();
+  ImGui::BeginDisabled(job_.running());
+  if (ImGui::Button("Fit to reference")) fit_to_reference();
+  note_widget("button:fit");
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
+    ImGui::SetTooltip("Find the weights whose face is perceptually closest to the reference (Eq. 8),\n"
+                      "starting from the current sliders; the result is one undoable step.");
+  }
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90);
+  float alpha = static_cast<float>(fit_alpha_);
+  if (ImGui::DragFloat("L1 alpha", &alpha, 0.001f, 0.0f, 10.0f, "%.3f")) fit_alpha_ = std::max(0.0f, alpha);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("alpha > 0 prefers fewer targets (sparse weights)");
+  if (!fit_result_) return;
+  const FitResult& f = *fit_result_;
+  if (ImGui::BeginTable("fit", 3, ImGuiTableFlags_BordersInnerH)) {
+    ImGui::TableSetupColumn("");
+    ImGui::TableSetupColumn("perceptual fit");
+    ImGui::TableSetupColumn("geometric fit");
+    ImGui::TableHeadersRow();
+    auto row = [](const char* name, double a, double b, const char* fmt) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(name);
+      ImGui::TableNextColumn();
+      ImGui::Text(fmt, a);
+      ImGui::TableNextColumn();
+      ImGui::Text(fmt, b);
+    };
+    row("perceptual distance", f.perceptual.distance, f.geometric_perceptual_distance, "%.5f");
+    row("vertex RMS", f.perceptual.vertex_rms, f.geometric.vertex_rms, "%.5f");
+    row("non-zero weights", f.perceptual.nonzero, static_cast<double>((f.geometric.weights.array() > 0).count()), "%.0f");
+    row("seconds", f.perceptual.seconds, f.geometric.seconds, "%.3f");
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("before: %.5f; %d iterations, %s", f.perceptual.distance_before, f.perceptual.iterations,
+                      f.perceptual.converged ? "converged" : f.perceptual.message.c_str());
+  bool geometric = showing_geometric_;
+  if (ImGui::Checkbox("show the geometric fit", &geometric)) show_geometric_fit(geometric);
+  ImGui::SameLine();
+  if (ImGui::Button("difference overlay")) overlay_.field = OverlayField::kDistance;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("per-vertex distance between the current face and the reference");
 }
 
 unsigned StudioApp::thumbnail(int row) {

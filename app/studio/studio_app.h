@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "background_job.h"
+#include "blendmetric/assistant/geometric_fit.h"
+#include "blendmetric/assistant/perceptual_fit.h"
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/rig/expression_set.h"
 #include "face_view.h"
@@ -70,6 +72,12 @@ class StudioApp {
   void start_judging(const std::string& triplets_file, const std::string& responses_file, int random_count);
   void judge(char choice);                    // answer the shown triplet
   void save_mix_as_expression(const std::string& id, const std::string& file);
+  // The assistant (Eq. 8): fits the weights to the reference perceptually (and
+  // geometrically, for comparison) on a background job; the result replaces the sliders
+  // as one undoable step.
+  void fit_to_reference();
+  // Shows the geometric fit's weights instead of the perceptual one's (or back).
+  void show_geometric_fit(bool geometric);
   void save_session_now();
   // Finishes background work (matrices, sensitivities) so a test or screenshot sees results.
   void wait_for_work();
@@ -84,6 +92,14 @@ class StudioApp {
   OverlaySettings& overlay() { return overlay_; }
   const ExpressionMatrices& matrices() const { return matrices_; }
   const JudgeSession* judge_session() const { return judge_.get(); }
+  struct FitResult {
+    PerceptualFitSummary perceptual;
+    GeometricFitSummary geometric;
+    bool has_geometric = false;
+    double geometric_perceptual_distance = 0;  // D at the geometric fit's weights
+  };
+  const std::optional<FitResult>& fit_result() const { return fit_result_; }
+  bool busy() const { return job_.running(); }
   const std::string& status() const { return status_; }
   const Session& session() const { return session_; }
   std::optional<WidgetRect> widget(const std::string& name) const;
@@ -103,6 +119,7 @@ class StudioApp {
   void draw_viewport(float x, float y, float w, float h);
   void draw_inspector(float x, float y, float w, float h);
   void draw_distances_tab();
+  void draw_fit_section();
   void draw_matrix_tab();
   void draw_metric_tab();
   void draw_judge_tab();
@@ -126,6 +143,9 @@ class StudioApp {
   std::unique_ptr<LiveDistances> live_;
   std::string metric_path_, metric_label_;
   Eigen::VectorXd last_weights_;
+  bool sensitivities_pending_ = false;  // weights changed since the last request
+  bool interacting_ = false;            // weights or camera moving: views draw fast
+  bool camera_moving_ = false;
   DistanceReadout readout_;
   Eigen::VectorXd reference_weights_;  // empty when the reference is a file
   std::string reference_label_ = "neutral";
@@ -145,6 +165,9 @@ class StudioApp {
   std::map<int, std::unique_ptr<render::RenderTarget>> thumbnails_;
   std::unique_ptr<render::MeshRenderer> thumbnail_mesh_;
 
+  std::optional<FitResult> fit_result_;
+  double fit_alpha_ = 0;
+  bool showing_geometric_ = false;
   std::unique_ptr<JudgeSession> judge_;
   std::unique_ptr<FaceView> judge_views_[3];
   std::chrono::steady_clock::time_point trial_shown_;

@@ -4,5 +4,5 @@ add_executable(blendmetric_benchmarks ${BENCH_SOURCES} ${PROJECT_SOURCE_DIR}/tes
                ${PROJECT_SOURCE_DIR}/tests/support/simulated_triplets.cpp
                ${PROJECT_SOURCE_DIR}/tests/support/triplet_lists.cpp)
 target_include_directories(blendmetric_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(blendmetric_benchmarks PRIVATE blendmetric::core benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(blendmetric_benchmarks PRIVATE blendmetric::core blendmetric_studio benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(blendmetric_benchmarks PRIVATE BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

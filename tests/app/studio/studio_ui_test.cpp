@@ -185,3 +185,37 @@ TEST(StudioUi, ScreenshotCommandWritesTheWholeUi) {
 
 }  // namespace
 }  // namespace blendmetric::studio
+
+namespace blendmetric::studio {
+namespace {
+
+TEST(StudioUi, FitButtonRecoversAReferenceOfTheRig) {
+  TempDir dir;
+  StudioOptions o = options_in(dir);
+  o.weights = "0.3,0,0.4,0,0";
+  HeadlessHost host(1280, 800, o);
+  host.frame();
+  host.app().pin_reference();  // the reference: an expression the rig can make
+  host.app().editor().reset_all();
+  host.frame();
+  EXPECT_GT(host.app().distances().perceptual, 0.0);
+  EXPECT_NE(host.app().metric_label().find("AI-observer panel"), std::string::npos);
+  const auto fit = host.app().widget("button:fit");
+  ASSERT_TRUE(fit);
+  host.click(fit->cx(), fit->cy());
+  host.app().wait_for_work();
+  host.frame();
+  ASSERT_TRUE(host.app().fit_result());
+  const auto& r = *host.app().fit_result();
+  EXPECT_LE(r.perceptual.distance, 1e-3);
+  EXPECT_LT(r.perceptual.distance, r.perceptual.distance_before);
+  EXPECT_NEAR(host.app().distances().perceptual, r.perceptual.distance, 1e-9);
+  EXPECT_NEAR(r.geometric.weights[0], 0.3, 1e-6);  // the geometric fit of an exact blend is exact
+  EXPECT_NEAR(r.geometric.weights[2], 0.4, 1e-6);
+  // The fit is one undoable step back to the zero weights.
+  host.app().editor().undo();
+  EXPECT_EQ(host.app().editor().values().sum(), 0.0);
+}
+
+}  // namespace
+}  // namespace blendmetric::studio
