@@ -50,3 +50,21 @@ if(BLENDMETRIC_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/benchmarks)
 endif()
+
+# Installation and the Debian package: both executables, the shaders and shipped assets
+# (also embedded in the binaries), a desktop entry and an icon for the Studio.
+include(GNUInstallDirs)
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/blendmetric/shaders)
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/blendmetric/assets)
+install(FILES packaging/blendmetric-studio.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES packaging/blendmetric-studio.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME blendmetric)
+set(CPACK_PACKAGE_CONTACT "Blendmetric team <team@blendmetric.invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Perceptual distances between facial blendshapes, and the Studio to edit them")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+# The run-time Debian dependencies, read off the binaries by dpkg-shlibdeps.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+include(CPack)

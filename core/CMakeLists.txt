@@ -3,7 +3,8 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 
 # Shipped presets and metrics are embedded so an installed binary needs no data path.
 file(GLOB EMBEDDED_ASSETS CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/assets/presets/*.json ${PROJECT_SOURCE_DIR}/assets/metrics/*.json)
+     ${PROJECT_SOURCE_DIR}/assets/presets/*.json ${PROJECT_SOURCE_DIR}/assets/metrics/*.json
+     ${PROJECT_SOURCE_DIR}/assets/metrics/*.txt)
 set(EMBED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp)
 # A CMake list cannot pass through a custom command's argument: join with '|'.
 string(REPLACE ";" "|" EMBEDDED_ASSET_ARG "${EMBEDDED_ASSETS}")

@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the main job on the bundled sample face:
-# `blendmetric info`, the features of the neutral and each emotion, and the whole
-# perception study (`blendmetric experiment`, simulated observers) with its report.
+# Blendmetric Studio when a display is present; otherwise (a server, CI) the headless
+# perception study, `blendmetric experiment` on simulated observers, and where its
+# report is.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./packaging/install-deps.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target blendmetric -j "$(nproc)"
+cmake --build --preset release --target blendmetric blendmetric-studio -j "$(nproc)"
 bin=build/release/app/cli/blendmetric
+studio=build/release/app/studio/blendmetric-studio
 out=${BLENDMETRIC_OUT:-out/quickstart}
 mkdir -p "$out"
 "$bin" info
+if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ] && [ -z "${BLENDMETRIC_HEADLESS:-}" ]; then
+  echo "opening Blendmetric Studio on the sample face (BLENDMETRIC_HEADLESS=1 for the report instead)"
+  exec "$studio" sample-face
+fi
 cat > "$out/expressions.csv" <<CSV
 id,happy,angry,sad,surprised,bored
 neutral,0,0,0,0,0
@@ -24,3 +30,5 @@ CSV
 "$bin" features --expressions "$out/expressions.csv" -o "$out/features.csv"
 echo "features of every expression: $out/features.csv"
 "$bin" experiment -o "$out/report"
+"$studio" --screenshot "$out/studio.png" --expressions "$out/expressions.csv" --weights 0.6,0,0,0.3,0 --overlay saliency
+echo "no display: the report is $out/report/index.html, a Studio frame is $out/studio.png"

@@ -14,3 +14,10 @@ target_compile_definitions(blendmetric_tests PRIVATE
 add_dependencies(blendmetric_tests blendmetric blendmetric-studio)
 include(GoogleTest)
 gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60)
+
+# The install tree and the .deb (packaging/check-package.sh); the sanitizer build skips
+# it, its binaries are not what ships.
+if(NOT BLENDMETRIC_SANITIZE)
+  add_test(NAME Packaging.InstallAndDebianPackage
+           COMMAND ${PROJECT_SOURCE_DIR}/packaging/check-package.sh ${CMAKE_BINARY_DIR})
+endif()
