@@ -13,7 +13,8 @@ target_compile_definitions(blendmetric_tests PRIVATE
   BLENDMETRIC_STUDIO="$<TARGET_FILE:blendmetric-studio>")
 add_dependencies(blendmetric_tests blendmetric blendmetric-studio)
 include(GoogleTest)
-gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
 # The install tree and the .deb (packaging/check-package.sh); the sanitizer build skips
 # it, its binaries are not what ships.

@@ -1,5 +1,6 @@
 #include "live_distances.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,12 +8,24 @@
 
 namespace blendmetric::studio {
 
+namespace {
+
+// Only the fields the metric weighs are computed (the shipped metric weighs displacement
+// and normals only): the other features are 0 and have weight 0, so distances are the
+// same, at a fraction of the cost.
+FeatureOptions weighed_fields(const LearnedMetric& metric, const FeatureOptions& options) {
+  return options_for(options, attributes_used(metric.weights.head(std::min<Eigen::Index>(
+                                  kNumFeatures, metric.weights.size()))));
+}
+
+}  // namespace
+
 LiveDistances::LiveDistances(const Rig& rig, LearnedMetric metric, const FeatureOptions& options)
     : rig_(rig),
       metric_(std::move(metric)),
-      options_(options),
+      options_(weighed_fields(metric_, options)),
       vertex_distance_(rig),
-      extractor_(rig, options),
+      extractor_(rig, options_),
       sensitivities_(static_cast<size_t>(rig.num_targets()), std::numeric_limits<double>::quiet_NaN()) {
   check_metric_matches(metric_, rig, "metric");
   set_reference(Eigen::VectorXd::Zero(rig.num_targets()));

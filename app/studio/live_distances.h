@@ -56,6 +56,8 @@ class LiveDistances {
   void wait_idle() const;
 
   const LearnedMetric& metric() const { return metric_; }
+  // The feature options in use: only the fields the metric weighs.
+  const FeatureOptions& feature_options() const { return options_; }
 
  private:
   double perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w, const Eigen::VectorXd& reference) const;

@@ -273,14 +273,15 @@ void StudioApp::compute_matrices() {
   if (matrices_.set.size() == 0) return;
   auto result = std::make_shared<ExpressionMatrices>(matrices_);
   const LearnedMetric metric = live_->metric();
+  const FeatureOptions features = live_->feature_options();
   const Rig& rig = *rig_;
   const int k = clusters_k_;
   job_.start(
       "distance matrices",
-      [result, metric, &rig, k](JobControl& control) {
+      [result, metric, features, &rig, k](JobControl& control) {
         const Eigen::MatrixXd& W = result->set.weights;
         const Eigen::Index m = W.rows();
-        FeatureExtractor fx(rig);
+        FeatureExtractor fx(rig, features);
         std::vector<Eigen::VectorXd> x(static_cast<size_t>(m));
         for (Eigen::Index i = 0; i < m; ++i) {
           if (control.cancel) return;
