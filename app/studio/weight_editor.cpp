@@ -24,11 +24,11 @@ bool starts_with(const std::string& s, const std::string& t) {
 }  // namespace
 
 std::string target_group(const std::string& name) {
-  const size_t sep = name.find_first_of("_.");
-  if (sep != std::string::npos && sep > 0) return name.substr(0, sep);
   size_t i = 0;
   while (i < name.size() && std::islower(static_cast<unsigned char>(name[i]))) ++i;
-  if (i > 0 && i < name.size()) return name.substr(0, i);
+  if (i > 0 && i < name.size() && std::isupper(static_cast<unsigned char>(name[i]))) return name.substr(0, i);
+  const size_t sep = name.find_first_of("_.");
+  if (sep != std::string::npos && sep > 0) return name.substr(0, sep);
   return name;
 }
 

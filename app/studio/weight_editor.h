@@ -12,8 +12,9 @@
 namespace blendmetric::studio {
 
 // Groups of target names by prefix, for a 50+ target panel: the leading lower-case run
-// of a camelCase name ("browInnerUp" -> "brow", "mouthSmileLeft" -> "mouth"), or the text
-// before the first '_' or '.'; a name with neither is its own group ("happy" -> "happy").
+// of a camelCase name ("browInnerUp", "browDown_L" -> "brow"; "mouthSmileLeft" ->
+// "mouth"), else the text before the first '_' or '.' ("jaw_open" -> "jaw"); a name with
+// neither is its own group ("happy" -> "happy").
 std::string target_group(const std::string& name);
 
 // The mirror partner of a target by its side suffix or prefix (Left/Right, _L/_R, _l/_r,

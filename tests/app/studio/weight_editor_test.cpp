@@ -60,6 +60,7 @@ TEST(WeightEditor, GroupsAndMirrorPairsFromArkitNames) {
   EXPECT_EQ(target_group("browInnerUp"), "brow");
   EXPECT_EQ(target_group("mouthSmileLeft"), "mouth");
   EXPECT_EQ(target_group("jaw_open"), "jaw");
+  EXPECT_EQ(target_group("browDown_L"), "brow");  // ICT-FaceKit's spelling
   EXPECT_EQ(target_group("happy"), "happy");
   const Rig rig = named_rig({"eyeBlinkLeft", "eyeBlinkRight", "jawOpen", "brow_L", "brow_R"}, WeightConstraint::kBox);
   EXPECT_EQ(mirror_partner(rig, 0), 1);
