@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/fit_reference.h"
 #include "blendmetric/evaluation/clustering.h"
 #include "blendmetric/evaluation/embedding.h"
@@ -1050,6 +1051,38 @@ void StudioApp::draw_matrix_tab() {
     if (ImGui::IsItemClicked()) load_pair(i, j);
   }
   ImGui::TextDisabled("rows: reference, columns: other; 0 to %.4g", dmax);
+
+  // Perceptual pruning (paper 5.1): which expressions a threshold would keep.
+  ImGui::SetNextItemWidth(120);
+  float t = static_cast<float>(prune_threshold_);
+  if (ImGui::DragFloat("prune threshold", &t, 0.001f * static_cast<float>(dmax), 0.0f, static_cast<float>(dmax), "%.4g")) {
+    prune_threshold_ = std::max(0.0f, t);
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("keep a small subset so every removed face is within T of a kept one (perceptual matrix)");
+  prune_.reset();
+  if (prune_threshold_ > 0 && matrices_.perceptual.rows() == m) {
+    const Eigen::MatrixXd sym = 0.5 * (matrices_.perceptual + matrices_.perceptual.transpose());
+    prune_ = prune_by_threshold(sym, prune_threshold_);
+    const PruneSummary& p = *prune_;
+    ImGui::SameLine();
+    ImGui::Text("keeps %zu of %d", p.kept.size(), m);
+    // Removed expressions get a red cross over their row and column on the matrix.
+    for (int i = 0; i < m; ++i) {
+      if (p.representative[static_cast<size_t>(i)] == i) continue;
+      const ImVec2 a(grid.x + i * cell, grid.y + i * cell);
+      dl->AddLine(ImVec2(grid.x, a.y + cell / 2), ImVec2(grid.x + side, a.y + cell / 2), IM_COL32(230, 60, 50, 150), 1.5f);
+      dl->AddLine(ImVec2(a.x + cell / 2, grid.y), ImVec2(a.x + cell / 2, grid.y + side), IM_COL32(230, 60, 50, 150), 1.5f);
+    }
+    if (ImGui::IsItemHovered()) {
+      std::string removed;
+      for (int i = 0; i < m; ++i) {
+        if (p.representative[static_cast<size_t>(i)] != i) {
+          removed += set.ids[static_cast<size_t>(i)] + " -> " + set.ids[static_cast<size_t>(p.representative[static_cast<size_t>(i)])] + "\n";
+        }
+      }
+      ImGui::SetTooltip("removed (-> kept representative):\n%s", removed.c_str());
+    }
+  }
 
   if (matrices_.mds.rows() == m) {
     ImGui::Separator();

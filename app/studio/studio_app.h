@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "background_job.h"
+#include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
 #include "blendmetric/experiment/aggregation.h"
@@ -100,6 +101,9 @@ class StudioApp {
   };
   const std::optional<FitResult>& fit_result() const { return fit_result_; }
   bool busy() const { return job_.running(); }
+  // The matrix panel's pruning threshold (0: none) and what it keeps, as last drawn.
+  void set_prune_threshold(double t) { prune_threshold_ = t; }
+  const std::optional<PruneSummary>& prune() const { return prune_; }
   const std::string& status() const { return status_; }
   const Session& session() const { return session_; }
   std::optional<WidgetRect> widget(const std::string& name) const;
@@ -161,6 +165,8 @@ class StudioApp {
   ExpressionMatrices matrices_;
   int matrix_kind_ = 2;  // 0 Euclidean, 1 parametric, 2 perceptual
   int clusters_k_ = 4;
+  double prune_threshold_ = 0;  // 0: no pruning shown
+  std::optional<PruneSummary> prune_;
   BackgroundJob job_;
   std::map<int, std::unique_ptr<render::RenderTarget>> thumbnails_;
   std::unique_ptr<render::MeshRenderer> thumbnail_mesh_;

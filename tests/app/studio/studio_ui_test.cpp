@@ -118,6 +118,19 @@ TEST(StudioUi, MatrixCellClickLoadsThePair) {
   EXPECT_EQ(host.app().reference_weights()[0], 1.0);  // h
   EXPECT_EQ(host.app().editor().values()[3], 1.0);     // u
   EXPECT_NEAR(host.app().distances().perceptual, P(1, 3), 1e-9);
+  // Pruning shown on the matrix: a threshold at the largest distance keeps one face, a
+  // threshold below the smallest off-diagonal one keeps all four.
+  host.app().set_prune_threshold(P.maxCoeff());
+  host.frame();
+  ASSERT_TRUE(host.app().prune());
+  EXPECT_EQ(host.app().prune()->kept.size(), 1u);
+  double smallest = INFINITY;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (i != j) smallest = std::min(smallest, 0.5 * (P(i, j) + P(j, i)));
+  host.app().set_prune_threshold(0.5 * smallest);
+  host.frame();
+  EXPECT_EQ(host.app().prune()->kept.size(), 4u);
 }
 
 TEST(StudioUi, JudgeModeAppendsDurableResponsesByKey) {
