@@ -1,1 +1,3 @@
+add_subdirectory(server)
+add_subdirectory(web)
 add_subdirectory(cli)

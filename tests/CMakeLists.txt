@@ -5,11 +5,14 @@ file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(blendmetric_tests ${TEST_SOURCES})
 target_include_directories(blendmetric_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blendmetric_tests PRIVATE blendmetric::core GTest::gtest GTest::gtest_main
+target_link_libraries(blendmetric_tests PRIVATE blendmetric::core blendmetric::server GTest::gtest GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(blendmetric_tests PRIVATE
   BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")
 add_dependencies(blendmetric_tests blendmetric)
+if(TARGET web)
+  add_dependencies(blendmetric_tests web)
+endif()
 include(GoogleTest)
 gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60)

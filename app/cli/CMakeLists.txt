@@ -1,4 +1,7 @@
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(blendmetric ${CLI_SOURCES})
-target_link_libraries(blendmetric PRIVATE blendmetric::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(blendmetric PRIVATE blendmetric::core blendmetric::server CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS blendmetric RUNTIME DESTINATION bin)
+if(BLENDMETRIC_WEB_BUILD_DIR)
+  target_compile_definitions(blendmetric PRIVATE BLENDMETRIC_WEB_BUILD_DIR="${BLENDMETRIC_WEB_BUILD_DIR}")
+endif()

@@ -45,5 +45,6 @@ void register_experiment_commands(CLI::App& app);  // grid, select, triplets
 void register_metric_commands(CLI::App& app);      // learn, distance, matrix
 void register_crowd_commands(CLI::App& app);       // simulate, aggregate
 void register_study_commands(CLI::App& app);       // evaluate, experiment
+void register_collection_commands(CLI::App& app);  // study create/export, serve, simulate-study
 
 }  // namespace blendmetric::cli

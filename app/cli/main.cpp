@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   blendmetric::cli::register_metric_commands(app);
   blendmetric::cli::register_crowd_commands(app);
   blendmetric::cli::register_study_commands(app);
+  blendmetric::cli::register_collection_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -132,6 +132,17 @@ HitPlan plan_hits(int num_triplets, const HitDesignOptions& o) {
   return plan;
 }
 
+Hit compose_hit(const std::vector<int>& originals, const HitDesignOptions& o, std::uint64_t seed) {
+  const int per_hit = o.questions_per_hit - o.controls_per_hit;
+  check_design(std::max(per_hit, 1), o);
+  if (static_cast<int>(originals.size()) != per_hit) {
+    throw InputError("HIT design: a HIT needs " + std::to_string(per_hit) + " original questions, " +
+                     std::to_string(originals.size()) + " given");
+  }
+  SeededRandom rng(seed);
+  return make_hit(originals, o, rng);
+}
+
 std::vector<HitAssignment> assign_workers(const HitPlan& plan, const std::vector<double>& activity,
                                           std::uint64_t seed) {
   const int workers = static_cast<int>(activity.size());

@@ -34,24 +34,29 @@ constexpr int kNumColumns = 11;
 
 }  // namespace
 
+void write_responses(std::ostream& out, const std::vector<Response>& responses) {
+  for (const Response& r : responses) {
+    if (r.choice != 'a' && r.choice != 'c') throw InputError("responses: cannot write a choice other than 'a' or 'c'");
+  }
+  out << kResponsesHeader << '\n';
+  char rt[64];
+  for (const Response& r : responses) {
+    // Shortest text that reads back as the same double; empty when unknown.
+    const auto end = std::isfinite(r.rt_ms) ? std::to_chars(rt, rt + sizeof rt, r.rt_ms).ptr : rt;
+    out << csv_escape(r.worker) << ',' << csv_escape(r.hit) << ',' << r.question << ','
+        << csv_escape(r.triplet) << ',' << csv_escape(r.ref) << ',' << csv_escape(r.a) << ','
+        << csv_escape(r.c) << ',' << r.choice << ',' << std::string_view(rt, end - rt) << ','
+        << (r.control ? 1 : 0) << ',' << (r.qualification ? 1 : 0) << '\n';
+  }
+}
+
 void write_responses(const std::filesystem::path& path, const std::vector<Response>& responses) {
   for (const Response& r : responses) {
     if (r.choice != 'a' && r.choice != 'c') {
       throw InputError(path.string(), 0, "cannot write a choice other than 'a' or 'c'");
     }
   }
-  write_file_atomically(path, [&](std::ostream& out) {
-    out << kResponsesHeader << '\n';
-    char rt[64];
-    for (const Response& r : responses) {
-      // Shortest text that reads back as the same double; empty when unknown.
-      const auto end = std::isfinite(r.rt_ms) ? std::to_chars(rt, rt + sizeof rt, r.rt_ms).ptr : rt;
-      out << csv_escape(r.worker) << ',' << csv_escape(r.hit) << ',' << r.question << ','
-          << csv_escape(r.triplet) << ',' << csv_escape(r.ref) << ',' << csv_escape(r.a) << ','
-          << csv_escape(r.c) << ',' << r.choice << ',' << std::string_view(rt, end - rt) << ','
-          << (r.control ? 1 : 0) << ',' << (r.qualification ? 1 : 0) << '\n';
-    }
-  });
+  write_file_atomically(path, [&](std::ostream& out) { write_responses(out, responses); });
 }
 
 namespace {

@@ -254,6 +254,27 @@ SimulatedStudy simulate_triplet_study(const ExpressionSet& e, const PerceptionMo
   return study;
 }
 
+struct SimulatedPanel::Random {
+  SeededRandom rng;
+};
+
+SimulatedPanel::SimulatedPanel(const PerceptionModel& model, int observers,
+                               const ObserverModelOptions& options, std::uint64_t seed)
+    : model_(model), options_(options), rng_(std::make_unique<Random>(Random{SeededRandom(seed)})) {
+  check_observer_options(options, "simulated panel");
+  if (observers < 1) throw InputError("simulated panel: the pool is empty");
+  observers_ = draw_observers(observers, options, model, {}, rng_->rng);
+}
+
+SimulatedPanel::~SimulatedPanel() = default;
+
+char SimulatedPanel::answer(int observer, const Eigen::VectorXd& ref, const Eigen::VectorXd& a,
+                            const Eigen::VectorXd& c) {
+  const SimulatedObserver& ob = observers_.at(static_cast<size_t>(observer));
+  if (ob.kind != ObserverKind::kNormal) return coin(rng_->rng);
+  return judge(ob, model_, options_.lapse_rate, ref, a, c, rng_->rng);
+}
+
 Eigen::MatrixXd seed_faces(const std::vector<std::string>& target_names,
                            const std::vector<std::string>& seed_names) {
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(seed_names.size()),

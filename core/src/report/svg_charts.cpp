@@ -149,4 +149,58 @@ std::string svg_scatter(const std::string& title, const Eigen::MatrixXd& xy, con
   return s.str();
 }
 
+std::string svg_line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
+                           const std::vector<LineSeries>& series) {
+  const int left = 70, top = 40, plot_w = 480, plot_h = 300, w = left + plot_w + 170, h = top + plot_h + 50;
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const LineSeries& l : series) {
+    for (size_t i = 0; i < l.x.size(); ++i) {
+      const double b = l.band.empty() ? 0 : l.band[i];
+      x0 = std::min(x0, l.x[i]);
+      x1 = std::max(x1, l.x[i]);
+      y0 = std::min(y0, l.y[i] - b);
+      y1 = std::max(y1, l.y[i] + b);
+    }
+  }
+  if (!(x1 > x0)) x1 = x0 + 1;
+  if (!(y1 > y0)) y1 = y0 + 1;
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad;
+  y1 += pad;
+  if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  auto px = [&](double x) { return left + plot_w * (x - x0) / (x1 - x0); };
+  auto py = [&](double y) { return top + plot_h * (1 - (y - y0) / (y1 - y0)); };
+  std::ostringstream s;
+  open_svg(s, w, h, title);
+  for (int k = 0; k <= 5; ++k) {
+    const double yv = y0 + (y1 - y0) * k / 5, xv = x0 + (x1 - x0) * k / 5;
+    s << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << num(py(yv)) << "\" y2=\""
+      << num(py(yv)) << "\" stroke=\"#ddd\"/>\n<text x=\"" << left - 6 << "\" y=\"" << num(py(yv) + 4)
+      << "\" text-anchor=\"end\">" << num(yv) << "</text>\n<text x=\"" << num(px(xv)) << "\" y=\""
+      << top + plot_h + 16 << "\" text-anchor=\"middle\">" << num(xv) << "</text>\n";
+  }
+  s << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << plot_w << "\" height=\"" << plot_h
+    << "\" fill=\"none\" stroke=\"black\"/>\n<text x=\"" << left + plot_w / 2 << "\" y=\"" << h - 8
+    << "\" text-anchor=\"middle\">" << xml_escape(x_label) << "</text>\n<text transform=\"translate(16 "
+    << top + plot_h / 2 << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escape(y_label) << "</text>\n";
+  for (size_t k = 0; k < series.size(); ++k) {
+    const LineSeries& l = series[k];
+    const char* colour = kPalette[k % 8];
+    if (!l.band.empty() && !l.x.empty()) {
+      s << "<polygon fill=\"" << colour << "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
+      for (size_t i = 0; i < l.x.size(); ++i) s << num(px(l.x[i])) << ',' << num(py(l.y[i] + l.band[i])) << ' ';
+      for (size_t i = l.x.size(); i-- > 0;) s << num(px(l.x[i])) << ',' << num(py(l.y[i] - l.band[i])) << ' ';
+      s << "\"/>\n";
+    }
+    s << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"";
+    for (size_t i = 0; i < l.x.size(); ++i) s << num(px(l.x[i])) << ',' << num(py(l.y[i])) << ' ';
+    s << "\"/>\n<line x1=\"" << left + plot_w + 15 << "\" x2=\"" << left + plot_w + 40 << "\" y1=\""
+      << top + 10 + 20 * k << "\" y2=\"" << top + 10 + 20 * k << "\" stroke=\"" << colour
+      << "\" stroke-width=\"2\"/>\n<text x=\"" << left + plot_w + 46 << "\" y=\"" << top + 14 + 20 * k << "\">"
+      << xml_escape(l.name) << "</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
 }  // namespace blendmetric

@@ -59,6 +59,13 @@ struct HitPlan {
 // needs when fillers would repeat a triplet inside a HIT).
 HitPlan plan_hits(int num_triplets, const HitDesignOptions& options);
 
+// One HIT of the given original questions (triplet indices, distinct, exactly
+// questions_per_hit - controls_per_hit of them) in the given order, each shown in a
+// random orientation, with controls placed as plan_hits places them. Used for HITs
+// composed while a study runs (adaptive mode). Throws InputError on a wrong count.
+Hit compose_hit(const std::vector<int>& originals, const HitDesignOptions& options,
+                std::uint64_t seed);
+
 struct HitAssignment {
   int hit = 0;     // index into plan.hits
   int worker = 0;  // index into the worker pool

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ extern const char* const kResponsesHeader;
 //   responses  rows in the order to write; rt_ms NaN is written as an empty cell
 // Throws InputError naming `path` when the file cannot be written.
 void write_responses(const std::filesystem::path& path, const std::vector<Response>& responses);
+// The same CSV text (header and rows) into a stream, e.g. an HTTP response.
+void write_responses(std::ostream& out, const std::vector<Response>& responses);
 
 // Reads responses.csv. All eleven columns are required, in any order; other columns
 // are an error (a misspelt column would otherwise be silently missing). Each cell is

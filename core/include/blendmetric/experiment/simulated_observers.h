@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -136,6 +137,32 @@ SimulatedStudy simulate_triplet_study(const ExpressionSet& expressions,
                                       const std::vector<std::string>& triplet_ids,
                                       const std::vector<QualificationItem>& qualification,
                                       const SimulationOptions& options = {});
+
+// A pool of SIMULATED observers answering one showing at a time, for studies whose
+// questions are chosen as the answers come in (the adaptive study simulation). Draws
+// the pool as simulate_triplet_study does; careless and too-fast observers answer at
+// random, normal ones through the perception model with lapses.
+class SimulatedPanel {
+ public:
+  SimulatedPanel(const PerceptionModel& model, int observers, const ObserverModelOptions& options,
+                 std::uint64_t seed);
+  ~SimulatedPanel();
+  SimulatedPanel(const SimulatedPanel&) = delete;
+  SimulatedPanel& operator=(const SimulatedPanel&) = delete;
+
+  const std::vector<SimulatedObserver>& observers() const { return observers_; }
+  // Observer `observer`'s answer, 'a' or 'c', to reference `ref` with `a` and `c` shown
+  // (weight vectors).
+  char answer(int observer, const Eigen::VectorXd& ref, const Eigen::VectorXd& a,
+              const Eigen::VectorXd& c);
+
+ private:
+  struct Random;
+  PerceptionModel model_;
+  ObserverModelOptions options_;
+  std::vector<SimulatedObserver> observers_;
+  std::unique_ptr<Random> rng_;
+};
 
 // The rows of the named targets at weight 1 (the categorisation seeds; the paper's
 // happy, angry, surprised and sad), as weight vectors. Names match case-insensitively.

@@ -25,6 +25,15 @@ std::string svg_scatter(const std::string& title, const Eigen::MatrixXd& xy, con
                         const std::vector<std::string>& group_names, const std::vector<std::string>& labels,
                         const std::vector<bool>& flagged = {});
 
+struct LineSeries {
+  std::string name;
+  std::vector<double> x, y;
+  std::vector<double> band;  // optional +/- half-width drawn as a shaded band
+};
+// Lines over a shared x axis with a legend; axes span the data (y padded a little).
+std::string svg_line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
+                           const std::vector<LineSeries>& series);
+
 std::string xml_escape(const std::string& s);
 
 }  // namespace blendmetric

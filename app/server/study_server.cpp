@@ -1,0 +1,623 @@
+#include "study_server.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "blendmetric/evaluation/metric_evaluation.h"
+#include "blendmetric/experiment/aggregation.h"
+#include "blendmetric/features/feature_table.h"
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
+#include "blendmetric/study/adaptive_selection.h"
+#include "blendmetric/study/hit_balancer.h"
+#include "blendmetric/study/study_config.h"
+#include "blendmetric/study/study_plan.h"
+#include "rate_limiter.h"
+#include "request_parser.h"
+#include "study_export.h"
+#include "study_store.h"
+
+// After Eigen: <resolv.h>, pulled in by httplib, defines a macro `_res` that Eigen uses
+// as a parameter name.
+#include <httplib.h>
+
+namespace blendmetric::server {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string random_hex(int bytes) {
+  static std::mutex m;
+  static std::random_device device;
+  std::lock_guard lock(m);
+  static const char* digits = "0123456789abcdef";
+  std::string s;
+  for (int i = 0; i < bytes; ++i) {
+    const unsigned v = device() & 0xffu;
+    s += digits[v >> 4];
+    s += digits[v & 15u];
+  }
+  return s;
+}
+
+bool same_secret(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(body.dump(), "application/json");
+}
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  send_json(res, status, json{{"error", message}});
+}
+
+const char* content_type(const std::string& name) {
+  auto ends = [&](const char* ext) {
+    const std::string e(ext);
+    return name.size() >= e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends(".html")) return "text/html; charset=utf-8";
+  if (ends(".js")) return "text/javascript; charset=utf-8";
+  if (ends(".css")) return "text/css; charset=utf-8";
+  if (ends(".png")) return "image/png";
+  if (ends(".svg")) return "image/svg+xml";
+  if (ends(".json")) return "application/json";
+  return "application/octet-stream";
+}
+
+double system_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+struct StudyServer::Impl {
+  struct Live {
+    AssignmentRow row;
+    std::map<int, std::string> hit_answers, qual_answers;  // question -> choice
+  };
+
+  fs::path dir;
+  ServerOptions opt;
+  StudyConfig config;
+  StudyPlan plan;
+  StudyStore store;
+  httplib::Server http;
+  RateLimiter address_limit, worker_limit;
+
+  std::mutex mutex;  // guards everything below
+  std::vector<Hit> hits;
+  HitBalancer balancer;
+  std::unordered_map<std::string, Live> live;
+  std::unordered_map<std::string, std::string> active_of;  // worker -> active assignment
+  std::set<std::string> qualified, screened;
+  // Adaptive mode.
+  Eigen::MatrixXd features;  // normalised, empty when the study has none
+  std::vector<int> votes_a, votes_c, assigned_votes;
+  std::vector<double> uncertainty;
+  long answers_since_fit = 0;
+  long judgments = 0;
+
+  Impl(const fs::path& d, const ServerOptions& o)
+      : dir(d),
+        opt(o),
+        config(read_study_config(d / "study.json")),
+        plan(read_study_plan(d / "plan.json")),
+        store((d / "responses.sqlite").string()),
+        address_limit(rate(), 5 * rate()),
+        worker_limit(rate(), 5 * rate()),
+        hits(all_hits(plan, store)),
+        balancer(hits, plan.items()) {
+    if (!opt.clock) opt.clock = system_seconds;
+    if (opt.researcher_token.empty()) opt.researcher_token = random_hex(16);
+    const size_t n = static_cast<size_t>(plan.items());
+    votes_a.assign(n, 0);
+    votes_c.assign(n, 0);
+    assigned_votes.assign(n, 0);
+    uncertainty.assign(n, 1.0);
+    if (config.adaptive.enabled && plan.type == StudyType::kTriplet &&
+        fs::exists(d / "features.csv")) {
+      const FeatureTable t = read_feature_table(d / "features.csv");
+      Eigen::MatrixXd raw(static_cast<Eigen::Index>(plan.expression_ids.size()), t.values.cols());
+      for (size_t i = 0; i < plan.expression_ids.size(); ++i) {
+        const int row = t.index_of(plan.expression_ids[i]);
+        if (row < 0)
+          throw InputError((d / "features.csv").string(), 0,
+                           "no row for '" + plan.expression_ids[i] + "'");
+        raw.row(static_cast<Eigen::Index>(i)) = t.values.row(row);
+      }
+      features = normalized_features(raw);
+    }
+    restore();
+  }
+
+  double rate() const {
+    return opt.rate_limit_per_second > 0 ? opt.rate_limit_per_second : config.rate_limit_per_second;
+  }
+  double now() const { return opt.clock(); }
+
+  void count_assignment(const Hit& hit, int delta) {
+    for (const HitQuestion& q : hit.questions) {
+      if (!q.control) assigned_votes[static_cast<size_t>(q.triplet)] += delta;
+    }
+  }
+
+  void restore() {
+    for (const AssignmentRow& a : store.assignments()) {
+      Live l{a, {}, {}};
+      balancer.assigned(a.hit, a.worker);
+      count_assignment(hits.at(static_cast<size_t>(a.hit)), 1);
+      if (a.status == AssignmentStatus::kComplete) balancer.completed(a.hit);
+      if (a.status == AssignmentStatus::kAbandoned || a.status == AssignmentStatus::kScreenedOut) {
+        balancer.released(a.hit);
+        count_assignment(hits.at(static_cast<size_t>(a.hit)), -1);
+      }
+      if (a.status == AssignmentStatus::kActive) active_of[a.worker] = a.id;
+      if (a.status == AssignmentStatus::kScreenedOut) screened.insert(a.worker);
+      for (const AnswerRow& r : store.answers(a.id)) {
+        (r.qualification ? l.qual_answers : l.hit_answers)[r.question] = r.choice;
+        if (!r.qualification) note_vote(a, r.question, r.choice);
+      }
+      live[a.id] = std::move(l);
+      judge_qualification(live[a.id]);
+    }
+  }
+
+  // Canonical vote counts for the adaptive fit.
+  void note_vote(const AssignmentRow& a, int question, const std::string& choice) {
+    if (plan.type != StudyType::kTriplet) return;
+    const HitQuestion& q =
+        hits.at(static_cast<size_t>(a.hit)).questions.at(static_cast<size_t>(question - 1));
+    if (q.control) return;
+    const bool canonical_a = (choice == "a") != q.swapped;
+    ++(canonical_a ? votes_a : votes_c)[static_cast<size_t>(q.triplet)];
+    ++judgments;
+    ++answers_since_fit;
+  }
+
+  // nullopt: not all items answered yet.
+  std::optional<bool> qualification_result(const Live& l) const {
+    if (l.qual_answers.size() < plan.qualification.size()) return std::nullopt;
+    for (size_t i = 0; i < plan.qualification.size(); ++i) {
+      auto it = l.qual_answers.find(static_cast<int>(i) + 1);
+      if (it == l.qual_answers.end() || it->second != std::string(1, plan.qualification[i].answer))
+        return false;
+    }
+    return true;
+  }
+
+  void judge_qualification(const Live& l) {
+    if (plan.type != StudyType::kTriplet || plan.qualification.empty() || l.qual_answers.empty())
+      return;
+    if (const auto r = qualification_result(l); r && *r) qualified.insert(l.row.worker);
+  }
+
+  void release(Live& l, AssignmentStatus status) {
+    store.set_status(l.row.id, status, now());
+    l.row.status = status;
+    balancer.released(l.row.hit);
+    count_assignment(hits.at(static_cast<size_t>(l.row.hit)), -1);
+    active_of.erase(l.row.worker);
+  }
+
+  void expire_abandoned() {
+    const double limit = now() - 60.0 * config.hit_timeout_minutes;
+    for (auto& [id, l] : live) {
+      if (l.row.status == AssignmentStatus::kActive && l.row.last_seen < limit)
+        release(l, AssignmentStatus::kAbandoned);
+    }
+  }
+
+  bool needs_qualification(const std::string& worker) const {
+    return plan.type == StudyType::kTriplet && !plan.qualification.empty() &&
+           !qualified.count(worker);
+  }
+
+  // Composes an adaptive HIT for `worker`; -1 when none can be made.
+  int compose_adaptive(const std::string& worker) {
+    const long budget =
+        static_cast<long>(plan.hits.votes_per_triplet) * static_cast<long>(plan.triplets.size());
+    long planned = 0;
+    for (int v : assigned_votes) planned += v;
+    if (planned >= budget) return -1;
+    if (answers_since_fit >= config.adaptive.refit_every && features.rows() > 0) {
+      MetricLearningOptions lo;
+      uncertainty = current_uncertainty(features, plan.triplets, votes_a, votes_c, lo);
+      answers_since_fit = 0;
+    }
+    const int per_hit = plan.design.questions_per_hit - plan.design.controls_per_hit;
+    std::vector<char> seen(static_cast<size_t>(plan.items()), 0);
+    if (const auto* s = balancer.seen(worker)) seen = *s;
+    const std::vector<int> picked =
+        pick_triplets(uncertainty, assigned_votes, seen, config.adaptive.initial_votes,
+                      {per_hit, config.adaptive.max_votes});
+    if (static_cast<int>(picked.size()) < per_hit) return -1;
+    char id[32];
+    const int index = static_cast<int>(hits.size());
+    std::snprintf(id, sizeof id, "a%05d", index - static_cast<int>(plan.hits.hits.size()) + 1);
+    Hit hit =
+        compose_hit(picked, plan.design, plan.design.seed + static_cast<std::uint64_t>(index));
+    hit.id = id;
+    store.insert_hit(index, hit.id, hit_questions_json(hit));
+    hits.push_back(hit);
+    balancer.add_hit(hit);
+    return index;
+  }
+
+  json session_reply(const Live& l) const {
+    json answered_hit = json::array(), answered_qual = json::array();
+    for (const auto& [q, c] : l.hit_answers) answered_hit.push_back(q);
+    for (const auto& [q, c] : l.qual_answers) answered_qual.push_back(q);
+    json reply{{"status", "assigned"},
+               {"assignment", l.row.id},
+               {"token", l.row.token},
+               {"worker", l.row.worker},
+               {"hit", json::parse(hit_json(plan, hits.at(static_cast<size_t>(l.row.hit))))},
+               {"answered", {{"hit", answered_hit}, {"qualification", answered_qual}}}};
+    reply["qualification"] = needs_qualification(l.row.worker)
+                                 ? json::parse(qualification_json(plan, false))
+                                 : json::array();
+    return reply;
+  }
+
+  void on_session(const httplib::Request& req, httplib::Response& res) {
+    const SessionRequest s = parse_session_request(req.body);
+    if (!worker_limit.allow("w:" + s.worker, now()))
+      return send_error(res, 429, "too many requests; slow down");
+    std::lock_guard lock(mutex);
+    expire_abandoned();
+    if (screened.count(s.worker)) {
+      return send_json(res, 403,
+                       {{"error", "this participant did not pass the qualification test"},
+                        {"status", "screened_out"},
+                        {"screened_out_code", config.completion.screened_out_code}});
+    }
+    if (auto it = active_of.find(s.worker); it != active_of.end()) {
+      Live& l = live.at(it->second);
+      if (!same_secret(s.token, l.row.token)) {
+        return send_error(res, 409,
+                          "this participant already has a HIT open in another window or browser");
+      }
+      l.row.last_seen = now();
+      store.touch(l.row.id, l.row.last_seen);
+      return send_json(res, 200, session_reply(l));
+    }
+    const int target =
+        config.adaptive.enabled ? config.adaptive.initial_votes : plan.hits.votes_per_triplet;
+    std::optional<int> hit = balancer.choose(s.worker, target);
+    if (!hit && config.adaptive.enabled && plan.type == StudyType::kTriplet) {
+      const int composed = compose_adaptive(s.worker);
+      if (composed >= 0) hit = composed;
+    }
+    if (!hit) {
+      return send_json(res, 200,
+                       {{"status", "full"},
+                        {"message", "There are no more HITs for you in this study. Thank you!"}});
+    }
+    AssignmentRow a;
+    a.id = random_hex(8);
+    a.token = random_hex(16);
+    a.worker = s.worker;
+    a.hit = *hit;
+    a.study_id = s.study_id;
+    a.session_id = s.session_id;
+    a.created = a.last_seen = now();
+    store.insert_assignment(a);
+    balancer.assigned(a.hit, a.worker);
+    count_assignment(hits.at(static_cast<size_t>(a.hit)), 1);
+    active_of[a.worker] = a.id;
+    Live& l = live[a.id];
+    l.row = a;
+    send_json(res, 200, session_reply(l));
+  }
+
+  // The assignment a request names, checked against its token; null after replying.
+  Live* authorised(const std::string& id, const std::string& token, httplib::Response& res) {
+    auto it = live.find(id);
+    if (it == live.end() || !same_secret(token, it->second.row.token)) {
+      send_error(res, 403, "unknown assignment or wrong token");
+      return nullptr;
+    }
+    return &it->second;
+  }
+
+  void on_answer(const httplib::Request& req, httplib::Response& res) {
+    const AnswerRequest a = parse_answer_request(req.body);
+    std::unique_lock lock(mutex);
+    Live* l = authorised(a.assignment, a.token, res);
+    if (!l) return;
+    if (!worker_limit.allow("w:" + l->row.worker, now()))
+      return send_error(res, 429, "too many requests; slow down");
+    const Hit& hit = hits.at(static_cast<size_t>(l->row.hit));
+    if (a.qualification) {
+      if (plan.type != StudyType::kTriplet ||
+          a.question > static_cast<int>(plan.qualification.size())) {
+        return send_error(res, 400, "no such qualification question");
+      }
+      if (a.choice != "a" && a.choice != "c")
+        return send_error(res, 400, "choice must be \"a\" or \"c\"");
+    } else {
+      if (a.question > static_cast<int>(hit.questions.size()))
+        return send_error(res, 400, "no such question in this HIT");
+      if (plan.type == StudyType::kTriplet) {
+        if (a.choice != "a" && a.choice != "c")
+          return send_error(res, 400, "choice must be \"a\" or \"c\"");
+      } else if (std::find(plan.seed_names.begin(), plan.seed_names.end(), a.choice) ==
+                 plan.seed_names.end()) {
+        return send_error(res, 400, "choice must name one of the seed faces");
+      }
+      if (needs_qualification(l->row.worker))
+        return send_error(res, 409, "the qualification test comes first");
+    }
+    auto& answers = a.qualification ? l->qual_answers : l->hit_answers;
+    if (auto it = answers.find(a.question); it != answers.end()) {
+      // Idempotent resubmission, decided from the stored answer (also after a restart).
+      if (it->second == a.choice) return send_json(res, 200, {{"status", "duplicate"}});
+      return send_error(res, 409,
+                        "this question was already answered differently; answers are final");
+    }
+    if (l->row.status != AssignmentStatus::kActive)
+      return send_error(res, 410, "this HIT is closed (timed out or done)");
+    AnswerRow row{l->row.id, a.qualification, a.question, a.choice, a.rt_ms, now()};
+    const AnswerOutcome outcome = store.record_answer(row);  // committed and synced here
+    l->row.last_seen = row.received;
+    answers[a.question] = a.choice;
+    json reply{{"status", outcome == AnswerOutcome::kStored ? "stored" : "duplicate"}};
+    if (a.qualification) {
+      if (const auto passed = qualification_result(*l)) {
+        reply["qualified"] = *passed;
+        if (*passed) {
+          qualified.insert(l->row.worker);
+        } else if (config.qualification_gate) {
+          release(*l, AssignmentStatus::kScreenedOut);
+          screened.insert(l->row.worker);
+          reply["screened_out_code"] = config.completion.screened_out_code;
+        }
+      }
+    } else {
+      note_vote(l->row, a.question, a.choice);
+    }
+    send_json(res, 200, reply);
+  }
+
+  std::string redirect_url() const {
+    std::string url = config.completion.redirect_url;
+    const auto p = url.find("{code}");
+    if (p != std::string::npos) url.replace(p, 6, config.completion.code);
+    return url;
+  }
+
+  void on_complete(const httplib::Request& req, httplib::Response& res) {
+    const CompleteRequest c = parse_complete_request(req.body);
+    std::lock_guard lock(mutex);
+    Live* l = authorised(c.assignment, c.token, res);
+    if (!l) return;
+    const json done{{"status", "complete"},
+                    {"code", config.completion.code},
+                    {"redirect_url", redirect_url()},
+                    {"message", config.completion.message}};
+    if (l->row.status == AssignmentStatus::kComplete) return send_json(res, 200, done);
+    if (l->row.status != AssignmentStatus::kActive)
+      return send_error(res, 410, "this HIT is closed (timed out)");
+    const Hit& hit = hits.at(static_cast<size_t>(l->row.hit));
+    if (l->hit_answers.size() != hit.questions.size()) {
+      return send_error(res, 409, "not every question of the HIT is answered yet");
+    }
+    store.set_status(l->row.id, AssignmentStatus::kComplete, now());
+    l->row.status = AssignmentStatus::kComplete;
+    l->row.completed = now();
+    balancer.completed(l->row.hit);
+    active_of.erase(l->row.worker);
+    send_json(res, 200, done);
+  }
+
+  bool researcher(const httplib::Request& req, httplib::Response& res) const {
+    const std::string auth = req.get_header_value("Authorization");
+    const std::string expected = "Bearer " + opt.researcher_token;
+    if (!same_secret(auth, expected)) {
+      send_error(res, 401, "the researcher token is missing or wrong");
+      return false;
+    }
+    return true;
+  }
+
+  json progress() {
+    std::lock_guard lock(mutex);
+    std::map<std::string, int> by_status;
+    std::set<std::string> workers;
+    std::vector<double> minutes;
+    std::vector<int> votes(static_cast<size_t>(plan.items()), 0);
+    for (const auto& [id, l] : live) {
+      ++by_status[to_string(l.row.status)];
+      workers.insert(l.row.worker);
+      if (l.row.status == AssignmentStatus::kComplete) {
+        minutes.push_back((l.row.completed - l.row.created) / 60.0);
+        for (const HitQuestion& q : hits.at(static_cast<size_t>(l.row.hit)).questions) {
+          if (!q.control) ++votes[static_cast<size_t>(q.triplet)];
+        }
+      }
+    }
+    std::sort(minutes.begin(), minutes.end());
+    std::map<int, int> histogram;
+    long total = 0;
+    for (int v : votes) ++histogram[v], total += v;
+    json hist = json::object();
+    for (const auto& [v, n] : histogram) hist[std::to_string(v)] = n;
+    json p{{"type", to_string(plan.type)},
+           {"hits_planned", plan.hits.hits.size()},
+           {"hits_composed", hits.size() - plan.hits.hits.size()},
+           {"workers_per_hit", plan.hits.votes_per_triplet},
+           {"adaptive", config.adaptive.enabled},
+           {"assignments", by_status},
+           {"workers", workers.size()},
+           {"workers_screened_out", screened.size()},
+           {"answers", store.answer_count()},
+           {"items", votes.size()},
+           {"votes_per_item",
+            {{"min", votes.empty() ? 0 : *std::min_element(votes.begin(), votes.end())},
+             {"mean", votes.empty() ? 0.0 : static_cast<double>(total) / votes.size()},
+             {"max", votes.empty() ? 0 : *std::max_element(votes.begin(), votes.end())},
+             {"histogram", hist}}},
+           {"minutes_to_complete_median",
+            minutes.empty() ? json(nullptr) : json(minutes[minutes.size() / 2])}};
+    return p;
+  }
+
+  json quality(const std::vector<Response>& rows) const {
+    if (plan.type != StudyType::kTriplet) return nullptr;
+    ExpressionSet e;
+    e.ids = plan.expression_ids;
+    e.weights = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(e.ids.size()), 0);
+    try {
+      const AggregationResult r =
+          aggregate_responses(rows, e, plan.triplets, plan.triplet_ids, plan.qualification);
+      return json::parse(quality_report_json(r.report));
+    } catch (const std::exception& ex) {
+      return json{{"note", std::string("quality rules not applicable yet: ") + ex.what()}};
+    }
+  }
+
+  void serve_file(const fs::path& folder, const std::string& name, httplib::Response& res) {
+    if (!is_safe_id(name)) return send_error(res, 404, "not found");
+    const fs::path p = folder / name;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) return send_error(res, 404, "not found");
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    res.set_header("X-Content-Type-Options", "nosniff");
+    res.set_header("Content-Security-Policy",
+                   "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; "
+                   "script-src 'self'; "
+                   "frame-ancestors 'none'");
+    res.set_content(buf.str(), content_type(name));
+  }
+
+  template <class F>
+  void guarded(const httplib::Request& req, httplib::Response& res, F&& f) {
+    if (!address_limit.allow("a:" + req.remote_addr, now()))
+      return send_error(res, 429, "too many requests; slow down");
+    try {
+      f();
+    } catch (const RequestError& e) {
+      send_error(res, e.status(), e.what());
+    }
+  }
+
+  void routes() {
+    http.set_payload_max_length(kMaxBodyBytes);
+    http.set_read_timeout(10, 0);
+    http.set_write_timeout(10, 0);
+    const int threads = std::max(2, opt.threads);
+    http.new_task_queue = [threads] {
+      return new httplib::ThreadPool(static_cast<size_t>(threads));
+    };
+    http.set_exception_handler([](const httplib::Request&, httplib::Response& res,
+                                  std::exception_ptr) { send_error(res, 500, "internal error"); });
+    http.Get("/", [](const httplib::Request& req, httplib::Response& res) {
+      std::string q;
+      for (const auto& [k, v] : req.params) {
+        if (!is_safe_id(k) || !is_safe_id(v)) continue;  // only plain ids travel on
+        q += (q.empty() ? "?" : "&") + k + "=" + v;
+      }
+      res.set_redirect("/web/index.html" + q);
+    });
+    http.Get(R"(/web/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] {
+        // The offline page's data holds the qualification answers: never served.
+        if (req.matches[1] == "study-data.js") return send_error(res, 404, "not found");
+        serve_file(dir / "web", req.matches[1], res);
+      });
+    });
+    http.Get(R"(/stimuli/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] { serve_file(dir / "stimuli", req.matches[1], res); });
+    });
+    http.Get("/researcher", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] { serve_file(dir / "web", "researcher.html", res); });
+    });
+    http.Get("/api/study", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] {
+        send_json(res, 200,
+                  {{"type", to_string(config.type)},
+                   {"title", config.title},
+                   {"consent", config.consent},
+                   {"instructions", config.instructions},
+                   {"payment_note", config.payment_note}});
+      });
+    });
+    http.Post("/api/session", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] { on_session(req, res); });
+    });
+    http.Post("/api/answer", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] { on_answer(req, res); });
+    });
+    http.Post("/api/complete", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] { on_complete(req, res); });
+    });
+    http.Get("/api/researcher/progress",
+             [this](const httplib::Request& req, httplib::Response& res) {
+               guarded(req, res, [&] {
+                 if (!researcher(req, res)) return;
+                 json p = progress();
+                 p["quality"] = quality(export_responses(plan, store));
+                 send_json(res, 200, p);
+               });
+             });
+    http.Get("/api/researcher/responses.csv", [this](const httplib::Request& req,
+                                                     httplib::Response& res) {
+      guarded(req, res, [&] {
+        if (!researcher(req, res)) return;
+        res.set_header("Cache-Control", "no-store");
+        res.set_header("Content-Disposition", "attachment; filename=\"responses.csv\"");
+        if (plan.type == StudyType::kTriplet) {
+          res.set_content(responses_csv(export_responses(plan, store)), "text/csv; charset=utf-8");
+        } else {
+          res.set_content(categorisation_csv(export_categorisation(plan, store)),
+                          "text/csv; charset=utf-8");
+        }
+      });
+    });
+  }
+};
+
+StudyServer::StudyServer(const fs::path& study_dir, const ServerOptions& options)
+    : impl_(std::make_unique<Impl>(study_dir, options)) {
+  impl_->routes();
+}
+
+StudyServer::~StudyServer() = default;
+
+int StudyServer::bind() {
+  int port = impl_->opt.port;
+  if (port == 0) {
+    port = impl_->http.bind_to_any_port(impl_->opt.host);
+  } else if (!impl_->http.bind_to_port(impl_->opt.host, port)) {
+    port = -1;
+  }
+  if (port < 0) {
+    throw InputError("serve: cannot listen on " + impl_->opt.host + ":" +
+                     std::to_string(impl_->opt.port));
+  }
+  return port;
+}
+
+void StudyServer::run() { impl_->http.listen_after_bind(); }
+void StudyServer::stop() { impl_->http.stop(); }
+const std::string& StudyServer::researcher_token() const { return impl_->opt.researcher_token; }
+
+}  // namespace blendmetric::server

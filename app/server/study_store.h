@@ -1,0 +1,76 @@
+// The experiment server's durable state in SQLite (STUDY/responses.sqlite): the
+// assignments (a worker's go at a HIT, with a secret token), every answer, and the HITs
+// composed while the study runs (adaptive mode). WAL journal with synchronous=FULL: a
+// call that records an answer returns only after its transaction is committed and
+// synced, so an answer the server acknowledged survives a crash or kill -9. One
+// connection, serialised by a mutex (SQLite writes are serial anyway).
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace blendmetric::server {
+
+enum class AssignmentStatus { kActive, kComplete, kAbandoned, kScreenedOut };
+const char* to_string(AssignmentStatus s);
+
+struct AssignmentRow {
+  std::string id, token, worker;
+  int hit = 0;  // index into the plan's HITs, then the composed ones
+  AssignmentStatus status = AssignmentStatus::kActive;
+  std::string study_id, session_id;
+  double created = 0, last_seen = 0, completed = 0;  // seconds since the epoch
+};
+
+struct AnswerRow {
+  std::string assignment;
+  bool qualification = false;
+  int question = 0;  // 1-based
+  std::string choice;
+  double rt_ms = 0, received = 0;
+};
+
+enum class AnswerOutcome { kStored, kDuplicate, kConflict };
+
+class StudyStore {
+ public:
+  // Opens (creating) the database. Throws std::runtime_error naming the file.
+  explicit StudyStore(const std::string& path);
+  ~StudyStore();
+  StudyStore(const StudyStore&) = delete;
+  StudyStore& operator=(const StudyStore&) = delete;
+
+  void insert_assignment(const AssignmentRow& row);
+  void set_status(const std::string& assignment, AssignmentStatus status, double now);
+  void touch(const std::string& assignment, double now);
+  // Records an answer in one committed transaction (and touches the assignment).
+  // The same (assignment, phase, question) again: kDuplicate when the choice is the
+  // same (nothing changes), kConflict when it differs (the first answer stands).
+  AnswerOutcome record_answer(const AnswerRow& row);
+
+  std::vector<AssignmentRow> assignments() const;
+  std::optional<AssignmentRow> assignment(const std::string& id) const;
+  std::vector<AnswerRow> answers(const std::string& assignment) const;
+  std::vector<AnswerRow> all_answers() const;  // ordered by assignment creation, phase, question
+  long answer_count() const;
+
+  // Composed HITs: (index, id, questions as JSON).
+  void insert_hit(int index, const std::string& id, const std::string& questions_json);
+  std::vector<std::tuple<int, std::string, std::string>> hits() const;
+
+  // PRAGMA integrity_check == "ok".
+  bool integrity_ok() const;
+
+ private:
+  void exec(const char* sql) const;
+  sqlite3* db_ = nullptr;
+  std::string path_;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace blendmetric::server
