@@ -4,9 +4,10 @@ file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(blendmetric_tests ${TEST_SOURCES})
+pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_include_directories(blendmetric_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(blendmetric_tests PRIVATE blendmetric::core blendmetric::server GTest::gtest GTest::gtest_main
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json PkgConfig::TEST_HTTPLIB)
 target_compile_definitions(blendmetric_tests PRIVATE
   BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")

@@ -1,0 +1,330 @@
+// The experiment server through real HTTP on loopback: durability across kill -9,
+// idempotent resubmission, balanced assignment, reassignment after the timeout,
+// resume after a reload, the researcher token, and bad requests changing nothing.
+#include "study_server.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "blendmetric/experiment/aggregation.h"
+#include "blendmetric/study/study_plan.h"
+#include "study_export.h"
+#include "study_store.h"
+#include "support/cli_runner.h"
+#include "support/study_fixture.h"
+
+// After Eigen (see study_server.cpp).
+#include <httplib.h>
+
+namespace blendmetric::server {
+namespace {
+
+using nlohmann::json;
+using testing::TempDir;
+
+struct Reply {
+  int status = 0;
+  json body;
+};
+
+Reply call(httplib::Client& c, const std::string& path, const json& body) {
+  auto r = c.Post(path.c_str(), body.dump(), "application/json");
+  if (!r) return {};
+  Reply out{r->status, json::parse(r->body, nullptr, false)};
+  return out;
+}
+
+// A server on a free loopback port in this process, with a clock the test moves.
+class LiveServer {
+ public:
+  explicit LiveServer(const std::filesystem::path& dir, std::atomic<double>* clock = nullptr) {
+    ServerOptions o;
+    o.port = 0;
+    o.researcher_token = "secret-token";
+    o.rate_limit_per_second = 1e6;
+    if (clock) o.clock = [clock] { return clock->load(); };
+    server_ = std::make_unique<StudyServer>(dir, o);
+    port_ = server_->bind();
+    thread_ = std::thread([this] { server_->run(); });
+  }
+  ~LiveServer() {
+    server_->stop();
+    thread_.join();
+  }
+  httplib::Client client() const { return httplib::Client("127.0.0.1", port_); }
+
+ private:
+  std::unique_ptr<StudyServer> server_;
+  int port_ = 0;
+  std::thread thread_;
+};
+
+struct Session {
+  std::string assignment, token;
+  json hit, qualification;
+};
+
+Session start(httplib::Client& c, const std::string& worker, const std::string& token = "") {
+  const Reply r = call(c, "/api/session", {{"worker", worker}, {"token", token}});
+  EXPECT_EQ(r.status, 200) << r.body.dump();
+  return {r.body.value("assignment", ""), r.body.value("token", ""), r.body["hit"],
+          r.body["qualification"]};
+}
+
+json answer(const Session& s, const std::string& phase, int q, const std::string& choice) {
+  return {{"assignment", s.assignment}, {"token", s.token}, {"phase", phase}, {"question", q},
+          {"choice", choice},           {"rt_ms", 1000 + q}};
+}
+
+// Answers the qualification test correctly, from the study's answer key.
+void qualify(httplib::Client& c, const Session& s, const StudyPlan& plan) {
+  for (size_t i = 0; i < plan.qualification.size(); ++i) {
+    const Reply r = call(c, "/api/answer",
+                         answer(s, "qualification", static_cast<int>(i) + 1,
+                                std::string(1, plan.qualification[i].answer)));
+    ASSERT_EQ(r.status, 200) << r.body.dump();
+  }
+}
+
+// Answers a whole HIT ('a' on odd questions, 'c' on even) and completes it.
+void finish_hit(httplib::Client& c, const Session& s) {
+  for (const auto& q : s.hit["questions"]) {
+    const int n = q["question"];
+    ASSERT_EQ(call(c, "/api/answer", answer(s, "hit", n, n % 2 ? "a" : "c")).status, 200);
+  }
+  ASSERT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).status,
+            200);
+}
+
+TEST(StudyServer, ResubmittingAnAnswerIsIdempotentAndChangingItIsRefused) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  {
+    LiveServer srv(tmp / "s");
+    auto c = srv.client();
+    const Session s = start(c, "worker1");
+    qualify(c, s, plan);
+    EXPECT_EQ(call(c, "/api/answer", answer(s, "hit", 1, "a")).body["status"], "stored");
+    EXPECT_EQ(call(c, "/api/answer", answer(s, "hit", 1, "a")).body["status"], "duplicate");
+    EXPECT_EQ(call(c, "/api/answer", answer(s, "hit", 1, "c")).status, 409);
+  }
+  StudyStore store((tmp / "s" / "responses.sqlite").string());
+  int hit_rows = 0;
+  for (const AnswerRow& r : store.all_answers()) {
+    if (!r.qualification) {
+      ++hit_rows;
+      EXPECT_EQ(r.choice, "a");
+    }
+  }
+  EXPECT_EQ(hit_rows, 1);
+  // And after a restart the stored answer still decides.
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  const Session again = start(c, "worker1", store.assignments()[0].token);
+  EXPECT_EQ(again.assignment, store.assignments()[0].id);
+  EXPECT_EQ(call(c, "/api/answer", answer(again, "hit", 1, "a")).body["status"], "duplicate");
+  EXPECT_EQ(call(c, "/api/answer", answer(again, "hit", 1, "c")).status, 409);
+}
+
+TEST(StudyServer, AssignmentIsBalancedAndNoWorkerSeesATripletTwice) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s", 3);
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  std::map<std::string, int> per_hit;
+  auto take = [&](const std::string& worker, bool first_time) {
+    const Reply r = call(c, "/api/session", {{"worker", worker}});
+    if (r.body.value("status", "") != "assigned") return false;
+    Session s{r.body["assignment"], r.body["token"], r.body["hit"], r.body["qualification"]};
+    if (first_time) qualify(c, s, plan);
+    finish_hit(c, s);
+    ++per_hit[s.hit["id"]];
+    return true;
+  };
+  auto spread = [&] {
+    int lo = 1 << 30, hi = 0;
+    for (const Hit& h : plan.hits.hits)
+      lo = std::min(lo, per_hit[h.id]), hi = std::max(hi, per_hit[h.id]);
+    return hi - lo;
+  };
+  // Fresh participants (one HIT each, as on Prolific): balanced at every moment.
+  const int total = static_cast<int>(plan.hits.hits.size()) * 3;
+  for (int w = 0; w < total / 2; ++w) {
+    ASSERT_TRUE(take("fresh" + std::to_string(w), true));
+    EXPECT_LE(spread(), 1) << "after " << w + 1 << " HITs";
+  }
+  // Three participants coming back for more: only HITs without triplets they saw.
+  for (int round = 0; round < 20; ++round) {
+    for (int w = 0; w < 3; ++w) take("back" + std::to_string(w), round == 0);
+  }
+  for (int w = 0; w < total; ++w) {
+    if (!take("late" + std::to_string(w), true)) break;
+  }
+  for (const Hit& h : plan.hits.hits) EXPECT_EQ(per_hit[h.id], 3) << h.id;
+  EXPECT_EQ(call(c, "/api/session", {{"worker", "late"}}).body["status"], "full");
+  // Exported responses pass the responses checks and every triplet has >= 3 votes,
+  // none twice from one worker.
+  StudyStore store((tmp / "s" / "responses.sqlite").string());
+  const auto rows = export_responses(plan, store);
+  check_responses(rows, "export");
+  std::map<std::string, std::set<std::string>> voters;
+  std::map<std::string, int> votes;
+  for (const Response& r : rows) {
+    if (r.qualification || r.control) continue;
+    EXPECT_TRUE(voters[r.triplet].insert(r.worker).second)
+        << r.worker << " saw " << r.triplet << " twice";
+    ++votes[r.triplet];
+  }
+  EXPECT_EQ(votes.size(), plan.triplets.size());
+  for (const auto& [t, n] : votes) EXPECT_GE(n, 3) << t;
+}
+
+TEST(StudyServer, AbandonedHitIsReassignedAfterTheTimeoutAndLateAnswersAreRefused) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s", 1);
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  std::atomic<double> clock{1000.0};
+  LiveServer srv(tmp / "s", &clock);
+  auto c = srv.client();
+  std::vector<Session> sessions;
+  for (size_t h = 0; h < plan.hits.hits.size(); ++h)
+    sessions.push_back(start(c, "w" + std::to_string(h)));
+  EXPECT_EQ(call(c, "/api/session", {{"worker", "next"}}).body["status"], "full");
+  clock = 1000.0 + 29 * 60;  // still within the 30-minute timeout
+  EXPECT_EQ(call(c, "/api/session", {{"worker", "next"}}).body["status"], "full");
+  clock = 1000.0 + 31 * 60;
+  const Session taken = start(c, "next");
+  EXPECT_EQ(taken.hit["id"], sessions[0].hit["id"]);  // the first abandoned one, in plan order
+  EXPECT_EQ(call(c, "/api/answer", answer(sessions[0], "qualification", 1, "a")).status, 410);
+}
+
+TEST(StudyServer, AReloadResumesTheSameHitOnlyWithItsToken) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  const Session s = start(c, "reloader");
+  qualify(c, s, plan);
+  ASSERT_EQ(call(c, "/api/answer", answer(s, "hit", 1, "c")).status, 200);
+  ASSERT_EQ(call(c, "/api/answer", answer(s, "hit", 2, "a")).status, 200);
+  const Reply resumed = call(c, "/api/session", {{"worker", "reloader"}, {"token", s.token}});
+  ASSERT_EQ(resumed.status, 200);
+  EXPECT_EQ(resumed.body["assignment"], s.assignment);
+  EXPECT_EQ(resumed.body["answered"]["hit"], json::array({1, 2}));
+  EXPECT_TRUE(resumed.body["qualification"].empty())
+      << "a qualified worker does not repeat the test";
+  EXPECT_EQ(call(c, "/api/session", {{"worker", "reloader"}}).status, 409) << "without the token";
+  // Another worker's token does not open this assignment.
+  const Session other = start(c, "other");
+  json forged = answer(s, "hit", 3, "a");
+  forged["token"] = other.token;
+  EXPECT_EQ(call(c, "/api/answer", forged).status, 403);
+}
+
+TEST(StudyServer, ResearcherEndpointsNeedTheTokenAndBadRequestsChangeNothing) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  EXPECT_EQ(c.Get("/api/researcher/progress")->status, 401);
+  EXPECT_EQ(c.Get("/api/researcher/progress", {{"Authorization", "Bearer wrong"}})->status, 401);
+  EXPECT_EQ(
+      c.Get("/api/researcher/responses.csv", {{"Authorization", "Bearer secret-token-"}})->status,
+      401);
+  const Session s = start(c, "w");
+  qualify(c, s, plan);
+  const long before = StudyStore((tmp / "s" / "responses.sqlite").string()).answer_count();
+  const std::vector<std::string> bad = {
+      "{",
+      "[]",
+      R"({"assignment":"nope","token":"x","phase":"hit","question":1,"choice":"a","rt_ms":1})",
+      answer(s, "hit", 99, "a").dump(),
+      answer(s, "hit", 1, "b").dump(),
+      answer(s, "qualification", 9, "a").dump(),
+      std::string(20000, 'x')};
+  for (const std::string& body : bad) {
+    auto r = c.Post("/api/answer", body, "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_GE(r->status, 400) << body.substr(0, 80);
+    EXPECT_LT(r->status, 500) << body.substr(0, 80);
+  }
+  EXPECT_EQ(StudyStore((tmp / "s" / "responses.sqlite").string()).answer_count(), before);
+  for (const char* path : {"/web/..%2Fplan.json", "/stimuli/..%2F..%2Fetc%2Fpasswd",
+                           "/web/study-data.js", "/web/.hidden", "/stimuli/%2e%2e"}) {
+    auto r = c.Get(path);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 404) << path;
+  }
+  EXPECT_EQ(c.Get("/web/index.html")->status, 200);
+  auto p = c.Get("/api/researcher/progress", {{"Authorization", "Bearer secret-token"}});
+  ASSERT_EQ(p->status, 200);
+  const json progress = json::parse(p->body);
+  EXPECT_EQ(progress["answers"], before);
+  EXPECT_EQ(progress["workers"], 1);
+  auto csv = c.Get("/api/researcher/responses.csv", {{"Authorization", "Bearer secret-token"}});
+  ASSERT_EQ(csv->status, 200);
+  EXPECT_EQ(csv->body.rfind(kResponsesHeader, 0), 0u);
+}
+
+// The real `blendmetric serve` process, killed with SIGKILL right after its replies:
+// every acknowledged answer is in the database afterwards and the database is sound.
+TEST(StudyServer, AcknowledgedAnswersSurviveKillNine) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  const int port = 20000 + static_cast<int>(::getpid() % 20000);
+  auto launch = [&] {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string p = std::to_string(port), dir = (tmp / "s").string();
+      execl(BLENDMETRIC_CLI, BLENDMETRIC_CLI, "serve", dir.c_str(), "--port", p.c_str(),
+            "--rate-limit", "100000", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    httplib::Client c("127.0.0.1", port);
+    for (int i = 0; i < 100 && !c.Get("/api/study"); ++i) usleep(50000);
+    return pid;
+  };
+  long acknowledged = 0;
+  std::vector<std::pair<std::string, int>> acked;  // (assignment, question)
+  for (int round = 0; round < 3; ++round) {
+    const pid_t pid = launch();
+    httplib::Client c("127.0.0.1", port);
+    const Session s = start(c, "k" + std::to_string(round));
+    ASSERT_FALSE(s.assignment.empty());
+    qualify(c, s, plan);
+    acknowledged += static_cast<long>(plan.qualification.size());
+    for (int q = 1; q <= 7; ++q) {
+      if (call(c, "/api/answer", answer(s, "hit", q, "a")).status == 200) {
+        ++acknowledged;
+        acked.emplace_back(s.assignment, q);
+      }
+    }
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }
+  StudyStore store((tmp / "s" / "responses.sqlite").string());
+  EXPECT_TRUE(store.integrity_ok());
+  EXPECT_EQ(store.answer_count(), acknowledged);
+  for (const auto& [a, q] : acked) {
+    bool found = false;
+    for (const AnswerRow& r : store.answers(a))
+      found = found || (!r.qualification && r.question == q);
+    EXPECT_TRUE(found) << a << " question " << q;
+  }
+}
+
+}  // namespace
+}  // namespace blendmetric::server
