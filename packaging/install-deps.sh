@@ -10,7 +10,11 @@ PACKAGES=(
   libglfw3-dev libimgui-dev libosmesa6-dev libgl-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
   libstb-dev libtinygltf-dev libcpp-httplib-dev libsqlite3-dev
+  chromium
 )
+# The web experiment is built with npm (jsPsych, pinned by app/web/package-lock.json);
+# Debian's nodejs and npm unless a Node.js with npm is already installed.
+if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(nodejs npm); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -17,3 +17,13 @@ if(TARGET web)
 endif()
 include(GoogleTest)
 gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60)
+
+# The browser test of the web experiment (tests/web): chromium + playwright-core. It
+# skips itself, with a message, when chromium, playwright-core or the page is missing.
+if(BLENDMETRIC_NODE)
+  add_test(NAME web_browser_hit COMMAND ${BLENDMETRIC_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_hit.test.mjs)
+  set_tests_properties(web_browser_hit PROPERTIES TIMEOUT 300
+    ENVIRONMENT "BLENDMETRIC_CLI=$<TARGET_FILE:blendmetric>;BLENDMETRIC_WEB_DIR=${BLENDMETRIC_WEB_BUILD_DIR}")
+else()
+  message(STATUS "Node.js not found: the browser test of the web experiment is not run")
+endif()

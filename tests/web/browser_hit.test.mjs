@@ -1,0 +1,175 @@
+// In a real browser: Debian's chromium, driven by playwright-core, completes a HIT
+// through the real page against a real `blendmetric serve` (consent, instructions,
+// qualification, a reload mid-HIT), then checks that the stored answers equal the
+// clicks (export and researcher endpoint), and that the page opened from disk
+// downloads a correct CSV. Skips with a message when chromium, playwright-core or the
+// built page is missing. Environment: BLENDMETRIC_CLI, BLENDMETRIC_WEB_DIR,
+// BLENDMETRIC_SCREENSHOT_DIR (optional: where the trial screenshot goes).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, mkdirSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { deflateSync, crc32 } from 'node:zlib';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const cli = process.env.BLENDMETRIC_CLI || join(here, '../../build/release/app/cli/blendmetric');
+const webDir = process.env.BLENDMETRIC_WEB_DIR || join(here, '../../build/release/web');
+const chromiumPath = '/usr/bin/chromium';
+const playwrightPath = join(here, '../../app/web/node_modules/playwright-core');
+const missing = [[chromiumPath, 'chromium'], [playwrightPath, 'playwright-core (npm ci in app/web)'],
+  [join(webDir, 'index.html'), 'the built web page'], [cli, 'the blendmetric executable']]
+  .filter(([p]) => !existsSync(p)).map(([, what]) => what);
+const skip = missing.length ? 'browser test skipped: missing ' + missing.join(', ') : false;
+
+// A PNG (RGB) with a face-like pattern whose colour and mouth differ per stimulus.
+function png(path, index, count) {
+  const w = 160, h = 160, rows = [];
+  const hue = index / count;
+  const base = [Math.round(200 + 55 * Math.sin(6.28 * hue)), Math.round(170 + 60 * Math.cos(6.28 * hue)), 150];
+  for (let y = 0; y < h; ++y) {
+    const row = Buffer.alloc(1 + 3 * w);
+    for (let x = 0; x < w; ++x) {
+      const dx = (x - 80) / 60, dy = (y - 80) / 72;
+      let c = [245, 245, 245];
+      if (dx * dx + dy * dy < 1) c = base;
+      if ((x - 58) ** 2 + (y - 62) ** 2 < 40 || (x - 102) ** 2 + (y - 62) ** 2 < 40) c = [40, 40, 40];
+      const mouth = 108 + (index % 5) * 3 - 6 * Math.cos((x - 80) / 20);
+      if (Math.abs(x - 80) < 24 && Math.abs(y - mouth) < 2.5) c = [120, 30, 30];
+      row.set(c, 1 + 3 * x);
+    }
+    rows.push(row);
+  }
+  const chunk = (type, data) => {
+    const len = Buffer.alloc(4); len.writeUInt32BE(data.length);
+    const body = Buffer.concat([Buffer.from(type), data]);
+    const crc = Buffer.alloc(4); crc.writeUInt32BE(crc32(body) >>> 0);
+    return Buffer.concat([len, body, crc]);
+  };
+  const ihdr = Buffer.alloc(13);
+  ihdr.writeUInt32BE(w, 0); ihdr.writeUInt32BE(h, 4); ihdr[8] = 8; ihdr[9] = 2;
+  writeFileSync(path, Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), chunk('IHDR', ihdr),
+    chunk('IDAT', deflateSync(Buffer.concat(rows))), chunk('IEND', Buffer.alloc(0))]));
+}
+
+function csvRows(text) {
+  const [head, ...lines] = text.trim().split('\n');
+  const cols = head.split(',');
+  return lines.map((l) => Object.fromEntries(l.split(',').map((v, i) => [cols[i], v])));
+}
+
+function makeStudy(dir) {
+  const run = (...args) => execFileSync(cli, args, { cwd: dir, env: { ...process.env, BLENDMETRIC_WEB_DIR: webDir } });
+  run('grid', '-o', 'grid.csv');
+  run('select', '--from', 'grid.csv', '--count', '8', '-o', 'expressions.csv');
+  run('triplets', 'expressions.csv', '-o', 'triplets.csv');
+  const ids = csvRows(readFileSync(join(dir, 'expressions.csv'), 'utf8')).map((r) => r.id);
+  mkdirSync(join(dir, 'images'));
+  ids.forEach((id, i) => png(join(dir, 'images', id + '.png'), i, ids.length));
+  run('study', 'create', 'expressions.csv', 'triplets.csv', '--stimuli', 'images', '--votes', '2', '-o', 'study');
+  return join(dir, 'study');
+}
+
+async function startServer(study) {
+  const proc = spawn(cli, ['serve', study, '--port', '0', '--token', 'browser-test-token']);
+  const port = await new Promise((resolve, reject) => {
+    let out = '';
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/on http:\/\/127\.0\.0\.1:(\d+)\//);
+      if (m) resolve(Number(m[1]));
+    });
+    proc.on('exit', (code) => reject(new Error('serve exited with ' + code + ': ' + out)));
+  });
+  return { proc, port };
+}
+
+// Answers the trial whose progress line reads `label`; returns the choice clicked.
+async function answerTrial(page, label, choice) {
+  await page.waitForSelector(`.bm-progress:text-is("${label}")`);
+  await page.click(`.bm-trial button[data-choice="${choice}"]`);
+  await page.waitForSelector(`.bm-progress:text-is("${label}")`, { state: 'detached' });
+  return choice;
+}
+
+test('a HIT through the real page lands in SQLite and the export, and lab mode downloads a CSV', { skip, timeout: 180000 }, async () => {
+  const { chromium } = createRequire(import.meta.url)(playwrightPath);
+  const dir = mkdtempSync(join(tmpdir(), 'blendmetric-browser-'));
+  const study = makeStudy(dir);
+  const key = csvRows(readFileSync(join(study, 'qualification.csv'), 'utf8'));
+  const code = JSON.parse(readFileSync(join(study, 'study.json'), 'utf8')).completion.code;
+  const { proc, port } = await startServer(study);
+  const browser = await chromium.launch({ executablePath: chromiumPath, args: ['--no-sandbox'] });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    const worker = '5f0c0ffee0c0ffee0c0ffee1';
+    await page.goto(`http://127.0.0.1:${port}/?PROLIFIC_PID=${worker}&STUDY_ID=st1&SESSION_ID=se1&no_redirect=1`);
+    await page.click('text=I agree to take part');
+    await page.click('#jspsych-instructions-next');
+    await page.click('#jspsych-instructions-next');
+    await page.click('text=Start');
+    for (let i = 0; i < key.length; ++i) await answerTrial(page, `Practice question ${i + 1} of ${key.length}`, key[i].answer);
+    await page.click('text=Start the study');
+    const clicks = {};
+    for (let q = 1; q <= 12; ++q) {
+      if (q === 1 && process.env.BLENDMETRIC_SCREENSHOT_DIR) {
+        await page.waitForSelector('.bm-trial img');
+        await page.screenshot({ path: join(process.env.BLENDMETRIC_SCREENSHOT_DIR, 'triplet-trial.png') });
+      }
+      clicks[q] = await answerTrial(page, `Question ${q} of 12`, q % 3 === 0 ? 'c' : 'a');
+      if (q === 5) {
+        await page.waitForTimeout(300);  // the answer is on its way; a reload must not lose or repeat it
+        await page.reload();
+      }
+    }
+    await page.waitForSelector('#bm-completion-code');
+    assert.equal(await page.textContent('#bm-completion-code'), code);
+    assert.match(await page.getAttribute('#bm-return', 'href'), new RegExp('cc=' + code));
+    assert.deepEqual(errors, []);
+
+    // The stored answers are the clicks.
+    execFileSync(cli, ['study', 'export', study, '-o', join(dir, 'export.csv')]);
+    const rows = csvRows(readFileSync(join(dir, 'export.csv'), 'utf8')).filter((r) => r.worker === worker);
+    const hitRows = rows.filter((r) => r.qualification === '0');
+    assert.equal(hitRows.length, 12);
+    for (const r of hitRows) assert.equal(r.choice, clicks[Number(r.question)], 'question ' + r.question);
+    assert.equal(rows.filter((r) => r.qualification === '1').length, key.length);
+    for (const r of hitRows) assert.ok(Number(r.rt_ms) > 0);
+    const viaServer = await (await fetch(`http://127.0.0.1:${port}/api/researcher/responses.csv`,
+      { headers: { Authorization: 'Bearer browser-test-token' } })).text();
+    assert.equal(viaServer, readFileSync(join(dir, 'export.csv'), 'utf8'));
+    // The export feeds `aggregate` as it is.
+    execFileSync(cli, ['aggregate', join(dir, 'export.csv'), '--triplets', join(study, 'triplets.csv'), '-o', join(dir, 'labels.csv')]);
+
+    // Lab mode: the page from disk, one HIT, a CSV download.
+    const context = await browser.newContext({ acceptDownloads: true });
+    const lab = await context.newPage();
+    await lab.goto(`file://${study}/web/index.html?hit=h0002&participant=P01`);
+    await lab.click('text=I agree to take part');
+    await lab.click('#jspsych-instructions-next');
+    await lab.click('#jspsych-instructions-next');
+    for (let i = 0; i < key.length; ++i) await answerTrial(lab, `Practice question ${i + 1} of ${key.length}`, key[i].answer);
+    const downloaded = lab.waitForEvent('download');
+    const labClicks = {};
+    for (let q = 1; q <= 12; ++q) labClicks[q] = await answerTrial(lab, `Question ${q} of 12`, q % 2 ? 'c' : 'a');
+    const file = join(dir, 'lab.csv');
+    await (await downloaded).saveAs(file);
+    const labRows = csvRows(readFileSync(file, 'utf8'));
+    assert.equal(labRows.length, 12 + key.length);
+    for (const r of labRows.filter((x) => x.qualification === '0')) {
+      assert.equal(r.hit, 'h0002');
+      assert.equal(r.worker, 'P01');
+      assert.equal(r.choice, labClicks[Number(r.question)]);
+    }
+    execFileSync(cli, ['aggregate', file, '--qualification', join(study, 'qualification.csv'), '-o', join(dir, 'lab-labels.csv')]);
+  } finally {
+    await browser.close();
+    proc.kill('SIGTERM');
+    rmSync(dir, { recursive: true, force: true });
+  }
+});
