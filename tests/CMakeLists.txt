@@ -3,6 +3,7 @@
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(blendmetric_tests ${TEST_SOURCES})
 pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_include_directories(blendmetric_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,3 +28,16 @@ if(BLENDMETRIC_NODE)
 else()
   message(STATUS "Node.js not found: the browser test of the web experiment is not run")
 endif()
+
+# Load and crash test of the experiment server (a program, bounded): 50 participants,
+# 3,000 answers, the server killed with SIGKILL halfway and restarted. The full-size
+# runs (200 participants, 20,000 answers, paced and unpaced) are in the README.
+add_executable(blendmetric_load_test ${CMAKE_CURRENT_SOURCE_DIR}/load/load_test.cpp ${SUPPORT_SOURCES})
+target_include_directories(blendmetric_load_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(blendmetric_load_test PRIVATE blendmetric::core blendmetric::server nlohmann_json::nlohmann_json
+                      PkgConfig::TEST_HTTPLIB)
+target_compile_definitions(blendmetric_load_test PRIVATE BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")
+add_dependencies(blendmetric_load_test blendmetric)
+add_test(NAME server_load_and_kill COMMAND blendmetric_load_test --workers 50 --answers 3000 --kill-at 0.5)
+set_tests_properties(server_load_and_kill PROPERTIES TIMEOUT 600)

@@ -7,9 +7,9 @@
 
 namespace blendmetric::testing {
 
-void make_test_study(const std::filesystem::path& dir, int votes, StudyType type) {
+void make_test_study(const std::filesystem::path& dir, int votes, StudyType type, int expressions) {
   static const Rig rig = make_sample_face();
-  const ExpressionSet e = select_uniform_by_distance(rig, expression_grid(rig, 0.1), 8);
+  const ExpressionSet e = select_uniform_by_distance(rig, expression_grid(rig, 0.1), expressions);
   const std::vector<Triplet> t = all_triplets(rig, e, 0.001);
   std::vector<std::string> ids;
   for (size_t i = 0; i < t.size(); ++i) ids.push_back("q" + std::to_string(i + 1));

@@ -107,6 +107,16 @@ test('a HIT through the real page lands in SQLite and the export, and lab mode d
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
+    // A preview (no worker id): consent and instructions, then a preview note; no HIT is taken.
+    await page.goto(`http://127.0.0.1:${port}/`);
+    await page.click('text=I agree to take part');
+    await page.click('#jspsych-instructions-next');
+    await page.click('#jspsych-instructions-next');
+    await page.waitForSelector('text=This is a preview of the study');
+    const progress = async () => (await fetch(`http://127.0.0.1:${port}/api/researcher/progress`,
+      { headers: { Authorization: 'Bearer browser-test-token' } })).json();
+    assert.equal((await progress()).workers, 0);
+
     const worker = '5f0c0ffee0c0ffee0c0ffee1';
     await page.goto(`http://127.0.0.1:${port}/?PROLIFIC_PID=${worker}&STUDY_ID=st1&SESSION_ID=se1&no_redirect=1`);
     await page.click('text=I agree to take part');

@@ -151,7 +151,7 @@ std::string svg_scatter(const std::string& title, const Eigen::MatrixXd& xy, con
 
 std::string svg_line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                            const std::vector<LineSeries>& series) {
-  const int left = 70, top = 40, plot_w = 480, plot_h = 300, w = left + plot_w + 170, h = top + plot_h + 50;
+  const int left = 70, top = 40, plot_w = 480, plot_h = 300, w = left + plot_w + 240, h = top + plot_h + 50;
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const LineSeries& l : series) {
     for (size_t i = 0; i < l.x.size(); ++i) {

@@ -28,5 +28,17 @@ TEST(SvgCharts, LabelsAreEscaped) {
   EXPECT_NE(h.find("fill=\"#fde725\""), std::string::npos);
 }
 
+TEST(SvgCharts, LineChartMapsPointsOntoThePlotAndEscapesNames) {
+  // One line from (0, 0) to (10, 1) with no band. The plot spans x 70..550 and y
+  // 40..340; the y axis is padded by 5% of the data range each side, to [-0.05, 1.05],
+  // so y = 0 maps to 40 + 300 (1 - 0.05 / 1.1) = 326.36 and y = 1 to 40 + 300 (0.05 / 1.1) = 53.64.
+  const std::string svg = svg_line_chart("t", "x", "y", {{"a<b", {0, 10}, {0, 1}, {}}});
+  EXPECT_NE(svg.find("points=\"70,326.4 550,53.64 \""), std::string::npos) << svg;
+  EXPECT_NE(svg.find("a&lt;b"), std::string::npos);
+  EXPECT_EQ(svg.find("<polygon"), std::string::npos) << "no band without half-widths";
+  const std::string banded = svg_line_chart("t", "x", "y", {{"s", {0, 1}, {1, 1}, {0.5, 0.5}}});
+  EXPECT_NE(banded.find("<polygon"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace blendmetric
