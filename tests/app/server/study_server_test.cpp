@@ -277,6 +277,43 @@ TEST(StudyServer, ResearcherEndpointsNeedTheTokenAndBadRequestsChangeNothing) {
   EXPECT_EQ(csv->body.rfind(kResponsesHeader, 0), 0u);
 }
 
+TEST(StudyServer, CategorisationAnswersNameASeedAndExportAsClusters) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s", 2, StudyType::kCategorisation);
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  ASSERT_EQ(plan.seed_names, (std::vector<std::string>{"happy", "angry", "surprised", "sad"}));
+  ASSERT_EQ(plan.faces.size(), 8u);
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  for (int w = 0; w < 2; ++w) {
+    const Session s = start(c, "cat" + std::to_string(w));
+    EXPECT_TRUE(s.qualification.empty());
+    ASSERT_EQ(s.hit["questions"].size(), 8u);
+    EXPECT_EQ(call(c, "/api/answer", answer(s, "hit", 1, "a")).status, 400) << "'a' is no seed";
+    for (const auto& q : s.hit["questions"]) {
+      ASSERT_EQ(q["choices"].size(), 4u);
+      const int n = q["question"];
+      ASSERT_EQ(call(c, "/api/answer", answer(s, "hit", n, n <= 3 ? "angry" : "sad")).status, 200);
+    }
+    ASSERT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).status,
+              200);
+  }
+  StudyStore store((tmp / "s" / "responses.sqlite").string());
+  const auto rows = export_categorisation(plan, store);
+  EXPECT_EQ(rows.size(), 16u);
+  const std::string clusters = clusters_csv(plan, rows);
+  EXPECT_EQ(clusters.rfind("id,cluster,votes\n", 0), 0u);
+  // Both workers saw the same HIT (the only one) in the same order: faces 1-3 angry.
+  int angry = 0, sad = 0;
+  for (size_t p = clusters.find('\n'); p != std::string::npos && p + 1 < clusters.size();
+       p = clusters.find('\n', p + 1)) {
+    angry += clusters.compare(clusters.find(',', p) + 1, 6, "angry,") == 0;
+    sad += clusters.compare(clusters.find(',', p) + 1, 4, "sad,") == 0;
+  }
+  EXPECT_EQ(angry, 3);
+  EXPECT_EQ(sad, 5);
+}
+
 // The real `blendmetric serve` process, killed with SIGKILL right after its replies:
 // every acknowledged answer is in the database afterwards and the database is sound.
 TEST(StudyServer, AcknowledgedAnswersSurviveKillNine) {
