@@ -374,10 +374,18 @@ struct StudyServer::Impl {
     if (l->row.status != AssignmentStatus::kActive)
       return send_error(res, 410, "this HIT is closed (timed out or done)");
     AnswerRow row{l->row.id, a.qualification, a.question, a.choice, a.rt_ms, now()};
+    // Commit (and fsync) without holding the state lock, so other requests go on
+    // meanwhile; the store decides a race between two copies of one answer.
+    lock.unlock();
     const AnswerOutcome outcome = store.record_answer(row);  // committed and synced here
-    l->row.last_seen = row.received;
+    lock.lock();
+    if (outcome == AnswerOutcome::kConflict) {
+      return send_error(res, 409, "this question was already answered differently; answers are final");
+    }
+    l->row.last_seen = std::max(l->row.last_seen, row.received);
+    if (outcome == AnswerOutcome::kDuplicate) return send_json(res, 200, {{"status", "duplicate"}});
     answers[a.question] = a.choice;
-    json reply{{"status", outcome == AnswerOutcome::kStored ? "stored" : "duplicate"}};
+    json reply{{"status", "stored"}};
     if (a.qualification) {
       if (const auto passed = qualification_result(*l)) {
         reply["qualified"] = *passed;

@@ -12,7 +12,6 @@
 // what was not acknowledged. Every 10th answer is sent twice. At the end every
 // acknowledged answer must be in the database with its choice, nothing else or twice,
 // and PRAGMA integrity_check must pass. Bounded: it stops by itself.
-#include <httplib.h>  // after Eigen (see study_server.cpp)
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,6 +30,9 @@
 #include "study_store.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
+
+// After Eigen: <resolv.h>, pulled in by httplib, defines a macro `_res` that Eigen uses.
+#include <httplib.h>
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
