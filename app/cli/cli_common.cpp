@@ -114,4 +114,9 @@ Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std
   return w;
 }
 
+std::filesystem::path beside(const std::string& path, const std::string& suffix) {
+  std::filesystem::path p = path;
+  return p.parent_path() / (p.stem().string() + suffix);
+}
+
 }  // namespace blendmetric::cli

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <string>
 
 #include "blendmetric/features/feature_extractor.h"
@@ -38,9 +39,13 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig);
 // Parses "w1,w2,..." and checks it against the rig (length, finiteness, constraint).
 Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& option);
 
+// `path` with its extension replaced by `suffix`: beside("out/r.csv", ".quality.json")
+// is "out/r.quality.json" (files written next to a main output).
+std::filesystem::path beside(const std::string& path, const std::string& suffix);
+
 // The subcommands; each registers itself on `app`.
-void register_rig_commands(CLI::App& app);       // sample-face, info, blend
-void register_feature_commands(CLI::App& app);   // features, curvature, saliency
+void register_rig_commands(CLI::App& app);         // sample-face, info, blend
+void register_feature_commands(CLI::App& app);     // features, curvature, saliency
 void register_experiment_commands(CLI::App& app);  // grid, select, triplets
 void register_metric_commands(CLI::App& app);      // learn, distance, matrix
 void register_crowd_commands(CLI::App& app);       // simulate, aggregate

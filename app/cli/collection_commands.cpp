@@ -12,8 +12,10 @@
 
 #include "blendmetric/evaluation/metric_evaluation.h"
 #include "blendmetric/experiment/expression_grid.h"
+#include "blendmetric/experiment/labels.h"
 #include "blendmetric/experiment/simulated_observers.h"
 #include "blendmetric/io/atomic_file.h"
+#include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/report/svg_charts.h"
 #include "blendmetric/study/study_folder.h"
@@ -63,11 +65,6 @@ StimulusRenderer built_in_renderer() {
         "study create: this build has no stimulus renderer yet; pass --stimuli DIR with one PNG "
         "per expression id");
   };
-}
-
-fs::path beside(const std::string& path, const std::string& suffix) {
-  fs::path p = path;
-  return p.parent_path() / (p.stem().string() + suffix);
 }
 
 void register_study_create(CLI::App& study) {
@@ -323,6 +320,30 @@ void register_simulate_study(CLI::App& app) {
   });
 }
 
+void register_cblearn_export(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "cblearn-triplets", "Export labels as cblearn-style triplets (anchor,near,far) for Python");
+  auto labels = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  cmd->add_option("labels", *labels, "labels.csv (from aggregate)")->required();
+  cmd->add_option("-o,--output", *out,
+                  "triplets CSV: anchor,near,far as 0-based indices; the ids go beside it as "
+                  "<name>.ids.csv (index,id)")
+      ->required();
+  cmd->callback([=] {
+    const ExpressionSet e = label_expressions(*labels);
+    const auto l = read_labels(*labels, e);
+    write_cblearn_triplets(*out, l);
+    write_file_atomically(beside(*out, ".ids.csv"), [&](std::ostream& o) {
+      o << "index,id\n";
+      for (int i = 0; i < e.size(); ++i)
+        o << i << ',' << csv_escape(e.ids[static_cast<size_t>(i)]) << '\n';
+    });
+    std::printf("%zu triplets over %d expressions written to %s (ids in %s)\n", l.size(), e.size(),
+                out->c_str(), beside(*out, ".ids.csv").c_str());
+  });
+}
+
 }  // namespace
 
 void register_collection_commands(CLI::App& app) {
@@ -333,6 +354,7 @@ void register_collection_commands(CLI::App& app) {
   register_study_export(*study);
   register_serve(app);
   register_simulate_study(app);
+  register_cblearn_export(app);
 }
 
 }  // namespace blendmetric::cli

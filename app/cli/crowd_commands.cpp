@@ -11,15 +11,6 @@
 #include "cli_common.h"
 
 namespace blendmetric::cli {
-namespace {
-
-std::filesystem::path beside(const std::string& path, const std::string& suffix) {
-  std::filesystem::path p = path;
-  return p.parent_path() / (p.stem().string() + suffix);
-}
-
-}  // namespace
-
 void register_crowd_commands(CLI::App& app) {
   {
     auto* cmd = app.add_subcommand(

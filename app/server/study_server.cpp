@@ -1,5 +1,7 @@
 #include "study_server.h"
 
+#include <sys/socket.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -112,6 +114,7 @@ struct StudyServer::Impl {
   std::vector<double> uncertainty;
   long answers_since_fit = 0;
   long judgments = 0;
+  int listen_socket = -1;
 
   Impl(const fs::path& d, const ServerOptions& o)
       : dir(d),
@@ -380,7 +383,8 @@ struct StudyServer::Impl {
     const AnswerOutcome outcome = store.record_answer(row);  // committed and synced here
     lock.lock();
     if (outcome == AnswerOutcome::kConflict) {
-      return send_error(res, 409, "this question was already answered differently; answers are final");
+      return send_error(res, 409,
+                        "this question was already answered differently; answers are final");
     }
     l->row.last_seen = std::max(l->row.last_seen, row.received);
     if (outcome == AnswerOutcome::kDuplicate) return send_json(res, 200, {{"status", "duplicate"}});
@@ -528,6 +532,14 @@ struct StudyServer::Impl {
   }
 
   void routes() {
+    // Debian's cpp-httplib listens with a backlog of 5: with a few hundred participants
+    // connecting at once the kernel drops SYNs and clients wait a 1 s retransmit. Keep
+    // the socket and listen again with a deep backlog after binding (see bind()).
+    http.set_socket_options([this](int sock) {
+      const int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+      listen_socket = sock;
+    });
     http.set_payload_max_length(kMaxBodyBytes);
     http.set_read_timeout(10, 0);
     http.set_write_timeout(10, 0);
@@ -621,6 +633,7 @@ int StudyServer::bind() {
     throw InputError("serve: cannot listen on " + impl_->opt.host + ":" +
                      std::to_string(impl_->opt.port));
   }
+  if (impl_->listen_socket >= 0) ::listen(impl_->listen_socket, 1024);  // a deep backlog
   return port;
 }
 

@@ -125,9 +125,51 @@ StudyStore::StudyStore(const std::string& path) : path_(path) {
       "PRIMARY KEY(assignment, phase, question));"
       "CREATE TABLE IF NOT EXISTS composed_hits(idx INTEGER PRIMARY KEY, id TEXT UNIQUE NOT NULL, "
       "questions TEXT NOT NULL);");
+  committer_ = std::thread([this] { commit_loop(); });
 }
 
-StudyStore::~StudyStore() { sqlite3_close(db_); }
+StudyStore::~StudyStore() {
+  {
+    std::lock_guard lock(queue_mutex_);
+    stopping_ = true;
+  }
+  queued_.notify_all();
+  committer_.join();
+  sqlite3_close(db_);
+}
+
+void StudyStore::commit_loop() {
+  std::vector<Pending*> batch;
+  for (;;) {
+    {
+      std::unique_lock lock(queue_mutex_);
+      queued_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping, nothing left
+      batch.assign(queue_.begin(), queue_.end());
+      queue_.clear();
+    }
+    std::exception_ptr error;
+    {
+      std::lock_guard lock(mutex_);
+      try {
+        exec("BEGIN IMMEDIATE");
+        for (Pending* p : batch) p->outcome = write_answer(p->row);
+        exec("COMMIT");  // synced (synchronous=FULL) before anyone is told
+      } catch (...) {
+        error = std::current_exception();
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      }
+    }
+    {
+      std::lock_guard lock(queue_mutex_);
+      for (Pending* p : batch) {
+        p->error = error;
+        p->done = true;
+      }
+    }
+    committed_.notify_all();
+  }
+}
 
 void StudyStore::exec(const char* sql) const {
   char* err = nullptr;
@@ -171,36 +213,40 @@ void StudyStore::touch(const std::string& id, double now) {
 }
 
 AnswerOutcome StudyStore::record_answer(const AnswerRow& r) {
-  std::lock_guard lock(mutex_);
-  const std::string phase = r.qualification ? "qualification" : "hit";
-  exec("BEGIN IMMEDIATE");
-  try {
-    Statement q(db_, "SELECT choice FROM answers WHERE assignment=? AND phase=? AND question=?");
-    q.text(1, r.assignment).text(2, phase).integer(3, r.question);
-    AnswerOutcome outcome = AnswerOutcome::kStored;
-    if (q.step()) {
-      outcome = q.col_text(0) == r.choice ? AnswerOutcome::kDuplicate : AnswerOutcome::kConflict;
-    } else {
-      Statement ins(db_,
-                    "INSERT INTO answers(assignment, phase, question, choice, rt_ms, received) "
-                    "VALUES(?,?,?,?,?,?)");
-      ins.text(1, r.assignment)
-          .text(2, phase)
-          .integer(3, r.question)
-          .text(4, r.choice)
-          .real(5, r.rt_ms);
-      ins.real(6, r.received);
-      ins.step();
-    }
-    Statement t(db_, "UPDATE assignments SET last_seen=? WHERE id=?");
-    t.real(1, r.received).text(2, r.assignment);
-    t.step();
-    exec("COMMIT");
-    return outcome;
-  } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
+  Pending p{r, AnswerOutcome::kStored, nullptr, false};
+  {
+    std::unique_lock lock(queue_mutex_);
+    queue_.push_back(&p);
+    queued_.notify_one();
+    committed_.wait(lock, [&] { return p.done; });
   }
+  if (p.error) std::rethrow_exception(p.error);
+  return p.outcome;
+}
+
+AnswerOutcome StudyStore::write_answer(const AnswerRow& r) {
+  const std::string phase = r.qualification ? "qualification" : "hit";
+  Statement q(db_, "SELECT choice FROM answers WHERE assignment=? AND phase=? AND question=?");
+  q.text(1, r.assignment).text(2, phase).integer(3, r.question);
+  AnswerOutcome outcome = AnswerOutcome::kStored;
+  if (q.step()) {
+    outcome = q.col_text(0) == r.choice ? AnswerOutcome::kDuplicate : AnswerOutcome::kConflict;
+  } else {
+    Statement ins(db_,
+                  "INSERT INTO answers(assignment, phase, question, choice, rt_ms, received) "
+                  "VALUES(?,?,?,?,?,?)");
+    ins.text(1, r.assignment)
+        .text(2, phase)
+        .integer(3, r.question)
+        .text(4, r.choice)
+        .real(5, r.rt_ms);
+    ins.real(6, r.received);
+    ins.step();
+  }
+  Statement t(db_, "UPDATE assignments SET last_seen=? WHERE id=?");
+  t.real(1, r.received).text(2, r.assignment);
+  t.step();
+  return outcome;
 }
 
 std::vector<AssignmentRow> StudyStore::assignments() const {

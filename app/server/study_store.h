@@ -2,14 +2,20 @@
 // assignments (a worker's go at a HIT, with a secret token), every answer, and the HITs
 // composed while the study runs (adaptive mode). WAL journal with synchronous=FULL: a
 // call that records an answer returns only after its transaction is committed and
-// synced, so an answer the server acknowledged survives a crash or kill -9. One
+// synced, so an answer the server acknowledged survives a crash or kill -9. Answers
+// arriving together share one transaction and one fsync (group commit: a committer
+// thread takes every answer queued while the previous commit was syncing). One
 // connection, serialised by a mutex (SQLite writes are serial anyway).
 #pragma once
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 struct sqlite3;
@@ -48,7 +54,8 @@ class StudyStore {
   void insert_assignment(const AssignmentRow& row);
   void set_status(const std::string& assignment, AssignmentStatus status, double now);
   void touch(const std::string& assignment, double now);
-  // Records an answer in one committed transaction (and touches the assignment).
+  // Records an answer in a committed transaction (and touches the assignment); blocks
+  // until that transaction is synced.
   // The same (assignment, phase, question) again: kDuplicate when the choice is the
   // same (nothing changes), kConflict when it differs (the first answer stands).
   AnswerOutcome record_answer(const AnswerRow& row);
@@ -67,10 +74,24 @@ class StudyStore {
   bool integrity_ok() const;
 
  private:
+  struct Pending {
+    AnswerRow row;
+    AnswerOutcome outcome = AnswerOutcome::kStored;
+    std::exception_ptr error;
+    bool done = false;
+  };
   void exec(const char* sql) const;
+  void commit_loop();
+  AnswerOutcome write_answer(const AnswerRow& row);  // inside a transaction, mutex_ held
   sqlite3* db_ = nullptr;
   std::string path_;
   mutable std::mutex mutex_;
+  // Group commit.
+  std::mutex queue_mutex_;
+  std::condition_variable queued_, committed_;
+  std::deque<Pending*> queue_;
+  bool stopping_ = false;
+  std::thread committer_;
 };
 
 }  // namespace blendmetric::server

@@ -48,4 +48,27 @@ std::vector<LabeledTriplet> read_labels(const std::filesystem::path& path, const
   return out;
 }
 
+ExpressionSet label_expressions(const std::filesystem::path& path) {
+  const CsvTable t = read_csv(path);
+  ExpressionSet e;
+  for (const char* col : {"ref", "a", "c"}) t.require_column(col);
+  for (size_t row = 0; row < t.rows.size(); ++row) {
+    for (const char* col : {"ref", "a", "c"}) {
+      const std::string& id = t.rows[row][t.column(col)];
+      if (e.index_of(id) < 0) e.ids.push_back(id);
+    }
+  }
+  e.weights = Eigen::MatrixXd::Zero(e.size(), 0);
+  return e;
+}
+
+void write_cblearn_triplets(const std::filesystem::path& path, const std::vector<LabeledTriplet>& labels) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << "anchor,near,far\n";
+    for (const auto& l : labels) {
+      out << l.ref << ',' << (l.r == 1 ? l.a : l.c) << ',' << (l.r == 1 ? l.c : l.a) << '\n';
+    }
+  });
+}
+
 }  // namespace blendmetric

@@ -1,0 +1,101 @@
+// study create / study export / cblearn-triplets / simulate-study through the command
+// line, and their bad-input cases (one line, exit code 2, no output).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "blendmetric/io/csv.h"
+#include "blendmetric/study/study_plan.h"
+#include "support/cli_runner.h"
+
+namespace blendmetric {
+namespace {
+
+using testing::run_cli;
+using testing::TempDir;
+using testing::write_text;
+
+TEST(CollectionCli, StudyCreateWithGivenImagesAndItsBadInput) {
+  TempDir dir;
+  auto p = [&](const std::string& name) { return (dir / name).string(); };
+  ASSERT_EQ(run_cli("grid -o " + p("grid.csv")).exit_code, 0);
+  ASSERT_EQ(run_cli("select --from " + p("grid.csv") + " --count 6 -o " + p("e.csv")).exit_code, 0);
+  ASSERT_EQ(run_cli("triplets " + p("e.csv") + " -o " + p("t.csv")).exit_code, 0);
+  std::filesystem::create_directories(dir / "web");
+  write_text(dir / "web" / "index.html", "<!doctype html>");
+  setenv("BLENDMETRIC_WEB_DIR", p("web").c_str(), 1);
+  // Without --stimuli this build cannot render: a clear error, nothing written.
+  const auto no_render =
+      run_cli("study create " + p("e.csv") + " " + p("t.csv") + " -o " + p("study"));
+  EXPECT_EQ(no_render.exit_code, 2);
+  EXPECT_NE(no_render.err.find("--stimuli"), std::string::npos) << no_render.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "study"));
+  // A missing image names the file.
+  std::filesystem::create_directories(dir / "img");
+  const CsvTable e = read_csv(dir / "e.csv");
+  for (size_t i = 0; i + 1 < e.rows.size(); ++i)
+    write_text(dir / "img" / (e.rows[i][0] + ".png"), "png");
+  const auto missing = run_cli("study create " + p("e.csv") + " " + p("t.csv") + " --stimuli " +
+                               p("img") + " -o " + p("study"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find(e.rows.back()[0] + ".png"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "study"));
+  write_text(dir / "img" / (e.rows.back()[0] + ".png"), "png");
+  const auto ok = run_cli("study create " + p("e.csv") + " " + p("t.csv") + " --stimuli " +
+                          p("img") + " --votes 4 -o " + p("study"));
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("4 workers per HIT"), std::string::npos) << ok.out;
+  const StudyPlan plan = read_study_plan(dir / "study" / "plan.json");
+  EXPECT_EQ(plan.hits.votes_per_triplet, 4);
+  EXPECT_EQ(testing::read_text(dir / "study" / "stimuli" / plan.stimuli[0]), "png");
+  // Categorisation needs the seed targets' images too.
+  const auto cat = run_cli("study create --type categorisation " + p("e.csv") + " - --stimuli " +
+                           p("img") + " -o " + p("cat"));
+  EXPECT_EQ(cat.exit_code, 2);
+  EXPECT_NE(cat.err.find("seed-happy.png"), std::string::npos) << cat.err;
+  // Export before anything was served.
+  const auto ex = run_cli("study export " + p("study") + " -o " + p("r.csv"));
+  EXPECT_EQ(ex.exit_code, 2);
+  EXPECT_NE(ex.err.find("responses.sqlite"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "r.csv"));
+  unsetenv("BLENDMETRIC_WEB_DIR");
+}
+
+TEST(CollectionCli, CblearnTripletsPutTheMajorityChoiceSecond) {
+  TempDir dir;
+  write_text(dir / "labels.csv", "ref,a,c,r,votes_a,votes_c\nx,y,z,1,3,1\ny,z,x,0,1,4\n");
+  const auto r = run_cli("cblearn-triplets " + (dir / "labels.csv").string() + " -o " +
+                         (dir / "t.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // ids by first appearance: x 0, y 1, z 2. Row 1: x nearer y than z; row 2: y nearer x than z.
+  EXPECT_EQ(testing::read_text(dir / "t.csv"), "anchor,near,far\n0,1,2\n1,0,2\n");
+  EXPECT_EQ(testing::read_text(dir / "t.ids.csv"), "index,id\n0,x\n1,y\n2,z\n");
+  write_text(dir / "bad.csv", "ref,a,c,r\nx,y,z,2\n");
+  EXPECT_EQ(
+      run_cli("cblearn-triplets " + (dir / "bad.csv").string() + " -o " + (dir / "u.csv").string())
+          .exit_code,
+      2);
+}
+
+TEST(CollectionCli, SimulateStudyWritesBothCurves) {
+  TempDir dir;
+  const auto r =
+      run_cli("simulate-study --adaptive --random --budget 400 --checkpoint 100 --repeats 2 -o " +
+              (dir / "sim").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("SIMULATED"), std::string::npos);
+  const CsvTable t = read_csv(dir / "sim" / "accuracy.csv");
+  ASSERT_EQ(t.rows.size(), 8u);  // 4 checkpoints x 2 strategies
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    const double acc = t.number(i, t.require_column("test_accuracy_mean"));
+    EXPECT_GT(acc, 0.6) << "a metric learned on simulated votes beats chance";
+    EXPECT_LE(acc, 1.0);
+  }
+  EXPECT_NE(testing::read_text(dir / "sim" / "accuracy.svg").find("adaptive (simulated observers)"),
+            std::string::npos);
+  EXPECT_EQ(run_cli("simulate-study -o " + (dir / "x").string()).exit_code, 2)
+      << "needs a strategy";
+}
+
+}  // namespace
+}  // namespace blendmetric
