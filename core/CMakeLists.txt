@@ -3,14 +3,16 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 
 # Shipped presets and metrics are embedded so an installed binary needs no data path.
 file(GLOB EMBEDDED_ASSETS CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/assets/presets/*.json ${PROJECT_SOURCE_DIR}/assets/metrics/*.json)
+     ${PROJECT_SOURCE_DIR}/assets/presets/*.json ${PROJECT_SOURCE_DIR}/assets/metrics/*.json
+     ${PROJECT_SOURCE_DIR}/assets/metrics/*.txt)
 set(EMBED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp)
 # A CMake list cannot pass through a custom command's argument: join with '|'.
 string(REPLACE ";" "|" EMBEDDED_ASSET_ARG "${EMBEDDED_ASSETS}")
 add_custom_command(
   OUTPUT ${EMBED_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${EMBED_CPP} -DROOT=${PROJECT_SOURCE_DIR}/assets
-          "-DFILES=${EMBEDDED_ASSET_ARG}" -P ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
+          "-DFILES=${EMBEDDED_ASSET_ARG}" -DINCLUDE=blendmetric/io/embedded_assets.h
+          -DNAMESPACE=blendmetric -DFUNCTION=embedded_assets -P ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
   DEPENDS ${EMBEDDED_ASSETS} ${PROJECT_SOURCE_DIR}/core/embed_assets.cmake
   COMMENT "Embedding assets"
   VERBATIM)

@@ -3,16 +3,17 @@
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+set(LOAD_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support/cli_runner.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/study_fixture.cpp)
 add_executable(blendmetric_tests ${TEST_SOURCES})
 pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_include_directories(blendmetric_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blendmetric_tests PRIVATE blendmetric::core blendmetric::server GTest::gtest GTest::gtest_main
-                      nlohmann_json::nlohmann_json PkgConfig::TEST_HTTPLIB)
+target_link_libraries(blendmetric_tests PRIVATE blendmetric::core blendmetric_render blendmetric_studio blendmetric::server
+                      PkgConfig::STB GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::TEST_HTTPLIB)
 target_compile_definitions(blendmetric_tests PRIVATE
   BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")
-add_dependencies(blendmetric_tests blendmetric)
+  BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>"
+  BLENDMETRIC_STUDIO="$<TARGET_FILE:blendmetric-studio>")
+add_dependencies(blendmetric_tests blendmetric blendmetric-studio)
 if(TARGET web)
   add_dependencies(blendmetric_tests web)
 endif()
@@ -32,7 +33,7 @@ endif()
 # Load and crash test of the experiment server (a program, bounded): 50 participants,
 # 3,000 answers, the server killed with SIGKILL halfway and restarted. The full-size
 # runs (200 participants, 20,000 answers, paced and unpaced) are in the README.
-add_executable(blendmetric_load_test ${CMAKE_CURRENT_SOURCE_DIR}/load/load_test.cpp ${SUPPORT_SOURCES})
+add_executable(blendmetric_load_test ${CMAKE_CURRENT_SOURCE_DIR}/load/load_test.cpp ${LOAD_TEST_SUPPORT})
 target_include_directories(blendmetric_load_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(blendmetric_load_test PRIVATE blendmetric::core blendmetric::server nlohmann_json::nlohmann_json
                       PkgConfig::TEST_HTTPLIB)
@@ -41,3 +42,10 @@ target_compile_definitions(blendmetric_load_test PRIVATE BLENDMETRIC_SOURCE_DIR=
 add_dependencies(blendmetric_load_test blendmetric)
 add_test(NAME server_load_and_kill COMMAND blendmetric_load_test --workers 50 --answers 3000 --kill-at 0.5)
 set_tests_properties(server_load_and_kill PROPERTIES TIMEOUT 600)
+
+# The install tree and the .deb (packaging/check-package.sh); the sanitizer build skips
+# it, its binaries are not what ships.
+if(NOT BLENDMETRIC_SANITIZE)
+  add_test(NAME Packaging.InstallAndDebianPackage
+           COMMAND ${PROJECT_SOURCE_DIR}/packaging/check-package.sh ${CMAKE_BINARY_DIR})
+endif()

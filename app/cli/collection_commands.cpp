@@ -22,6 +22,7 @@
 #include "blendmetric/study/study_simulation.h"
 #include "cli_common.h"
 #include "progress.h"
+#include "render/face_renderer.h"
 #include "study_export.h"
 #include "study_server.h"
 #include "study_store.h"
@@ -58,12 +59,19 @@ StimulusRenderer copy_images_from(const fs::path& dir) {
   };
 }
 
-// The renderer (app/render) is not part of this build yet.
-StimulusRenderer built_in_renderer() {
-  return [](const Rig&, const ExpressionSet&, const std::vector<std::string>&, const fs::path&) {
-    throw InputError(
-        "study create: this build has no stimulus renderer yet; pass --stimuli DIR with one PNG "
-        "per expression id");
+// The one OpenGL renderer (app/render, headless OSMesa): every face by the same
+// front-view camera, so images differ only by expression.
+StimulusRenderer built_in_renderer(int size, Progress& bar) {
+  return [size, &bar](const Rig& rig, const ExpressionSet& e, const std::vector<std::string>& names,
+                      const fs::path& out) {
+    render::FaceRenderOptions o;
+    o.width = o.height = size;
+    render::FaceRenderer renderer(rig, o);
+    for (int i = 0; i < e.size(); ++i) {
+      render::write_png((out / names[static_cast<size_t>(i)]).string(),
+                        renderer.render(e.weights.row(i).transpose()));
+      bar.step(500 + 500L * (i + 1) / e.size());
+    }
   };
 }
 
@@ -81,6 +89,7 @@ void register_study_create(CLI::App& study) {
   auto stimuli = std::make_shared<std::string>();
   auto seeds = std::make_shared<std::string>("happy,angry,surprised,sad");
   auto feat = std::make_shared<FeatureArgs>();
+  auto size = std::make_shared<int>(512);
   add_rig_args(*cmd, *rig_args,
                {{expressions.get(), "expressions.csv"}, {triplets.get(), "triplets.csv"}});
   add_feature_args(*cmd, *feat);
@@ -104,6 +113,8 @@ void register_study_create(CLI::App& study) {
                   "The built web page (default: the one built with this program)");
   cmd->add_option("--stimuli", *stimuli,
                   "Use DIR/<expression id>.png as stimuli instead of rendering them");
+  cmd->add_option("--image-size", *size,
+                  "Rendered stimuli: width and height in pixels (default 512)");
   cmd->add_option("-o,--output", *out, "The study folder to create (must not exist or be empty)")
       ->required();
   cmd->callback([=] {
@@ -123,9 +134,10 @@ void register_study_create(CLI::App& study) {
     std::vector<Triplet> t;
     std::vector<std::string> ids;
     if (o.type == StudyType::kTriplet) t = read_triplets(*triplets, e, &ids);
-    const StimulusRenderer render =
-        stimuli->empty() ? built_in_renderer() : copy_images_from(*stimuli);
+    if (*size < 64 || *size > 4096) throw InputError("--image-size: must be between 64 and 4096");
     Progress bar("study create", 1000);
+    const StimulusRenderer render =
+        stimuli->empty() ? built_in_renderer(*size, bar) : copy_images_from(*stimuli);
     const StudyCreateSummary s =
         create_study(rig, e, t, ids, o, render, *out, [&](const std::string& stage, double f) {
           bar.step(static_cast<long>((stage == "features" ? 0.5 * f : 0.5 + 0.5 * f) * 1000));

@@ -8,12 +8,11 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn, execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, mkdirSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { deflateSync, crc32 } from 'node:zlib';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const cli = process.env.BLENDMETRIC_CLI || join(here, '../../build/release/app/cli/blendmetric');
@@ -24,36 +23,6 @@ const missing = [[chromiumPath, 'chromium'], [playwrightPath, 'playwright-core (
   [join(webDir, 'index.html'), 'the built web page'], [cli, 'the blendmetric executable']]
   .filter(([p]) => !existsSync(p)).map(([, what]) => what);
 const skip = missing.length ? 'browser test skipped: missing ' + missing.join(', ') : false;
-
-// A PNG (RGB) with a face-like pattern whose colour and mouth differ per stimulus.
-function png(path, index, count) {
-  const w = 160, h = 160, rows = [];
-  const hue = index / count;
-  const base = [Math.round(200 + 55 * Math.sin(6.28 * hue)), Math.round(170 + 60 * Math.cos(6.28 * hue)), 150];
-  for (let y = 0; y < h; ++y) {
-    const row = Buffer.alloc(1 + 3 * w);
-    for (let x = 0; x < w; ++x) {
-      const dx = (x - 80) / 60, dy = (y - 80) / 72;
-      let c = [245, 245, 245];
-      if (dx * dx + dy * dy < 1) c = base;
-      if ((x - 58) ** 2 + (y - 62) ** 2 < 40 || (x - 102) ** 2 + (y - 62) ** 2 < 40) c = [40, 40, 40];
-      const mouth = 108 + (index % 5) * 3 - 6 * Math.cos((x - 80) / 20);
-      if (Math.abs(x - 80) < 24 && Math.abs(y - mouth) < 2.5) c = [120, 30, 30];
-      row.set(c, 1 + 3 * x);
-    }
-    rows.push(row);
-  }
-  const chunk = (type, data) => {
-    const len = Buffer.alloc(4); len.writeUInt32BE(data.length);
-    const body = Buffer.concat([Buffer.from(type), data]);
-    const crc = Buffer.alloc(4); crc.writeUInt32BE(crc32(body) >>> 0);
-    return Buffer.concat([len, body, crc]);
-  };
-  const ihdr = Buffer.alloc(13);
-  ihdr.writeUInt32BE(w, 0); ihdr.writeUInt32BE(h, 4); ihdr[8] = 8; ihdr[9] = 2;
-  writeFileSync(path, Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), chunk('IHDR', ihdr),
-    chunk('IDAT', deflateSync(Buffer.concat(rows))), chunk('IEND', Buffer.alloc(0))]));
-}
 
 function csvRows(text) {
   const [head, ...lines] = text.trim().split('\n');
@@ -66,10 +35,8 @@ function makeStudy(dir) {
   run('grid', '-o', 'grid.csv');
   run('select', '--from', 'grid.csv', '--count', '8', '-o', 'expressions.csv');
   run('triplets', 'expressions.csv', '-o', 'triplets.csv');
-  const ids = csvRows(readFileSync(join(dir, 'expressions.csv'), 'utf8')).map((r) => r.id);
-  mkdirSync(join(dir, 'images'));
-  ids.forEach((id, i) => png(join(dir, 'images', id + '.png'), i, ids.length));
-  run('study', 'create', 'expressions.csv', 'triplets.csv', '--stimuli', 'images', '--votes', '2', '-o', 'study');
+  // Stimuli from the renderer (headless OSMesa), as a researcher makes them.
+  run('study', 'create', 'expressions.csv', 'triplets.csv', '--image-size', '256', '--votes', '2', '-o', 'study');
   return join(dir, 'study');
 }
 

@@ -24,12 +24,24 @@ TEST(CollectionCli, StudyCreateWithGivenImagesAndItsBadInput) {
   std::filesystem::create_directories(dir / "web");
   write_text(dir / "web" / "index.html", "<!doctype html>");
   setenv("BLENDMETRIC_WEB_DIR", p("web").c_str(), 1);
-  // Without --stimuli this build cannot render: a clear error, nothing written.
-  const auto no_render =
-      run_cli("study create " + p("e.csv") + " " + p("t.csv") + " -o " + p("study"));
-  EXPECT_EQ(no_render.exit_code, 2);
-  EXPECT_NE(no_render.err.find("--stimuli"), std::string::npos) << no_render.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "study"));
+  // Without --stimuli the renderer draws every face (PNG files, one per expression).
+  const auto rendered =
+      run_cli("study create " + p("e.csv") + " " + p("t.csv") + " --image-size 96 -o " + p("r"));
+  ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
+  const StudyPlan rplan = read_study_plan(dir / "r" / "plan.json");
+  ASSERT_EQ(rplan.stimuli.size(), 6u);
+  for (const std::string& name : rplan.stimuli) {
+    EXPECT_EQ(testing::read_text(dir / "r" / "stimuli" / name).substr(0, 8), "\x89PNG\r\n\x1a\n")
+        << name;
+  }
+  EXPECT_NE(testing::read_text(dir / "r" / "stimuli" / rplan.stimuli[0]),
+            testing::read_text(dir / "r" / "stimuli" / rplan.stimuli[5]))
+      << "different expressions, different images";
+  EXPECT_EQ(
+      run_cli("study create " + p("e.csv") + " " + p("t.csv") + " --image-size 9 -o " + p("r2"))
+          .exit_code,
+      2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "r2"));
   // A missing image names the file.
   std::filesystem::create_directories(dir / "img");
   const CsvTable e = read_csv(dir / "e.csv");
