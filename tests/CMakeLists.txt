@@ -35,7 +35,7 @@ endif()
 # runs (200 participants, 20,000 answers, paced and unpaced) are in the README.
 add_executable(blendmetric_load_test ${CMAKE_CURRENT_SOURCE_DIR}/load/load_test.cpp ${LOAD_TEST_SUPPORT})
 target_include_directories(blendmetric_load_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blendmetric_load_test PRIVATE blendmetric::core blendmetric::server nlohmann_json::nlohmann_json
+target_link_libraries(blendmetric_load_test PRIVATE blendmetric::core blendmetric::server GTest::gtest nlohmann_json::nlohmann_json
                       PkgConfig::TEST_HTTPLIB)
 target_compile_definitions(blendmetric_load_test PRIVATE BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")

@@ -314,6 +314,51 @@ TEST(StudyServer, CategorisationAnswersNameASeedAndExportAsClusters) {
   EXPECT_EQ(sad, 5);
 }
 
+TEST(StudyServer, AdaptiveModeComposesHitsFromUnseenTripletsAfterTheBalancedVotes) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s", 3);
+  auto config = json::parse(testing::read_text(tmp / "s" / "study.json"));
+  config["adaptive"] = {
+      {"enabled", true}, {"initial_votes", 1}, {"max_votes", 3}, {"refit_every", 20}};
+  testing::write_text(tmp / "s" / "study.json", config.dump());
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  std::string adaptive_id;
+  {
+    LiveServer srv(tmp / "s");
+    auto c = srv.client();
+    // The balanced phase: every plan HIT once.
+    for (size_t h = 0; h < plan.hits.hits.size(); ++h) {
+      const Session s = start(c, "base" + std::to_string(h));
+      EXPECT_EQ(s.hit["id"].get<std::string>()[0], 'h');
+      qualify(c, s, plan);
+      finish_hit(c, s);
+    }
+    // Then HITs composed from the metric's least sure triplets, none the worker saw.
+    const Session first = start(c, "base0");  // base0 did h0001 already
+    adaptive_id = first.hit["id"];
+    EXPECT_EQ(adaptive_id[0], 'a') << first.hit.dump();
+    ASSERT_EQ(first.hit["questions"].size(), 12u);
+    std::set<std::string> seen;
+    for (const HitQuestion& q : plan.hits.hits[0].questions)
+      seen.insert(plan.triplet_ids[static_cast<size_t>(q.triplet)]);
+    int controls = 0;
+    for (const auto& q : first.hit["questions"]) {
+      EXPECT_FALSE(seen.count(q["triplet"])) << q["triplet"];
+      controls += q["control"].get<bool>();
+    }
+    EXPECT_EQ(controls, 2);
+    finish_hit(c, first);
+  }
+  // The composed HIT is part of the study after a restart, and its answers export.
+  LiveServer srv(tmp / "s");
+  StudyStore store((tmp / "s" / "responses.sqlite").string());
+  const auto rows = export_responses(plan, store);
+  check_responses(rows, "export");
+  int adaptive_rows = 0;
+  for (const Response& r : rows) adaptive_rows += r.hit == adaptive_id;
+  EXPECT_EQ(adaptive_rows, 12);
+}
+
 // The real `blendmetric serve` process, killed with SIGKILL right after its replies:
 // every acknowledged answer is in the database afterwards and the database is sound.
 TEST(StudyServer, AcknowledgedAnswersSurviveKillNine) {
