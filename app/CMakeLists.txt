@@ -1,3 +1,5 @@
 add_subdirectory(render)
+add_subdirectory(server)
+add_subdirectory(web)
 add_subdirectory(cli)
 add_subdirectory(studio)

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   blendmetric::cli::register_study_commands(app);
   blendmetric::cli::register_render_commands(app);
   blendmetric::cli::register_assistant_commands(app);
+  blendmetric::cli::register_collection_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -37,16 +37,21 @@ constexpr int kNumColumns = 11;
 
 }  // namespace
 
+void write_responses(std::ostream& out, const std::vector<Response>& responses) {
+  for (const Response& r : responses) {
+    if (r.choice != 'a' && r.choice != 'c') throw InputError("responses: cannot write a choice other than 'a' or 'c'");
+  }
+  out << kResponsesHeader << '\n';
+  for (const Response& r : responses) out << format_response_row(r) << '\n';
+}
+
 void write_responses(const std::filesystem::path& path, const std::vector<Response>& responses) {
   for (const Response& r : responses) {
     if (r.choice != 'a' && r.choice != 'c') {
       throw InputError(path.string(), 0, "cannot write a choice other than 'a' or 'c'");
     }
   }
-  write_file_atomically(path, [&](std::ostream& out) {
-    out << kResponsesHeader << '\n';
-    for (const Response& r : responses) out << format_response_row(r) << '\n';
-  });
+  write_file_atomically(path, [&](std::ostream& out) { write_responses(out, responses); });
 }
 
 std::string format_response_row(const Response& r) {
