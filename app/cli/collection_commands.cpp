@@ -1,4 +1,4 @@
-// study create / study export, serve, simulate-study: collecting real judgments
+// study create / study export / study import, serve, simulate-study: collecting real judgments
 // (a study folder, the self-hosted experiment server, the export into responses.csv)
 // and the simulation that measures adaptive vote allocation.
 #include <signal.h>
@@ -18,6 +18,7 @@
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/report/svg_charts.h"
+#include "blendmetric/study/response_import.h"
 #include "blendmetric/study/study_folder.h"
 #include "blendmetric/study/study_simulation.h"
 #include "cli_common.h"
@@ -194,6 +195,31 @@ void register_study_export(CLI::App& study) {
   });
 }
 
+void register_study_import(CLI::App& study) {
+  auto* cmd = study.add_subcommand(
+      "import",
+      "Import judgments collected elsewhere (Mechanical Turk batch results, jsPsych data)");
+  auto mturk = std::make_shared<std::string>();
+  auto jspsych = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto* m = cmd->add_option("--mturk", *mturk,
+                            "Mechanical Turk batch results CSV (WorkerId, AssignmentId, "
+                            "Input.triplet_k, Input.ref_k, Input.a_k, Input.c_k, Answer.choice_k)");
+  auto* j = cmd->add_option("--jspsych", *jspsych,
+                            "jsPsych data CSV (jsPsych.data.get().csv()) of the blendmetric page");
+  m->excludes(j);
+  cmd->add_option("-o,--output", *out, "responses.csv")->required();
+  cmd->callback([=] {
+    if (mturk->empty() == jspsych->empty())
+      throw InputError("study import: give --mturk FILE or --jspsych FILE");
+    const bool from_mturk = !mturk->empty();
+    const auto rows = from_mturk ? import_mturk_results(*mturk) : import_jspsych_data(*jspsych);
+    write_responses(*out, rows);
+    std::printf("%zu responses from %s written to %s\n", rows.size(),
+                (from_mturk ? *mturk : *jspsych).c_str(), out->c_str());
+  });
+}
+
 void register_serve(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "serve",
@@ -359,11 +385,13 @@ void register_cblearn_export(CLI::App& app) {
 }  // namespace
 
 void register_collection_commands(CLI::App& app) {
-  auto* study =
-      app.add_subcommand("study", "Crowd studies: create a study folder, export its answers");
+  auto* study = app.add_subcommand(
+      "study",
+      "Crowd studies: create a study folder, export its answers, import answers from elsewhere");
   study->require_subcommand(1);
   register_study_create(*study);
   register_study_export(*study);
+  register_study_import(*study);
   register_serve(app);
   register_simulate_study(app);
   register_cblearn_export(app);

@@ -1,9 +1,11 @@
-// study create / study export / cblearn-triplets / simulate-study through the command
-// line, and their bad-input cases (one line, exit code 2, no output).
+// study create / study export / study import / cblearn-triplets / simulate-study through the
+// command line, and their bad-input cases (one line, exit code 2, no output).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 
+#include "blendmetric/experiment/responses.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/study/study_plan.h"
 #include "support/cli_runner.h"
@@ -87,6 +89,64 @@ TEST(CollectionCli, CblearnTripletsPutTheMajorityChoiceSecond) {
       run_cli("cblearn-triplets " + (dir / "bad.csv").string() + " -o " + (dir / "u.csv").string())
           .exit_code,
       2);
+}
+
+TEST(CollectionCli, StudyImportWritesResponsesThatAggregateReads) {
+  TempDir dir;
+  auto p = [&](const std::string& name) { return (dir / name).string(); };
+  // Three assignments of a three-question HIT; question 3 repeats question 1 swapped.
+  const std::string header =
+      "HITId,WorkerId,AssignmentId,WorkTimeInSeconds,Input.triplet_1,Input.ref_1,Input.a_1,"
+      "Input.c_1,Input.triplet_2,Input.ref_2,Input.a_2,Input.c_2,Input.triplet_3,Input.ref_3,"
+      "Input.a_3,Input.c_3,Input.control_3,Answer.choice_1,Answer.choice_2,Answer.choice_3\n";
+  const std::string q = "t0,e0,e1,e2,t1,e3,e4,e5,t0,e0,e2,e1,1,";
+  write_text(dir / "batch.csv", header + "H1,W1,A1,60," + q + "a,c,c\n" + "H1,W2,A2,75," + q +
+                                    "a,a,c\n" + "H1,W3,A3,58," + q + "a,c,c\n");
+  const auto ok = run_cli("study import --mturk " + p("batch.csv") + " -o " + p("r.csv"));
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("9 responses"), std::string::npos) << ok.out;
+  const auto rows = read_responses(dir / "r.csv");
+  ASSERT_EQ(rows.size(), 9u);
+  EXPECT_EQ(rows[4].worker, "W2");
+  EXPECT_EQ(rows[4].hit, "A2");
+  EXPECT_EQ(rows[4].question, 2);
+  EXPECT_EQ(rows[4].chosen(), "e4");
+  EXPECT_TRUE(rows[8].control);
+  const auto agg = run_cli("aggregate " + p("r.csv") + " -o " + p("labels.csv"));
+  ASSERT_EQ(agg.exit_code, 0) << agg.err;
+  const CsvTable labels = read_csv(dir / "labels.csv");
+  EXPECT_EQ(labels.rows.size(), 2u);
+
+  // jsPsych data of our page (consent trial ignored).
+  write_text(dir / "lab.csv",
+             "\"rt\",\"response\",\"trial_type\",\"worker\",\"hit\",\"question\",\"triplet\","
+             "\"ref\",\"a\",\"c\",\"control\",\"phase\",\"choice\"\r\n"
+             "\"900\",\"0\",\"html-button-response\",\"\",\"\",\"\",\"\",\"\",\"\",\"\",\"\","
+             "\"consent\",\"\"\r\n"
+             "\"812\",\"\",\"blendmetric-triplet\",\"P1\",\"h1\",\"1\",\"t0\",\"e0\",\"e1\","
+             "\"e2\",\"0\",\"hit\",\"a\"\r\n");
+  const auto lab = run_cli("study import --jspsych " + p("lab.csv") + " -o " + p("j.csv"));
+  ASSERT_EQ(lab.exit_code, 0) << lab.err;
+  const auto jrows = read_responses(dir / "j.csv");
+  ASSERT_EQ(jrows.size(), 1u);
+  EXPECT_EQ(jrows[0].rt_ms, 812);
+
+  // Bad input: exit code 2, one line naming file, line and column, no output.
+  write_text(dir / "bad.csv", header + "H1,W1,A1,60," + q + "a,b,c\n");
+  const auto bad = run_cli("study import --mturk " + p("bad.csv") + " -o " + p("out.csv"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find(p("bad.csv") + ":2: column 'Answer.choice_2'"), std::string::npos)
+      << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
+  EXPECT_EQ(run_cli("study import -o " + p("out.csv")).exit_code, 2);
+  EXPECT_EQ(run_cli("study import --mturk " + p("batch.csv") + " --jspsych " + p("lab.csv") +
+                    " -o " + p("out.csv"))
+                .exit_code,
+            2);
+  EXPECT_EQ(run_cli("study import --jspsych " + p("batch.csv") + " -o " + p("out.csv")).exit_code,
+            2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
 }
 
 TEST(CollectionCli, SimulateStudyWritesBothCurves) {
