@@ -2,13 +2,13 @@
 // through the real page against a real `blendmetric serve` (consent, instructions,
 // qualification, a reload mid-HIT), then checks that the stored answers equal the
 // clicks (export and researcher endpoint), and that the page opened from disk
-// downloads a correct CSV. Skips with a message when chromium, playwright-core or the
-// built page is missing. Environment: BLENDMETRIC_CLI, BLENDMETRIC_WEB_DIR,
-// BLENDMETRIC_SCREENSHOT_DIR (optional: where the trial screenshot goes).
+// downloads a correct CSV, and that jsPsych's own data CSV of it imports to the same
+// rows. Skips with a message when chromium, playwright-core or the built page is missing.
+// Environment: BLENDMETRIC_CLI, BLENDMETRIC_WEB_DIR, BLENDMETRIC_SCREENSHOT_DIR (optional: where the trial screenshot goes).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn, execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
@@ -144,6 +144,11 @@ test('a HIT through the real page lands in SQLite and the export, and lab mode d
       assert.equal(r.choice, labClicks[Number(r.question)]);
     }
     execFileSync(cli, ['aggregate', file, '--qualification', join(study, 'qualification.csv'), '-o', join(dir, 'lab-labels.csv')]);
+    // jsPsych's own data of the same session, imported, gives the same rows as the
+    // page's download (rt and all).
+    writeFileSync(join(dir, 'jspsych.csv'), await lab.evaluate(() => window.jsPsych.data.get().csv()));
+    execFileSync(cli, ['study', 'import', '--jspsych', join(dir, 'jspsych.csv'), '-o', join(dir, 'imported.csv')]);
+    assert.deepEqual(csvRows(readFileSync(join(dir, 'imported.csv'), 'utf8')), labRows);
   } finally {
     await browser.close();
     proc.kill('SIGTERM');

@@ -64,7 +64,9 @@
     }];
   }
 
-  function questionTrial(q, phase, index, total, onAnswer) {
+  // `who` = { worker, hit }: recorded with each triplet trial so that the data of
+  // jsPsych.data.get().csv() is importable (`blendmetric study import --jspsych`).
+  function questionTrial(q, phase, index, total, onAnswer, who) {
     const progress = (phase === 'qualification' ? 'Practice question ' : 'Question ') + index + ' of ' + total;
     if (q.kind === 'category') {
       return {
@@ -74,6 +76,8 @@
     }
     return {
       type: jsPsychBlendmetricTriplet, ref_image: q.ref_image, a_image: q.a_image, c_image: q.c_image, progress,
+      data: { phase, worker: who.worker, hit: phase === 'qualification' ? 'qualification' : who.hit, question: q.question,
+        triplet: phase === 'qualification' ? q.item : q.triplet, ref: q.ref, a: q.a, c: q.c, control: q.control ? 1 : 0 },
       on_finish: (data) => onAnswer(q, phase, data),
     };
   }
@@ -146,7 +150,7 @@
           stimulus: '<p class="bm-note">First a few practice questions whose answers are clear. ' +
             'They check that the task works for you.</p>' });
       }
-      qual.forEach((q) => timeline.push(questionTrial(q, 'qualification', q.question, session.qualification.length, onAnswer)));
+      qual.forEach((q) => timeline.push(questionTrial(q, 'qualification', q.question, session.qualification.length, onAnswer, { worker, hit: session.hit.id })));
       timeline.push({ type: jsPsychCallFunction, async: true, func: (done) => {
         Promise.all(pending).then((replies) => {
           const verdict = replies.map((r) => r.qualified).filter((v) => v !== undefined).pop();
@@ -164,7 +168,7 @@
       timeline.push({ type: jsPsychHtmlButtonResponse, choices: ['Start the study'],
         stimulus: '<p class="bm-note">Thank you. Now the study itself: ' + session.hit.questions.length + ' questions.</p>' });
     }
-    todo.forEach((q) => timeline.push(questionTrial(q, 'hit', q.question, session.hit.questions.length, onAnswer)));
+    todo.forEach((q) => timeline.push(questionTrial(q, 'hit', q.question, session.hit.questions.length, onAnswer, { worker, hit: session.hit.id })));
     timeline.push({ type: jsPsychCallFunction, async: true, func: (done) => {
       message('<p>Saving your answers…</p>');
       Promise.all(pending).then(() => api('/api/complete', { assignment: session.assignment, token: session.token }))
@@ -199,13 +203,16 @@
     const rows = [];
     const onAnswer = (q, phase, data) => rows.push({ q, phase, choice: data.choice, rt: data.rt });
     const jsPsych = initJsPsych({ display_element: target });
+    // As in jsPsych's own examples: a lab can save jsPsych.data.get().csv() from the
+    // console or its own wrapper; `blendmetric study import --jspsych` reads that file.
+    window.jsPsych = jsPsych;
     const timeline = consentTrials(study);
     timeline[0].on_finish = (data) => {
       if (data.response !== 0) jsPsych.abortExperiment('<p>You chose not to take part.</p>');
     };
     timeline.push(preload(hit, study.qualification));
-    study.qualification.forEach((q) => timeline.push(questionTrial(q, 'qualification', q.question, study.qualification.length, onAnswer)));
-    hit.questions.forEach((q) => timeline.push(questionTrial(q, 'hit', q.question, hit.questions.length, onAnswer)));
+    study.qualification.forEach((q) => timeline.push(questionTrial(q, 'qualification', q.question, study.qualification.length, onAnswer, { worker: participant, hit: hit.id })));
+    hit.questions.forEach((q) => timeline.push(questionTrial(q, 'hit', q.question, hit.questions.length, onAnswer, { worker: participant, hit: hit.id })));
     jsPsych.run(timeline).then(() => {
       if (rows.length === 0) return;
       const csv = study.type === 'categorisation' ? categorisationCsv(participant, hit, rows) : responsesCsv(participant, hit, rows);
