@@ -18,15 +18,17 @@ if(TARGET web)
   add_dependencies(blendmetric_tests web)
 endif()
 include(GoogleTest)
-gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+# LeakSanitizer reads its suppressions (Mesa's and GLFW's process-lifetime allocations)
+# in every test, and in the executables the tests start.
+set(LSAN_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${LSAN_ENV}")
 
 # The browser test of the web experiment (tests/web): chromium + playwright-core. It
 # skips itself, with a message, when chromium, playwright-core or the page is missing.
 if(BLENDMETRIC_NODE)
   add_test(NAME web_browser_hit COMMAND ${BLENDMETRIC_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_hit.test.mjs)
   set_tests_properties(web_browser_hit PROPERTIES TIMEOUT 300
-    ENVIRONMENT "BLENDMETRIC_CLI=$<TARGET_FILE:blendmetric>;BLENDMETRIC_WEB_DIR=${BLENDMETRIC_WEB_BUILD_DIR}")
+    ENVIRONMENT "BLENDMETRIC_CLI=$<TARGET_FILE:blendmetric>;BLENDMETRIC_WEB_DIR=${BLENDMETRIC_WEB_BUILD_DIR};${LSAN_ENV}")
 else()
   message(STATUS "Node.js not found: the browser test of the web experiment is not run")
 endif()
@@ -42,11 +44,12 @@ target_compile_definitions(blendmetric_load_test PRIVATE BLENDMETRIC_SOURCE_DIR=
                            BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")
 add_dependencies(blendmetric_load_test blendmetric)
 add_test(NAME server_load_and_kill COMMAND blendmetric_load_test --workers 50 --answers 3000 --kill-at 0.5)
-set_tests_properties(server_load_and_kill PROPERTIES TIMEOUT 600)
+set_tests_properties(server_load_and_kill PROPERTIES TIMEOUT 600 ENVIRONMENT "${LSAN_ENV}")
 
 # The install tree and the .deb (packaging/check-package.sh); the sanitizer build skips
 # it, its binaries are not what ships.
 if(NOT BLENDMETRIC_SANITIZE)
   add_test(NAME Packaging.InstallAndDebianPackage
            COMMAND ${PROJECT_SOURCE_DIR}/packaging/check-package.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(Packaging.InstallAndDebianPackage PROPERTIES ENVIRONMENT "${LSAN_ENV}")
 endif()
