@@ -1,7 +1,6 @@
 #include "cli_common.h"
 
 #include <fstream>
-#include <sstream>
 
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
@@ -96,22 +95,6 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig) {
     rig.landmarks = ids;
   }
   return o;
-}
-
-Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    double v;
-    if (!parse_finite_double(item, v)) {
-      throw InputError(option + ": '" + item + "' is not a finite number");
-    }
-    values.push_back(v);
-  }
-  Eigen::VectorXd w = Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
-  check_weights(rig, w, option);
-  return w;
 }
 
 std::filesystem::path beside(const std::string& path, const std::string& suffix) {

@@ -8,6 +8,7 @@
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/rig/expression_set.h"
 #include "blendmetric/rig/rig.h"
+#include "blendmetric/rig/weight_list.h"  // parse_weights, used by most commands
 
 namespace blendmetric::cli {
 
@@ -36,9 +37,6 @@ struct FeatureArgs {
 void add_feature_args(CLI::App& cmd, FeatureArgs& args);
 // Options for `rig`; an explicit --landmarks file is stored into rig.landmarks.
 FeatureOptions feature_options(const FeatureArgs& args, Rig& rig);
-
-// Parses "w1,w2,..." and checks it against the rig (length, finiteness, constraint).
-Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& option);
 
 // `path` with its extension replaced by `suffix`: beside("out/r.csv", ".quality.json")
 // is "out/r.quality.json" (files written next to a main output).

@@ -18,9 +18,11 @@ struct OverlaySettings {
   int isolines = 0;
   bool wireframe = false, landmarks = false;
 
+  // Equal when they draw the same: `range` counts only when it is not automatic.
   bool operator==(const OverlaySettings& o) const {
-    return field == o.field && automatic_range == o.automatic_range && range.min == o.range.min &&
-           range.max == o.range.max && isolines == o.isolines && wireframe == o.wireframe && landmarks == o.landmarks;
+    const bool same_range = automatic_range || (range.min == o.range.min && range.max == o.range.max);
+    return field == o.field && automatic_range == o.automatic_range && same_range && isolines == o.isolines &&
+           wireframe == o.wireframe && landmarks == o.landmarks;
   }
 };
 

@@ -39,6 +39,8 @@ class LiveDistances {
   void set_reference(const Eigen::VectorXd& weights);
   void set_reference_positions(const Positions& positions);
   const Positions& reference_positions() const { return reference_positions_; }
+  // The face of the last update()'s weights (num_vertices x 3).
+  const Positions& current_positions() const { return current_positions_; }
 
   // Distances from the blend of `weights` to the reference, on the calling thread
   // (features of one face and three distances). With `with_sensitivities` also asks the

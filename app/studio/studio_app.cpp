@@ -6,11 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <numeric>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sstream>
 
 #include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/fit_reference.h"
@@ -25,8 +23,8 @@
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/report/colormap.h"
 #include "blendmetric/rig/rig_io.h"
+#include "blendmetric/rig/weight_list.h"
 #include "render/face_renderer.h"
-#include "render/gl_functions.h"
 #include "render/image_annotation.h"
 
 namespace fs = std::filesystem;
@@ -100,19 +98,7 @@ StudioApp::StudioApp(const StudioOptions& options) : session_path_(options.sessi
       reference_label_ = "restored reference";
     }
   }
-  if (!options.weights.empty()) {
-    try {
-      std::vector<double> v;
-      std::stringstream ss(options.weights);
-      std::string item;
-      while (std::getline(ss, item, ',')) v.push_back(std::stod(item));
-      Eigen::VectorXd w = Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-      check_weights(*rig_, w, "--weights");
-      editor_->set_all(w);
-    } catch (const std::exception& e) {
-      throw InputError(std::string("--weights: ") + e.what());
-    }
-  }
+  if (!options.weights.empty()) editor_->set_all(parse_weights(options.weights, *rig_, "--weights"));
   overlay_.field = parse_overlay(!options.overlay.empty() ? options.overlay : session_.overlay, "--overlay");
   overlay_.wireframe = session_.wireframe;
   overlay_.landmarks = session_.landmarks;
@@ -172,7 +158,8 @@ void StudioApp::install_rig(std::unique_ptr<Rig> rig, const std::string& source)
   reference_view_->set_landmarks(landmarks_);
   thumbnail_mesh_ = std::make_unique<render::MeshRenderer>();
   thumbnail_mesh_->set_mesh(rig_->neutral);
-  camera_ = render::front_view(*rig_, 1.0f);
+  front_camera_ = render::front_view(*rig_, 1.0f);  // expression_bounds walks every delta: once per rig
+  camera_ = front_camera_;
   reference_weights_ = Eigen::VectorXd::Zero(rig_->num_targets());
   reference_label_ = "neutral";
   last_weights_ = Eigen::VectorXd::Constant(rig_->num_targets(), -1.0);  // forces the first update
@@ -290,10 +277,12 @@ void StudioApp::compute_matrices() {
           x[static_cast<size_t>(i)] = metric_input(metric, fx.compute(w), w, rig, "metric");
           control.progress = 0.9 * static_cast<double>(i + 1) / static_cast<double>(m);
         }
-        result->perceptual.resize(m, m);
+        // Eq. 6 is symmetric with a zero diagonal: each pair once.
+        result->perceptual = Eigen::MatrixXd::Zero(m, m);
         for (Eigen::Index i = 0; i < m; ++i) {
-          for (Eigen::Index j = 0; j < m; ++j) {
-            result->perceptual(i, j) = metric.distance(x[static_cast<size_t>(i)], x[static_cast<size_t>(j)]);
+          for (Eigen::Index j = i + 1; j < m; ++j) {
+            result->perceptual(i, j) = result->perceptual(j, i) =
+                metric.distance(x[static_cast<size_t>(i)], x[static_cast<size_t>(j)]);
           }
         }
         if (control.cancel) return;
@@ -510,7 +499,7 @@ void StudioApp::apply_weights_change() {
   interacting_ = true;
   readout_ = live_->update(w, false);
   sensitivities_pending_ = true;
-  current_view_->set_positions(blend(*rig_, w));
+  current_view_->set_positions(live_->current_positions());  // blended once, by update()
 }
 
 // ---------------------------------------------------------------------------------------
@@ -596,7 +585,7 @@ void StudioApp::draw_menu_bar() {
     ImGui::MenuItem("Side by side with reference", nullptr, &side_by_side_);
     ImGui::MenuItem("Wireframe", nullptr, &overlay_.wireframe);
     ImGui::MenuItem("Landmarks", nullptr, &overlay_.landmarks);
-    if (ImGui::MenuItem("Reset camera")) camera_ = render::front_view(*rig_, 1.0f);
+    if (ImGui::MenuItem("Reset camera")) camera_ = front_camera_;
     ImGui::EndMenu();
   }
   ImGui::TextDisabled("  %s  |  %d targets, %s  |  metric %s", rig_->name.c_str(), rig_->num_targets(),
@@ -673,7 +662,7 @@ void StudioApp::draw_morph_panel(float x, float y, float w, float h) {
     if (ImGui::IsItemActivated()) editor_->begin_edit();
     if (changed) editor_->set(k, v, mirror_, false);
     if (ImGui::IsItemHovered()) {
-      ImGui::SetTooltip("%s\nCtrl+click to type a value; double-click the x to reset.\nSensitivity dD/dw: %s",
+      ImGui::SetTooltip("%s\nCtrl+click to type a value; the x resets it.\nSensitivity dD/dw: %s",
                         name.c_str(), std::isfinite(sens[static_cast<size_t>(k)]) ?
                                           format("%.4f", sens[static_cast<size_t>(k)]).c_str() : "computing");
     }
@@ -718,7 +707,6 @@ void StudioApp::draw_morph_panel(float x, float y, float w, float h) {
 void StudioApp::draw_face_image(FaceView& view, float w, float h, const char* caption, bool interactive) {
   const int pw = std::max(16, static_cast<int>(w)), ph = std::max(16, static_cast<int>(h));
   const Positions* reference = &live_->reference_positions();
-  camera_.scene_radius = render::front_view(*rig_, 1.0f).scene_radius;
   view.draw(pw, ph, camera_, overlay_, reference, interacting_);
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImGui::Image(as_texture(view.texture()), ImVec2(w, h), ImVec2(0, 1), ImVec2(1, 0));
@@ -736,7 +724,7 @@ void StudioApp::draw_face_image(FaceView& view, float w, float h, const char* ca
       render::pan(camera_, io.MouseDelta.x / h, io.MouseDelta.y / h);
     }
     if (io.MouseWheel != 0) render::zoom(camera_, std::pow(0.9f, io.MouseWheel));
-    if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) camera_ = render::front_view(*rig_, 1.0f);
+    if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) camera_ = front_camera_;
   }
   if (overlay_.field != OverlayField::kNone) {
     // Colour bar at the right edge with the range's ends and middle.
@@ -985,7 +973,7 @@ unsigned StudioApp::thumbnail(int row) {
     t = std::make_unique<render::RenderTarget>(4);
     thumbnail_mesh_->set_positions(blend(*rig_, matrices_.set.weights.row(row).transpose()));
     t->begin(96, 96, {0.16f, 0.16f, 0.18f, 1.0f});
-    thumbnail_mesh_->draw(render::front_view(*rig_, 1.0f), 1.0f, render::DrawStyle{});
+    thumbnail_mesh_->draw(front_camera_, 1.0f, render::DrawStyle{});
     t->resolve();
   }
   return t->texture();
@@ -1168,18 +1156,17 @@ void StudioApp::draw_metric_tab() {
   ImGui::Separator();
   ImGui::TextUnformatted("Quality report of its training labels");
   const fs::path quality = metric_path_.empty() ? fs::path() : fs::path(metric_path_).parent_path() / "quality.json";
-  static std::string cached_path, cached_text;
   const std::string* text = nullptr;
   if (!quality.empty() && fs::exists(quality)) {
-    if (cached_path != quality.string()) {
-      cached_path = quality.string();
+    if (quality_path_ != quality.string()) {
+      quality_path_ = quality.string();
       try {
-        cached_text = nlohmann::json::parse(read_file(quality)).dump(2);
+        quality_text_ = nlohmann::json::parse(read_file(quality)).dump(2);
       } catch (const std::exception& e) {
-        cached_text = e.what();
+        quality_text_ = e.what();
       }
     }
-    text = &cached_text;
+    text = &quality_text_;
   } else if (metric_path_.empty()) {
     if (const std::string* q = find_embedded_asset("metrics/ict-panel-v1.quality.txt")) text = q;
   }
@@ -1229,7 +1216,7 @@ void StudioApp::draw_judge_window() {
   ImGui::Text("Question %d of %d. Which face, A or C, is more similar to the one in the middle?", index + 1, judge_->total());
   ImGui::TextDisabled("Keys: Left arrow or A for A, Right arrow or C for C.");
   const float side = std::min((ImGui::GetContentRegionAvail().x - 40) / 3, ImGui::GetContentRegionAvail().y - 80);
-  const render::Camera cam = render::front_view(*rig_, 1.0f);
+  const render::Camera& cam = front_camera_;
   const char* captions[3] = {"A", "reference", "C"};
   for (int i = 0; i < 3; ++i) {
     judge_views_[i]->draw(static_cast<int>(side), static_cast<int>(side), cam, OverlaySettings{}, nullptr);

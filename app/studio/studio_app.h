@@ -156,7 +156,7 @@ class StudioApp {
   std::vector<int> landmarks_;
 
   std::unique_ptr<FaceView> current_view_, reference_view_;
-  render::Camera camera_;
+  render::Camera camera_, front_camera_;  // the view, and its reset (front_view of the rig)
   OverlaySettings overlay_;
   bool side_by_side_ = true;
   bool mirror_ = false;
@@ -182,6 +182,7 @@ class StudioApp {
   int judge_random_count_ = 30;
 
   std::string mix_id_ = "mix1", mix_file_;
+  std::string quality_path_, quality_text_;  // the metric panel's quality.json, read once
   std::string reference_file_field_, expressions_field_, metric_field_;
   std::string browser_path_;
   std::string* browser_target_ = nullptr;

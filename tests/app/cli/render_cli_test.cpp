@@ -4,6 +4,7 @@
 
 #include <stb_image.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "support/cli_runner.h"
@@ -60,10 +61,19 @@ TEST(RenderCli, StimuliAreOnePerExpressionAndFramedAlike) {
     EXPECT_EQ(p.height, 160) << name;
   }
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(out), std::filesystem::directory_iterator()), 3);
-  // The top rows (skull, which no target moves) are the same in every stimulus.
+  // The top of the skull, which no target moves, sits on the same rows in every stimulus:
+  // the 16 rows from the first one the head reaches are identical.
   const Png n = read_png(out / "n.png"), h = read_png(out / "h.png");
-  const size_t rows = 16 * 128 * 4;
-  EXPECT_TRUE(std::equal(n.rgba.begin(), n.rgba.begin() + static_cast<long>(rows), h.rgba.begin()));
+  const size_t row = 128 * 4;
+  size_t top = 0;
+  while (top < 160 && std::all_of(n.rgba.begin() + static_cast<long>(top * row),
+                                  n.rgba.begin() + static_cast<long>((top + 1) * row),
+                                  [](unsigned char c) { return c == 255; })) {
+    ++top;
+  }
+  ASSERT_LT(top, 40u);  // the head reaches the top third
+  EXPECT_TRUE(std::equal(n.rgba.begin() + static_cast<long>(top * row), n.rgba.begin() + static_cast<long>((top + 16) * row),
+                         h.rgba.begin() + static_cast<long>(top * row)));
   EXPECT_NE(n.rgba, h.rgba);
 }
 

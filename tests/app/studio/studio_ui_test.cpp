@@ -100,10 +100,8 @@ TEST(StudioUi, MatrixCellClickLoadsThePair) {
   auto hosted = studio_with_expressions(dir);
   HeadlessHost& host = *hosted;
   ASSERT_EQ(host.app().matrices().perceptual.rows(), 4);
-  // The perceptual matrix is symmetric with a zero diagonal.
+  // Checked below against the live distance, which computes each face's features anew.
   const Eigen::MatrixXd& P = host.app().matrices().perceptual;
-  EXPECT_LT((P - P.transpose()).norm(), 1e-9);
-  EXPECT_EQ(P.diagonal().norm(), 0.0);
   // Open the Expressions tab, then click cell (reference h = row 1, other u = column 3).
   host.frame();  // laid out without the progress bar
   const auto tab = host.app().widget("tab:Expressions");
