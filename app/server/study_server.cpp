@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <unordered_map>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
@@ -115,6 +116,11 @@ struct StudyServer::Impl {
   long answers_since_fit = 0;
   long judgments = 0;
   int listen_socket = -1;
+  // httplib's stop() does nothing until listen has begun, so a stop() racing run() would
+  // be lost and run() would block in accept() for ever. run() marks itself listening
+  // unless a stop came first; stop() waits for a listening run() to be running.
+  std::mutex run_mutex;
+  bool listening = false, stopped = false;
 
   Impl(const fs::path& d, const ServerOptions& o)
       : dir(d),
@@ -637,8 +643,35 @@ int StudyServer::bind() {
   return port;
 }
 
-void StudyServer::run() { impl_->http.listen_after_bind(); }
-void StudyServer::stop() { impl_->http.stop(); }
+void StudyServer::run() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->run_mutex);
+    if (impl_->stopped) return;
+    impl_->listening = true;
+  }
+  impl_->http.listen_after_bind();
+  std::lock_guard<std::mutex> lock(impl_->run_mutex);
+  impl_->listening = false;
+}
+
+void StudyServer::stop() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->run_mutex);
+    impl_->stopped = true;
+  }
+  while (true) {
+    {
+      std::lock_guard<std::mutex> lock(impl_->run_mutex);
+      if (!impl_->listening) return;  // never started, or already returned
+    }
+    if (impl_->http.is_running()) {
+      impl_->http.stop();
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
 const std::string& StudyServer::researcher_token() const { return impl_->opt.researcher_token; }
 
 }  // namespace blendmetric::server
