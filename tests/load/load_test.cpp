@@ -1,13 +1,17 @@
 // Load and crash test of `blendmetric serve` on loopback (not a unit test: a program
 // that reports figures and fails on lost or duplicated answers).
 //
-//   blendmetric_load_test [--workers 200] [--answers 20000] [--pace-ms 0] [--kill-at F]
+//   blendmetric_load_test [--workers 200] [--answers 20000] [--pace-ms 0 [--lockstep]]
+//                         [--kill-at F]
 //
 // Makes a study (28 sample-face expressions, 5,706 triplets, K = 20), starts the real
 // server as a child process and lets `workers` simulated participants (threads) each
 // take HITs one after another — session, qualification, 12 answers, complete — until
-// `answers` answers are acknowledged. With --pace-ms each participant waits that long
-// between answers (2000: a brisk human pace). With --kill-at F the server is killed
+// `answers` answers are acknowledged. With --pace-ms each participant sends an answer
+// that often on average (2000: a brisk human pace): people do not answer in step, so
+// each starts at a random moment within the first interval and each interval is drawn
+// from 0.8-1.2 x the pace (seeded per participant); with --lockstep they all start at
+// once and keep exactly the pace, the worst case of every answer arriving in one burst. With --kill-at F the server is killed
 // with SIGKILL once a share F of the answers is in, and restarted; participants retry
 // what was not acknowledged. Every 10th answer is sent twice. At the end every
 // acknowledged answer must be in the database with its choice, nothing else or twice,
@@ -23,6 +27,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -78,13 +83,25 @@ struct Acked {
 
 int main(int argc, char** argv) {
   int workers = 200, pace_ms = 0;
+  bool lockstep = false;
   long target = 20000;
   double kill_at = -1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--workers")) workers = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--answers")) target = std::atol(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--pace-ms")) pace_ms = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--kill-at")) kill_at = std::atof(argv[i + 1]);
+  for (int i = 1; i < argc; ++i) {
+    const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--lockstep")) {
+      lockstep = true;
+    } else if (has_value && !std::strcmp(argv[i], "--workers")) {
+      workers = std::atoi(argv[++i]);
+    } else if (has_value && !std::strcmp(argv[i], "--answers")) {
+      target = std::atol(argv[++i]);
+    } else if (has_value && !std::strcmp(argv[i], "--pace-ms")) {
+      pace_ms = std::atoi(argv[++i]);
+    } else if (has_value && !std::strcmp(argv[i], "--kill-at")) {
+      kill_at = std::atof(argv[++i]);
+    } else {
+      std::fprintf(stderr, "load test: unknown argument %s\n", argv[i]);
+      return 2;
+    }
   }
   blendmetric::testing::TempDir tmp;
   const std::string dir = (tmp / "study").string();
@@ -109,6 +126,13 @@ int main(int argc, char** argv) {
       std::vector<Acked> mine;
       std::vector<double> lat;
       long n = 0;
+      std::mt19937 rng(static_cast<unsigned>(w) + 1);
+      std::uniform_real_distribution<double> start_in(0.0, 1.0), interval(0.8, 1.2);
+      const auto pace = std::chrono::duration<double, std::milli>(pace_ms);
+      auto next_answer = Clock::now();
+      if (pace_ms > 0 && !lockstep) {
+        next_answer += std::chrono::duration_cast<Clock::duration>(pace * start_in(rng));
+      }
       while (g_acked.load() < target && Clock::now() < deadline) {
         auto s = post("/api/session", {{"worker", worker}}, deadline);
         if (!s || s->status != 200) {
@@ -118,6 +142,7 @@ int main(int argc, char** argv) {
         const json session = json::parse(s->body);
         if (session.value("status", "") != "assigned") break;  // the study is full for this worker
         auto send = [&](bool qual, int q, const std::string& choice) {
+          if (pace_ms > 0) std::this_thread::sleep_until(next_answer);
           const json body{{"assignment", session["assignment"]},
                           {"token", session["token"]},
                           {"phase", qual ? "qualification" : "hit"},
@@ -137,7 +162,10 @@ int main(int argc, char** argv) {
               ++g_acked;
             }
           }
-          if (pace_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(pace_ms));
+          if (pace_ms > 0) {
+            next_answer += std::chrono::duration_cast<Clock::duration>(
+                lockstep ? pace : pace * interval(rng));
+          }
         };
         if (!qualified) {
           for (size_t i = 0; i < plan.qualification.size(); ++i) {
