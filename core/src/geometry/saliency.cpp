@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "vector_clones.h"
+
 namespace blendmetric {
 namespace {
 
@@ -119,6 +121,7 @@ void bin_vertices(const Positions& V, double h, SaliencyWorkspace& ws) {
 // (2 sigma^2)) at every sigma whose ball holds j, to both r and j. ws.sums holds, per
 // rank, (sum w C, sum w) of each sigma side by side, and ws.value_mask (C, weight) per
 // rank, so that a pair's updates touch few cache lines.
+BLENDMETRIC_VECTOR_CLONES
 void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, SaliencyWorkspace& ws) {
   const double* vm = ws.value_mask.data();
   const double cr = vm[2 * r], mr = vm[2 * r + 1];
@@ -153,18 +156,30 @@ void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, Salie
   }
   // Counting sort by shell (the smallest sigma whose ball holds the partner), so that the
   // partners of sigma k are a prefix.
-  // (64-bit shells, as wide as the distances, so that the loop vectorises.)
+  // (64-bit shells, as wide as the distances, so that the loop vectorises; with up to
+  // 8 sigmas the thresholds are compared in registers, one pass over the partners.)
   std::int64_t* shell = ws.nb_shell.data();
-  std::fill(shell, shell + count, 0);
-  for (int k = 0; k + 1 < K; ++k) {
-    const double t = ws.r2[k];
-    for (int p = 0; p < count; ++p) shell[p] += pd2[p] >= t;
+  if (K <= 8) {
+    double t[7];
+    for (int k = 0; k < 7; ++k) t[k] = k + 1 < K ? ws.r2[k] : std::numeric_limits<double>::infinity();
+    for (int p = 0; p < count; ++p) {
+      const double d2 = pd2[p];
+      std::int64_t s = 0;
+      for (int k = 0; k < 7; ++k) s += d2 >= t[k];
+      shell[p] = s;
+    }
+  } else {
+    std::fill(shell, shell + count, 0);
+    for (int k = 0; k + 1 < K; ++k) {
+      const double t = ws.r2[k];
+      for (int p = 0; p < count; ++p) shell[p] += pd2[p] >= t;
+    }
   }
   int* start = ws.shell_start.data();  // K + 1 entries
   std::fill(start, start + K + 1, 0);
   for (int p = 0; p < count; ++p) ++start[shell[p] + 1];
   for (int k = 0; k < K; ++k) start[k + 1] += start[k];
-  double *sd2 = ws.nb_d2.data(), *scm = ws.nb_cm.data(), *w = ws.nb_w.data();
+  double *sd2 = ws.nb_d2.data(), *scm = ws.nb_cm.data();
   size_t* soff = ws.nb_offset.data();
   for (int p = 0; p < count; ++p) {
     const int slot = start[shell[p]]++;
@@ -175,10 +190,24 @@ void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, Salie
     scm[2 * slot + 1] = vm[2 * j + 1];
   }
   // start[k] is now the end of shell k: the partners in the ball of sigma k are [0, start[k]).
-  for (int k = 0; k < K; ++k) {
+  // From the largest sigma down, so that a sigma whose double is also exact takes its
+  // weights as the fourth power of that one's (exp(-4 a d^2) = exp(-a d^2)^4; within
+  // ~16 ulp after two halvings) instead of a polynomial.
+  if (ws.nb_w.size() < static_cast<size_t>(K) * count) ws.nb_w.resize(static_cast<size_t>(K) * count);
+  double* weights = ws.nb_w.data();
+  for (int k = K - 1; k >= 0; --k) {
     const int ball = start[k];
-    const double ak = ws.a[k];
-    for (int p = 0; p < ball; ++p) w[p] = exp_gaussian(-sd2[p] * ak);  // in (-2, 0]
+    double* w = weights + static_cast<size_t>(k) * count;
+    if (const int m = ws.half_of[k]; m >= 0 && m < K) {
+      const double* wm = weights + static_cast<size_t>(m) * count;
+      for (int p = 0; p < ball; ++p) {
+        const double w2 = wm[p] * wm[p];
+        w[p] = w2 * w2;
+      }
+    } else {
+      const double ak = ws.a[k];
+      for (int p = 0; p < ball; ++p) w[p] = exp_gaussian(-sd2[p] * ak);  // in (-2, 0]
+    }
     double sum_wc = 0, sum_w = 0;
     double* at_k = sums + 2 * k;
     for (int p = 0; p < ball; ++p) {
@@ -361,20 +390,22 @@ double sort_by_cell(const Positions& V, double h, SaliencyWorkspace& ws) {
   return h;
 }
 
-// The terms of m candidate sources (positions p, counts n, sums c, first moments f scaled
-// by -2) at the evaluation point e, with d = p - e, W the weight and grad_d W = -2 hw d
-// (see approximate_gaussian): out[0] = n W, out[1] = c W - 2 hw f . d, out[2 + i] =
-// n hw d_i, out[5 + i] = c hw d_i, each an array of m. Branch-free, with unaliased arrays,
-// so that it vectorises: 2 chi = 2 clamp(t, 0, 1) as |t| - |t - 1| + 1, twice its
-// derivative (2 inside the ramp, else 0) from the signs; beyond the ramp chi = 0.
-void cell_terms(int m, double ex, double ey, double ez, double outer2, double inv_width, double a,
-                const double* __restrict px, const double* __restrict py,
-                const double* __restrict pz, const double* __restrict n, const double* __restrict c,
-                const double* __restrict fx, const double* __restrict fy,
-                const double* __restrict fz, double* __restrict out0, double* __restrict out1,
-                double* __restrict out2, double* __restrict out3, double* __restrict out4,
-                double* __restrict out5, double* __restrict out6, double* __restrict out7) {
-  for (int q = 0; q < m; ++q) {
+// The sums over m candidate sources (positions p, counts n, sums c, first moments f
+// scaled by -2) of their terms at the evaluation point e, with d = p - e, W the weight and
+// grad_d W = -2 hw d (see approximate_gaussian): out[0] = sum n W, out[1] = sum (c W -
+// 2 hw f . d), out[2 + i] = sum n hw d_i, out[5 + i] = sum c hw d_i. Branch-free, with
+// kLanes partial sums per output kept in registers, so that it vectorises: 2 chi =
+// 2 clamp(t, 0, 1) as |t| - |t - 1| + 1, twice its derivative (2 inside the ramp, else 0)
+// from the signs; beyond the ramp chi = 0.
+BLENDMETRIC_VECTOR_CLONES
+void cell_sums(int m, double ex, double ey, double ez, double outer2, double inv_width, double a,
+               const double* __restrict px, const double* __restrict py,
+               const double* __restrict pz, const double* __restrict n, const double* __restrict c,
+               const double* __restrict fx, const double* __restrict fy,
+               const double* __restrict fz, double* __restrict out) {
+  constexpr int kLanes = 4;
+  double acc[8][kLanes] = {};
+  auto add = [&](int q, int lane) {
     const double dx = px[q] - ex, dy = py[q] - ey, dz = pz[q] - ez;
     const double d2 = dx * dx + dy * dy + dz * dz;
     const double t = (outer2 - d2) * inv_width;
@@ -386,15 +417,21 @@ void cell_terms(int m, double ex, double ey, double ez, double outer2, double in
     const double hg = half_exp(0.5 * (x - 3 + std::abs(x + 3)));  // exp(-a d2) / 2
     const double w = hg * chi2, hw = hg * (inv_width * ramped2 + a * chi2);
     const double nhw = n[q] * hw, chw = c[q] * hw;
-    out0[q] = n[q] * w;
-    out1[q] = c[q] * w + hw * (fx[q] * dx + fy[q] * dy + fz[q] * dz);
-    out2[q] = nhw * dx;
-    out3[q] = nhw * dy;
-    out4[q] = nhw * dz;
-    out5[q] = chw * dx;
-    out6[q] = chw * dy;
-    out7[q] = chw * dz;
+    acc[0][lane] += n[q] * w;
+    acc[1][lane] += c[q] * w + hw * (fx[q] * dx + fy[q] * dy + fz[q] * dz);
+    acc[2][lane] += nhw * dx;
+    acc[3][lane] += nhw * dy;
+    acc[4][lane] += nhw * dz;
+    acc[5][lane] += chw * dx;
+    acc[6][lane] += chw * dy;
+    acc[7][lane] += chw * dz;
+  };
+  int q = 0;
+  for (; q + kLanes <= m; q += kLanes) {
+    for (int lane = 0; lane < kLanes; ++lane) add(q + lane, lane);
   }
+  for (int lane = 0; q < m; ++q, ++lane) add(q, lane);
+  for (int i = 0; i < 8; ++i) out[i] = (acc[i][0] + acc[i][1]) + (acc[i][2] + acc[i][3]);
 }
 
 // G(C, sigma) by cells at every vertex, into ws.gaussian.row(k); C_lo / C_hi: the range of
@@ -449,7 +486,7 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, int k, d
     ws.source.row(num_sources) = m;
     ws.source_n[num_sources] = count;
     ws.source_c[num_sources] = sum;
-    ws.source_fx[num_sources] = -2 * f[0];  // as cell_terms takes them
+    ws.source_fx[num_sources] = -2 * f[0];  // as cell_sums takes them
     ws.source_fy[num_sources] = -2 * f[1];
     ws.source_fz[num_sources] = -2 * f[2];
     ++num_sources;
@@ -474,12 +511,9 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, int k, d
                   &ws.cand_fy, &ws.cand_fz}) {
     b->resize(num_sources);
   }
-  ws.terms.resize(n, 8);  // rows [0, candidates) used
   double *px = ws.cand_x.data(), *py = ws.cand_y.data(), *pz = ws.cand_z.data();
   double *cn = ws.cand_n.data(), *cc = ws.cand_c.data(), *fx = ws.cand_fx.data(),
          *fy = ws.cand_fy.data(), *fz = ws.cand_fz.data();
-  double* out[8];
-  for (int i = 0; i < 8; ++i) out[i] = ws.terms.col(i).data();
   for (int tile = 0; tile < num_tiles; ++tile) {
     const int first = ws.tile_start[tile], last = ws.tile_start[tile + 1];
     Eigen::RowVector3d centre;
@@ -499,9 +533,8 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, int k, d
     for (int cell = first; cell < last; ++cell) {
       const double ex = ws.cell_point(cell, 0), ey = ws.cell_point(cell, 1),
                    ez = ws.cell_point(cell, 2);
-      cell_terms(m, ex, ey, ez, outer2, inv_width, a, px, py, pz, cn, cc, fx, fy, fz, out[0],
-                 out[1], out[2], out[3], out[4], out[5], out[6], out[7]);
-      const Eigen::Matrix<double, 1, 8> sums = ws.terms.topRows(m).colwise().sum();
+      double sums[8];
+      cell_sums(m, ex, ey, ez, outer2, inv_width, a, px, py, pz, cn, cc, fx, fy, fz, sums);
       const double den = sums[0];
       double g0 = 0, grad[3] = {0, 0, 0};
       if (den > 0) {
@@ -551,6 +584,12 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
   if (n == 0 || num_scales == 0 || !(epsilon > 0) || !std::isfinite(epsilon)) return;
 
   const int K = static_cast<int>(ws.sigmas.size());
+  ws.half_of.assign(K, -1);
+  for (int k = 0; k < K; ++k) {
+    for (int m = k + 1; m < K; ++m) {
+      if (ws.sigmas[m] == 2 * ws.sigmas[k]) ws.half_of[k] = m;
+    }
+  }
   ws.r2.resize(K);
   ws.a.resize(K);
   ws.shell_start.resize(K + 1);

@@ -107,6 +107,7 @@ struct SaliencyWorkspace {
   SpatialGrid grid;                   // over P
   std::vector<double> sigmas, r2, a;  // distinct sigmas / epsilon (ascending); 4 s^2; 1/(2 s^2)
   std::vector<int> centre_index, surround_index;  // per scale: sigma_i, 2 sigma_i in sigmas
+  std::vector<int> half_of;  // per distinct sigma k: m with sigma_m = 2 sigma_k, or -1
   std::vector<int> vertex_cell, cell_count;       // binning
   std::vector<int> cell_order, cell_start;        // cell_order[r] = vertex; cells' first ranks
   Positions P;                                    // positions by rank
@@ -118,7 +119,7 @@ struct SaliencyWorkspace {
   std::vector<double> cand_x, cand_y, cand_z, cand_n, cand_c, cand_fx, cand_fy, cand_fz;
   std::vector<int> nb_at, shell_start;  // one vertex's partners, by shell
   std::vector<std::int64_t> nb_shell;
-  std::vector<double> nb_d2, nb_cm, nb_w;
+  std::vector<double> nb_d2, nb_cm, nb_w;  // nb_w: a weight per partner and exact sigma
   std::vector<size_t> nb_offset;
   std::vector<int> component, stack;  // local-maximum plateaus
   // The switch, for the last call: the first num_exact distinct sigmas were exact, the
@@ -129,13 +130,12 @@ struct SaliencyWorkspace {
   // Cell approximation (one sigma at a time): vertices sorted by cell key; the cells'
   // first sorted positions, the tiles' (2 x 2 x 2 cells) first cells; the cells'
   // evaluation points; the sources (cells with a finite curvature): centroid, count, sum of
-  // C and first moment sum C (x - centroid) times -2; one cell's terms per candidate.
+  // C and first moment sum C (x - centroid) times -2.
   std::vector<std::uint64_t> sort_key, sort_key_tmp;
   std::vector<int> sort_index, sort_index_tmp, box_start, tile_start;
   Positions cell_point, source;
   std::vector<double> source_n, source_c, source_fx, source_fy, source_fz;
   SpatialGrid source_grid;  // over source
-  Eigen::MatrixXd terms;
 };
 
 // epsilon = 0.003 x the length of the diagonal of the axis-aligned bounding box of V (0 for
