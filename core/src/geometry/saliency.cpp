@@ -278,13 +278,20 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
     Eigen::RowVector3d c;
     const double rho = bounding_ball(ws.P.middleRows(begin, end - begin), c);
     int num_cand = 0;
-    // (The factor covers the rounding of the grid's distance test.)
-    ws.grid.for_each_within(c, (radius + rho) * (1 + 1e-12), [&](int j, double) {
-      cand_j[num_cand] = j;
-      cand_x[num_cand] = ws.P(j, 0);
-      cand_y[num_cand] = ws.P(j, 1);
-      cand_z[num_cand] = ws.P(j, 2);
-      num_cand += j >= end;
+    // (The factor covers the rounding of the distance test.)
+    const double reach = (radius + rho) * (1 + 1e-12), reach2 = reach * reach;
+    const double* P = ws.P.data();  // row-major
+    ws.grid.for_each_candidate_run(c, reach, [&](const int* ids, int count) {
+      for (int i = 0; i < count; ++i) {
+        const int j = ids[i];
+        const double x = P[3 * j], y = P[3 * j + 1], z = P[3 * j + 2];
+        const double dx = x - c[0], dy = y - c[1], dz = z - c[2];
+        cand_j[num_cand] = j;
+        cand_x[num_cand] = x;
+        cand_y[num_cand] = y;
+        cand_z[num_cand] = z;
+        num_cand += (j >= end) & (dx * dx + dy * dy + dz * dz <= reach2);
+      }
     });
     for (int r = begin; r < end; ++r) accumulate_vertex(r, end, K, num_cand, r2_max, ws);
   }
@@ -295,7 +302,8 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
 // up to kNeighbourSamples cells of the binning (evenly spread over its non-empty cells, so
 // all of them when there are fewer), weighted by the cell's vertex count. The vertex is
 // chosen by position (below), so the estimate does not depend on the order of the
-// vertices. The binning and grid are bin_by_rank's at cells >= radius, the largest 2 sigma.
+// vertices. The binning and grid are bin_by_rank's at cells >= radius / 2 (radius: the
+// largest 2 sigma), the exact path's.
 constexpr int kNeighbourSamples = 256;
 
 void estimate_mean_neighbours(double radius, SaliencyWorkspace& ws) {
@@ -519,16 +527,23 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, int k, d
     Eigen::RowVector3d centre;
     const double rho = bounding_ball(ws.cell_point.middleRows(first, last - first), centre);
     int m = 0;
-    ws.source_grid.for_each_within(centre, (outer + rho) * (1 + 1e-12), [&](int j, double) {
-      px[m] = ws.source(j, 0);
-      py[m] = ws.source(j, 1);
-      pz[m] = ws.source(j, 2);
-      cn[m] = ws.source_n[j];
-      cc[m] = ws.source_c[j];
-      fx[m] = ws.source_fx[j];
-      fy[m] = ws.source_fy[j];
-      fz[m] = ws.source_fz[j];
-      ++m;
+    const double reach = (outer + rho) * (1 + 1e-12), reach2 = reach * reach;
+    const double* S = ws.source.data();  // row-major
+    ws.source_grid.for_each_candidate_run(centre, reach, [&](const int* ids, int count) {
+      for (int i = 0; i < count; ++i) {
+        const int j = ids[i];
+        const double x = S[3 * j], y = S[3 * j + 1], z = S[3 * j + 2];
+        const double dx = x - centre[0], dy = y - centre[1], dz = z - centre[2];
+        px[m] = x;
+        py[m] = y;
+        pz[m] = z;
+        cn[m] = ws.source_n[j];
+        cc[m] = ws.source_c[j];
+        fx[m] = ws.source_fx[j];
+        fy[m] = ws.source_fy[j];
+        fz[m] = ws.source_fz[j];
+        m += dx * dx + dy * dy + dz * dz <= reach2;
+      }
     });
     for (int cell = first; cell < last; ++cell) {
       const double ex = ws.cell_point(cell, 0), ey = ws.cell_point(cell, 1),
@@ -613,8 +628,11 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
   // only affects speed; its floor keeps the grids' cell indices in range.
   // The switch: the sigmas whose balls hold at most max_exact_neighbours vertices on
   // average (a ball never holds more than n) are exact; they are a prefix of `sigmas`.
+  // The binning of the exact path with every sigma exact serves the estimate too, so
+  // that a mesh whose sigmas all stay exact is binned once.
+  const double full_radius = radius;
+  bin_by_rank(V, mean_curvature, std::max(radius * kExactCellPerRadius, 1e-9 * diagonal), ws);
   if (static_cast<double>(n) > options.max_exact_neighbours) {
-    bin_by_rank(V, mean_curvature, std::max(radius, 1e-9 * diagonal), ws);
     estimate_mean_neighbours(radius, ws);
     while (ws.num_exact > 0 && ws.mean_neighbours[ws.num_exact - 1] > options.max_exact_neighbours)
       --ws.num_exact;
@@ -624,7 +642,9 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
     // Cells smaller than the radius: a cell's query (radius + the cell's radius) then
     // yields fewer candidates per member.
     radius = 2 * ws.sigmas[num_exact - 1] * epsilon;
-    bin_by_rank(V, mean_curvature, std::max(radius * kExactCellPerRadius, 1e-9 * diagonal), ws);
+    if (radius != full_radius) {
+      bin_by_rank(V, mean_curvature, std::max(radius * kExactCellPerRadius, 1e-9 * diagonal), ws);
+    }
     exact_sums(num_exact, radius, ws);
   }
   ws.gaussian.resize(K, n);

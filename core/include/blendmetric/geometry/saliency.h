@@ -22,7 +22,7 @@
 // O(N^2).
 //
 // Switch. The mean number of vertices per ball (itself included) of each sigma is estimated
-// from up to 256 sample vertices (the most central of a cell of side R, cells evenly
+// from up to 256 sample vertices (the most central of a cell of side R / 2, cells evenly
 // spread; independent of the vertex order). The sigmas whose estimate is at most
 // options.max_exact_neighbours (256) are averaged exactly, as above (R then 2 x the largest
 // of them); the larger ones by cells. With N <= max_exact_neighbours nothing is estimated:

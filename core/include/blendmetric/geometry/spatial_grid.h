@@ -20,6 +20,12 @@ class SpatialGrid {
   template <class Visit>
   void for_each_within(const Eigen::RowVector3d& q, double radius, Visit&& visit) const;
 
+  // Calls visit_run(ids, count) for runs of point indices that together hold every point
+  // within `radius` of q, and others (the points of the cells the ball's bounding box
+  // overlaps): for callers that test the distances themselves, in a loop without branches.
+  template <class VisitRun>
+  void for_each_candidate_run(const Eigen::RowVector3d& q, double radius, VisitRun&& visit_run) const;
+
   double cell_size() const { return cell_; }
 
  private:
@@ -32,11 +38,9 @@ class SpatialGrid {
   std::vector<int> cell_points_;
 };
 
-template <class Visit>
-void SpatialGrid::for_each_within(const Eigen::RowVector3d& q, double radius,
-                                  Visit&& visit) const {
-  const Positions& P = *points_;
-  const double r2 = radius * radius;
+template <class VisitRun>
+void SpatialGrid::for_each_candidate_run(const Eigen::RowVector3d& q, double radius,
+                                         VisitRun&& visit_run) const {
   std::int64_t lo[3], hi[3];
   for (int c = 0; c < 3; ++c) {
     lo[c] = static_cast<std::int64_t>(std::floor((q[c] - radius - origin_[c]) / cell_));
@@ -47,17 +51,28 @@ void SpatialGrid::for_each_within(const Eigen::RowVector3d& q, double radius,
   }
   for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
     for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+      // The cells of one row are contiguous.
       const std::int64_t row = key(lo[0], y, z);
       const int begin = cell_start_[row];
       const int end = cell_start_[row + (hi[0] - lo[0]) + 1];
-      for (int i = begin; i < end; ++i) {
-        const int j = cell_points_[i];
-        const double dx = P(j, 0) - q[0], dy = P(j, 1) - q[1], dz = P(j, 2) - q[2];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 <= r2) visit(j, d2);
-      }
+      if (end > begin) visit_run(cell_points_.data() + begin, end - begin);
     }
   }
+}
+
+template <class Visit>
+void SpatialGrid::for_each_within(const Eigen::RowVector3d& q, double radius,
+                                  Visit&& visit) const {
+  const Positions& P = *points_;
+  const double r2 = radius * radius;
+  for_each_candidate_run(q, radius, [&](const int* ids, int count) {
+    for (int i = 0; i < count; ++i) {
+      const int j = ids[i];
+      const double dx = P(j, 0) - q[0], dy = P(j, 1) - q[1], dz = P(j, 2) - q[2];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 <= r2) visit(j, d2);
+    }
+  });
 }
 
 }  // namespace blendmetric
