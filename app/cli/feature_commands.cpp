@@ -18,7 +18,8 @@
 namespace blendmetric::cli {
 namespace {
 
-// Features of every row, on up to two threads (one extractor each).
+// Features of every row, one extractor per thread (up to the cores), or one extractor
+// using the cores for a single expression's work when there are few rows.
 Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eigen::MatrixXd& weights) {
   const Eigen::Index m = weights.rows();
   Eigen::MatrixXd out(m, kNumFeatures);
@@ -26,8 +27,11 @@ Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eig
       std::max(1u, std::thread::hardware_concurrency()), std::max<Eigen::Index>(1, m / 4)));
   Progress progress("features", static_cast<long>(m));
   std::atomic<long> done{0};
+  // Few expressions: one extractor, its work split over the cores instead.
+  FeatureOptions each = opt;
+  if (threads == 1) each.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto work = [&](unsigned t) {
-    FeatureExtractor fx(rig, opt);
+    FeatureExtractor fx(rig, each);
     for (Eigen::Index i = t; i < m; i += threads) {
       out.row(i) = fx.compute(weights.row(i).transpose()).transpose();
       const long d = ++done;

@@ -13,8 +13,10 @@
 namespace blendmetric {
 namespace {
 
-void run(benchmark::State& state, const Rig& rig) {
-  FeatureExtractor fx(rig);
+void run(benchmark::State& state, const Rig& rig, int threads = 1) {
+  FeatureOptions options;
+  options.threads = threads;
+  FeatureExtractor fx(rig, options);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
   int step = 0;
   for (auto _ : state) {
@@ -26,13 +28,15 @@ void run(benchmark::State& state, const Rig& rig) {
   }
   state.counters["vertices"] = rig.num_vertices();
   state.counters["landmarks"] = static_cast<double>(fx.landmarks().size());
+  state.counters["threads"] = threads;
 }
 
 void BM_FeaturesSampleFace(benchmark::State& state) {
   static const Rig rig = make_sample_face();
-  run(state, rig);
+  run(state, rig, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_FeaturesSampleFace)->Unit(benchmark::kMillisecond);
+// Arg: threads per expression; the target is for one.
+BENCHMARK(BM_FeaturesSampleFace)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_FeaturesGrid(benchmark::State& state) {
   const Rig rig = testing::grid_rig(static_cast<int>(state.range(0)));
@@ -49,9 +53,10 @@ void BM_FeaturesIctFace(benchmark::State& state) {
     return;
   }
   static const Rig rig = load_rig(p);
-  run(state, rig);
+  run(state, rig, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_FeaturesIctFace)->Unit(benchmark::kMillisecond);
+// Arg: threads per expression (FeatureOptions::threads); the wall time is what counts.
+BENCHMARK(BM_FeaturesIctFace)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace blendmetric

@@ -29,6 +29,7 @@ void run(benchmark::State& state, const Mesh& m, const SaliencyOptions& options)
     benchmark::DoNotOptimize(s.data());
   }
   state.counters["vertices"] = m.num_vertices();
+  state.counters["exact_sigmas"] = ws.num_exact;  // of the 8 distinct: the rest by cells
   state.SetItemsProcessed(state.iterations() * m.num_vertices());
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "blendmetric/features/statistics.h"
 
@@ -70,7 +72,8 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
       options_(options),
       region_(feature_vertices(rig)),
       analyzer_(region_triangles(rig.neutral.triangles, region_, rig.num_vertices()),
-                static_cast<int>(region_.size())) {
+                static_cast<int>(region_.size())),
+      runner_(options.threads) {
   transform_ = unit_box_transform(rig.neutral.vertices, rig.feature_region);
   landmarks_ = select_landmarks(rig, transform_, rig.feature_region, options.landmarks);
   std::vector<int> local(static_cast<size_t>(rig.num_vertices()), -1);
@@ -93,6 +96,7 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
         neutral_normalized_.colwise().maxCoeff() - neutral_normalized_.colwise().minCoeff();
     surface_options_.saliency.epsilon = 0.003 * extent.norm();
   }
+  if (runner_.threads() > 1) surface_options_.curvature.runner = surface_options_.saliency.runner = &runner_;
   surface_options_.compute_curvature = options.compute_curvature;
   surface_options_.compute_saliency = options.compute_saliency;
   attributes_.resize(static_cast<Eigen::Index>(landmark_local_.size()), kNumAttributes);
@@ -102,6 +106,13 @@ Eigen::VectorXd FeatureExtractor::compute(const Eigen::VectorXd& weights) {
   scratch_positions_.resize(neutral_region_.rows(), 3);
   Eigen::Map<Eigen::VectorXd> flat(scratch_positions_.data(), scratch_positions_.size());
   flat = Eigen::Map<const Eigen::VectorXd>(neutral_region_.data(), neutral_region_.size());
+  if (weights.size() != region_deltas_.cols()) {
+    throw std::invalid_argument("features: " + std::to_string(weights.size()) + " weights for " +
+                                std::to_string(region_deltas_.cols()) + " targets");
+  }
+  // (One matrix-vector product, not a sum over the non-zero weights only: that changes the
+  // blend in its last bits, enough to flip one of the 600 cross-validated predictions the
+  // shipped metric records, a tie at round-off.)
   if (rig_.num_targets() > 0) flat.noalias() += region_deltas_ * weights;
   return features_from_region(scratch_positions_);
 }

@@ -11,6 +11,20 @@ namespace blendmetric {
 SurfaceAnalyzer::SurfaceAnalyzer(const Triangles& triangles, int num_vertices)
     : triangles_(triangles), topology_(build_topology(triangles, num_vertices)) {}
 
+void SurfaceAnalyzer::tensor(const Positions& positions, const CurvatureOptions& options,
+                             CurvatureField& out, CurvatureWorkspace& ws) const {
+  if (options.vertices && options.vertices->empty()) {
+    const Eigen::Index n = positions.rows();
+    out.k_min.setZero(n);
+    out.k_max.setZero(n);
+    out.ball_area.setZero(n);
+    out.dir_min.setZero(n, 3);
+    out.dir_max.setZero(n, 3);
+  } else {
+    normal_cycle_curvature(positions, triangles_, topology_, options, out, ws);
+  }
+}
+
 const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
                                               const SurfaceFieldOptions& options) {
   vertex_normals(positions, triangles_, topology_, fields_.normals);
@@ -22,6 +36,41 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
   curvature.normals = &fields_.normals;  // the same vertex_normals(), computed once
   static const std::vector<int> kNone;
   if (!options.compute_curvature) curvature.vertices = &kNone;
+  const TaskRunner* runner = options.curvature.runner;
+  if (cotan && curvature.vertices && !curvature.vertices->empty() && runner && runner->threads() > 1) {
+    // Saliency needs the tensor on the boundary only: that first, then saliency and the
+    // tensor at the other requested vertices at once.
+    tensor_vertices_.clear();
+    std::set_difference(curvature.vertices->begin(), curvature.vertices->end(), boundary_.begin(),
+                        boundary_.end(), std::back_inserter(tensor_vertices_));
+    CurvatureOptions at_boundary = curvature, elsewhere = curvature;
+    at_boundary.vertices = &boundary_;
+    elsewhere.vertices = &tensor_vertices_;
+    elsewhere.runner = nullptr;  // one of the two tasks
+    tensor(positions, at_boundary, fields_.curvature, curvature_workspace_);
+    for (int b : boundary_) {
+      fields_.saliency_curvature[b] = 0.5 * (fields_.curvature.k_min[b] + fields_.curvature.k_max[b]);
+    }
+    runner->run(2, [&](int task) {
+      if (task == 0) {
+        mesh_saliency(positions, topology_, fields_.saliency_curvature, options.saliency, fields_.saliency,
+                      &saliency_workspace_);
+      } else {
+        tensor(positions, elsewhere, elsewhere_curvature_, elsewhere_workspace_);
+      }
+    });
+    CurvatureField& c = fields_.curvature;
+    for (int v : tensor_vertices_) {
+      c.k_min[v] = elsewhere_curvature_.k_min[v];
+      c.k_max[v] = elsewhere_curvature_.k_max[v];
+      c.ball_area[v] = elsewhere_curvature_.ball_area[v];
+      c.dir_min.row(v) = elsewhere_curvature_.dir_min.row(v);
+      c.dir_max.row(v) = elsewhere_curvature_.dir_max.row(v);
+    }
+    fields_.k_mean = 0.5 * (c.k_min + c.k_max);
+    fields_.k_gauss = c.k_min.cwiseProduct(c.k_max);
+    return fields_;
+  }
   if (curvature.vertices && options.compute_saliency) {
     // Saliency needs the tensor's mean curvature wherever the cotangent one is missing.
     tensor_vertices_.clear();
@@ -33,16 +82,7 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
       curvature.vertices = nullptr;
     }
   }
-  if (curvature.vertices && curvature.vertices->empty()) {
-    const Eigen::Index n = positions.rows();
-    fields_.curvature.k_min.setZero(n);
-    fields_.curvature.k_max.setZero(n);
-    fields_.curvature.ball_area.setZero(n);
-    fields_.curvature.dir_min.setZero(n, 3);
-    fields_.curvature.dir_max.setZero(n, 3);
-  } else {
-    normal_cycle_curvature(positions, triangles_, topology_, curvature, fields_.curvature, curvature_workspace_);
-  }
+  tensor(positions, curvature, fields_.curvature, curvature_workspace_);
   fields_.k_mean = 0.5 * (fields_.curvature.k_min + fields_.curvature.k_max);
   fields_.k_gauss = fields_.curvature.k_min.cwiseProduct(fields_.curvature.k_max);
   if (options.compute_saliency) {

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -208,6 +209,57 @@ void tangent_frame(const Vec3& n, Vec3& t1, Vec3& t2) {
   t2 = n.cross(t1);
 }
 
+// The tensor of Eq. 2 at vertex v, its principal curvatures and frame into out's row v.
+void tensor_at(const Positions& V, const Triangles& F, const MeshTopology& topo,
+               const Positions& normals, int v, double r2, CurvatureField& out,
+               CurvatureWorkspace& ws) {
+  std::array<double, 6> sum{};
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  const Vec3 n = normals.row(v).transpose();
+  if (n.squaredNorm() == 0) return;  // isolated or undefined: zero curvature, no frame
+  const double area = r2 > 0 ? gather_ball(V, F, topo, v, r2, ws, sum) : 0;
+  Vec3 t1, t2;
+  tangent_frame(n, t1, t2);
+  out.dir_min.row(v) = t1.transpose();
+  out.dir_max.row(v) = t2.transpose();
+  if (!(area > 0) || !std::isfinite(area)) return;
+  out.ball_area[v] = area;
+  Eigen::Matrix3d T;
+  T << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
+  T /= area;
+  if (!T.allFinite()) return;
+  eigen.computeDirect(T);
+  const Eigen::Vector3d& lambda = eigen.eigenvalues();  // increasing
+  const Eigen::Matrix3d& E = eigen.eigenvectors();
+  int normal = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(E.col(k).dot(n)) > std::abs(E.col(normal).dot(n))) normal = k;
+  }
+  const int lo = normal == 0 ? 1 : 0, hi = normal == 2 ? 1 : 2;  // tangent pair, lo < hi
+  // The eigenvector of the larger eigenvalue is the minimum-curvature direction and
+  // that eigenvalue is k_max (and vice versa). The frame is built from the more
+  // tangent of the two, projected onto the tangent plane: the other one can be mixed
+  // with the normal eigenvector when its eigenvalue is near zero. Both choices depend
+  // only on the eigenvectors, which T and -T share, so flipping the orientation gives
+  // the same frame with the roles swapped.
+  const bool from_hi = std::abs(E.col(hi).dot(n)) <= std::abs(E.col(lo).dot(n));
+  const Vec3 e = from_hi ? E.col(hi) : E.col(lo);
+  const Vec3 along = e - e.dot(n) * n;
+  if (along.squaredNorm() > 1e-24) {
+    if (from_hi) {
+      t1 = along.normalized();
+      t2 = n.cross(t1);
+    } else {
+      t2 = along.normalized();
+      t1 = t2.cross(n);
+    }
+  }
+  out.k_min[v] = lambda[lo];
+  out.k_max[v] = lambda[hi];
+  out.dir_min.row(v) = t1.transpose();
+  out.dir_max.row(v) = t2.transpose();
+}
+
 }  // namespace
 
 double mean_edge_length(const Positions& V, const MeshTopology& topo) {
@@ -240,62 +292,39 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
   out.dir_min.setZero(nv, 3);
   out.dir_max.setZero(nv, 3);
 
-  reset_terms(F, topo, ws);
   if (options.normals && options.normals->rows() != nv) {
     throw std::invalid_argument("normal_cycle_curvature: normals for another mesh");
   }
   if (!options.normals) vertex_normals(V, F, topo, ws.vertex_normals);
   const Positions& normals = options.normals ? *options.normals : ws.vertex_normals;
-
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-  std::array<double, 6> sum{};
   const int count = options.vertices ? static_cast<int>(options.vertices->size()) : nv;
-  for (int i = 0; i < count; ++i) {
-    const int v = options.vertices ? (*options.vertices)[i] : i;
+  for (int i = 0; i < count && options.vertices; ++i) {
+    const int v = (*options.vertices)[i];
     if (v < 0 || v >= nv) throw std::invalid_argument("normal_cycle_curvature: vertex index out of range");
-    const Vec3 n = normals.row(v).transpose();
-    if (n.squaredNorm() == 0) continue;  // isolated or undefined: zero curvature, no frame
-    const double area = r2 > 0 ? gather_ball(V, F, topo, v, r2, ws, sum) : 0;
-    Vec3 t1, t2;
-    tangent_frame(n, t1, t2);
-    out.dir_min.row(v) = t1.transpose();
-    out.dir_max.row(v) = t2.transpose();
-    if (!(area > 0) || !std::isfinite(area)) continue;
-    out.ball_area[v] = area;
-    Eigen::Matrix3d T;
-    T << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
-    T /= area;
-    if (!T.allFinite()) continue;
-    eigen.computeDirect(T);
-    const Eigen::Vector3d& lambda = eigen.eigenvalues();  // increasing
-    const Eigen::Matrix3d& E = eigen.eigenvectors();
-    int normal = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (std::abs(E.col(k).dot(n)) > std::abs(E.col(normal).dot(n))) normal = k;
-    }
-    const int lo = normal == 0 ? 1 : 0, hi = normal == 2 ? 1 : 2;  // tangent pair, lo < hi
-    // The eigenvector of the larger eigenvalue is the minimum-curvature direction and
-    // that eigenvalue is k_max (and vice versa). The frame is built from the more
-    // tangent of the two, projected onto the tangent plane: the other one can be mixed
-    // with the normal eigenvector when its eigenvalue is near zero. Both choices depend
-    // only on the eigenvectors, which T and -T share, so flipping the orientation gives
-    // the same frame with the roles swapped.
-    const bool from_hi = std::abs(E.col(hi).dot(n)) <= std::abs(E.col(lo).dot(n));
-    const Vec3 e = from_hi ? E.col(hi) : E.col(lo);
-    const Vec3 along = e - e.dot(n) * n;
-    if (along.squaredNorm() > 1e-24) {
-      if (from_hi) {
-        t1 = along.normalized();
-        t2 = n.cross(t1);
-      } else {
-        t2 = along.normalized();
-        t1 = t2.cross(n);
+  }
+  // One part per thread, each with its own workspace, taking chunks of the vertex list
+  // as they come (balls in dense regions take longer); a workspace's lazily computed edge
+  // terms are the same whichever part computes them, so the results do not depend on
+  // the schedule.
+  constexpr int kChunk = 32;
+  int parts = 1;
+  if (options.runner) parts = std::max(1, std::min(options.runner->threads(), count / (2 * kChunk)));
+  if (parts > 1 && ws.parts.size() < static_cast<size_t>(parts)) ws.parts.resize(static_cast<size_t>(parts));
+  std::atomic<int> next{0};
+  auto part = [&](int p) {
+    CurvatureWorkspace& w = parts > 1 ? ws.parts[static_cast<size_t>(p)] : ws;
+    reset_terms(F, topo, w);
+    for (int first = next.fetch_add(kChunk); first < count; first = next.fetch_add(kChunk)) {
+      const int last = std::min(count, first + kChunk);
+      for (int i = first; i < last; ++i) {
+        tensor_at(V, F, topo, normals, options.vertices ? (*options.vertices)[i] : i, r2, out, w);
       }
     }
-    out.k_min[v] = lambda[lo];
-    out.k_max[v] = lambda[hi];
-    out.dir_min.row(v) = t1.transpose();
-    out.dir_max.row(v) = t2.transpose();
+  };
+  if (parts > 1) {
+    options.runner->run(parts, part);
+  } else {
+    part(0);
   }
 }
 

@@ -302,9 +302,8 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
 // up to kNeighbourSamples cells of the binning (evenly spread over its non-empty cells, so
 // all of them when there are fewer), weighted by the cell's vertex count. The vertex is
 // chosen by position (below), so the estimate does not depend on the order of the
-// vertices. The binning and grid are bin_by_rank's at cells >= radius / 2 (radius: the
-// largest 2 sigma), the exact path's.
-constexpr int kNeighbourSamples = 256;
+// vertices. The binning and grid are bin_by_rank's at cells >= radius, the largest 2 sigma.
+constexpr int kNeighbourSamples = 64;
 
 void estimate_mean_neighbours(double radius, SaliencyWorkspace& ws) {
   const int K = static_cast<int>(ws.r2.size());
@@ -442,10 +441,10 @@ void cell_sums(int m, double ex, double ey, double ez, double outer2, double inv
   for (int i = 0; i < 8; ++i) out[i] = (acc[i][0] + acc[i][1]) + (acc[i][2] + acc[i][3]);
 }
 
-// G(C, sigma) by cells at every vertex, into ws.gaussian.row(k); C_lo / C_hi: the range of
-// the finite curvatures.
-void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, int k, double sigma,
-                          double C_lo, double C_hi, SaliencyWorkspace& ws) {
+// G(C, sigma) by cells at every vertex, into out (sized N), with ws as scratch; C_lo / C_hi:
+// the range of the finite curvatures.
+void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double sigma, double C_lo,
+                          double C_hi, SaliencyWorkspace& ws, Eigen::VectorXd& out) {
   const int n = static_cast<int>(V.rows());
   const double h = sort_by_cell(V, sigma / kCellsPerSigma, ws);
 
@@ -563,7 +562,7 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, int k, d
         const double g =
             g0 + grad[0] * (V(v, 0) - ex) + grad[1] * (V(v, 1) - ey) + grad[2] * (V(v, 2) - ez);
         // A weighted mean lies within the range of the values averaged.
-        ws.gaussian(k, v) = den > 0 ? std::clamp(g, C_lo, C_hi) : 0.0;
+        out[v] = den > 0 ? std::clamp(g, C_lo, C_hi) : 0.0;
       }
     }
   }
@@ -628,37 +627,48 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
   // only affects speed; its floor keeps the grids' cell indices in range.
   // The switch: the sigmas whose balls hold at most max_exact_neighbours vertices on
   // average (a ball never holds more than n) are exact; they are a prefix of `sigmas`.
-  // The binning of the exact path with every sigma exact serves the estimate too, so
-  // that a mesh whose sigmas all stay exact is binned once.
-  const double full_radius = radius;
-  bin_by_rank(V, mean_curvature, std::max(radius * kExactCellPerRadius, 1e-9 * diagonal), ws);
   if (static_cast<double>(n) > options.max_exact_neighbours) {
+    bin_by_rank(V, mean_curvature, std::max(radius, 1e-9 * diagonal), ws);
     estimate_mean_neighbours(radius, ws);
     while (ws.num_exact > 0 && ws.mean_neighbours[ws.num_exact - 1] > options.max_exact_neighbours)
       --ws.num_exact;
   }
   const int num_exact = ws.num_exact;
-  if (num_exact > 0) {
+  ws.gaussian.resize(K, n);
+  auto exact_part = [&] {
     // Cells smaller than the radius: a cell's query (radius + the cell's radius) then
     // yields fewer candidates per member.
     radius = 2 * ws.sigmas[num_exact - 1] * epsilon;
-    if (radius != full_radius) {
-      bin_by_rank(V, mean_curvature, std::max(radius * kExactCellPerRadius, 1e-9 * diagonal), ws);
-    }
+    bin_by_rank(V, mean_curvature, std::max(radius * kExactCellPerRadius, 1e-9 * diagonal), ws);
     exact_sums(num_exact, radius, ws);
-  }
-  ws.gaussian.resize(K, n);
-  // Back to vertex order.
-  for (Eigen::Index r = 0; r < n && num_exact > 0; ++r) {
-    const int v = ws.cell_order[r];
-    for (int k = 0; k < num_exact; ++k) {
-      const double* sr = ws.sums.data() + 2 * (static_cast<size_t>(num_exact) * r + k);
-      ws.gaussian(k, v) = sr[1] > 0 ? sr[0] / sr[1] : 0.0;
+    // Back to vertex order.
+    for (Eigen::Index r = 0; r < n; ++r) {
+      const int v = ws.cell_order[r];
+      for (int k = 0; k < num_exact; ++k) {
+        const double* sr = ws.sums.data() + 2 * (static_cast<size_t>(num_exact) * r + k);
+        ws.gaussian(k, v) = sr[1] > 0 ? sr[0] / sr[1] : 0.0;
+      }
     }
+  };
+  // Tasks: the exact sums (the longest, first), then one per sigma by cells, each with
+  // its own scratch and output when they may run at once.
+  const int num_cells = K - num_exact, first = num_exact > 0 ? 1 : 0;
+  const bool apart = options.runner && options.runner->threads() > 1 && first + num_cells > 1;
+  if (static_cast<int>(ws.cell_parts.size()) < num_cells) ws.cell_parts.resize(num_cells);
+  ws.cell_rows.resize(num_cells);
+  auto task = [&](int t) {
+    if (t < first) return exact_part();
+    const int i = t - first;
+    ws.cell_rows[i].resize(n);
+    approximate_gaussian(V, mean_curvature, ws.sigmas[num_exact + i] * epsilon, C_lo, C_hi,
+                         apart ? ws.cell_parts[i] : ws, ws.cell_rows[i]);
+  };
+  if (apart) {
+    options.runner->run(first + num_cells, task);
+  } else {
+    for (int t = 0; t < first + num_cells; ++t) task(t);
   }
-  for (int k = num_exact; k < K; ++k) {
-    approximate_gaussian(V, mean_curvature, k, ws.sigmas[k] * epsilon, C_lo, C_hi, ws);
-  }
+  for (int i = 0; i < num_cells; ++i) ws.gaussian.row(num_exact + i) = ws.cell_rows[i].transpose();
   const double floor = kRoundOff * max_abs_c;
   for (Eigen::Index v = 0; v < n; ++v) {
     const double* g = ws.gaussian.col(v).data();

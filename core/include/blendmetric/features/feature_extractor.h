@@ -36,6 +36,10 @@ struct FeatureOptions {
   // such as the fitting assistant evaluating one expression per solver step.
   bool compute_curvature = true;
   bool compute_saliency = true;
+  // Threads one expression may use (curvature split over the landmarks, the saliency
+  // sigmas at once); the features are the same for any number. 1 by default: callers
+  // with many expressions do better with one extractor per thread.
+  int threads = 1;
 };
 
 // The eleven per-landmark attributes, in feature order (feature 5a+s is statistic s of
@@ -111,6 +115,7 @@ class FeatureExtractor {
   Positions neutral_own_normalized_;  // region positions under their own unit box
   Eigen::MatrixXd region_deltas_;     // 3R x n
   SurfaceAnalyzer analyzer_;
+  TaskRunner runner_;
   SurfaceFieldOptions surface_options_;
   // Scratch buffers reused by compute().
   Positions scratch_positions_, scratch_normalized_;

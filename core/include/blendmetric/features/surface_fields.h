@@ -24,6 +24,8 @@ struct SurfaceFieldOptions {
   // false: no Eq. 2 tensor except where saliency needs it (k_* are 0 elsewhere), for
   // callers that do not use the curvature fields (a metric without k_* weights).
   bool compute_curvature = true;
+  // With curvature.runner set (more than one thread), the tensor away from the boundary
+  // is computed while saliency runs (saliency.runner, if set, splits saliency further).
 };
 
 struct SurfaceFields {
@@ -44,6 +46,8 @@ class SurfaceAnalyzer {
   const SurfaceFields& fields() const { return fields_; }
   const MeshTopology& topology() const { return topology_; }
   const Triangles& triangles() const { return triangles_; }
+  // The last saliency's workspace (which sigmas were exact: num_exact).
+  const SaliencyWorkspace& saliency_workspace() const { return saliency_workspace_; }
 
  private:
   Triangles triangles_;
@@ -51,7 +55,14 @@ class SurfaceAnalyzer {
   SurfaceFields fields_;
   CurvatureWorkspace curvature_workspace_;
   SaliencyWorkspace saliency_workspace_;
+  // Eq. 2 tensor with the empty-list case short-cut.
+  void tensor(const Positions& positions, const CurvatureOptions& options, CurvatureField& out,
+              CurvatureWorkspace& ws) const;
+
   std::vector<int> boundary_, tensor_vertices_;
+  // With a runner: the tensor away from the boundary, computed beside saliency.
+  CurvatureField elsewhere_curvature_;
+  CurvatureWorkspace elsewhere_workspace_;
 };
 
 }  // namespace blendmetric

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "blendmetric/geometry/mesh.h"
+#include "blendmetric/geometry/task_runner.h"
 #include "blendmetric/geometry/topology.h"
 
 namespace blendmetric {
@@ -39,6 +40,9 @@ struct CurvatureOptions {
   // When set, the unit vertex normals of V as vertex_normals() computes them (N x 3),
   // e.g. already computed by the caller; otherwise they are computed here.
   const Positions* normals = nullptr;
+  // When set, the vertices are split into up to runner->threads() parts computed at
+  // once (the same results).
+  const TaskRunner* runner = nullptr;
 };
 
 struct CurvatureField {
@@ -76,6 +80,7 @@ struct CurvatureWorkspace {
   std::vector<char> edge_done, triangle_done;
   std::vector<int> queue;
   Positions face_normals, vertex_normals;
+  std::vector<CurvatureWorkspace> parts;  // one per part when options.runner splits the work
 };
 
 // Principal curvatures and directions of every vertex by Eq. 2 above.

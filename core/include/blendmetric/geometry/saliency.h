@@ -22,7 +22,7 @@
 // O(N^2).
 //
 // Switch. The mean number of vertices per ball (itself included) of each sigma is estimated
-// from up to 256 sample vertices (the most central of a cell of side R / 2, cells evenly
+// from up to 64 sample vertices (the most central of a cell of side R, cells evenly
 // spread; independent of the vertex order). The sigmas whose estimate is at most
 // options.max_exact_neighbours (256) are averaged exactly, as above (R then 2 x the largest
 // of them); the larger ones by cells. With N <= max_exact_neighbours nothing is estimated:
@@ -75,6 +75,7 @@
 
 #include "blendmetric/geometry/mesh.h"
 #include "blendmetric/geometry/spatial_grid.h"
+#include "blendmetric/geometry/task_runner.h"
 #include "blendmetric/geometry/topology.h"
 
 namespace blendmetric {
@@ -87,6 +88,9 @@ struct SaliencyOptions {
   // is averaged by cells. Infinity: every sigma exact; <= 0: every sigma by cells (N > 0).
   // NaN throws.
   double max_exact_neighbours = 256;
+  // When set, the exact sums and each sigma by cells may run at once on its threads
+  // (the same results).
+  const TaskRunner* runner = nullptr;
 };
 
 // Reusable buffers, so that repeated calls on meshes of the same size do not allocate
@@ -136,6 +140,9 @@ struct SaliencyWorkspace {
   Positions cell_point, source;
   std::vector<double> source_n, source_c, source_fx, source_fy, source_fz;
   SpatialGrid source_grid;  // over source
+  // Per sigma by cells: its G (N), and its own scratch when the sigmas run at once.
+  std::vector<Eigen::VectorXd> cell_rows;
+  std::vector<SaliencyWorkspace> cell_parts;
 };
 
 // epsilon = 0.003 x the length of the diagonal of the axis-aligned bounding box of V (0 for
