@@ -2,7 +2,9 @@
 // Run: build/release/tests/benchmarks/blendmetric_benchmarks --benchmark_filter=Features
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <vector>
 #include <filesystem>
 
 #include "blendmetric/features/feature_extractor.h"
@@ -12,6 +14,10 @@
 
 namespace blendmetric {
 namespace {
+
+// The fastest repetition beside the median: on a shared machine other work only ever adds
+// time, so the minimum is the steadier figure of what the code costs.
+double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 void run(benchmark::State& state, const Rig& rig, int threads = 1) {
   FeatureOptions options;
@@ -36,14 +42,15 @@ void BM_FeaturesSampleFace(benchmark::State& state) {
   run(state, rig, static_cast<int>(state.range(0)));
 }
 // Arg: threads per expression; the target is for one.
-BENCHMARK(BM_FeaturesSampleFace)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeaturesSampleFace)->Arg(1)->Arg(2)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
 
 void BM_FeaturesGrid(benchmark::State& state) {
   const Rig rig = testing::grid_rig(static_cast<int>(state.range(0)));
   run(state, rig);
 }
-// ~10k and ~100k vertices.
-BENCHMARK(BM_FeaturesGrid)->Arg(100)->Arg(316)->Unit(benchmark::kMillisecond);
+// ~10k and ~100k vertices, the same ten expressions each (every target twice, at two
+// weights): the targets cost differently, so a growth figure must compare like with like.
+BENCHMARK(BM_FeaturesGrid)->Arg(100)->Arg(316)->Iterations(10)->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
 
 void BM_FeaturesIctFace(benchmark::State& state) {
   std::filesystem::path p = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
@@ -56,7 +63,7 @@ void BM_FeaturesIctFace(benchmark::State& state) {
   run(state, rig, static_cast<int>(state.range(0)));
 }
 // Arg: threads per expression (FeatureOptions::threads); the wall time is what counts.
-BENCHMARK(BM_FeaturesIctFace)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeaturesIctFace)->Arg(1)->Arg(2)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace blendmetric

@@ -38,21 +38,22 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
   if (!options.compute_curvature) curvature.vertices = &kNone;
   const TaskRunner* runner = options.curvature.runner;
   if (cotan && curvature.vertices && !curvature.vertices->empty() && runner && runner->threads() > 1) {
-    // Saliency needs the tensor on the boundary only: that first, then saliency and the
-    // tensor at the other requested vertices at once.
+    // Saliency needs the tensor on the boundary only: one task computes that and then
+    // saliency, the other the tensor at the other requested vertices meanwhile (both
+    // split further by the runner where they can, so the threads stay busy).
     tensor_vertices_.clear();
     std::set_difference(curvature.vertices->begin(), curvature.vertices->end(), boundary_.begin(),
                         boundary_.end(), std::back_inserter(tensor_vertices_));
     CurvatureOptions at_boundary = curvature, elsewhere = curvature;
     at_boundary.vertices = &boundary_;
+    at_boundary.runner = nullptr;
     elsewhere.vertices = &tensor_vertices_;
-    elsewhere.runner = nullptr;  // one of the two tasks
-    tensor(positions, at_boundary, fields_.curvature, curvature_workspace_);
-    for (int b : boundary_) {
-      fields_.saliency_curvature[b] = 0.5 * (fields_.curvature.k_min[b] + fields_.curvature.k_max[b]);
-    }
     runner->run(2, [&](int task) {
       if (task == 0) {
+        tensor(positions, at_boundary, fields_.curvature, curvature_workspace_);
+        for (int b : boundary_) {
+          fields_.saliency_curvature[b] = 0.5 * (fields_.curvature.k_min[b] + fields_.curvature.k_max[b]);
+        }
         mesh_saliency(positions, topology_, fields_.saliency_curvature, options.saliency, fields_.saliency,
                       &saliency_workspace_);
       } else {
