@@ -39,8 +39,9 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
   const TaskRunner* runner = options.curvature.runner;
   if (cotan && curvature.vertices && !curvature.vertices->empty() && runner && runner->threads() > 1) {
     // Saliency needs the tensor on the boundary only: one task computes that and then
-    // saliency, the other the tensor at the other requested vertices meanwhile (both
-    // split further by the runner where they can, so the threads stay busy).
+    // saliency (whose own tasks the runner spreads), the other the tensor at the other
+    // requested vertices meanwhile (in chunks the runner spreads), so the threads stay
+    // busy.
     tensor_vertices_.clear();
     std::set_difference(curvature.vertices->begin(), curvature.vertices->end(), boundary_.begin(),
                         boundary_.end(), std::back_inserter(tensor_vertices_));
@@ -61,6 +62,7 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
       }
     });
     CurvatureField& c = fields_.curvature;
+    c.radius = std::max(c.radius, elsewhere_curvature_.radius);  // 0 where a list was empty
     for (int v : tensor_vertices_) {
       c.k_min[v] = elsewhere_curvature_.k_min[v];
       c.k_max[v] = elsewhere_curvature_.k_max[v];
