@@ -193,8 +193,7 @@ void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, Salie
   // From the largest sigma down, so that a sigma whose double is also exact takes its
   // weights as the fourth power of that one's (exp(-4 a d^2) = exp(-a d^2)^4; within
   // ~16 ulp after two halvings) instead of a polynomial.
-  if (ws.nb_w.size() < static_cast<size_t>(K) * count) ws.nb_w.resize(static_cast<size_t>(K) * count);
-  double* weights = ws.nb_w.data();
+  double* weights = ws.nb_w.data();  // K x n entries
   for (int k = K - 1; k >= 0; --k) {
     const int ball = start[k];
     double* w = weights + static_cast<size_t>(k) * count;
@@ -261,7 +260,8 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
   // A vertex has at most n partners and a query yields at most n points: with buffers of
   // n the loops need no bounds checks, and can store unconditionally and advance by a
   // test (no branch).
-  for (auto* b : {&ws.cand_x, &ws.cand_y, &ws.cand_z, &ws.nb_d2, &ws.nb_w}) b->resize(n);
+  for (auto* b : {&ws.cand_x, &ws.cand_y, &ws.cand_z, &ws.nb_d2}) b->resize(n);
+  ws.nb_w.resize(static_cast<size_t>(K) * n);  // a weight per partner and sigma
   for (auto* b : {&ws.cand_j, &ws.nb_at}) b->resize(n);
   ws.nb_shell.resize(n);
   ws.nb_cm.resize(2 * static_cast<size_t>(n));
@@ -277,22 +277,15 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
     const int begin = ws.cell_start[cell], end = ws.cell_start[cell + 1];
     Eigen::RowVector3d c;
     const double rho = bounding_ball(ws.P.middleRows(begin, end - begin), c);
-    int num_cand = 0;
     // (The factor covers the rounding of the distance test.)
-    const double reach = (radius + rho) * (1 + 1e-12), reach2 = reach * reach;
-    const double* P = ws.P.data();  // row-major
-    ws.grid.for_each_candidate_run(c, reach, [&](const int* ids, int count) {
-      for (int i = 0; i < count; ++i) {
-        const int j = ids[i];
-        const double x = P[3 * j], y = P[3 * j + 1], z = P[3 * j + 2];
-        const double dx = x - c[0], dy = y - c[1], dz = z - c[2];
-        cand_j[num_cand] = j;
-        cand_x[num_cand] = x;
-        cand_y[num_cand] = y;
-        cand_z[num_cand] = z;
-        num_cand += (j >= end) & (dx * dx + dy * dy + dz * dz <= reach2);
-      }
-    });
+    const int num_cand = ws.grid.compact_within(
+        c, (radius + rho) * (1 + 1e-12), [end](int j) { return j >= end; },
+        [&](int slot, int j, double x, double y, double z) {
+          cand_j[slot] = j;
+          cand_x[slot] = x;
+          cand_y[slot] = y;
+          cand_z[slot] = z;
+        });
     for (int r = begin; r < end; ++r) accumulate_vertex(r, end, K, num_cand, r2_max, ws);
   }
 }
@@ -525,25 +518,18 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double s
     const int first = ws.tile_start[tile], last = ws.tile_start[tile + 1];
     Eigen::RowVector3d centre;
     const double rho = bounding_ball(ws.cell_point.middleRows(first, last - first), centre);
-    int m = 0;
-    const double reach = (outer + rho) * (1 + 1e-12), reach2 = reach * reach;
-    const double* S = ws.source.data();  // row-major
-    ws.source_grid.for_each_candidate_run(centre, reach, [&](const int* ids, int count) {
-      for (int i = 0; i < count; ++i) {
-        const int j = ids[i];
-        const double x = S[3 * j], y = S[3 * j + 1], z = S[3 * j + 2];
-        const double dx = x - centre[0], dy = y - centre[1], dz = z - centre[2];
-        px[m] = x;
-        py[m] = y;
-        pz[m] = z;
-        cn[m] = ws.source_n[j];
-        cc[m] = ws.source_c[j];
-        fx[m] = ws.source_fx[j];
-        fy[m] = ws.source_fy[j];
-        fz[m] = ws.source_fz[j];
-        m += dx * dx + dy * dy + dz * dz <= reach2;
-      }
-    });
+    const int m = ws.source_grid.compact_within(
+        centre, (outer + rho) * (1 + 1e-12), [](int) { return true; },
+        [&](int slot, int j, double x, double y, double z) {
+          px[slot] = x;
+          py[slot] = y;
+          pz[slot] = z;
+          cn[slot] = ws.source_n[j];
+          cc[slot] = ws.source_c[j];
+          fx[slot] = ws.source_fx[j];
+          fy[slot] = ws.source_fy[j];
+          fz[slot] = ws.source_fz[j];
+        });
     for (int cell = first; cell < last; ++cell) {
       const double ex = ws.cell_point(cell, 0), ey = ws.cell_point(cell, 1),
                    ez = ws.cell_point(cell, 2);

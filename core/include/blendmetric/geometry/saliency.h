@@ -14,9 +14,10 @@
 // into cells of side R / 2; one SpatialGrid query per cell (radius R + the cell's radius)
 // yields the candidates of all its vertices beyond the cell, its own later members are
 // visited directly. Each pair is weighted once, from its lower index, and added to both
-// ends, with one exp per distinct sigma whose ball holds it (a vectorisable polynomial
-// within a few ulp of std::exp); (sum w C, sum w) of all sigmas of a vertex are stored
-// side by side, so a pair's updates touch one or two cache lines. Cost: O(pairs within
+// ends, with one weight per distinct sigma whose ball holds it: a vectorisable polynomial
+// within a few ulp of std::exp, or, where twice that sigma is exact too, the fourth power
+// of that one's weight (exp(-4 a d^2) = exp(-a d^2)^4); (sum w C, sum w) of all sigmas of
+// a vertex are stored side by side, so a pair's updates touch one or two cache lines. Cost: O(pairs within
 // R) time, O(N x distinct sigmas) memory, no allocation per vertex. With the default epsilon
 // (relative to the bounding box) a ball holds a fixed fraction of the vertices, so this alone is
 // O(N^2).

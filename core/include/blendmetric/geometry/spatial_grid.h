@@ -20,15 +20,22 @@ class SpatialGrid {
   template <class Visit>
   void for_each_within(const Eigen::RowVector3d& q, double radius, Visit&& visit) const;
 
-  // Calls visit_run(ids, count) for runs of point indices that together hold every point
-  // within `radius` of q, and others (the points of the cells the ball's bounding box
-  // overlaps): for callers that test the distances themselves, in a loop without branches.
-  template <class VisitRun>
-  void for_each_candidate_run(const Eigen::RowVector3d& q, double radius, VisitRun&& visit_run) const;
+  // Gathers the points within `radius` of q that keep(j) accepts into the caller's
+  // arrays, without a branch per point (for hot loops, where the distance test would
+  // mispredict): calls store(slot, j, x, y, z) for every point of the cells the ball's
+  // bounding box overlaps, slot advancing past it only when it is kept, so the arrays
+  // must hold as many entries as the grid has points. Returns the number kept.
+  template <class Keep, class Store>
+  int compact_within(const Eigen::RowVector3d& q, double radius, Keep&& keep, Store&& store) const;
 
   double cell_size() const { return cell_; }
 
  private:
+  // Calls visit_run(ids, count) for the contiguous runs of point indices of the cells the
+  // bounding box of the ball (q, radius) overlaps: a superset of the points within it.
+  template <class VisitRun>
+  void for_each_candidate_run(const Eigen::RowVector3d& q, double radius, VisitRun&& visit_run) const;
+
   std::int64_t key(std::int64_t x, std::int64_t y, std::int64_t z) const;
   const Positions* points_ = nullptr;
   double cell_ = 1;
@@ -73,6 +80,24 @@ void SpatialGrid::for_each_within(const Eigen::RowVector3d& q, double radius,
       if (d2 <= r2) visit(j, d2);
     }
   });
+}
+
+template <class Keep, class Store>
+int SpatialGrid::compact_within(const Eigen::RowVector3d& q, double radius, Keep&& keep,
+                                Store&& store) const {
+  const double* P = points_->data();  // row-major
+  const double r2 = radius * radius;
+  int kept = 0;
+  for_each_candidate_run(q, radius, [&](const int* ids, int count) {
+    for (int i = 0; i < count; ++i) {
+      const int j = ids[i];
+      const double x = P[3 * j], y = P[3 * j + 1], z = P[3 * j + 2];
+      const double dx = x - q[0], dy = y - q[1], dz = z - q[2];
+      store(kept, j, x, y, z);
+      kept += keep(j) & (dx * dx + dy * dy + dz * dz <= r2);
+    }
+  });
+  return kept;
 }
 
 }  // namespace blendmetric
