@@ -113,7 +113,21 @@ Eigen::VectorXd FeatureExtractor::compute(const Eigen::VectorXd& weights) {
   // (One matrix-vector product, not a sum over the non-zero weights only: that changes the
   // blend in its last bits, enough to flip one of the 600 cross-validated predictions the
   // shipped metric records, a tie at round-off.)
-  if (rig_.num_targets() > 0) flat.noalias() += region_deltas_ * weights;
+  if (rig_.num_targets() > 0) {
+    if (runner_.threads() > 1) {
+      // Rows in parts, one per thread: each row's sum runs over the targets in the same
+      // order as in one product, so the blend is bitwise the same (tested), and the
+      // matrix (3 x region x targets) is read by both cores.
+      const int parts = runner_.threads();
+      const Eigen::Index rows = region_deltas_.rows(), step = (rows + parts - 1) / parts;
+      runner_.run(parts, [&](int p) {
+        const Eigen::Index first = std::min(rows, p * step), count = std::min(rows - first, step);
+        flat.segment(first, count).noalias() += region_deltas_.middleRows(first, count) * weights;
+      });
+    } else {
+      flat.noalias() += region_deltas_ * weights;
+    }
+  }
   return features_from_region(scratch_positions_);
 }
 

@@ -506,30 +506,37 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double s
   // ball less than with larger ones (the grid's rows are contiguous, so more cells cost
   // little).
   ws.source_grid.build(ws.source, outer / 4);
-  // One query per tile gathers the candidates of all its cells (as in exact_sums).
+  // One query per tile gathers the candidates of all its cells (as in exact_sums): first
+  // their indices (one store per point the query scans, about twice as many as it
+  // keeps), then the terms of the kept ones.
+  ws.cand_j.resize(num_sources);
   for (auto* b : {&ws.cand_x, &ws.cand_y, &ws.cand_z, &ws.cand_n, &ws.cand_c, &ws.cand_fx,
                   &ws.cand_fy, &ws.cand_fz}) {
     b->resize(num_sources);
   }
+  int* cj = ws.cand_j.data();
   double *px = ws.cand_x.data(), *py = ws.cand_y.data(), *pz = ws.cand_z.data();
   double *cn = ws.cand_n.data(), *cc = ws.cand_c.data(), *fx = ws.cand_fx.data(),
          *fy = ws.cand_fy.data(), *fz = ws.cand_fz.data();
+  const double* S = ws.source.data();  // row-major
   for (int tile = 0; tile < num_tiles; ++tile) {
     const int first = ws.tile_start[tile], last = ws.tile_start[tile + 1];
     Eigen::RowVector3d centre;
     const double rho = bounding_ball(ws.cell_point.middleRows(first, last - first), centre);
     const int m = ws.source_grid.compact_within(
         centre, (outer + rho) * (1 + 1e-12), [](int) { return true; },
-        [&](int slot, int j, double x, double y, double z) {
-          px[slot] = x;
-          py[slot] = y;
-          pz[slot] = z;
-          cn[slot] = ws.source_n[j];
-          cc[slot] = ws.source_c[j];
-          fx[slot] = ws.source_fx[j];
-          fy[slot] = ws.source_fy[j];
-          fz[slot] = ws.source_fz[j];
-        });
+        [cj](int slot, int j, double, double, double) { cj[slot] = j; });
+    for (int q = 0; q < m; ++q) {
+      const int j = cj[q];
+      px[q] = S[3 * j];
+      py[q] = S[3 * j + 1];
+      pz[q] = S[3 * j + 2];
+      cn[q] = ws.source_n[j];
+      cc[q] = ws.source_c[j];
+      fx[q] = ws.source_fx[j];
+      fy[q] = ws.source_fy[j];
+      fz[q] = ws.source_fz[j];
+    }
     for (int cell = first; cell < last; ++cell) {
       const double ex = ws.cell_point(cell, 0), ey = ws.cell_point(cell, 1),
                    ez = ws.cell_point(cell, 2);
@@ -747,8 +754,17 @@ void mesh_saliency(const Positions& V, const MeshTopology& topo,
   ws.scale_maps = ws.centre_surround;
   ws.scale_weights.assign(ws.scale_maps.cols(), 1.0);
   if (options.nonlinear_suppression) {
-    for (Eigen::Index s = 0; s < ws.scale_maps.cols(); ++s) {
-      ws.scale_weights[s] = suppress_saliency_map(topo, ws.scale_maps.col(s), &ws);
+    // The maps are independent: with a runner, each with its own scratch at once.
+    const int num_maps = static_cast<int>(ws.scale_maps.cols());
+    const bool apart = options.runner && options.runner->threads() > 1 && num_maps > 1;
+    if (apart && static_cast<int>(ws.cell_parts.size()) < num_maps) ws.cell_parts.resize(num_maps);
+    auto suppress = [&](int s) {
+      ws.scale_weights[s] = suppress_saliency_map(topo, ws.scale_maps.col(s), apart ? &ws.cell_parts[s] : &ws);
+    };
+    if (apart) {
+      options.runner->run(num_maps, suppress);
+    } else {
+      for (int s = 0; s < num_maps; ++s) suppress(s);
     }
   }
   saliency = ws.scale_maps.rowwise().sum();

@@ -5,10 +5,6 @@
 
 namespace blendmetric {
 
-std::int64_t SpatialGrid::key(std::int64_t x, std::int64_t y, std::int64_t z) const {
-  return (z * dims_[1] + y) * dims_[0] + x;
-}
-
 void SpatialGrid::build(const Positions& points, double cell_size) {
   points_ = &points;
   const Eigen::Index n = points.rows();

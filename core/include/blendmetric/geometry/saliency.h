@@ -89,8 +89,8 @@ struct SaliencyOptions {
   // is averaged by cells. Infinity: every sigma exact; <= 0: every sigma by cells (N > 0).
   // NaN throws.
   double max_exact_neighbours = 256;
-  // When set, the exact sums and each sigma by cells may run at once on its threads
-  // (the same results).
+  // When set, the exact sums and each sigma by cells may run at once on its threads, and
+  // then the suppression of each map (the same results).
   const TaskRunner* runner = nullptr;
 };
 
@@ -141,7 +141,8 @@ struct SaliencyWorkspace {
   Positions cell_point, source;
   std::vector<double> source_n, source_c, source_fx, source_fy, source_fz;
   SpatialGrid source_grid;  // over source
-  // Per sigma by cells: its G (N), and its own scratch when the sigmas run at once.
+  // Per sigma by cells: its G (N), and its own scratch when the sigmas run at once (also
+  // the scratch of each map's suppression then).
   std::vector<Eigen::VectorXd> cell_rows;
   std::vector<SaliencyWorkspace> cell_parts;
 };

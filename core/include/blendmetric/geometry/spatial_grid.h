@@ -36,7 +36,10 @@ class SpatialGrid {
   template <class VisitRun>
   void for_each_candidate_run(const Eigen::RowVector3d& q, double radius, VisitRun&& visit_run) const;
 
-  std::int64_t key(std::int64_t x, std::int64_t y, std::int64_t z) const;
+  // Inline: a query computes one per row of cells.
+  std::int64_t key(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return (z * dims_[1] + y) * dims_[0] + x;
+  }
   const Positions* points_ = nullptr;
   double cell_ = 1;
   Eigen::RowVector3d origin_;
