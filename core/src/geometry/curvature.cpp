@@ -67,11 +67,12 @@ EdgeInTriangle locate(const Triangles& F, int t, int a, int b) {
 // edge's area share per unit length, its length), computed once per call, when a ball
 // first reaches the edge: the features need the tensor at a subset of the vertices, and
 // only the edges near them are ever used.
-const CurvatureWorkspace::EdgeTerm& edge_term(const Positions& V, const Triangles& F,
-                                              const MeshTopology& topo, int e,
-                                              CurvatureWorkspace& ws) {
+// (Out of line and cold: the ball walk's loop stays small, and its accumulators stay in
+// registers, when the first computation is a call.)
+[[gnu::noinline, gnu::cold]] void compute_edge_term(const Positions& V, const Triangles& F,
+                                                    const MeshTopology& topo, int e,
+                                                    CurvatureWorkspace& ws) {
   CurvatureWorkspace::EdgeTerm& term = ws.edge_terms[e];
-  if (ws.edge_done[e]) return term;
   ws.edge_done[e] = 1;
   const int a = topo.edges[e][0], b = topo.edges[e][1];
   const int t1 = topo.edge_triangles[e][0], t2 = topo.edge_triangles[e][1];
@@ -80,7 +81,7 @@ const CurvatureWorkspace::EdgeTerm& edge_term(const Positions& V, const Triangle
   term.w.fill(0);
   term.w[kLength] = std::isfinite(length2) ? std::sqrt(length2) : 0;
   const double length = term.w[kLength];
-  if (length == 0) return term;
+  if (length == 0) return;
   const Vec3 dir = d / length;
   double share = 0;
   ensure_triangle_terms(V, F, t1, ws);
@@ -104,19 +105,30 @@ const CurvatureWorkspace::EdgeTerm& edge_term(const Positions& V, const Triangle
             beta * dir.x() * dir.z(), beta * dir.y() * dir.y(),
             beta * dir.y() * dir.z(), beta * dir.z() * dir.z(),
             share / length,           length};
-  return term;
+}
+
+const CurvatureWorkspace::EdgeTerm& edge_term(const Positions& V, const Triangles& F,
+                                              const MeshTopology& topo, int e,
+                                              CurvatureWorkspace& ws) {
+  if (!ws.edge_done[e]) compute_edge_term(V, F, topo, e, ws);
+  return ws.edge_terms[e];
 }
 
 // The longest edge at vertex u, squared (computed once per call, when first needed).
-double reach2(const Positions& V, const MeshTopology& topo, int u, CurvatureWorkspace& ws) {
+[[gnu::noinline, gnu::cold]] double compute_reach2(const Positions& V, const MeshTopology& topo, int u,
+                                                   CurvatureWorkspace& ws) {
   CurvatureWorkspace::VertexMark& m = ws.marks[u];
-  if (m.reach2 >= 0) return m.reach2;
   double longest = 0;
   for (int i = topo.vertex_edge_offsets[u]; i < topo.vertex_edge_offsets[u + 1]; ++i) {
     const double length2 = (V.row(ws.links[i].vertex) - V.row(u)).squaredNorm();
     longest = std::max(longest, length2);  // (a NaN length is left out)
   }
   return m.reach2 = longest;
+}
+
+double reach2(const Positions& V, const MeshTopology& topo, int u, CurvatureWorkspace& ws) {
+  const double r = ws.marks[u].reach2;
+  return r >= 0 ? r : compute_reach2(V, topo, u, ws);
 }
 
 // Per call: clears the per-ball marks and the lazily computed terms, and lists per vertex
