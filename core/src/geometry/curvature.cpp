@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "blendmetric/geometry/normals.h"
@@ -314,22 +315,30 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
     const int v = (*options.vertices)[i];
     if (v < 0 || v >= nv) throw std::invalid_argument("normal_cycle_curvature: vertex index out of range");
   }
-  // One part per thread, each with its own workspace, taking chunks of the vertex list
-  // as they come (balls in dense regions take longer); a workspace's lazily computed edge
-  // terms are the same whichever part computes them, so the results do not depend on
-  // the schedule.
+  // One part per thread, each with its own workspace. The list is cut into one range
+  // per part, which it takes in chunks from the front; a part done with its own range
+  // takes chunks of the others' (balls in dense regions take longer). Own ranges keep
+  // the parts on different patches of a mesh whose vertex order is coherent, so they
+  // seldom compute the same lazily computed edge terms twice; those are the same
+  // whichever part computes them, so the results do not depend on the schedule.
   constexpr int kChunk = 32;
   int parts = 1;
   if (options.runner) parts = std::max(1, std::min(options.runner->threads(), count / (2 * kChunk)));
   if (parts > 1 && ws.parts.size() < static_cast<size_t>(parts)) ws.parts.resize(static_cast<size_t>(parts));
-  std::atomic<int> next{0};
+  auto range_end = [&](int p) { return static_cast<int>(static_cast<std::int64_t>(count) * (p + 1) / parts); };
+  auto workspace = [&](int p) -> CurvatureWorkspace& { return parts > 1 ? ws.parts[static_cast<size_t>(p)] : ws; };
+  for (int p = 0; p < parts; ++p) workspace(p).cursor = p == 0 ? 0 : range_end(p - 1);
   auto part = [&](int p) {
-    CurvatureWorkspace& w = parts > 1 ? ws.parts[static_cast<size_t>(p)] : ws;
+    CurvatureWorkspace& w = workspace(p);
     reset_terms(F, topo, w);
-    for (int first = next.fetch_add(kChunk); first < count; first = next.fetch_add(kChunk)) {
-      const int last = std::min(count, first + kChunk);
-      for (int i = first; i < last; ++i) {
-        tensor_at(V, F, topo, normals, options.vertices ? (*options.vertices)[i] : i, r2, out, w);
+    for (int k = 0; k < parts; ++k) {
+      const int r = (p + k) % parts, end = range_end(r);
+      std::atomic_ref<int> cursor(workspace(r).cursor);
+      for (int first = cursor.fetch_add(kChunk); first < end; first = cursor.fetch_add(kChunk)) {
+        const int last = std::min(end, first + kChunk);
+        for (int i = first; i < last; ++i) {
+          tensor_at(V, F, topo, normals, options.vertices ? (*options.vertices)[i] : i, r2, out, w);
+        }
       }
     }
   };

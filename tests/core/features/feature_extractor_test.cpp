@@ -94,28 +94,35 @@ TEST(Features, VerticesOutsideTheFeatureRegionDoNotMatter) {
   EXPECT_LT((a.compute(w) - b.compute(w)).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-// Threads only schedule the work (curvature over the landmarks, the tensor away from the
-// boundary beside saliency, the saliency sigmas at once): the features must be the same
-// to the bit. The grid rig has a boundary (the cotangent curvature's gap the tensor
-// fills) and with a small max_exact_neighbours some sigmas go by cells, so every task
-// kind runs.
+// Threads only schedule the work (the blend's rows, curvature over the landmarks, the
+// tensor away from the boundary beside saliency, the saliency sigmas and the maps'
+// suppression at once): the features must be the same to the bit. The grid rig has a
+// boundary (the cotangent curvature's gap the tensor fills) and with a small
+// max_exact_neighbours some sigmas go by cells, so every task kind runs; three threads
+// cut the landmarks into uneven ranges, and two targets at once make each blended
+// coordinate a sum of several terms.
 TEST(Features, ThreadsGiveBitwiseTheSameFeatures) {
   const Rig rig = testing::grid_rig(40);
-  FeatureOptions one, two;
-  one.saliency.max_exact_neighbours = two.saliency.max_exact_neighbours = 24;
-  two.threads = 2;
-  FeatureExtractor a(rig, one), b(rig, two);
-  for (int t = 0; t < rig.num_targets(); ++t) {
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
-    w[t] = 0.7;
-    const Eigen::VectorXd fa = a.compute(w), fb = b.compute(w);
-    ASSERT_GT(a.last_fields().saliency.maxCoeff(), 0);
-    for (int j = 0; j < kNumFeatures; ++j) EXPECT_EQ(fa[j], fb[j]) << feature_names()[j] << ", target " << t;
+  for (int threads : {2, 3}) {
+    FeatureOptions one, many;
+    one.saliency.max_exact_neighbours = many.saliency.max_exact_neighbours = 24;
+    many.threads = threads;
+    FeatureExtractor a(rig, one), b(rig, many);
+    for (int t = 0; t < rig.num_targets(); ++t) {
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
+      w[t] = 0.7;
+      w[(t + 1) % rig.num_targets()] += 0.2;
+      const Eigen::VectorXd fa = a.compute(w), fb = b.compute(w);
+      ASSERT_GT(a.last_fields().saliency.maxCoeff(), 0);
+      for (int j = 0; j < kNumFeatures; ++j) {
+        EXPECT_EQ(fa[j], fb[j]) << feature_names()[j] << ", target " << t << ", " << threads << " threads";
+      }
+    }
+    // Some sigmas went by cells, some stayed exact.
+    const SaliencyWorkspace& ws = b.analyzer().saliency_workspace();
+    EXPECT_GT(ws.num_exact, 0);
+    EXPECT_LT(ws.num_exact, static_cast<int>(ws.sigmas.size()));
   }
-  // Some sigmas went by cells, some stayed exact.
-  const SaliencyWorkspace& ws = b.analyzer().saliency_workspace();
-  EXPECT_GT(ws.num_exact, 0);
-  EXPECT_LT(ws.num_exact, static_cast<int>(ws.sigmas.size()));
 }
 
 TEST(FeatureRanges, MinMaxToUnitInterval) {
