@@ -268,6 +268,7 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
   ws.nb_offset.resize(n);
   int* cand_j = ws.cand_j.data();
   double *cand_x = ws.cand_x.data(), *cand_y = ws.cand_y.data(), *cand_z = ws.cand_z.data();
+  const double* P = ws.P.data();  // row-major, by rank
   const int num_cells = static_cast<int>(ws.cell_start.size()) - 1;
   for (int cell = 0; cell < num_cells; ++cell) {
     // One query serves every vertex of the cell: a partner within `radius` of a member
@@ -278,14 +279,17 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
     Eigen::RowVector3d c;
     const double rho = bounding_ball(ws.P.middleRows(begin, end - begin), c);
     // (The factor covers the rounding of the distance test.)
+    // (Indices first, then the positions of the kept ones: a query scans ~4 points per
+    // one it keeps.)
     const int num_cand = ws.grid.compact_within(
         c, (radius + rho) * (1 + 1e-12), [end](int j) { return j >= end; },
-        [&](int slot, int j, double x, double y, double z) {
-          cand_j[slot] = j;
-          cand_x[slot] = x;
-          cand_y[slot] = y;
-          cand_z[slot] = z;
-        });
+        [cand_j](int slot, int j, double, double, double) { cand_j[slot] = j; });
+    for (int q = 0; q < num_cand; ++q) {
+      const double* p = P + 3 * static_cast<size_t>(cand_j[q]);
+      cand_x[q] = p[0];
+      cand_y[q] = p[1];
+      cand_z[q] = p[2];
+    }
     for (int r = begin; r < end; ++r) accumulate_vertex(r, end, K, num_cand, r2_max, ws);
   }
 }
