@@ -141,6 +141,8 @@ void reset_terms(const Triangles& F, const MeshTopology& topo, CurvatureWorkspac
   ws.face_normals.resize(F.rows(), 3);
   ws.corner_areas.resize(3 * F.rows());
   ws.marks.assign(topo.num_vertices, {0.0, -1.0, -1, -1, -1});
+  ws.star_done.assign(topo.num_vertices, 0);
+  ws.stars.resize(topo.num_vertices);
   ws.links.resize(topo.vertex_edges.size());
   for (int v = 0; v < topo.num_vertices; ++v) {
     for (int i = topo.vertex_edge_offsets[v]; i < topo.vertex_edge_offsets[v + 1]; ++i) {
@@ -165,12 +167,34 @@ double clipped_length(double du, double dw, double length, double r2) {
   return s1 > s0 ? (s1 - s0) / length : 0;
 }
 
+// Half of the fully counted terms of vertex u's edges, sum over its edges of |e| w(e) / 2
+// (computed once per call, when first needed): a ball adds it for every vertex inside,
+// so an edge with both ends inside is counted whole from its two ends without being
+// looked at.
+const CurvatureWorkspace::EdgeTerm& star(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                                         int u, CurvatureWorkspace& ws) {
+  CurvatureWorkspace::EdgeTerm& s = ws.stars[u];
+  if (ws.star_done[u]) return s;
+  ws.star_done[u] = 1;
+  using Acc = Eigen::Array<double, 8, 1>;
+  Acc acc = Acc::Zero();
+  for (int i = topo.vertex_edge_offsets[u]; i < topo.vertex_edge_offsets[u + 1]; ++i) {
+    const CurvatureWorkspace::EdgeTerm& term = edge_term(V, F, topo, ws.links[i].edge, ws);
+    acc += term.w[kLength] * Eigen::Map<const Acc>(term.w.data());
+  }
+  Eigen::Map<Acc>(s.w.data()) = 0.5 * acc;
+  return s;
+}
+
 // Sums the numerator of Eq. 2 (in `sum`: xx, xy, xz, yy, yz, zz) and |B| for the ball of
 // squared radius r2 around vertex v by a breadth-first walk from v over the edges that
-// meet the ball. An edge is handled when the first of its ends is expanded; a vertex
-// is expanded if an edge that meets the ball reaches it and it is inside the ball, or
-// outside but near enough that one of its edges could cross the ball with both ends
-// outside (the segment's nearest point is within r only if d^2 < r^2 + |e|^2).
+// meet the ball. A vertex is expanded if an edge that meets the ball reaches it and it is
+// inside the ball, or outside but near enough that one of its edges could cross the ball
+// with both ends outside (the segment's nearest point is within r only if d^2 < r^2 +
+// |e|^2). Every expanded vertex inside adds its star (above), which counts its edges
+// whole and by half; an edge from it to a vertex outside then adds (|e ∩ B| - |e| / 2)
+// w(e); an edge with both ends outside adds |e ∩ B| w(e) from the first of its ends
+// expanded.
 double gather_ball(const Positions& V, const Triangles& F, const MeshTopology& topo, int v,
                    double r2, CurvatureWorkspace& ws, std::array<double, 6>& sum) {
   using Acc = Eigen::Array<double, 8, 1>;
@@ -187,25 +211,35 @@ double gather_ball(const Positions& V, const Triangles& F, const MeshTopology& t
     const int u = ws.queue[head];
     mark[u].expanded = v;
     const double du = mark[u].d2;
+    const bool u_inside = du <= r2;
+    if (u_inside) acc += Eigen::Map<const Acc>(star(V, F, topo, u, ws).w.data());
     const CurvatureWorkspace::Link* end = links + topo.vertex_edge_offsets[u + 1];
     for (const CurvatureWorkspace::Link* l = links + topo.vertex_edge_offsets[u]; l != end; ++l) {
       CurvatureWorkspace::VertexMark& m = mark[l->vertex];
-      if (m.expanded == v) continue;  // edge handled from its other end
       if (m.measured != v) {
         const double* q = P + 3 * static_cast<size_t>(l->vertex);
         const double dx = q[0] - cx, dy = q[1] - cy, dz = q[2] - cz;
         m.measured = v;
         m.d2 = dx * dx + dy * dy + dz * dz;
       }
-      const CurvatureWorkspace::EdgeTerm& term = edge_term(V, F, topo, l->edge, ws);
-      // Fully inside (also a zero-length edge inside, which adds nothing but leads on).
-      double inside = term.w[kLength];
-      if (!(du <= r2 && m.d2 <= r2)) {
-        inside = clipped_length(du, m.d2, term.w[kLength], r2);
-        if (!(inside > 0)) continue;
+      const bool w_inside = m.d2 <= r2;
+      if (w_inside) {
+        // Inside to inside: in the two stars. Outside to inside: counted from the end
+        // inside. Either way the edge meets the ball and leads on.
+        if (m.queued != v) {
+          m.queued = v;
+          ws.queue.push_back(l->vertex);
+        }
+        continue;
       }
-      acc += inside * Eigen::Map<const Acc>(term.w.data());  // acc[7] is unused
-      if (m.queued != v && (m.d2 <= r2 || m.d2 < r2 + reach2(V, topo, l->vertex, ws))) {
+      // The other end is outside: the edge is counted from this end if it is inside, or
+      // from the first end expanded if both are outside.
+      if (!u_inside && m.expanded == v) continue;
+      const CurvatureWorkspace::EdgeTerm& term = edge_term(V, F, topo, l->edge, ws);
+      const double inside = clipped_length(du, m.d2, term.w[kLength], r2);
+      if (!(inside > 0)) continue;
+      acc += (u_inside ? inside - 0.5 * term.w[kLength] : inside) * Eigen::Map<const Acc>(term.w.data());
+      if (m.queued != v && m.d2 < r2 + reach2(V, topo, l->vertex, ws)) {
         m.queued = v;
         ws.queue.push_back(l->vertex);
       }

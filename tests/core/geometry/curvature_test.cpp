@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <tuple>
@@ -214,6 +217,104 @@ TEST(Curvature, BallAreaCountsEdgesCrossingWithBothEndsOutside) {
   EXPECT_NEAR(s.field.ball_area[0], expected, 1e-12);
   EXPECT_EQ(s.field.k_min[0], 0.0);  // flat
   EXPECT_EQ(s.field.k_max[0], 0.0);
+}
+
+// Eq. 2 summed edge by edge over the whole mesh, written out here apart from the library:
+// on a closed convex surface with a small ball, the edges that meet the ball are exactly
+// those the walk reaches, so the walk (its vertex stars and corrections for the edges
+// that leave the ball, or cross it with both ends outside) must give the same |B| and
+// principal curvatures up to round-off. The icosphere is jittered by up to 0.3 of an
+// edge, so triangles are irregular and some obtuse (their clamped area shares count too).
+TEST(Curvature, BallSumsEqualEdgeByEdgeSumsOverTheWholeMesh) {
+  Mesh m = testing::icosphere(1.0, 3);
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {  // in [-1, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-52 - 1;
+  };
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    for (int c = 0; c < 3; ++c) m.vertices(v, c) += 0.3 * 0.1 * uniform();  // edge ~0.1
+  }
+  const MeshTopology topo = build_topology(m.triangles, m.num_vertices());
+  const Positions& V = m.vertices;
+  const Triangles& F = m.triangles;
+  // Per edge: beta ebar ebar^T (6) and its area share, as documented in curvature.h.
+  std::vector<std::array<double, 6>> bee(topo.edges.size());
+  std::vector<double> share(topo.edges.size(), 0.0), length(topo.edges.size());
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    const int a = topo.edges[e][0], b = topo.edges[e][1];
+    const Vec3 d = row(V, b) - row(V, a);
+    length[e] = d.norm();
+    Vec3 n[2];
+    bool forward[2];
+    for (int side = 0; side < 2; ++side) {
+      const int t = topo.edge_triangles[e][side];
+      ASSERT_GE(t, 0);  // closed
+      const Vec3 p[3] = {row(V, F(t, 0)), row(V, F(t, 1)), row(V, F(t, 2))};
+      n[side] = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
+      const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+      double corner[3], total = 0;
+      int opposite = -1;
+      forward[side] = false;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+        const double cot = u.dot(w) / u.cross(w).norm();
+        corner[k] = std::max(0.0, 0.25 * cot * (w - u).squaredNorm());
+        total += corner[k];
+        if (F(t, k) != a && F(t, k) != b) opposite = k;
+        if (F(t, k) == a && F(t, (k + 1) % 3) == b) forward[side] = true;
+      }
+      share[e] += corner[opposite] * area / total;
+    }
+    ASSERT_NE(forward[0], forward[1]);
+    const Vec3 dir = (forward[0] ? d : Vec3(-d)) / length[e];
+    const double beta = std::atan2(n[0].cross(n[1]).dot(dir), n[0].dot(n[1]));
+    const Vec3 u = d / length[e];
+    bee[e] = {beta * u.x() * u.x(), beta * u.x() * u.y(), beta * u.x() * u.z(),
+              beta * u.y() * u.y(), beta * u.y() * u.z(), beta * u.z() * u.z()};
+  }
+  Positions normals;
+  vertex_normals(V, F, topo, normals);
+  for (double radius : {0.23, 0.5}) {  // ~2.3 and ~5 edges: few and many edges inside
+    CurvatureOptions options;
+    options.radius = radius;
+    const Solved s = solve(m, options);
+    double worst_area = 0, worst_k = 0;
+    for (int v = 0; v < m.num_vertices(); v += 7) {
+      const Vec3 c = row(V, v);
+      Eigen::Matrix3d T = Eigen::Matrix3d::Zero();
+      double area = 0;
+      for (size_t e = 0; e < topo.edges.size(); ++e) {
+        // |e ∩ B| by solving |p_a + s d - c| = r for s in [0, 1].
+        const Vec3 pa = row(V, topo.edges[e][0]), d = row(V, topo.edges[e][1]) - pa;
+        const double A = d.squaredNorm(), B = 2 * d.dot(pa - c), C = (pa - c).squaredNorm() - radius * radius;
+        const double disc = B * B - 4 * A * C;
+        if (disc <= 0) continue;
+        const double s0 = std::max(0.0, (-B - std::sqrt(disc)) / (2 * A));
+        const double s1 = std::min(1.0, (-B + std::sqrt(disc)) / (2 * A));
+        if (s1 <= s0) continue;
+        const double inside = (s1 - s0) * length[e];
+        const auto& w = bee[e];
+        T += inside * (Eigen::Matrix3d() << w[0], w[1], w[2], w[1], w[3], w[4], w[2], w[4], w[5]).finished();
+        area += inside * share[e] / length[e];
+      }
+      T /= area;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(T);
+      int normal = 0;
+      for (int k = 1; k < 3; ++k) {
+        if (std::abs(eigen.eigenvectors().col(k).dot(row(normals, v))) >
+            std::abs(eigen.eigenvectors().col(normal).dot(row(normals, v))))
+          normal = k;
+      }
+      const int lo = normal == 0 ? 1 : 0, hi = normal == 2 ? 1 : 2;
+      worst_area = std::max(worst_area, std::abs(s.field.ball_area[v] - area) / area);
+      worst_k = std::max(worst_k, std::abs(s.field.k_min[v] - eigen.eigenvalues()[lo]));
+      worst_k = std::max(worst_k, std::abs(s.field.k_max[v] - eigen.eigenvalues()[hi]));
+    }
+    // Round-off of sums over up to ~300 edges in another order (curvatures ~1).
+    EXPECT_LT(worst_area, 1e-12) << "radius " << radius;
+    EXPECT_LT(worst_k, 1e-11) << "radius " << radius;
+  }
 }
 
 // Archimedes: the part of a sphere inside a ball centred on it has area pi r^2

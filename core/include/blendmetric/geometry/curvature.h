@@ -75,6 +75,8 @@ struct CurvatureWorkspace {
   std::vector<Link> links;
   std::vector<VertexMark> marks;
   std::vector<double> corner_areas;
+  std::vector<EdgeTerm> stars;  // per vertex: half its edges' whole terms, sum |e| w(e) / 2
+  std::vector<char> star_done;
   // Per call, computed when a ball first reaches them: edge terms, triangle normals and
   // corner areas (only the edges near the requested vertices are ever needed).
   std::vector<char> edge_done, triangle_done;
@@ -109,7 +111,10 @@ struct CurvatureWorkspace {
 // and where the two triangles' orientations disagree. A vertex with an empty ball
 // (isolated, zero radius) gets k = 0; one with no normal also gets zero directions.
 // Only the edges that the requested balls reach are evaluated (edge terms, dihedral
-// angles, corner areas). Cost: O(N x edges per ball); no allocation per vertex, none at
+// angles, corner areas). A vertex inside a ball adds its star, half the whole terms of
+// its edges (computed once per call), so the walk looks at the terms only of the edges
+// that leave or cross the ball; the sums equal edge-by-edge ones to round-off (tested).
+// Cost: O(N x edges per ball); no allocation per vertex, none at
 // all once `workspace` and `out` are warm. Throws std::invalid_argument if topo has
 // another vertex count, or options.normals another row count.
 void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
