@@ -116,8 +116,8 @@ const CurvatureWorkspace::EdgeTerm& edge_term(const Positions& V, const Triangle
 }
 
 // The longest edge at vertex u, squared (computed once per call, when first needed).
-[[gnu::noinline, gnu::cold]] double compute_reach2(const Positions& V, const MeshTopology& topo, int u,
-                                                   CurvatureWorkspace& ws) {
+[[gnu::noinline, gnu::cold]] double compute_reach2(const Positions& V, const MeshTopology& topo,
+                                                   int u, CurvatureWorkspace& ws) {
   CurvatureWorkspace::VertexMark& m = ws.marks[u];
   double longest = 0;
   for (int i = topo.vertex_edge_offsets[u]; i < topo.vertex_edge_offsets[u + 1]; ++i) {
@@ -171,8 +171,8 @@ double clipped_length(double du, double dw, double length, double r2) {
 // (computed once per call, when first needed): a ball adds it for every vertex inside,
 // so an edge with both ends inside is counted whole from its two ends without being
 // looked at.
-const CurvatureWorkspace::EdgeTerm& star(const Positions& V, const Triangles& F, const MeshTopology& topo,
-                                         int u, CurvatureWorkspace& ws) {
+const CurvatureWorkspace::EdgeTerm& star(const Positions& V, const Triangles& F,
+                                         const MeshTopology& topo, int u, CurvatureWorkspace& ws) {
   CurvatureWorkspace::EdgeTerm& s = ws.stars[u];
   if (ws.star_done[u]) return s;
   ws.star_done[u] = 1;
@@ -238,7 +238,8 @@ double gather_ball(const Positions& V, const Triangles& F, const MeshTopology& t
       const CurvatureWorkspace::EdgeTerm& term = edge_term(V, F, topo, l->edge, ws);
       const double inside = clipped_length(du, m.d2, term.w[kLength], r2);
       if (!(inside > 0)) continue;
-      acc += (u_inside ? inside - 0.5 * term.w[kLength] : inside) * Eigen::Map<const Acc>(term.w.data());
+      acc += (u_inside ? inside - 0.5 * term.w[kLength] : inside) *
+             Eigen::Map<const Acc>(term.w.data());
       if (m.queued != v && m.d2 < r2 + reach2(V, topo, l->vertex, ws)) {
         m.queued = v;
         ws.queue.push_back(l->vertex);
@@ -359,8 +360,12 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
   int parts = 1;
   if (options.runner) parts = std::max(1, std::min(options.runner->threads(), count / (2 * kChunk)));
   if (parts > 1 && ws.parts.size() < static_cast<size_t>(parts)) ws.parts.resize(static_cast<size_t>(parts));
-  auto range_end = [&](int p) { return static_cast<int>(static_cast<std::int64_t>(count) * (p + 1) / parts); };
-  auto workspace = [&](int p) -> CurvatureWorkspace& { return parts > 1 ? ws.parts[static_cast<size_t>(p)] : ws; };
+  auto range_end = [&](int p) {
+    return static_cast<int>(static_cast<std::int64_t>(count) * (p + 1) / parts);
+  };
+  auto workspace = [&](int p) -> CurvatureWorkspace& {
+    return parts > 1 ? ws.parts[static_cast<size_t>(p)] : ws;
+  };
   for (int p = 0; p < parts; ++p) workspace(p).cursor = p == 0 ? 0 : range_end(p - 1);
   auto part = [&](int p) {
     CurvatureWorkspace& w = workspace(p);

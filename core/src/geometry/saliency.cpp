@@ -763,7 +763,8 @@ void mesh_saliency(const Positions& V, const MeshTopology& topo,
     const bool apart = options.runner && options.runner->threads() > 1 && num_maps > 1;
     if (apart && static_cast<int>(ws.cell_parts.size()) < num_maps) ws.cell_parts.resize(num_maps);
     auto suppress = [&](int s) {
-      ws.scale_weights[s] = suppress_saliency_map(topo, ws.scale_maps.col(s), apart ? &ws.cell_parts[s] : &ws);
+      ws.scale_weights[s] =
+          suppress_saliency_map(topo, ws.scale_maps.col(s), apart ? &ws.cell_parts[s] : &ws);
     };
     if (apart) {
       options.runner->run(num_maps, suppress);

@@ -115,7 +115,8 @@ TEST(Features, ThreadsGiveBitwiseTheSameFeatures) {
       const Eigen::VectorXd fa = a.compute(w), fb = b.compute(w);
       ASSERT_GT(a.last_fields().saliency.maxCoeff(), 0);
       for (int j = 0; j < kNumFeatures; ++j) {
-        EXPECT_EQ(fa[j], fb[j]) << feature_names()[j] << ", target " << t << ", " << threads << " threads";
+        EXPECT_EQ(fa[j], fb[j]) << feature_names()[j] << ", target " << t << ", " << threads
+                                << " threads";
       }
     }
     // Some sigmas went by cells, some stayed exact.

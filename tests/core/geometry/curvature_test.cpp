@@ -287,7 +287,8 @@ TEST(Curvature, BallSumsEqualEdgeByEdgeSumsOverTheWholeMesh) {
       for (size_t e = 0; e < topo.edges.size(); ++e) {
         // |e ∩ B| by solving |p_a + s d - c| = r for s in [0, 1].
         const Vec3 pa = row(V, topo.edges[e][0]), d = row(V, topo.edges[e][1]) - pa;
-        const double A = d.squaredNorm(), B = 2 * d.dot(pa - c), C = (pa - c).squaredNorm() - radius * radius;
+        const double A = d.squaredNorm(), B = 2 * d.dot(pa - c),
+                     C = (pa - c).squaredNorm() - radius * radius;
         const double disc = B * B - 4 * A * C;
         if (disc <= 0) continue;
         const double s0 = std::max(0.0, (-B - std::sqrt(disc)) / (2 * A));
@@ -295,7 +296,8 @@ TEST(Curvature, BallSumsEqualEdgeByEdgeSumsOverTheWholeMesh) {
         if (s1 <= s0) continue;
         const double inside = (s1 - s0) * length[e];
         const auto& w = bee[e];
-        T += inside * (Eigen::Matrix3d() << w[0], w[1], w[2], w[1], w[3], w[4], w[2], w[4], w[5]).finished();
+        T += inside *
+             (Eigen::Matrix3d() << w[0], w[1], w[2], w[1], w[3], w[4], w[2], w[4], w[5]).finished();
         area += inside * share[e] / length[e];
       }
       T /= area;

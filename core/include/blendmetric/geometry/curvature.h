@@ -83,7 +83,7 @@ struct CurvatureWorkspace {
   std::vector<int> queue;
   Positions face_normals, vertex_normals;
   std::vector<CurvatureWorkspace> parts;  // one per part when options.runner splits the work
-  int cursor = 0;  // a part's next vertex in its range (used atomically)
+  int cursor = 0;                         // a part's next vertex in its range (used atomically)
 };
 
 // Principal curvatures and directions of every vertex by Eq. 2 above.
