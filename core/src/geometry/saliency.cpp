@@ -278,12 +278,10 @@ void exact_sums(int K, double radius, SaliencyWorkspace& ws) {
     const int begin = ws.cell_start[cell], end = ws.cell_start[cell + 1];
     Eigen::RowVector3d c;
     const double rho = bounding_ball(ws.P.middleRows(begin, end - begin), c);
-    // (The factor covers the rounding of the distance test.)
-    // (Indices first, then the positions of the kept ones: a query scans ~4 points per
-    // one it keeps.)
+    // The indices first, then the positions of the kept ones (a query scans ~4 points
+    // per one it keeps); the factor covers the rounding of the distance test.
     const int num_cand = ws.grid.compact_within(
-        c, (radius + rho) * (1 + 1e-12), [end](int j) { return j >= end; },
-        [cand_j](int slot, int j, double, double, double) { cand_j[slot] = j; });
+        c, (radius + rho) * (1 + 1e-12), [end](int j) { return j >= end; }, cand_j);
     for (int q = 0; q < num_cand; ++q) {
       const double* p = P + 3 * static_cast<size_t>(cand_j[q]);
       cand_x[q] = p[0];
@@ -527,9 +525,8 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double s
     const int first = ws.tile_start[tile], last = ws.tile_start[tile + 1];
     Eigen::RowVector3d centre;
     const double rho = bounding_ball(ws.cell_point.middleRows(first, last - first), centre);
-    const int m = ws.source_grid.compact_within(
-        centre, (outer + rho) * (1 + 1e-12), [](int) { return true; },
-        [cj](int slot, int j, double, double, double) { cj[slot] = j; });
+    const int m = ws.source_grid.compact_within(centre, (outer + rho) * (1 + 1e-12),
+                                                [](int) { return true; }, cj);
     for (int q = 0; q < m; ++q) {
       const int j = cj[q];
       px[q] = S[3 * j];

@@ -20,13 +20,13 @@ class SpatialGrid {
   template <class Visit>
   void for_each_within(const Eigen::RowVector3d& q, double radius, Visit&& visit) const;
 
-  // Gathers the points within `radius` of q that keep(j) accepts into the caller's
-  // arrays, without a branch per point (for hot loops, where the distance test would
-  // mispredict): calls store(slot, j, x, y, z) for every point of the cells the ball's
-  // bounding box overlaps, slot advancing past it only when it is kept, so the arrays
-  // must hold as many entries as the grid has points. Returns the number kept.
-  template <class Keep, class Store>
-  int compact_within(const Eigen::RowVector3d& q, double radius, Keep&& keep, Store&& store) const;
+  // Writes to ids[0 .. count) the indices of the points within `radius` of q that
+  // keep(j) accepts, in the grid's order, and returns count. No branch per point (for hot
+  // loops, where the distance test would mispredict): every point of the cells the ball's
+  // bounding box overlaps is written, the slot advancing past it only when it is kept, so
+  // ids must hold as many entries as the grid has points.
+  template <class Keep>
+  int compact_within(const Eigen::RowVector3d& q, double radius, Keep&& keep, int* ids) const;
 
   double cell_size() const { return cell_; }
 
@@ -85,18 +85,17 @@ void SpatialGrid::for_each_within(const Eigen::RowVector3d& q, double radius,
   });
 }
 
-template <class Keep, class Store>
+template <class Keep>
 int SpatialGrid::compact_within(const Eigen::RowVector3d& q, double radius, Keep&& keep,
-                                Store&& store) const {
+                                int* ids) const {
   const double* P = points_->data();  // row-major
   const double r2 = radius * radius;
   int kept = 0;
-  for_each_candidate_run(q, radius, [&](const int* ids, int count) {
+  for_each_candidate_run(q, radius, [&](const int* run, int count) {
     for (int i = 0; i < count; ++i) {
-      const int j = ids[i];
-      const double x = P[3 * j], y = P[3 * j + 1], z = P[3 * j + 2];
-      const double dx = x - q[0], dy = y - q[1], dz = z - q[2];
-      store(kept, j, x, y, z);
+      const int j = run[i];
+      const double dx = P[3 * j] - q[0], dy = P[3 * j + 1] - q[1], dz = P[3 * j + 2] - q[2];
+      ids[kept] = j;
       kept += keep(j) & (dx * dx + dy * dy + dz * dz <= r2);
     }
   });
