@@ -99,8 +99,8 @@ TEST(Features, VerticesOutsideTheFeatureRegionDoNotMatter) {
 // suppression at once): the features must be the same to the bit. The grid rig has a
 // boundary (the cotangent curvature's gap the tensor fills) and with a small
 // max_exact_neighbours some sigmas go by cells, so every task kind runs; three threads
-// cut the landmarks into uneven ranges, and two targets at once make each blended
-// coordinate a sum of several terms.
+// cut the landmarks into three ranges (not a power of two), and two targets at once make
+// each blended coordinate a sum of several terms.
 TEST(Features, ThreadsGiveBitwiseTheSameFeatures) {
   const Rig rig = testing::grid_rig(40);
   for (int threads : {2, 3}) {

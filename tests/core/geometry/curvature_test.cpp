@@ -223,8 +223,9 @@ TEST(Curvature, BallAreaCountsEdgesCrossingWithBothEndsOutside) {
 // on a closed convex surface with a small ball, the edges that meet the ball are exactly
 // those the walk reaches, so the walk (its vertex stars and corrections for the edges
 // that leave the ball, or cross it with both ends outside) must give the same |B| and
-// principal curvatures up to round-off. The icosphere is jittered by up to 0.3 of an
-// edge, so triangles are irregular and some obtuse (their clamped area shares count too).
+// principal curvatures up to round-off. The icosphere (mean edge 0.15) is jittered by up
+// to 0.03 per coordinate, so triangles are irregular and 59 of 1,280 obtuse (their
+// clamped area shares count too).
 TEST(Curvature, BallSumsEqualEdgeByEdgeSumsOverTheWholeMesh) {
   Mesh m = testing::icosphere(1.0, 3);
   std::uint64_t state = 12345;
@@ -233,7 +234,7 @@ TEST(Curvature, BallSumsEqualEdgeByEdgeSumsOverTheWholeMesh) {
     return static_cast<double>(state >> 11) * 0x1.0p-52 - 1;
   };
   for (int v = 0; v < m.num_vertices(); ++v) {
-    for (int c = 0; c < 3; ++c) m.vertices(v, c) += 0.3 * 0.1 * uniform();  // edge ~0.1
+    for (int c = 0; c < 3; ++c) m.vertices(v, c) += 0.03 * uniform();
   }
   const MeshTopology topo = build_topology(m.triangles, m.num_vertices());
   const Positions& V = m.vertices;
@@ -275,7 +276,7 @@ TEST(Curvature, BallSumsEqualEdgeByEdgeSumsOverTheWholeMesh) {
   }
   Positions normals;
   vertex_normals(V, F, topo, normals);
-  for (double radius : {0.23, 0.5}) {  // ~2.3 and ~5 edges: few and many edges inside
+  for (double radius : {0.23, 0.5}) {  // ~1.5 and ~3.3 edges: few and many edges inside
     CurvatureOptions options;
     options.radius = radius;
     const Solved s = solve(m, options);
