@@ -87,14 +87,14 @@ void run_fit(const FitArgs& a) {
   Rig rig = load_rig_args(a.rig);
   const FeatureOptions opt = feature_options(a.features, rig);
   const LearnedMetric stored = a.metric.empty() ? default_metric() : load_metric(a.metric);
-  const std::string metric_source = a.metric.empty() ? "default (ict-panel-v1)" : a.metric;
+  const std::string metric_source = a.metric.empty() ? "default (ict-panels-v2)" : a.metric;
   check_metric_matches(stored, rig, metric_source);
-  if (stored.num_features() != kNumFeatures) {
+  if (stored.num_features() != kNumFeatures && stored.num_features() != kNumAllFeatures) {
     throw InputError(
         metric_source, 0,
-        "a perceptual + parametric metric cannot fit a reference; use a 55-feature metric");
+        "a perceptual + parametric metric cannot fit a reference; use a metric on the features alone");
   }
-  const FitReference ref = load_reference(a, rig, opt);
+  const FitReference ref = load_reference(a, rig, metric_feature_options(stored, opt));
   bool refit = false;
   const LearnedMetric metric = adapt_metric(stored, rig, opt, &refit);
   std::printf("metric: %s%s\n", metric_provenance(metric).c_str(),

@@ -22,7 +22,7 @@ namespace {
 // using the cores for a single expression's work when there are few rows.
 Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eigen::MatrixXd& weights) {
   const Eigen::Index m = weights.rows();
-  Eigen::MatrixXd out(m, kNumFeatures);
+  Eigen::MatrixXd out(m, opt.region_features ? kNumAllFeatures : kNumFeatures);
   const unsigned threads = static_cast<unsigned>(std::min<Eigen::Index>(
       std::max(1u, std::thread::hardware_concurrency()), std::max<Eigen::Index>(1, m / 4)));
   Progress progress("features", static_cast<long>(m));
@@ -102,6 +102,7 @@ void register_feature_commands(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     auto normalize = std::make_shared<bool>(false);
     auto ranges_out = std::make_shared<std::string>();
+    auto feature_set = std::make_shared<std::string>("paper");
     add_rig_args(*cmd, *rig_args);
     add_feature_args(*cmd, *feat);
     auto* w = cmd->add_option("--weights", *weights, "One expression: comma-separated weights");
@@ -109,10 +110,15 @@ void register_feature_commands(CLI::App& app) {
     w->excludes(e);
     cmd->add_flag("--normalize", *normalize, "Min-max normalise each feature to [0,1] over the expressions");
     cmd->add_option("--ranges-out", *ranges_out, "With --normalize: save the ranges as JSON");
-    cmd->add_option("-o,--output", *out, "Output CSV: id,<55 feature names>")->required();
+    cmd->add_option("--feature-set", *feature_set,
+                    "paper (the 55 of section 3.5, the default) or regions (those and the region features)")
+        ->check(CLI::IsMember({"paper", "regions"}));
+    cmd->add_option("-o,--output", *out, "Output CSV: id,<feature names>")->required();
     cmd->callback([=] {
       Rig rig = load_rig_args(*rig_args);
-      const FeatureOptions opt = feature_options(*feat, rig);
+      FeatureOptions opt = feature_options(*feat, rig);
+      opt.region_features = *feature_set == "regions";
+      const std::vector<std::string>& names = feature_names(opt);
       ExpressionSet set;
       if (!expressions->empty()) {
         set = read_expression_set(*expressions, rig);
@@ -124,24 +130,25 @@ void register_feature_commands(CLI::App& app) {
       }
       Eigen::MatrixXd values = compute_all(rig, opt, set.weights);
       if (*normalize) {
-        const FeatureRanges ranges = fit_ranges(values, feature_names());
+        const FeatureRanges ranges = fit_ranges(values, names);
         apply_ranges(ranges, values);
         if (!ranges_out->empty()) {
           write_file_atomically(*ranges_out, [&](std::ostream& o) {
             o << "{\n  \"format\": \"blendmetric-feature-ranges\",\n  \"version\": 1,\n  \"features\": [\n";
-            for (int j = 0; j < kNumFeatures; ++j) {
-              o << "    {\"name\": \"" << ranges.names[j] << "\", \"min\": " << ranges.min[j]
-                << ", \"max\": " << ranges.max[j] << "}" << (j + 1 < kNumFeatures ? ",\n" : "\n");
+            const size_t nf = names.size();
+            for (size_t j = 0; j < nf; ++j) {
+              o << "    {\"name\": \"" << ranges.names[j] << "\", \"min\": " << ranges.min[static_cast<Eigen::Index>(j)]
+                << ", \"max\": " << ranges.max[static_cast<Eigen::Index>(j)] << "}" << (j + 1 < nf ? ",\n" : "\n");
             }
             o << "  ]\n}\n";
           });
         }
       }
       std::vector<std::string> header{"id"};
-      header.insert(header.end(), feature_names().begin(), feature_names().end());
+      header.insert(header.end(), names.begin(), names.end());
       write_table(*out, header, set.ids, values);
       print_summary(set.ids, values);
-      std::cout << "wrote " << *out << ": " << set.size() << " expressions x " << kNumFeatures << " features\n";
+      std::cout << "wrote " << *out << ": " << set.size() << " expressions x " << names.size() << " features\n";
     });
   }
   {

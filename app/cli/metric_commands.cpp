@@ -1,4 +1,5 @@
 // learn, distance, matrix: the learned perceptual metric (paper 3.6) and its use.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -6,6 +7,7 @@
 #include "blendmetric/experiment/labels.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/feature_table.h"
+#include "blendmetric/features/rig_span.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/expression_metric.h"
@@ -38,8 +40,20 @@ void register_metric_commands(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     auto lambda = std::make_shared<double>(0.1);
     auto seed = std::make_shared<unsigned>(1);
+    auto scaling = std::make_shared<std::string>("min-max");
+    auto weigh = std::make_shared<std::string>("all");
     cmd->add_option("--labels", *labels, "labels.csv: ref,a,c,r,votes_a,votes_c")->required();
-    cmd->add_option("--features", *features, "features.csv: id,<55 features> (raw; normalised here)")->required();
+    cmd->add_option("--features", *features,
+                    "features.csv: id,<55 features> or id,<55 + region features> (raw; normalised here)")
+        ->required();
+    cmd->add_option("--scaling", *scaling,
+                    "min-max (over the rows of the features file, the paper's) or rig-span (by the rig's own "
+                    "span set; needs --rig)")
+        ->check(CLI::IsMember({"min-max", "rig-span"}));
+    cmd->add_option("--weigh", *weigh,
+                    "Which features may get weight: all (default), paper (the 55) or regions (the region "
+                    "features); the others get weight 0")
+        ->check(CLI::IsMember({"all", "paper", "regions"}));
     cmd->add_option("--lambda", *lambda, "L1 weight of Eq. 4 (default 0.1)");
     cmd->add_option("--seed", *seed, "Seed of the random initial weights (default 1)");
     cmd->add_option("--parametric", *parametric,
@@ -50,7 +64,21 @@ void register_metric_commands(CLI::App& app) {
     cmd->add_option("-o,--output", *out, "Output metric.json")->required();
     cmd->callback([=] {
       if (!(*lambda >= 0)) throw InputError("--lambda: must be >= 0");
-      FeatureTable f = read_feature_table(*features, feature_names());
+      FeatureTable f = read_feature_table(*features);
+      const bool regions = f.names.size() >= all_feature_names().size() &&
+                           std::equal(all_feature_names().begin(), all_feature_names().end(), f.names.begin());
+      const std::vector<std::string>& base = regions ? all_feature_names() : feature_names();
+      for (size_t j = 0; j < base.size(); ++j) {
+        if (j >= f.names.size() || f.names[j] != base[j]) {
+          throw InputError(*features, 1, "missing column '" + base[j] + "' (the 55 feature names come first, then optionally the region features)");
+        }
+      }
+      f.names.resize(base.size());
+      f.values.conservativeResize(Eigen::NoChange, static_cast<Eigen::Index>(base.size()));
+      const bool span = *scaling == "rig-span";
+      if (span && rig_path->empty()) throw InputError("--scaling rig-span: give --rig, the rig the features came from");
+      std::unique_ptr<Rig> rig;
+      if (!rig_path->empty()) rig = std::make_unique<Rig>(load_rig_args(RigArgs{*rig_path, "", {}}));
       if (!parametric->empty()) {
         const FeatureTable p = read_feature_table(*parametric);
         Eigen::MatrixXd joined(f.values.rows(), f.values.cols() + p.values.cols());
@@ -63,18 +91,43 @@ void register_metric_commands(CLI::App& app) {
         f.names.insert(f.names.end(), p.names.begin(), p.names.end());
       }
       const auto l = read_labels(*labels, ids_of(f));
-      const FeatureRanges ranges = fit_ranges(f.values, f.names);
+      FeatureRanges ranges = fit_ranges(f.values, f.names);
+      if (span) {
+        FeatureOptions fo;
+        fo.region_features = regions;
+        FeatureExtractor fx(*rig, fo);
+        const Eigen::MatrixXd w = rig_span_expressions(*rig);
+        Eigen::MatrixXd sf(w.rows(), f.values.cols());
+        for (Eigen::Index i = 0; i < w.rows(); ++i) {
+          sf.row(i).head(fx.num_features()) = fx.compute(w.row(i).transpose()).transpose();
+          // Parametric columns are weights: their span is the weights' own.
+          if (sf.cols() > fx.num_features()) sf.row(i).tail(sf.cols() - fx.num_features()).setZero();
+        }
+        const FeatureRanges r = fit_rig_span(sf, f.names);
+        ranges.scaling = FeatureScaling::kRigSpan;
+        ranges.min.head(fx.num_features()) = r.min.head(fx.num_features());
+        ranges.max.head(fx.num_features()) = r.max.head(fx.num_features());
+      }
       Eigen::MatrixXd normalized = f.values;
       apply_ranges(ranges, normalized);
+      // A feature that may not be weighed is zero on every row: its weight then only pays
+      // lambda, and the solver sets it to exactly 0.
+      for (size_t j = 0; j < f.names.size(); ++j) {
+        const bool region = is_region_feature(f.names[j]);
+        if ((*weigh == "paper" && region) || (*weigh == "regions" && !region)) {
+          normalized.col(static_cast<Eigen::Index>(j)).setZero();
+        }
+      }
       MetricLearningOptions opt;
       opt.lambda = *lambda;
       opt.seed = *seed;
+      opt.groups = learning_groups(f.names);
       MetricLearningSummary summary;
       LearnedMetric metric = learn_metric(normalized, l, opt, &summary);
       metric.feature_names = f.names;
       metric.ranges = ranges;
       metric.observers = *observers;
-      if (!rig_path->empty()) metric.rig_fingerprint = rig_fingerprint(load_rig_args(RigArgs{*rig_path, "", {}}));
+      if (rig) metric.rig_fingerprint = rig_fingerprint(*rig);
       save_metric(metric, *out);
       std::printf("objective %.6g after %d iterations in %.3f s; %d of %zu weights non-zero; %zu tuples%s\n",
                   summary.objective, summary.iterations, summary.seconds, summary.nonzero, f.names.size(), l.size(),
@@ -103,7 +156,7 @@ void register_metric_commands(CLI::App& app) {
       const LearnedMetric m =
           adapt_metric(metric->empty() ? default_metric() : load_metric(*metric), rig, opt, &refit);
       const Eigen::VectorXd wa = parse_weights(*a, rig, "--a"), wb = parse_weights(*b, rig, "--b");
-      FeatureExtractor fx(rig, opt);
+      FeatureExtractor fx(rig, metric_feature_options(m, opt));
       const Eigen::VectorXd fa = metric_input(m, fx.compute(wa), wa, rig, *metric);
       const Eigen::VectorXd fb = metric_input(m, fx.compute(wb), wb, rig, *metric);
       std::printf("perceptual  %.6g   (%s%s)\n", m.distance(fa, fb), metric_provenance(m).c_str(),

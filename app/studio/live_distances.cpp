@@ -14,8 +14,7 @@ namespace {
 // and normals only): the other features are 0 and have weight 0, so distances are the
 // same, at a fraction of the cost.
 FeatureOptions weighed_fields(const LearnedMetric& metric, const FeatureOptions& options) {
-  return options_for(options, attributes_used(metric.weights.head(std::min<Eigen::Index>(
-                                  kNumFeatures, metric.weights.size()))));
+  return metric_feature_options(metric, options);
 }
 
 }  // namespace

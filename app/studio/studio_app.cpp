@@ -385,7 +385,7 @@ void StudioApp::fit_to_reference() {
   job_.start(
       "fit to reference",
       [=, &rig](JobControl& control) {
-        const FeatureOptions features;
+        const FeatureOptions features = metric_feature_options(metric, {});
         const FitReference ref = reference_from_positions(rig, reference, features, label);
         // The geometric answer first: it is the comparison and the perceptual fit's best start.
         result->geometric = fit_geometric(rig, reference, GeometricFitOptions{});
@@ -1116,7 +1116,7 @@ void StudioApp::draw_matrix_tab() {
 void StudioApp::draw_metric_tab() {
   const LearnedMetric& m = live_->metric();
   ImGui::TextWrapped("%s", metric_label_.c_str());
-  ImGui::TextDisabled("%s", metric_path_.empty() ? "shipped default (assets/metrics/ict-panel-v1.json)" : metric_path_.c_str());
+  ImGui::TextDisabled("%s", metric_path_.empty() ? "shipped default (assets/metrics/ict-panels-v2.json)" : metric_path_.c_str());
   if (ImGui::BeginTable("prov", 2, ImGuiTableFlags_BordersInnerH)) {
     auto kv = [](const char* k, const std::string& v) {
       ImGui::TableNextRow();
@@ -1168,7 +1168,7 @@ void StudioApp::draw_metric_tab() {
     }
     text = &quality_text_;
   } else if (metric_path_.empty()) {
-    if (const std::string* q = find_embedded_asset("metrics/ict-panel-v1.quality.txt")) text = q;
+    if (const std::string* q = find_embedded_asset("metrics/ict-panels-v2.quality.txt")) text = q;
   }
   if (text) {
     ImGui::BeginChild("quality", ImVec2(0, 0), true);

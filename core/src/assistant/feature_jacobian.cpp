@@ -83,7 +83,7 @@ const Eigen::MatrixXd& FeatureJacobian::compute(const Eigen::VectorXd& weights,
     for (Eigen::Index k = 0; k < n; ++k) {
       Eigen::VectorXd w = weights;
       w[k] += fd_step;
-      jacobian_.col(k) = (fx_.compute(w) - f0) / fd_step;
+      jacobian_.col(k) = (fx_.compute(w) - f0).head(kNumFeatures) / fd_step;
     }
     fx_.compute(weights);
     for (int a = 0; a < kNumAttributes; ++a) {

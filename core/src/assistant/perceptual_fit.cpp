@@ -194,29 +194,44 @@ PerceptualObjective::PerceptualObjective(const Rig& rig, const Eigen::VectorXd& 
                                          double fd_step)
     : rig_(rig),
       attributes_(attributes_used(metric.weights)),
-      extractor_(rig, options_for(features, attributes_)),
+      extractor_(rig, metric_feature_options(metric, features)),
       jacobian_(extractor_),
-      reference_(reference_features),
       alpha_(alpha),
       fd_step_(fd_step) {
   check_metric_matches(metric, rig, "metric");
-  if (metric.num_features() != kNumFeatures) {
+  const int nf = extractor_.num_features();
+  if (metric.num_features() != nf) {
     throw InputError("metric: a perceptual + parametric metric (" +
                      std::to_string(metric.num_features()) +
                      " features) cannot fit a reference, which has no weights of this rig; use a "
-                     "55-feature metric");
+                     "metric on the features alone");
   }
-  if (reference_features.size() != kNumFeatures)
-    throw InputError("reference: expected 55 features");
+  if (reference_features.size() != nf) {
+    throw InputError("reference: expected " + std::to_string(nf) + " features, got " +
+                     std::to_string(reference_features.size()));
+  }
   if (!(alpha >= 0) || !std::isfinite(alpha))
     throw InputError("alpha: must be a finite number >= 0");
-  for (int j = 0; j < kNumFeatures; ++j) {
+  for (int j = 0; j < nf; ++j) {
     const double range = metric.ranges.max[j] - metric.ranges.min[j];
     if (range > 0 && metric.weights[j] > 0) {
       active_.push_back(j);
-      root_weights_.push_back(std::sqrt(metric.weights[j]) / range);
+      root_weights_.push_back(std::sqrt(metric.weights[j]));
+      minimum_.push_back(metric.ranges.min[j]);
+      range_.push_back(range);
+      soft_.push_back(is_soft_clamped(metric.ranges, static_cast<size_t>(j)) ? 1 : 0);
     }
   }
+  // The reference's normalised features, once.
+  reference_.resize(static_cast<Eigen::Index>(active_.size()));
+  for (size_t i = 0; i < active_.size(); ++i) {
+    reference_[static_cast<Eigen::Index>(i)] = normalized(i, reference_features[active_[i]]);
+  }
+}
+
+double PerceptualObjective::normalized(size_t i, double raw) const {
+  const double x = (raw - minimum_[i]) / range_[i];
+  return soft_[i] ? soft_clamp(x) : x;
 }
 
 int PerceptualObjective::num_targets() const { return rig_.num_targets(); }
@@ -227,13 +242,20 @@ void PerceptualObjective::residuals(const Eigen::VectorXd& weights, Eigen::Vecto
   const Eigen::VectorXd& f = extractor_.compute(weights);
   r.resize(num_residuals());
   for (size_t i = 0; i < active_.size(); ++i) {
-    r[static_cast<Eigen::Index>(i)] = root_weights_[i] * (f[active_[i]] - reference_[active_[i]]);
+    r[static_cast<Eigen::Index>(i)] = root_weights_[i] * (normalized(i, f[active_[i]]) - reference_[static_cast<Eigen::Index>(i)]);
   }
   if (!dr) return;
   const Eigen::MatrixXd& J = jacobian_.compute(weights, attributes_, fd_step_);
+  const RegionFeatures* region = extractor_.region_features();
   dr->resize(num_residuals(), weights.size());
-  for (size_t i = 0; i < active_.size(); ++i)
-    dr->row(static_cast<Eigen::Index>(i)) = root_weights_[i] * J.row(active_[i]);
+  for (size_t i = 0; i < active_.size(); ++i) {
+    const int j = active_[i];
+    double scale = root_weights_[i] / range_[i];
+    if (soft_[i]) scale *= soft_clamp_derivative((f[j] - minimum_[i]) / range_[i]);
+    // Region features are linear in the weights: their rows are constant.
+    dr->row(static_cast<Eigen::Index>(i)) =
+        scale * (j < kNumFeatures ? J.row(j) : region->jacobian().row(j - kNumFeatures));
+  }
 }
 
 double PerceptualObjective::distance(const Eigen::VectorXd& weights) {

@@ -35,6 +35,19 @@ const std::vector<std::string>& feature_names() {
   return names;
 }
 
+const std::vector<std::string>& all_feature_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = feature_names();
+    n.insert(n.end(), region_feature_names().begin(), region_feature_names().end());
+    return n;
+  }();
+  return names;
+}
+
+const std::vector<std::string>& feature_names(const FeatureOptions& options) {
+  return options.region_features ? all_feature_names() : feature_names();
+}
+
 AttributeMask attributes_used(const Eigen::VectorXd& w) {
   AttributeMask m{};
   for (int j = 0; j < std::min<int>(kNumFeatures, static_cast<int>(w.size())); ++j) {
@@ -100,6 +113,9 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   surface_options_.compute_curvature = options.compute_curvature;
   surface_options_.compute_saliency = options.compute_saliency;
   attributes_.resize(static_cast<Eigen::Index>(landmark_local_.size()), kNumAttributes);
+  if (options.region_features) {
+    region_features_ = std::make_unique<RegionFeatures>(rig, region_, transform_.scale);
+  }
 }
 
 Eigen::VectorXd FeatureExtractor::compute(const Eigen::VectorXd& weights) {
@@ -159,10 +175,14 @@ Eigen::VectorXd FeatureExtractor::features_from_region(const Positions& region_p
     attributes_(i, kKGauss) = f.k_gauss[v];
     attributes_(i, kSaliency) = options_.compute_saliency ? f.saliency[v] : 0.0;
   }
-  Eigen::VectorXd out(kNumFeatures);
+  Eigen::VectorXd out(num_features());
   for (int a = 0; a < kNumAttributes; ++a) {
     const DescriptiveStatistics s = describe(attributes_.col(a).data(), static_cast<size_t>(nl), &median_scratch_);
     out.segment<kNumStatistics>(kNumStatistics * a) << s.mean, s.variance, s.skewness, s.kurtosis, s.median;
+  }
+  if (region_features_) {
+    displacement_ = scratch_normalized_ - *neutral;
+    region_features_->compute(displacement_, out.data() + kNumFeatures);
   }
   return out;
 }

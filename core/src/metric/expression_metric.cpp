@@ -1,6 +1,7 @@
 #include "blendmetric/metric/expression_metric.h"
 
 #include "blendmetric/features/feature_ranges.h"
+#include "blendmetric/features/rig_span.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/embedded_assets.h"
 #include "blendmetric/metric/baseline_distances.h"
@@ -8,8 +9,19 @@
 
 namespace blendmetric {
 
+bool uses_region_features(const LearnedMetric& m) {
+  return m.feature_names.size() >= static_cast<size_t>(kNumAllFeatures) &&
+         m.feature_names[kNumFeatures] == region_feature_names().front();
+}
+
+FeatureOptions metric_feature_options(const LearnedMetric& m, const FeatureOptions& options) {
+  FeatureOptions o = options_for(options, attributes_used(m.weights));
+  o.region_features = uses_region_features(m);
+  return o;
+}
+
 void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::string& source) {
-  const auto& names = feature_names();
+  const auto& names = uses_region_features(m) ? all_feature_names() : feature_names();
   const size_t nf = names.size();
   bool ok = m.feature_names.size() == nf || m.feature_names.size() == nf + rig.target_names.size();
   for (size_t j = 0; ok && j < m.feature_names.size(); ++j) {
@@ -18,8 +30,9 @@ void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::str
   if (!ok) {
     throw InputError(source, 0,
                      "the metric was learned on another feature set (" + std::to_string(m.feature_names.size()) +
-                         " features; this rig gives the 55 features" +
-                         (rig.num_targets() ? " optionally followed by its " + std::to_string(rig.num_targets()) +
+                         " features; this rig gives the 55 paper features or the " +
+                         std::to_string(kNumAllFeatures) + " paper and region features" +
+                         (rig.num_targets() ? ", optionally followed by its " + std::to_string(rig.num_targets()) +
                                                   " target weights"
                                             : std::string()) +
                          ")");
@@ -27,9 +40,9 @@ void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::str
 }
 
 LearnedMetric default_metric() {
-  const std::string* text = find_embedded_asset("metrics/ict-panel-v1.json");
+  const std::string* text = find_embedded_asset("metrics/ict-panels-v2.json");
   if (!text) throw InputError("the default metric is missing from this build");
-  return parse_metric(*text, "default metric (ict-panel-v1)");
+  return parse_metric(*text, "default metric (ict-panels-v2)");
 }
 
 std::string metric_provenance(const LearnedMetric& m) {
@@ -47,21 +60,31 @@ LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const Fe
   LearnedMetric m = metric;
   // Only the fields the metric weighs are computed; the others keep their stored ranges.
   const AttributeMask used = attributes_used(metric.weights);
-  FeatureExtractor fx(rig, options_for(options, used));
+  FeatureExtractor fx(rig, metric_feature_options(metric, options));
+  const int nf = fx.num_features();
+  const bool span = metric.ranges.scaling == FeatureScaling::kRigSpan;
   const int n = rig.num_targets();
-  Eigen::MatrixXd f(2 * n + 1, kNumFeatures);
-  f.row(0) = fx.compute(Eigen::VectorXd::Zero(n)).transpose();
-  for (int k = 0; k < n; ++k) {
-    for (int s = 0; s < 2; ++s) {
-      Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
-      w[k] = s == 0 ? 0.5 : 1.0;
-      f.row(1 + 2 * k + s) = fx.compute(w).transpose();
+  Eigen::MatrixXd w;
+  if (span) {
+    w = rig_span_expressions(rig);
+  } else {
+    w.setZero(2 * n + 1, n);
+    for (int k = 0; k < n; ++k) {
+      w(1 + 2 * k, k) = 0.5;
+      w(2 + 2 * k, k) = 1.0;
     }
   }
-  const FeatureRanges r = fit_ranges(f, feature_names());
-  for (int j = 0; j < kNumFeatures; ++j) {
-    if (!used[static_cast<size_t>(j / kNumStatistics)]) continue;
+  Eigen::MatrixXd f(w.rows(), nf);
+  for (Eigen::Index i = 0; i < w.rows(); ++i) f.row(i) = fx.compute(w.row(i).transpose()).transpose();
+  const std::vector<std::string>& names = feature_names(fx.options());
+  const FeatureRanges r = span ? fit_rig_span(f, names) : fit_ranges(f, names);
+  for (int j = 0; j < nf; ++j) {
+    if (j < kNumFeatures && !used[static_cast<size_t>(j / kNumStatistics)]) continue;
     m.ranges.min[j] = r.min[j];
+    if (span) {
+      m.ranges.max[j] = r.max[j];
+      continue;
+    }
     // A feature that hardly varies on this rig (the left-right mean displacement of a
     // symmetric face: a refit range of rounding noise, 1e-20) would have its noise
     // scaled up by 1 / range; it carries no information here, so it gets an empty
@@ -106,8 +129,8 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
     check_metric_matches(m, rig, metric);
     m = adapt_metric(m, rig, options);
   }
-  FeatureExtractor fx(rig, options);
-  Eigen::MatrixXd f(weights.rows(), kNumFeatures);
+  FeatureExtractor fx(rig, uniform ? options : metric_feature_options(m, options));
+  Eigen::MatrixXd f(weights.rows(), fx.num_features());
   for (Eigen::Index i = 0; i < weights.rows(); ++i) f.row(i) = fx.compute(weights.row(i).transpose()).transpose();
   if (uniform) {
     named("Uniform weight (normalised features)");

@@ -132,7 +132,8 @@ void save_metric(const LearnedMetric& m, const std::filesystem::path& path) {
   const MetricTraining& t = m.training;
   json j = {
       {"format", kFormat},
-      {"version", kMetricFormatVersion},
+      {"version", m.ranges.scaling == FeatureScaling::kRigSpan ? kMetricFormatVersion : 1},
+      {"scaling", m.ranges.scaling == FeatureScaling::kRigSpan ? "rig-span" : "min-max"},
       {"feature_names", m.feature_names},
       {"ranges", {{"min", to_array(m.ranges.min)}, {"max", to_array(m.ranges.max)}}},
       {"weights", to_array(m.weights)},
@@ -171,8 +172,8 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
   }
   const json& version = in.require(j, "version", "version");
   if (!version.is_number_integer()) in.fail("version", "must be an integer");
-  if (version.get<long long>() != kMetricFormatVersion) {
-    in.fail("version", "unsupported version " + version.dump() + " (this build reads " +
+  if (version.get<long long>() < 1 || version.get<long long>() > kMetricFormatVersion) {
+    in.fail("version", "unsupported version " + version.dump() + " (this build reads 1 to " +
                            std::to_string(kMetricFormatVersion) + ")");
   }
 
@@ -190,6 +191,14 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
   m.ranges.min = in.vector(in.require(ranges, "min", "ranges.min"), f, "ranges.min");
   m.ranges.max = in.vector(in.require(ranges, "max", "ranges.max"), f, "ranges.max");
   m.weights = in.vector(in.require(j, "weights", "weights"), f, "weights");
+  if (j.contains("scaling")) {
+    const std::string sc = in.text(j["scaling"], "scaling");
+    if (sc == "rig-span") {
+      m.ranges.scaling = FeatureScaling::kRigSpan;
+    } else if (sc != "min-max") {
+      in.fail("scaling", "must be \"min-max\" or \"rig-span\"");
+    }
+  }
   m.lambda = in.number(in.require(j, "lambda", "lambda"), "lambda");
 
   if (j.contains("objective")) m.training.objective = in.number(j["objective"], "objective");

@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <random>
 #include <stdexcept>
 
+#include "blendmetric/features/region_features.h"
 #include "blendmetric/io/input_error.h"
 
 namespace blendmetric {
@@ -97,10 +99,42 @@ double kkt_residual(const Eigen::VectorXd& weights, const Eigen::VectorXd& gradi
   return worst;
 }
 
+std::vector<int> learning_groups(const std::vector<std::string>& names) {
+  std::vector<int> out;
+  std::map<std::string, int> index;
+  for (const std::string& n : names) {
+    const auto [it, added] = index.emplace(region_feature_group(n), static_cast<int>(index.size()));
+    out.push_back(it->second);
+  }
+  return out;
+}
+
+namespace {
+
+int check_groups(const std::vector<int>& groups, Eigen::Index features) {
+  if (groups.empty()) return static_cast<int>(features);
+  if (static_cast<Eigen::Index>(groups.size()) != features) {
+    throw InputError("groups: " + std::to_string(groups.size()) + " entries for " + std::to_string(features) +
+                     " features");
+  }
+  const int g = *std::max_element(groups.begin(), groups.end()) + 1;
+  std::vector<char> used(static_cast<size_t>(std::max(g, 0)), 0);
+  for (int x : groups) {
+    if (x < 0) throw InputError("groups: negative group index");
+    used[static_cast<size_t>(x)] = 1;
+  }
+  if (std::find(used.begin(), used.end(), 0) != used.end()) throw InputError("groups: an empty group");
+  return g;
+}
+
+}  // namespace
+
 MetricObjective::MetricObjective(const Eigen::MatrixXd& features,
-                                 const std::vector<LabeledTriplet>& labels, double lambda)
+                                 const std::vector<LabeledTriplet>& labels, double lambda,
+                                 const std::vector<int>& groups)
     : lambda_(lambda) {
   check_labels(features, labels);
+  const int num_groups = check_groups(groups, features.cols());
   if (!std::isfinite(lambda) || lambda < 0) throw InputError("lambda: must be finite and >= 0");
   // Distinct unordered pairs, numbered in sorted order so the layout is deterministic.
   const std::int64_t m = features.rows();
@@ -113,12 +147,16 @@ MetricObjective::MetricObjective(const Eigen::MatrixXd& features,
   }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  pair_diffs_.resize(static_cast<Eigen::Index>(keys.size()), features.cols());
+  pair_diffs_.setZero(static_cast<Eigen::Index>(keys.size()), num_groups);
   for (size_t p = 0; p < keys.size(); ++p) {
     const auto i = static_cast<Eigen::Index>(keys[p] / m),
                j = static_cast<Eigen::Index>(keys[p] % m);
-    pair_diffs_.row(static_cast<Eigen::Index>(p)) =
-        (features.row(i) - features.row(j)).array().square();
+    const Eigen::RowVectorXd d = (features.row(i) - features.row(j)).array().square();
+    if (groups.empty()) {
+      pair_diffs_.row(static_cast<Eigen::Index>(p)) = d;
+    } else {
+      for (Eigen::Index f = 0; f < d.size(); ++f) pair_diffs_(static_cast<Eigen::Index>(p), groups[static_cast<size_t>(f)]) += d[f];
+    }
   }
   auto index = [&](int i, int j) {
     return static_cast<int>(std::lower_bound(keys.begin(), keys.end(), key(i, j)) - keys.begin());
@@ -186,7 +224,7 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
   if (!(options.init_scale > 0) || !std::isfinite(options.init_scale)) {
     throw InputError("init_scale: must be finite and > 0");
   }
-  const MetricObjective objective(features, labels, options.lambda);
+  const MetricObjective objective(features, labels, options.lambda, options.groups);
   const int f = objective.num_weights();
   Eigen::VectorXd w = random_weights(f, options.seed, options.init_scale);
 
@@ -213,13 +251,18 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
   objective.evaluate(w, &g);
 
   LearnedMetric metric;
-  metric.weights = w;
+  if (options.groups.empty()) {
+    metric.weights = w;
+  } else {
+    metric.weights.resize(features.cols());
+    for (Eigen::Index j = 0; j < features.cols(); ++j) metric.weights[j] = w[options.groups[static_cast<size_t>(j)]];
+  }
   metric.lambda = options.lambda;
   metric.software = std::string("blendmetric ") + BLENDMETRIC_VERSION;
   MetricTraining& tr = metric.training;
   tr.objective = objective.evaluate(w);
   tr.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
-  tr.nonzero = count_nonzero_weights(w);
+  tr.nonzero = count_nonzero_weights(metric.weights);
   tr.tuples = objective.num_triplets();
   tr.converged = ceres_summary.termination_type == ceres::CONVERGENCE;
   tr.seed = static_cast<int>(options.seed);

@@ -1,5 +1,7 @@
 #include "blendmetric/rig/rig_io.h"
 
+#include "blendmetric/rig/face_regions.h"
+
 #include "blendmetric/io/atomic_folder.h"
 
 
@@ -158,6 +160,21 @@ Rig load_rig_json_unchecked(const fs::path& file) {
     if (j.contains("landmarks")) {
       rig.landmarks = vertex_set_from_json(j["landmarks"], rig.num_vertices(), "field 'landmarks'");
     }
+    if (j.contains("regions")) {
+      // {"brow": [[first, last], ...], "mouth": ...}: the rig's own face regions.
+      if (!j["regions"].is_object()) throw InputError("field 'regions' must be an object of region: vertices");
+      rig.regions.assign(static_cast<size_t>(rig.num_vertices()), -1);
+      const auto& names = region_group_names();
+      for (const auto& [name, vertices] : j["regions"].items()) {
+        const auto it = std::find(names.begin(), names.end(), name);
+        if (it == names.end()) {
+          throw InputError("field 'regions': unknown region '" + name + "' (brow, eye, cheek, nose, jaw, mouth)");
+        }
+        for (int v : vertex_set_from_json(vertices, rig.num_vertices(), "field 'regions." + name + "'")) {
+          rig.regions[static_cast<size_t>(v)] = static_cast<int>(it - names.begin());
+        }
+      }
+    }
   } catch (const InputError& e) {
     throw InputError(f, 0, e.what());
   }
@@ -276,6 +293,17 @@ void save_rig(const Rig& rig, const fs::path& folder) {
     j["targets"] = targets;
     if (!rig.feature_region.empty()) j["feature_region"] = as_ranges(rig.feature_region);
     if (!rig.landmarks.empty()) j["landmarks"] = rig.landmarks;
+    if (!rig.regions.empty()) {
+      json regions = json::object();
+      for (int g = 0; g < kNumRegionGroups; ++g) {
+        std::vector<int> members;
+        for (int v = 0; v < rig.num_vertices(); ++v) {
+          if (rig.regions[static_cast<size_t>(v)] == g) members.push_back(v);
+        }
+        if (!members.empty()) regions[region_group_names()[static_cast<size_t>(g)]] = as_ranges(members);
+      }
+      j["regions"] = regions;
+    }
     std::ofstream out(temp / "rig.json");
     out << j.dump(2) << "\n";
     out.close();

@@ -1,5 +1,7 @@
 #include "blendmetric/rig/sample_face.h"
 
+#include "blendmetric/rig/face_regions.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -585,6 +587,36 @@ Rig make_sample_face() {
   const std::pair<const char*, Expression> targets[] = {
       {"happy", happy}, {"angry", angry}, {"sad", sad}, {"surprised", surprised}, {"bored", bored}};
   for (const auto& [name, e] : targets) add_target(rig, name, face.evaluate(e));
+
+  // The face's own regions (face_regions.h), from what each group of controls moves,
+  // so region-aware metrics see brows, lids, cheeks, jaw and mouth here as on an ARKit rig.
+  auto control = [&](auto set) {
+    Expression e;
+    set(e);
+    const Positions p = face.evaluate(e);
+    Eigen::VectorXd d(3 * p.rows());
+    for (Eigen::Index i = 0; i < p.rows(); ++i) d.segment<3>(3 * i) = (p.row(i) - rig.neutral.vertices.row(i)).transpose();
+    return d;
+  };
+  std::vector<std::vector<Eigen::VectorXd>> fields(kNumRegionGroups);
+  auto& names = region_group_names();
+  auto group = [&](const char* name) -> std::vector<Eigen::VectorXd>& {
+    return fields[static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin())];
+  };
+  group("brow").push_back(control([](Expression& e) { e.brow_inner = 1; }));
+  group("brow").push_back(control([](Expression& e) { e.brow_outer = 1; }));
+  group("brow").push_back(control([](Expression& e) { e.brow_in = 1; }));
+  group("eye").push_back(control([](Expression& e) { e.upper_lid = -1; }));
+  group("eye").push_back(control([](Expression& e) { e.upper_lid = 1; }));
+  group("eye").push_back(control([](Expression& e) { e.lower_lid = 1; }));
+  group("cheek").push_back(control([](Expression& e) { e.cheek = 1; }));
+  group("jaw").push_back(control([](Expression& e) { e.jaw = 0.17; }));
+  group("mouth").push_back(control([](Expression& e) { e.corner_up = 1; }));
+  group("mouth").push_back(control([](Expression& e) { e.corner_out = 1; }));
+  group("mouth").push_back(control([](Expression& e) { e.corner_back = 1; }));
+  group("mouth").push_back(control([](Expression& e) { e.lip_press = 1; }));
+  group("mouth").push_back(control([](Expression& e) { e.lower_lip = 1; }));
+  rig.regions = regions_from_motion(fields, feature_vertices(rig), rig.num_vertices());
   return rig;
 }
 

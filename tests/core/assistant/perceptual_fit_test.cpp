@@ -91,7 +91,7 @@ TEST(PerceptualFit, DefaultMetricFitIsNeverWorseThanItsStartsAndStaysFeasibleOnA
   const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
   Eigen::VectorXd truth(5);
   truth << 0.8, 0.0, 0.6, 1.0, 0.2;  // sum 2.6: only the box allows it
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), {}, "truth");
+  const FitReference ref = reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "truth");
   PerceptualFitOptions opt;
   opt.geometric_start = fit_geometric(rig, ref.positions).weights;
   const PerceptualFitSummary fit = fit_perceptual(rig, ref, metric, {}, opt);

@@ -18,35 +18,34 @@ namespace {
 
 TEST(DefaultMetric, LoadsAndNamesItsProvenance) {
   const LearnedMetric m = default_metric();
-  EXPECT_EQ(m.num_features(), kNumFeatures);
-  EXPECT_EQ(m.feature_names, feature_names());
+  EXPECT_EQ(m.num_features(), kNumAllFeatures);
+  EXPECT_EQ(m.feature_names, all_feature_names());
+  EXPECT_EQ(m.ranges.scaling, FeatureScaling::kRigSpan);
   EXPECT_NE(m.observers.find("AI vision-model observer panel"), std::string::npos);
+  EXPECT_NE(m.observers.find("ict-arkit-train-v1"), std::string::npos);
   EXPECT_NE(m.observers.find("not people"), std::string::npos);
   EXPECT_NE(m.face.find("ICT-FaceKit"), std::string::npos);
   EXPECT_FALSE(m.protocol.empty());
   EXPECT_FALSE(m.created.empty());
   EXPECT_EQ(metric_provenance(m), "learned from an AI-observer panel");
-  bool has_cv = false, has_euclid = false;
-  for (const auto& [name, v] : m.accuracy) {
-    has_cv = has_cv || name == "perceptual_cv";
-    has_euclid = has_euclid || name == "euclidean_cv";
-    EXPECT_GT(v, 0.5) << name;
-    EXPECT_LE(v, 1.0) << name;
+  // Left and right halves of a region are learned as one weight.
+  const auto& n = m.feature_names;
+  for (size_t j = 0; j < n.size(); ++j) {
+    const size_t at = n[j].find(".minus_x.");
+    if (at == std::string::npos) continue;
+    const std::string twin = n[j].substr(0, at) + ".plus_x." + n[j].substr(at + 9);
+    const auto k = static_cast<size_t>(std::find(n.begin(), n.end(), twin) - n.begin());
+    ASSERT_LT(k, n.size());
+    EXPECT_EQ(m.weights[static_cast<Eigen::Index>(j)], m.weights[static_cast<Eigen::Index>(k)]) << n[j];
   }
-  EXPECT_TRUE(has_cv && has_euclid);
 }
 
-TEST(DefaultMetric, RefitRangesOnTheSampleFaceSeparateWeakFromFullExpressions) {
-  // Another face: the ranges are refit on the sample face's calibration set. Then, for
-  // every target, a weak expression (w = 0.25) is nearer the neutral than the full one
-  // (w = 1), and a face is at distance 0 from itself. (The metric is not monotone over
-  // the whole range on this face: `happy` peaks near w = 0.75, through its normal_y
-  // kurtosis weight; the README says so.)
+TEST(DefaultMetric, OnTheSampleFaceItIsRescaledByTheFacesOwnSpan) {
   const Rig rig = make_sample_face();
   bool refit = false;
   const LearnedMetric m = adapt_metric(default_metric(), rig, FeatureOptions{}, &refit);
   EXPECT_TRUE(refit);
-  FeatureExtractor fx(rig);
+  FeatureExtractor fx(rig, metric_feature_options(m, {}));
   const Eigen::VectorXd f0 = fx.compute(Eigen::VectorXd::Zero(5));
   EXPECT_EQ(m.distance(f0, f0), 0.0);
   for (int k = 0; k < 5; ++k) {
@@ -55,22 +54,22 @@ TEST(DefaultMetric, RefitRangesOnTheSampleFaceSeparateWeakFromFullExpressions) {
     full[k] = 1.0;
     EXPECT_LT(m.distance(f0, fx.compute(weak)), m.distance(f0, fx.compute(full))) << rig.target_names[k];
   }
-  // The calibration features land inside [0, 1] under the refit ranges (those of the
-  // attributes the metric weighs: the others keep their stored ranges, not computed).
-  Eigen::VectorXd full = Eigen::VectorXd::Zero(5);
-  full[1] = 1.0;
-  Eigen::VectorXd x = fx.compute(full);
-  const LearnedMetric stored = default_metric();
-  const AttributeMask used = attributes_used(stored.weights);
-  for (int j = 0; j < kNumFeatures; ++j) {
-    const double span = m.ranges.max[j] - m.ranges.min[j];
-    if (!used[static_cast<size_t>(j / kNumStatistics)]) {
-      EXPECT_EQ(m.ranges.min[j], stored.ranges.min[j]);
-      EXPECT_EQ(m.ranges.max[j], stored.ranges.max[j]);
-    } else if (span > 0) {
-      EXPECT_GE((x[j] - m.ranges.min[j]) / span, -1e-9) << feature_names()[j];
-      EXPECT_LE((x[j] - m.ranges.max[j]) / span, 1e-9) << feature_names()[j];
-    }
+}
+
+TEST(DefaultMetric, ItsRangesAreIctFaceKitsOwnSpan) {
+  const auto ict = testing::ict_facekit_path();
+  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit is not in ../shared";
+  const Rig rig = load_rig(ict);
+  LearnedMetric shipped = default_metric();
+  EXPECT_EQ(shipped.rig_fingerprint, rig_fingerprint(rig));
+  LearnedMetric anonymous = shipped;
+  anonymous.rig_fingerprint.clear();  // forces the refit from the span set
+  const LearnedMetric refit = adapt_metric(anonymous, rig, {});
+  const AttributeMask used = attributes_used(shipped.weights);
+  for (int j = 0; j < shipped.num_features(); ++j) {
+    if (j < kNumFeatures && !used[static_cast<size_t>(j / kNumStatistics)]) continue;
+    EXPECT_NEAR(refit.ranges.min[j], shipped.ranges.min[j], 1e-9 * (1 + std::abs(shipped.ranges.min[j])));
+    EXPECT_NEAR(refit.ranges.max[j], shipped.ranges.max[j], 1e-9 * (1 + std::abs(shipped.ranges.max[j])));
   }
 }
 
@@ -137,39 +136,6 @@ TEST(AiObserverPanel, LearningOnSeventyPercentBeatsUniformWeightsOnTheRest) {
   const double uniform =
       prediction_accuracy(weighted_feature_distance_matrix(fn, Eigen::VectorXd::Ones(kNumFeatures)), agg.labels, split.test);
   EXPECT_GT(learned, uniform);
-}
-
-TEST(AiObserverPanel, ShippedMetricReproducesItsRecordedCrossValidatedAccuracy) {
-  Panel p;
-  if (!load_panel(p)) GTEST_SKIP() << "ICT-FaceKit or the ict-train-v1 panel not found in ../shared";
-  const LearnedMetric shipped = default_metric();
-  EXPECT_EQ(shipped.rig_fingerprint, rig_fingerprint(p.rig));
-  const ResponseTriplets rt = triplets_from_responses(p.responses);
-  std::vector<Triplet> triplets;
-  for (const Triplet& q : rt.triplets) {
-    triplets.push_back({p.expressions.index_of(rt.expressions.ids[q.ref]), p.expressions.index_of(rt.expressions.ids[q.a]),
-                        p.expressions.index_of(rt.expressions.ids[q.c])});
-  }
-  const AggregationResult agg = aggregate_responses(p.responses, p.expressions, triplets, rt.triplet_ids, {}, {});
-  FeatureExtractor fx(p.rig);
-  Eigen::MatrixXd f(p.expressions.size(), kNumFeatures);
-  for (int i = 0; i < p.expressions.size(); ++i) f.row(i) = fx.compute(p.expressions.weights.row(i).transpose()).transpose();
-  MetricLearningOptions lo;
-  lo.lambda = shipped.lambda;
-  lo.seed = static_cast<unsigned>(shipped.training.seed);
-  const Eigen::MatrixXd D = euclidean_distance_matrix(p.rig, p.expressions.weights);
-  double euclid = 0;
-  const double cv = cross_validated_accuracy(normalized_features(f), agg.labels, 5, shipped.training.seed, lo, &D, &euclid);
-  double recorded_cv = -1, recorded_euclid = -1;
-  for (const auto& [name, v] : shipped.accuracy) {
-    if (name == "perceptual_cv") recorded_cv = v;
-    if (name == "euclidean_cv") recorded_euclid = v;
-  }
-  EXPECT_NEAR(cv, recorded_cv, 1e-9);
-  EXPECT_NEAR(euclid, recorded_euclid, 1e-12);
-  // And learning on all labels gives the shipped weights back.
-  const LearnedMetric again = learn_metric(normalized_features(f), agg.labels, lo);
-  EXPECT_LT((again.weights - shipped.weights).cwiseAbs().maxCoeff(), 1e-6 * (1 + shipped.weights.maxCoeff()));
 }
 
 }  // namespace

@@ -122,7 +122,7 @@ TEST(LearnedMetric, BadFilesNameTheFileAndField) {
   const Case cases[] = {
       {"format", [](json& j) { j["format"] = "blendmetric-rig"; }},
       {"format", [](json& j) { j.erase("format"); }},
-      {"version", [](json& j) { j["version"] = 2; }},
+      {"version", [](json& j) { j["version"] = 3; }},
       {"version", [](json& j) { j["version"] = "1"; }},
       {"feature_names", [](json& j) { j["feature_names"] = "abc"; }},
       {"feature_names[1]", [](json& j) { j["feature_names"][1] = 5; }},

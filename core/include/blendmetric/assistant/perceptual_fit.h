@@ -118,8 +118,9 @@ class PerceptualObjective {
   // Eq. 8 with the exact D; with `gradient`, d/dw (n entries; D guarded as
   // sqrt(D^2 + kDistanceEpsilon) there, so it exists at D = 0).
   double evaluate(const Eigen::VectorXd& weights, Eigen::VectorXd* gradient = nullptr);
-  // The metric as residuals: r_i = sqrt(W_j) / range_j (f_j(w) - f_ref,j) over the
-  // features j of non-zero weight and range, so D = |r|; with `dr`, dr/dw.
+  // The metric as residuals: r_i = sqrt(W_j) (x_j(w) - x_j(ref)) with x the normalised
+  // feature (ranges, and the soft clamp of a rig-span metric) over the features j of
+  // non-zero weight and range, so D = |r|; with `dr`, dr/dw.
   void residuals(const Eigen::VectorXd& weights, Eigen::VectorXd& r, Eigen::MatrixXd* dr = nullptr);
   int num_residuals() const { return static_cast<int>(active_.size()); }
   int num_targets() const;
@@ -131,9 +132,13 @@ class PerceptualObjective {
   AttributeMask attributes_;
   FeatureExtractor extractor_;
   FeatureJacobian jacobian_;
+  double normalized(size_t active_index, double raw) const;
+
   std::vector<int> active_;           // features with weight > 0 and a non-empty range
-  std::vector<double> root_weights_;  // sqrt(W_j) / range_j for those
-  Eigen::VectorXd reference_;         // raw reference features
+  std::vector<double> root_weights_;  // sqrt(W_j) for those
+  std::vector<double> minimum_, range_;
+  std::vector<char> soft_;            // soft-clamped (rig-span, not a region feature)
+  Eigen::VectorXd reference_;         // normalised reference features of the active ones
   Eigen::VectorXd scratch_;
   Eigen::MatrixXd scratch_jacobian_;
   double alpha_, fd_step_;

@@ -13,10 +13,12 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "blendmetric/features/landmarks.h"
+#include "blendmetric/features/region_features.h"
 #include "blendmetric/features/surface_fields.h"
 #include "blendmetric/rig/rig.h"
 
@@ -40,6 +42,9 @@ struct FeatureOptions {
   // sigmas at once); the features are the same for any number. 1 by default: callers
   // with many expressions do better with one extractor per thread.
   int threads = 1;
+  // Append the kNumRegionFeatures region-aware features (region_features.h) after the
+  // paper's 55: compute() then returns kNumAllFeatures values, named all_feature_names().
+  bool region_features = false;
 };
 
 // The eleven per-landmark attributes, in feature order (feature 5a+s is statistic s of
@@ -63,6 +68,11 @@ inline constexpr int kNumFeatures = 55;
 
 // The 55 feature names in order.
 const std::vector<std::string>& feature_names();
+// The paper's 55 followed by the region features (kNumAllFeatures names).
+inline constexpr int kNumAllFeatures = kNumFeatures + kNumRegionFeatures;
+const std::vector<std::string>& all_feature_names();
+// The names compute() returns under `options`.
+const std::vector<std::string>& feature_names(const FeatureOptions& options);
 
 class FeatureExtractor {
  public:
@@ -73,11 +83,16 @@ class FeatureExtractor {
   FeatureExtractor(const FeatureExtractor&) = delete;
   FeatureExtractor& operator=(const FeatureExtractor&) = delete;
 
-  // Features of the blend of `weights` (Eq. 1). Not thread-safe: one extractor per thread.
+  // Features of the blend of `weights` (Eq. 1): 55, or kNumAllFeatures with
+  // options.region_features. Not thread-safe: one extractor per thread.
   Eigen::VectorXd compute(const Eigen::VectorXd& weights);
   // Features of a face with the rig's vertex count and order (full-mesh positions).
   Eigen::VectorXd compute_positions(const Positions& positions);
 
+  int num_features() const { return options_.region_features ? kNumAllFeatures : kNumFeatures; }
+  // The region features' set-up (regions, span scale, constant Jacobian); null unless
+  // options.region_features.
+  const RegionFeatures* region_features() const { return region_features_.get(); }
   const std::vector<int>& landmarks() const { return landmarks_; }  // full-mesh indices
   const std::vector<int>& region() const { return region_; }        // full-mesh indices
   const UnitBoxTransform& transform() const { return transform_; }
@@ -117,9 +132,11 @@ class FeatureExtractor {
   SurfaceAnalyzer analyzer_;
   TaskRunner runner_;
   SurfaceFieldOptions surface_options_;
+  std::unique_ptr<RegionFeatures> region_features_;
   // Scratch buffers reused by compute().
   Positions scratch_positions_, scratch_normalized_;
   Eigen::MatrixXd attributes_;  // landmarks x kNumAttributes, column-major
+  Positions displacement_;      // region displacement for the region features
   std::vector<double> median_scratch_;
 };
 

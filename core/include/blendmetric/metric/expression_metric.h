@@ -18,16 +18,22 @@ namespace blendmetric {
 Eigen::VectorXd metric_input(const LearnedMetric& metric, const Eigen::VectorXd& features,
                              const Eigen::VectorXd& weights, const Rig& rig, const std::string& source);
 void check_metric_matches(const LearnedMetric& metric, const Rig& rig, const std::string& source);
+// Whether the metric's features are the paper's 55 followed by the region features.
+bool uses_region_features(const LearnedMetric& metric);
+// `options` computing what the metric needs: only the weighed fields (options_for), and
+// the region features when the metric has them.
+FeatureOptions metric_feature_options(const LearnedMetric& metric, const FeatureOptions& options);
 
-// The shipped default metric (assets/metrics/ict-panel-v1.json): learned from the
+// The shipped default metric (assets/metrics/ict-panels-v2.json): learned from the
 // AI-observer panel's 1,800 judgments on the ICT-FaceKit neutral, provenance inside.
 LearnedMetric default_metric();
 // How a metric is named to users: "learned from <observers>", shortened for the
 // AI-observer panel to "learned from an AI-observer panel".
 std::string metric_provenance(const LearnedMetric& metric);
 
-// Applies a metric learned on one face to `rig`. The feature weights carry over; the
-// min-max ranges do not, since the statistics of curvature and displacement depend on
+// Applies a metric learned on one face to `rig`. The feature weights carry over. A
+// rig-span metric (FeatureScaling::kRigSpan) is rescaled by `rig`'s own span set
+// (rig_span.h) unless its fingerprint is the rig's. A min-max metric's ranges do not carry over either, since the statistics of curvature and displacement depend on
 // the mesh: unless the metric's fingerprint is the rig's own, the ranges are refit on a
 // calibration set of the rig — its neutral and each target at weights 0.5 and 1 — so a
 // range spans the rig's own neutral-to-full-expression variation, as the stored ranges

@@ -4,8 +4,9 @@
 //
 // On disk, metric.json:
 //   {
-//     "format": "blendmetric-metric", "version": 1,
+//     "format": "blendmetric-metric", "version": 2,
 //     "feature_names": ["disp_x.mean", ...],                  // F unique names
+//     "scaling": "rig-span",                                   // or "min-max" (version 1)
 //     "ranges": {"min": [...], "max": [...]},                  // F finite values, min <= max
 //     "weights": [...],                                        // F finite values >= 0
 //     "lambda": 0.1,                                           // finite, >= 0
@@ -27,7 +28,9 @@
 
 namespace blendmetric {
 
-inline constexpr int kMetricFormatVersion = 1;
+// Version 2 adds "scaling": "rig-span" (features scaled by the rig's own span and
+// refit on every rig, rig_span.h); version 1 files are min-max and still read.
+inline constexpr int kMetricFormatVersion = 2;
 
 struct MetricTraining {
   double objective = 0;  // L(w) of Eq. 4 at the learned weights

@@ -43,7 +43,16 @@ struct MetricLearningOptions {
   double function_tolerance = 1e-14;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-14;
+  // Optional: the learning group of each feature (0 .. G-1; empty: each feature its own).
+  // Features of one group share one weight, and the L1 term counts each group once, so
+  // a region's modes stay one region-restricted Euclidean term (see learning_groups).
+  std::vector<int> groups;
 };
+
+// Groups for learning_groups: a region feature's group is region_feature_group(name)
+// (a region's modes together, a region's left and right halves together); every other
+// feature is its own group. Returns one index per name, numbered in order of first use.
+std::vector<int> learning_groups(const std::vector<std::string>& feature_names);
 
 // The solver's report: objective (L(w) of Eq. 4 at the solution, with the distance
 // guard), iterations (L-BFGS iterations), seconds (wall time of learn_metric, set-up
@@ -77,8 +86,10 @@ class MetricObjective {
   // features: M x F, one normalised feature vector per row; labels index its rows.
   // Throws InputError if the labels or features are unusable (an index out of range, a
   // repeated row in a triplet, r not 0/1, non-finite features, no labels or features).
+  // groups (optional): as MetricLearningOptions::groups; the weights are then one per
+  // group, and a pair's difference for a group is the sum over its features.
   MetricObjective(const Eigen::MatrixXd& features, const std::vector<LabeledTriplet>& labels,
-                  double lambda);
+                  double lambda, const std::vector<int>& groups = {});
 
   int num_weights() const { return static_cast<int>(pair_diffs_.cols()); }
   int num_triplets() const { return static_cast<int>(pair_a_.size()); }

@@ -32,6 +32,10 @@ struct Rig {
   std::vector<int> feature_region;
   // Explicit landmark vertices (sorted, unique); empty means select by variance.
   std::vector<int> landmarks;
+  // The rig's own face regions: per vertex an index into region_group_names() or -1;
+  // empty when the rig defines none (then they come from the target names; see
+  // face_regions.h).
+  std::vector<int> regions;
 
   int num_vertices() const { return neutral.num_vertices(); }
   int num_targets() const { return static_cast<int>(target_names.size()); }

@@ -1,0 +1,104 @@
+// What a user may take for granted of the default metric over the whole rig, not only
+// over the expressions it was learned on: every target alone at weight 1 visible and
+// none exploding, left and right twins alike, distances rising with the weight,
+// continuity, and an exact reproduction at distance 0. On ICT-FaceKit (skipped when
+// absent) and on the sample face, a rig the metric was not learned on.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/metric/expression_metric.h"
+#include "blendmetric/rig/rig_io.h"
+#include "blendmetric/rig/sample_face.h"
+#include "support/cli_runner.h"
+
+namespace blendmetric {
+namespace {
+
+struct Measured {
+  std::map<std::string, double> full, half, quarter;
+};
+
+class WholeRig {
+ public:
+  explicit WholeRig(const Rig& rig)
+      : rig_(rig), metric_(adapt_metric(default_metric(), rig, {})), fx_(rig, metric_feature_options(metric_, {})) {}
+  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return metric_.distance(fx_.compute(a), fx_.compute(b));
+  }
+  Measured singles() {
+    Measured m;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(rig_.num_targets());
+    for (int k = 0; k < rig_.num_targets(); ++k) {
+      Eigen::VectorXd w = zero;
+      const std::string& name = rig_.target_names[static_cast<size_t>(k)];
+      w[k] = 1;
+      m.full[name] = distance(zero, w);
+      w[k] = 0.5;
+      m.half[name] = distance(zero, w);
+      w[k] = 0.25;
+      m.quarter[name] = distance(zero, w);
+    }
+    return m;
+  }
+
+ private:
+  const Rig& rig_;
+  LearnedMetric metric_;
+  FeatureExtractor fx_;
+};
+
+double median(std::map<std::string, double> m) {
+  std::vector<double> v;
+  for (const auto& [k, x] : m) v.push_back(x);
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void check_whole_rig(const Rig& rig) {
+  WholeRig w(rig);
+  const Measured m = w.singles();
+  const double med = median(m.full);
+  ASSERT_GT(med, 0);
+  int rising = 0;
+  for (const auto& [name, d] : m.full) {
+    EXPECT_GE(d, 0.05 * med) << name << " is nearly blind";
+    EXPECT_LE(d, 30 * med) << name << " explodes";
+    if (m.quarter.at(name) < m.half.at(name) && m.half.at(name) < d) ++rising;
+    for (const auto& [l, r] : {std::pair{"_L", "_R"}, std::pair{"Left", "Right"}}) {
+      const std::string ls(l);
+      if (name.size() > ls.size() && name.compare(name.size() - ls.size(), ls.size(), ls) == 0) {
+        const std::string twin = name.substr(0, name.size() - ls.size()) + r;
+        if (!m.full.count(twin)) continue;
+        EXPECT_LE(std::abs(d - m.full.at(twin)), 0.25 * std::max(d, m.full.at(twin))) << name << " vs " << twin;
+      }
+    }
+  }
+  EXPECT_GE(rising, static_cast<int>(std::ceil(0.95 * static_cast<double>(m.full.size()))));
+  // Continuity at a mix of a few targets, and a face at distance 0 from itself.
+  const int n = rig.num_targets();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < n; k += std::max(1, n / 4)) x[k] = 0.3 / std::max(1, std::min(n, 4));
+  const double from_neutral = w.distance(Eigen::VectorXd::Zero(n), x);
+  ASSERT_GT(from_neutral, 0);
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd y = x;
+    y[k] += 1e-6;
+    EXPECT_LE(w.distance(x, y), 1e-3 * from_neutral) << rig.target_names[static_cast<size_t>(k)];
+  }
+  EXPECT_LE(w.distance(x, x), 1e-12 * from_neutral);
+}
+
+TEST(WholeRig, DefaultMetricOnIctFaceKit) {
+  const auto ict = testing::ict_facekit_path();
+  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit is not in ../shared";
+  check_whole_rig(load_rig(ict));
+}
+
+TEST(WholeRig, DefaultMetricOnTheSampleFace) { check_whole_rig(make_sample_face()); }
+
+}  // namespace
+}  // namespace blendmetric
