@@ -93,20 +93,15 @@ void register_metric_commands(CLI::App& app) {
       const auto l = read_labels(*labels, ids_of(f));
       FeatureRanges ranges = fit_ranges(f.values, f.names);
       if (span) {
+        // The feature columns take the rig's span; parametric columns (weights) keep
+        // their min-max ranges.
         FeatureOptions fo;
         fo.region_features = regions;
-        FeatureExtractor fx(*rig, fo);
-        const Eigen::MatrixXd w = rig_span_expressions(*rig);
-        Eigen::MatrixXd sf(w.rows(), f.values.cols());
-        for (Eigen::Index i = 0; i < w.rows(); ++i) {
-          sf.row(i).head(fx.num_features()) = fx.compute(w.row(i).transpose()).transpose();
-          // Parametric columns are weights: their span is the weights' own.
-          if (sf.cols() > fx.num_features()) sf.row(i).tail(sf.cols() - fx.num_features()).setZero();
-        }
-        const FeatureRanges r = fit_rig_span(sf, f.names);
+        const FeatureRanges r = rig_span_ranges(*rig, fo);
+        const Eigen::Index nf = r.min.size();
         ranges.scaling = FeatureScaling::kRigSpan;
-        ranges.min.head(fx.num_features()) = r.min.head(fx.num_features());
-        ranges.max.head(fx.num_features()) = r.max.head(fx.num_features());
+        ranges.min.head(nf) = r.min;
+        ranges.max.head(nf) = r.max;
       }
       Eigen::MatrixXd normalized = f.values;
       apply_ranges(ranges, normalized);

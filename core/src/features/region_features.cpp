@@ -105,10 +105,6 @@ RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, d
   }
 }
 
-int RegionFeatures::vertices_in(int group) const {
-  return static_cast<int>(shapes_[static_cast<size_t>(group)].local.size());
-}
-
 void RegionFeatures::compute(const Positions& displacement, double* out) const {
   int j = 0;
   for (const Part& p : shapes_) {

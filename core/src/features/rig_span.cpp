@@ -55,4 +55,12 @@ FeatureRanges fit_rig_span(const Eigen::MatrixXd& f, const std::vector<std::stri
   return r;
 }
 
+FeatureRanges rig_span_ranges(const Rig& rig, const FeatureOptions& options) {
+  FeatureExtractor fx(rig, options);
+  const Eigen::MatrixXd w = rig_span_expressions(rig);
+  Eigen::MatrixXd f(w.rows(), fx.num_features());
+  for (Eigen::Index i = 0; i < w.rows(); ++i) f.row(i) = fx.compute(w.row(i).transpose()).transpose();
+  return fit_rig_span(f, feature_names(options));
+}
+
 }  // namespace blendmetric

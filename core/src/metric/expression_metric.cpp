@@ -60,24 +60,26 @@ LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const Fe
   LearnedMetric m = metric;
   // Only the fields the metric weighs are computed; the others keep their stored ranges.
   const AttributeMask used = attributes_used(metric.weights);
-  FeatureExtractor fx(rig, metric_feature_options(metric, options));
-  const int nf = fx.num_features();
+  const FeatureOptions fo = metric_feature_options(metric, options);
+  const int nf = fo.region_features ? kNumAllFeatures : kNumFeatures;
   const bool span = metric.ranges.scaling == FeatureScaling::kRigSpan;
-  const int n = rig.num_targets();
-  Eigen::MatrixXd w;
+  FeatureRanges r;
   if (span) {
-    w = rig_span_expressions(rig);
+    r = rig_span_ranges(rig, fo);
   } else {
-    w.setZero(2 * n + 1, n);
+    const int n = rig.num_targets();
+    FeatureExtractor fx(rig, fo);
+    Eigen::MatrixXd f(2 * n + 1, nf);
+    f.row(0) = fx.compute(Eigen::VectorXd::Zero(n)).transpose();
     for (int k = 0; k < n; ++k) {
-      w(1 + 2 * k, k) = 0.5;
-      w(2 + 2 * k, k) = 1.0;
+      for (int s = 0; s < 2; ++s) {
+        Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+        w[k] = s == 0 ? 0.5 : 1.0;
+        f.row(1 + 2 * k + s) = fx.compute(w).transpose();
+      }
     }
+    r = fit_ranges(f, feature_names(fo));
   }
-  Eigen::MatrixXd f(w.rows(), nf);
-  for (Eigen::Index i = 0; i < w.rows(); ++i) f.row(i) = fx.compute(w.row(i).transpose()).transpose();
-  const std::vector<std::string>& names = feature_names(fx.options());
-  const FeatureRanges r = span ? fit_rig_span(f, names) : fit_ranges(f, names);
   for (int j = 0; j < nf; ++j) {
     if (j < kNumFeatures && !used[static_cast<size_t>(j / kNumStatistics)]) continue;
     m.ranges.min[j] = r.min[j];

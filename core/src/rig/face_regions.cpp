@@ -23,8 +23,6 @@ int arkit_region_group(const std::string& name) {
   return -1;
 }
 
-int FaceRegions::count(int g) const { return static_cast<int>(std::count(group.begin(), group.end(), g)); }
-
 std::vector<int> regions_from_motion(const std::vector<std::vector<Eigen::VectorXd>>& fields,
                                      const std::vector<int>& vertices, int num_vertices) {
   std::vector<int> out(static_cast<size_t>(num_vertices), -1);

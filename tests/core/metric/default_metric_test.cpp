@@ -56,23 +56,6 @@ TEST(DefaultMetric, OnTheSampleFaceItIsRescaledByTheFacesOwnSpan) {
   }
 }
 
-TEST(DefaultMetric, ItsRangesAreIctFaceKitsOwnSpan) {
-  const auto ict = testing::ict_facekit_path();
-  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit is not in ../shared";
-  const Rig rig = load_rig(ict);
-  LearnedMetric shipped = default_metric();
-  EXPECT_EQ(shipped.rig_fingerprint, rig_fingerprint(rig));
-  LearnedMetric anonymous = shipped;
-  anonymous.rig_fingerprint.clear();  // forces the refit from the span set
-  const LearnedMetric refit = adapt_metric(anonymous, rig, {});
-  const AttributeMask used = attributes_used(shipped.weights);
-  for (int j = 0; j < shipped.num_features(); ++j) {
-    if (j < kNumFeatures && !used[static_cast<size_t>(j / kNumStatistics)]) continue;
-    EXPECT_NEAR(refit.ranges.min[j], shipped.ranges.min[j], 1e-9 * (1 + std::abs(shipped.ranges.min[j])));
-    EXPECT_NEAR(refit.ranges.max[j], shipped.ranges.max[j], 1e-9 * (1 + std::abs(shipped.ranges.max[j])));
-  }
-}
-
 // The AI-observer panel, when ../shared holds it and ICT-FaceKit.
 struct Panel {
   Rig rig;

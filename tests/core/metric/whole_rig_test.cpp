@@ -29,6 +29,11 @@ class WholeRig {
   double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return metric_.distance(fx_.compute(a), fx_.compute(b));
   }
+  // From the blend of `w` to the same face given as a mesh (a reference reproduced exactly).
+  double distance_to_mesh(const Eigen::VectorXd& w) {
+    const Eigen::VectorXd f = fx_.compute(w);
+    return metric_.distance(f, fx_.compute_positions(blend(rig_, w)));
+  }
   Measured singles() {
     Measured m;
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(rig_.num_targets());
@@ -89,7 +94,7 @@ void check_whole_rig(const Rig& rig) {
     y[k] += 1e-6;
     EXPECT_LE(w.distance(x, y), 1e-3 * from_neutral) << rig.target_names[static_cast<size_t>(k)];
   }
-  EXPECT_LE(w.distance(x, x), 1e-12 * from_neutral);
+  EXPECT_LE(w.distance_to_mesh(x), 1e-9 * from_neutral);
 }
 
 TEST(WholeRig, DefaultMetricOnIctFaceKit) {

@@ -58,7 +58,6 @@ class RegionFeatures {
   const Eigen::MatrixXd& jacobian() const { return jacobian_; }
   double span_scale() const { return span_scale_; }  // unit-box units
   const FaceRegions& regions() const { return regions_; }
-  int vertices_in(int group) const;  // vertices of a group in the feature region
 
  private:
   struct Part {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/rig/rig.h"
 
@@ -30,5 +31,9 @@ Eigen::MatrixXd rig_span_expressions(const Rig& rig, unsigned seed = 1);
 // neutral): min = the neutral's value, max = min + span (= min when constant). Region
 // features (already in span units) get min 0, max 1.
 FeatureRanges fit_rig_span(const Eigen::MatrixXd& span_features, const std::vector<std::string>& names);
+
+// The rig-span ranges of `rig` for the features `options` computes: fit_rig_span over
+// the features of rig_span_expressions(rig). Names are feature_names(options).
+FeatureRanges rig_span_ranges(const Rig& rig, const FeatureOptions& options);
 
 }  // namespace blendmetric

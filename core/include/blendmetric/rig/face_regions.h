@@ -39,7 +39,6 @@ struct FaceRegions {
   // bounding box, 1 above.
   std::vector<int> side;
   std::string source;  // "rig", "target names" or "none"
-  int count(int g) const;
 };
 
 // Assigns each of `vertices` to the group of `fields` that moves it most. fields[g] is a
