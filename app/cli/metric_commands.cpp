@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "blendmetric/evaluation/metric_evaluation.h"
 #include "blendmetric/experiment/labels.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/feature_table.h"
@@ -105,14 +106,7 @@ void register_metric_commands(CLI::App& app) {
       }
       Eigen::MatrixXd normalized = f.values;
       apply_ranges(ranges, normalized);
-      // A feature that may not be weighed is zero on every row: its weight then only pays
-      // lambda, and the solver sets it to exactly 0.
-      for (size_t j = 0; j < f.names.size(); ++j) {
-        const bool region = is_region_feature(f.names[j]);
-        if ((*weigh == "paper" && region) || (*weigh == "regions" && !region)) {
-          normalized.col(static_cast<Eigen::Index>(j)).setZero();
-        }
-      }
+      zero_unweighed_columns(normalized, f.names, parse_learned_features(*weigh, "--weigh"));
       MetricLearningOptions opt;
       opt.lambda = *lambda;
       opt.seed = *seed;

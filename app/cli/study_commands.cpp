@@ -2,9 +2,13 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <filesystem>
+#include <numeric>
 #include <sstream>
 
 #include "blendmetric/evaluation/experiment_pipeline.h"
+#include "blendmetric/evaluation/study_data.h"
+#include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
@@ -34,8 +38,14 @@ void print_table1(const EvaluationResult& r) {
     std::printf("%-26s %9.2f%% %9.2f%% %11.2f%%\n", m.name.c_str(), 100 * m.test.mean, 100 * m.test.half_width,
                 100 * m.cv.mean);
   }
-  std::printf("(%d seeded 70/30 splits of %d + %d triplets; lambda %g by cross-validation)\n", r.repeats,
-              r.train_tuples, r.test_tuples, r.chosen_lambda);
+  if (r.unit == SplitUnit::kExpressions) {
+    std::printf("(%d seeded splits of the expressions, test triplets made only of held-out expressions: on average "
+                "%d + %d triplets; lambda %g by cross-validation)\n",
+                r.repeats, r.train_tuples, r.test_tuples, r.chosen_lambda);
+  } else {
+    std::printf("(%d seeded 70/30 splits of %d + %d triplets; lambda %g by cross-validation)\n", r.repeats,
+                r.train_tuples, r.test_tuples, r.chosen_lambda);
+  }
 }
 
 struct EvalArgs {
@@ -43,9 +53,14 @@ struct EvalArgs {
   int repeats = 10;
   int folds = 5;
   unsigned long seed = 1;
+  std::string features = "paper";
 };
 
 void add_eval_args(CLI::App& cmd, EvalArgs& a) {
+  cmd.add_option("--features", a.features,
+                 "What the learned metric may weigh: paper (the 55, min-max; the default), regions (the region "
+                 "features, scaled by the rig's span) or all (both, rig span)")
+      ->check(CLI::IsMember({"paper", "regions", "all"}));
   cmd.add_option("--lambda-grid", a.lambdas, "Comma-separated lambdas chosen among by cross-validation (default 0.1)");
   cmd.add_option("--repeats", a.repeats, "Seeded 70/30 splits to average over (default 10)");
   cmd.add_option("--folds", a.folds, "Cross-validation folds on each training part (default 5)");
@@ -82,26 +97,94 @@ void register_study_commands(CLI::App& app) {
     cmd->add_option("--parametric-columns", *params,
                     "Expression columns forming the parametric description (globs, e.g. 'emo_*'; default: the "
                     "rig's target weights)");
+    auto hold_out = std::make_shared<std::string>("triplets");
+    auto panels = std::make_shared<std::vector<std::string>>();
+    auto score = std::make_shared<std::string>();
+    cmd->add_option("--hold-out", *hold_out,
+                    "What a split holds out: triplets (the paper's 70/30, the default) or expressions (70% of the "
+                    "expressions train; test triplets are made only of the others)")
+        ->check(CLI::IsMember({"triplets", "expressions"}));
+    cmd->add_option("--panel", *panels,
+                    "Another panel learned together with the first: its expressions.csv and labels.csv (repeatable; "
+                    "ids must not clash). Table 1 is then reported per panel too, the parametric metrics on the rig's "
+                    "weights (--parametric-columns only names extra columns to read)")
+        ->expected(2)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--metric", *score,
+                    "Also score this metric.json (or 'default') as it is on all the labels, beside the Euclidean "
+                    "distance: a metric learned on another panel, tested on this one");
     cmd->add_option("-o,--output", *out, "Table 1 as CSV");
     cmd->callback([=] {
       Rig rig = load_rig_args(*rig_args);
       const FeatureOptions fo = feature_options(*feat, rig);
-      const EvaluationOptions eo = eval_options(*ev);
-      const ExpressionSet e = read_expression_set(*expressions, rig, *params);
-      StudyData d;
-      d.ids = e.ids;
-      d.euclidean = euclidean_distance_matrix(rig, e.weights);
-      FeatureExtractor fx(rig, fo);
-      d.features.resize(e.size(), kNumFeatures);
-      for (int i = 0; i < e.size(); ++i) d.features.row(i) = fx.compute(e.weights.row(i).transpose()).transpose();
-      d.params = params->empty() ? e.weights : e.extra;
-      if (!params->empty() && e.extra.cols() == 0) throw InputError("--parametric-columns: no column matches");
-      d.labels = read_labels(*labels, e);
+      EvaluationOptions eo = eval_options(*ev);
+      if (*hold_out == "expressions") eo.unit = SplitUnit::kExpressions;
+      // The first panel and any others, as one expression set with labels by source.
+      std::vector<std::pair<std::string, std::string>> files{{*expressions, *labels}};
+      for (size_t i = 0; i + 1 < panels->size(); i += 2) files.emplace_back((*panels)[i], (*panels)[i + 1]);
+      ExpressionSet e;
+      std::vector<LabeledTriplet> all_labels;
+      std::vector<std::string> sources;
+      std::vector<int> label_source;
+      for (size_t p = 0; p < files.size(); ++p) {
+        const ExpressionSet part = read_expression_set(files[p].first, rig, *params);
+        const int offset = e.size();
+        for (const std::string& id : part.ids) {
+          if (e.index_of(id) >= 0) throw InputError(files[p].first, 0, "expression id '" + id + "' is in an earlier panel too");
+        }
+        e.ids.insert(e.ids.end(), part.ids.begin(), part.ids.end());
+        Eigen::MatrixXd w(e.weights.rows() + part.weights.rows(), part.weights.cols());
+        w << e.weights, part.weights;
+        e.weights = w;
+        if (p == 0) {
+          e.extra_names = part.extra_names;
+          e.extra = part.extra;
+        }
+        for (LabeledTriplet l : read_labels(files[p].second, part)) {
+          l.ref += offset;
+          l.a += offset;
+          l.c += offset;
+          all_labels.push_back(l);
+          label_source.push_back(static_cast<int>(p));
+        }
+        const std::filesystem::path f(files[p].first);
+        sources.push_back(f.has_parent_path() && f.parent_path().has_filename() ? f.parent_path().filename().string()
+                                                                               : f.stem().string());
+      }
+      StudyData d = study_data(rig, e, fo, parse_learned_features(ev->features, "--features"));
+      // Several panels: the parametric description is the rig's weights (their extra
+      // columns, e.g. emo_*, are read but need not agree).
+      d.params = params->empty() || files.size() > 1 ? e.weights : e.extra;
+      if (!params->empty() && files.size() == 1 && e.extra.cols() == 0) {
+        throw InputError("--parametric-columns: no column matches");
+      }
+      d.labels = all_labels;
+      if (files.size() > 1) {
+        d.sources = sources;
+        d.label_source = label_source;
+      }
       Progress bar("evaluate", 1000);
       const EvaluationResult r = evaluate_metrics(d, eo, [&](int done, int total) {
         bar.step(static_cast<long>(done) * 1000 / std::max(1, total));
       });
       print_table1(r);
+      for (const auto& [source, table] : r.by_source) {
+        std::printf("%s:", source.c_str());
+        for (const auto& m : table) {
+          if (m.name == "Euclidean" || m.name == "Perceptual" || m.name == "Parametric") {
+            std::printf("  %s %.2f%% +/- %.2f", m.name.c_str(), 100 * m.test.mean, 100 * m.test.half_width);
+          }
+        }
+        std::printf("  (%d splits with test labels)\n", table.empty() ? 0 : table[0].test.n);
+      }
+      if (!score->empty()) {
+        std::string label;
+        const Eigen::MatrixXd D = distance_matrix(rig, e.weights, *score, fo, &label);
+        std::vector<int> all(d.labels.size());
+        std::iota(all.begin(), all.end(), 0);
+        std::printf("%s on all %zu labels: %.2f%% (Euclidean %.2f%%)\n", label.c_str(), d.labels.size(),
+                    100 * prediction_accuracy(D, d.labels, all), 100 * prediction_accuracy(d.euclidean, d.labels, all));
+      }
       if (!out->empty()) {
         write_file_atomically(*out, [&](std::ostream& o) {
           o << "metric,test_accuracy_mean,ci95_half_width,cv_accuracy_mean,repeats\n";
@@ -127,6 +210,9 @@ void register_study_commands(CLI::App& app) {
     add_feature_args(*cmd, *feat);
     add_eval_args(*cmd, *ev);
     cmd->add_option("--count", opt->count, "Expressions selected from the grid (default 28)");
+    cmd->add_option("--expression-repeats", opt->expression_repeats,
+                    "Seeded splits of the expressions for the held-out-expressions Table 1 (default 50)")
+        ->check(CLI::Range(1, 100000));
     cmd->add_option("--step", opt->grid_step, "Grid step (default 0.1)");
     cmd->add_option("--min-distance", opt->min_distance, "Imperceptibility threshold (default 0.001)");
     cmd->add_option("--votes", opt->simulation.votes_per_triplet, "Simulated votes per triplet (default 20)");
@@ -146,6 +232,7 @@ void register_study_commands(CLI::App& app) {
       ExperimentOptions o = *opt;
       o.features = feature_options(*feat, rig);
       o.evaluation = eval_options(*ev);
+      o.learned = parse_learned_features(ev->features, "--features");
       o.seed = ev->seed;
       o.expressions_file = *expressions;
       o.responses_file = *responses;
@@ -157,6 +244,7 @@ void register_study_commands(CLI::App& app) {
         bar.step(static_cast<long>(f * 1000));
       });
       print_table1(s.evaluation);
+      print_table1(s.expression_evaluation);
       std::printf("%d expressions, %d triplets, %d responses, %d labels; %.1f s\nreport: %s\n", s.expressions,
                   s.triplets, s.responses, s.labels, s.seconds, s.index_html.c_str());
     });

@@ -1,5 +1,7 @@
 #include "blendmetric/evaluation/experiment_pipeline.h"
 
+#include "blendmetric/evaluation/study_data.h"
+
 #include "blendmetric/io/atomic_folder.h"
 
 
@@ -179,37 +181,37 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
 
     // 5. Features.
     stage("features", 0.15);
-    FeatureExtractor fx(rig, o.features);
-    Eigen::MatrixXd features(e.size(), kNumFeatures);
-    for (int i = 0; i < e.size(); ++i) features.row(i) = fx.compute(e.weights.row(i).transpose()).transpose();
-    write_feature_table(tmp / "features.csv", "id", FeatureTable{e.ids, feature_names(), features});
+    StudyData data = study_data(rig, e, o.features, o.learned);
+    write_feature_table(tmp / "features.csv", "id", FeatureTable{e.ids, data.feature_names, data.features});
 
-    // 6. Table 1.
-    StudyData data;
-    data.ids = e.ids;
-    data.euclidean = euclidean_distance_matrix(rig, e.weights);
-    data.features = features;
-    data.feature_names = feature_names();
+    // 6. Table 1, over splits of the triplets (the paper's) and of the expressions.
     data.params = params;
     data.param_names = param_names;
     data.labels = agg.labels;
     EvaluationOptions eo = o.evaluation;
     eo.seed = o.seed;
     summary.evaluation = evaluate_metrics(data, eo, [&](int done, int total) {
-      stage("evaluation", 0.2 + 0.7 * done / std::max(1, total));
+      stage("evaluation", 0.2 + 0.45 * done / std::max(1, total));
+    });
+    EvaluationOptions ex = eo;
+    ex.unit = SplitUnit::kExpressions;
+    ex.repeats = o.expression_repeats;
+    summary.expression_evaluation = evaluate_metrics(data, ex, [&](int done, int total) {
+      stage("evaluation (held-out expressions)", 0.65 + 0.25 * done / std::max(1, total));
     });
     const EvaluationResult& ev = summary.evaluation;
 
     // 7. The metric learned on all labels.
     stage("metric", 0.9);
-    const Eigen::MatrixXd fn = normalized_features(features);
+    const Eigen::MatrixXd fn = normalized_features(data);
     MetricLearningOptions lo = eo.learning;
     lo.lambda = ev.chosen_lambda;
     lo.seed = static_cast<unsigned>(o.seed);
+    if (data.learned != LearnedFeatures::kPaper) lo.groups = learning_groups(data.feature_names);
     MetricLearningSummary ls;
-    LearnedMetric metric = learn_metric(fn, agg.labels, lo, &ls);
-    metric.feature_names = feature_names();
-    metric.ranges = fit_ranges(features, feature_names());
+    LearnedMetric metric = study_metric(data, learn_metric(fn, agg.labels, lo, &ls));
+    const std::vector<std::string>& names = data.feature_names;
+    const EvaluationResult& exv = summary.expression_evaluation;
     metric.observers = observers;
     metric.rig_fingerprint = rig_fingerprint(rig);
     metric.face = o.face.empty() ? rig.name : o.face;
@@ -229,7 +231,9 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     metric.accuracy = {{"perceptual_cv", perceptual_cv},
                        {"euclidean_cv", euclid_cv},
                        {"perceptual_test_mean", ev.table1[4].test.mean},
-                       {"euclidean_test_mean", ev.table1[0].test.mean}};
+                       {"euclidean_test_mean", ev.table1[0].test.mean},
+                       {"perceptual_heldout_expressions_mean", exv.table1[4].test.mean},
+                       {"euclidean_heldout_expressions_mean", exv.table1[0].test.mean}};
     save_metric(metric, tmp / "metric.json");
     const Eigen::MatrixXd D_perc = weighted_feature_distance_matrix(fn, metric.weights);
     const Eigen::MatrixXd D_param = parametric_distance_matrix(params);
@@ -241,36 +245,40 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     write_text(tmp / "heatmap_perceptual.svg", svg_heatmap("Perceptual distance", D_perc, e.ids));
 
     // Fig. 8: the largest weights.
-    std::vector<int> order(kNumFeatures);
+    std::vector<int> order(names.size());
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](int a, int b) { return metric.weights[a] > metric.weights[b]; });
     std::vector<std::string> top_names;
     std::vector<double> top_values;
     std::ostringstream weights_csv;
     weights_csv << "feature,weight\n";
-    for (int j : order) weights_csv << feature_names()[j] << ',' << fmt("%.10g", metric.weights[j]) << '\n';
+    for (int j : order) weights_csv << names[static_cast<size_t>(j)] << ',' << fmt("%.10g", metric.weights[j]) << '\n';
     for (int k = 0; k < 10 && metric.weights[order[k]] > 0; ++k) {
-      top_names.push_back(feature_names()[order[k]]);
+      top_names.push_back(names[static_cast<size_t>(order[k])]);
       top_values.push_back(metric.weights[order[k]]);
     }
     write_text(tmp / "weights.csv", weights_csv.str());
     write_text(tmp / "weights.svg", svg_bar_chart("Largest feature weights of the learned metric", top_names, top_values));
 
-    // Table 1 figure and CSV.
-    std::ostringstream t1;
-    t1 << "metric,test_accuracy_mean,ci95_low,ci95_high,cv_accuracy_mean,repeats\n";
-    std::vector<std::string> t1_names;
-    std::vector<double> t1_means, t1_err;
-    for (const auto& m : ev.table1) {
-      t1 << m.name << ',' << fmt("%.6f", m.test.mean) << ',' << fmt("%.6f", m.test.mean - m.test.half_width) << ','
-         << fmt("%.6f", m.test.mean + m.test.half_width) << ',' << fmt("%.6f", m.cv.mean) << ',' << m.test.n << '\n';
-      t1_names.push_back(m.name);
-      t1_means.push_back(100 * m.test.mean);
-      t1_err.push_back(100 * m.test.half_width);
-    }
-    write_text(tmp / "table1.csv", t1.str());
-    write_text(tmp / "table1.svg", svg_bar_chart("Prediction accuracy on test triplets (mean, 95% interval)", t1_names,
-                                                  t1_means, t1_err, "%"));
+    // Table 1 figures and CSVs, for both kinds of split.
+    auto write_table1 = [&](const EvaluationResult& r, const std::string& name, const std::string& title) {
+      std::ostringstream t1;
+      t1 << "metric,test_accuracy_mean,ci95_low,ci95_high,cv_accuracy_mean,repeats\n";
+      std::vector<std::string> t1_names;
+      std::vector<double> t1_means, t1_err;
+      for (const auto& m : r.table1) {
+        t1 << m.name << ',' << fmt("%.6f", m.test.mean) << ',' << fmt("%.6f", m.test.mean - m.test.half_width) << ','
+           << fmt("%.6f", m.test.mean + m.test.half_width) << ',' << fmt("%.6f", m.cv.mean) << ',' << m.test.n << '\n';
+        t1_names.push_back(m.name);
+        t1_means.push_back(100 * m.test.mean);
+        t1_err.push_back(100 * m.test.half_width);
+      }
+      write_text(tmp / (name + ".csv"), t1.str());
+      write_text(tmp / (name + ".svg"), svg_bar_chart(title, t1_names, t1_means, t1_err, "%"));
+    };
+    write_table1(ev, "table1", "Prediction accuracy on test triplets (mean, 95% interval)");
+    write_table1(exv, "table1_heldout_expressions",
+                 "Prediction accuracy on triplets of held-out expressions (mean, 95% interval)");
 
     // 8. Table 2.
     const Eigen::VectorXd ue = upper_triangle(data.euclidean), up = upper_triangle(D_param),
@@ -404,14 +412,25 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
       << " test triplets each) with the 95% interval of the mean; the learned metrics' lambda chosen by "
       << eo.folds << "-fold cross-validation on each training part.</p>\n<table><tr><th>Metric</th><th>Test accuracy</th>"
          "<th>95% interval</th><th>Cross-validated / training accuracy</th></tr>\n";
-    for (const auto& m : ev.table1) {
-      h << "<tr><td>" << m.name << "</td><td>" << fmt("%.2f", 100 * m.test.mean) << "%</td><td>± "
-        << fmt("%.2f", 100 * m.test.half_width) << "</td><td>" << fmt("%.2f", 100 * m.cv.mean) << "%</td></tr>\n";
-    }
+    auto table1_html = [&](const EvaluationResult& r) {
+      for (const auto& m : r.table1) {
+        h << "<tr><td>" << m.name << "</td><td>" << fmt("%.2f", 100 * m.test.mean) << "%</td><td>± "
+          << fmt("%.2f", 100 * m.test.half_width) << "</td><td>" << fmt("%.2f", 100 * m.cv.mean) << "%</td></tr>\n";
+      }
+    };
+    table1_html(ev);
     h << "</table>\n<img src=\"table1.svg\" alt=\"Table 1 chart\">\n";
+    h << "<h3>Held-out expressions</h3>\n<p>Mean over " << exv.repeats << " seeded splits of the expressions ("
+      << fmt("%.0f", 100 * ex.expression_train_share) << "% train; on average " << exv.train_tuples << " training / "
+      << exv.test_tuples
+      << " test triplets): every test triplet is made of three expressions the metric never saw, the figure that "
+         "predicts judgments of new faces.</p>\n<table><tr><th>Metric</th><th>Test accuracy</th>"
+         "<th>95% interval</th><th>Cross-validated / training accuracy</th></tr>\n";
+    table1_html(exv);
+    h << "</table>\n<img src=\"table1_heldout_expressions.svg\" alt=\"Table 1, held-out expressions\">\n";
     h << "<p>Lambda: " << fmt("%g", ev.chosen_lambda) << " (grid:";
     for (const auto& [l, i] : ev.lambda_cv) h << ' ' << fmt("%g", l) << " → " << fmt("%.2f", 100 * i.mean) << "%";
-    h << "). The metric learned on all labels has " << ls.nonzero << " of " << kNumFeatures
+    h << "). The metric learned on all labels has " << ls.nonzero << " of " << names.size()
       << " non-zero weights (objective " << fmt("%.4g", ls.objective) << ", " << ls.iterations << " iterations).</p>\n";
     h << "<h2>Table 2: correlation of distance matrices</h2>\n<table><tr><th>Pair</th><th>Pearson</th><th>Spearman</th></tr>\n"
       << t2html.str() << "</table>\n";
@@ -427,7 +446,7 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     h << "<h2>Clustering (Fig. 14, Eq. 7)</h2>\n" << clustering_html.str();
     h << "<h2>Quality control</h2>\n<pre>" << xml_escape(quality_report_text(agg.report)) << "</pre>\n";
     h << "<h2>Files</h2>\n<p>expressions.csv, " << (given ? "" : "triplets.csv, responses.csv, qualification.csv, ")
-      << "labels.csv, quality.json, features.csv, metric.json, weights.csv, table1.csv, table2.csv, "
+      << "labels.csv, quality.json, features.csv, metric.json, weights.csv, table1.csv, table1_heldout_expressions.csv, table2.csv, "
          "distances_*.csv, clustering.csv and the SVG figures are beside this page.</p>\n</body></html>\n";
     write_text(tmp / "index.html", h.str());
     write_text(tmp / kMarker, "blendmetric experiment report\n");

@@ -1,8 +1,11 @@
 #include "blendmetric/evaluation/metric_evaluation.h"
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "blendmetric/features/feature_ranges.h"
+#include "blendmetric/features/region_features.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/baseline_distances.h"
 
@@ -16,17 +19,131 @@ std::vector<LabeledTriplet> pick(const std::vector<LabeledTriplet>& labels, cons
   return out;
 }
 
+// The labels whose three expressions are all in `in` (a mask over expressions).
+std::vector<int> labels_within(const std::vector<LabeledTriplet>& labels, const std::vector<char>& in) {
+  std::vector<int> out;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const LabeledTriplet& l = labels[i];
+    if (in[static_cast<size_t>(l.ref)] && in[static_cast<size_t>(l.a)] && in[static_cast<size_t>(l.c)]) {
+      out.push_back(static_cast<int>(i));
+    }
+  }
+  return out;
+}
+
+// Split `rep` of the evaluation: of the labels, or of the expressions (then the train
+// and test labels are those wholly inside each part; the seed moves on until the test
+// part has a label and the training part enough for the folds).
+Split split_of(const StudyData& d, const EvaluationOptions& o, int rep, std::vector<int>* train_expressions) {
+  const int n = static_cast<int>(d.labels.size());
+  if (o.unit == SplitUnit::kTriplets) {
+    return random_split(n, o.train_share, o.seed + static_cast<unsigned long>(rep));
+  }
+  const int m = static_cast<int>(d.ids.size());
+  for (unsigned long attempt = 0; attempt < 1000; ++attempt) {
+    const Split e = random_split(m, o.expression_train_share,
+                                 o.seed + 1000003UL * static_cast<unsigned long>(rep) + attempt);
+    std::vector<char> train(static_cast<size_t>(m), 0), test(static_cast<size_t>(m), 0);
+    for (int i : e.train) train[static_cast<size_t>(i)] = 1;
+    for (int i : e.test) test[static_cast<size_t>(i)] = 1;
+    Split s{labels_within(d.labels, train), labels_within(d.labels, test)};
+    if (!s.test.empty() && s.train.size() >= static_cast<size_t>(2 * o.folds)) {
+      if (train_expressions) *train_expressions = e.train;
+      return s;
+    }
+  }
+  throw InputError("labels: no split of the " + std::to_string(m) +
+                   " expressions leaves labels wholly inside both parts; too few expressions or labels");
+}
+
+// The folds that choose lambda on a training part: k folds of its labels, or, when the
+// split holds out expressions, k random halvings of its expressions (each fold's test
+// labels wholly inside one half, its training labels wholly inside the other), so lambda
+// is chosen for new faces too. Halves, not k-folds: a fifth of 20 expressions holds
+// almost no whole triplet. Folds without a test or training label are dropped.
+std::vector<Split> lambda_folds(const StudyData& d, const EvaluationOptions& o, const Split& split,
+                                const std::vector<int>& train_expressions, unsigned long seed) {
+  if (o.unit == SplitUnit::kTriplets) return k_folds(split.train, o.folds, seed);
+  std::vector<Split> out;
+  const size_t m = d.ids.size();
+  const int count = static_cast<int>(train_expressions.size());
+  for (int f = 0; f < o.folds; ++f) {
+    const Split half = random_split(count, 0.5, seed + static_cast<unsigned long>(f));
+    std::vector<char> in(m, 0), out_of(m, 0);
+    for (int i : half.train) in[static_cast<size_t>(train_expressions[static_cast<size_t>(i)])] = 1;
+    for (int i : half.test) out_of[static_cast<size_t>(train_expressions[static_cast<size_t>(i)])] = 1;
+    Split s{labels_within(d.labels, in), labels_within(d.labels, out_of)};
+    if (!s.train.empty() && !s.test.empty()) out.push_back(std::move(s));
+  }
+  if (out.empty()) throw InputError("labels: too few expressions to cross-validate lambda on held-out expressions");
+  return out;
+}
+
+// Groups of the features followed by `params` parametric columns, each its own group.
+std::vector<int> with_params(std::vector<int> groups, int params) {
+  if (groups.empty()) return groups;
+  const int next = *std::max_element(groups.begin(), groups.end()) + 1;
+  for (int p = 0; p < params; ++p) groups.push_back(next + p);
+  return groups;
+}
+
+// Distances under a metric learned on `train` with `lambda`.
+Eigen::MatrixXd learned_distances(const Eigen::MatrixXd& f, const std::vector<LabeledTriplet>& labels,
+                                  const std::vector<int>& train, double lambda, const MetricLearningOptions& base) {
+  MetricLearningOptions o = base;
+  o.lambda = lambda;
+  const LearnedMetric m = learn_metric(f, pick(labels, train), o);
+  return weighted_feature_distance_matrix(f, m.weights);
+}
+
 // Test accuracy of a metric learned on `train` with `lambda`, evaluated on `test`.
 double learned_accuracy(const Eigen::MatrixXd& f, const std::vector<LabeledTriplet>& labels,
                         const std::vector<int>& train, const std::vector<int>& test, double lambda,
                         const MetricLearningOptions& base) {
-  MetricLearningOptions o = base;
-  o.lambda = lambda;
-  const LearnedMetric m = learn_metric(f, pick(labels, train), o);
-  return prediction_accuracy(weighted_feature_distance_matrix(f, m.weights), labels, test);
+  return prediction_accuracy(learned_distances(f, labels, train, lambda, base), labels, test);
 }
 
 }  // namespace
+
+const char* to_string(LearnedFeatures f) {
+  switch (f) {
+    case LearnedFeatures::kPaper: return "paper";
+    case LearnedFeatures::kRegions: return "regions";
+    case LearnedFeatures::kAll: return "all";
+  }
+  return "paper";
+}
+
+LearnedFeatures parse_learned_features(const std::string& text, const std::string& field) {
+  for (LearnedFeatures f : {LearnedFeatures::kPaper, LearnedFeatures::kRegions, LearnedFeatures::kAll}) {
+    if (text == to_string(f)) return f;
+  }
+  throw InputError(field + ": must be paper, regions or all, not '" + text + "'");
+}
+
+void zero_unweighed_columns(Eigen::MatrixXd& normalized, const std::vector<std::string>& names, LearnedFeatures which) {
+  for (size_t j = 0; j < names.size() && static_cast<Eigen::Index>(j) < normalized.cols(); ++j) {
+    const bool region = is_region_feature(names[j]);
+    if ((which == LearnedFeatures::kPaper && region) || (which == LearnedFeatures::kRegions && !region)) {
+      normalized.col(static_cast<Eigen::Index>(j)).setZero();
+    }
+  }
+}
+
+Split evaluation_split(const StudyData& d, const EvaluationOptions& o, int rep, std::vector<int>* train_expressions) {
+  return split_of(d, o, rep, train_expressions);
+}
+
+Eigen::MatrixXd normalized_features(const StudyData& d) {
+  Eigen::MatrixXd f = d.features;
+  if (d.ranges) {
+    apply_ranges(*d.ranges, f);
+  } else {
+    f = normalized_features(d.features);
+  }
+  zero_unweighed_columns(f, d.feature_names, d.learned);
+  return f;
+}
 
 Eigen::MatrixXd normalized_features(const Eigen::MatrixXd& raw) {
   Eigen::MatrixXd f = raw;
@@ -57,9 +174,15 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
                      std::to_string(o.folds) + "-fold cross-validation");
   }
   if (o.lambdas.empty()) throw InputError("--lambda: the grid is empty");
-  const Eigen::MatrixXd f = normalized_features(d.features);
+  const Eigen::MatrixXd f = normalized_features(d);
   Eigen::MatrixXd fp(f.rows(), f.cols() + d.params.cols());
   fp << f, normalized_features(d.params);
+  // A region's modes and halves share a weight (identity groups for the paper's 55).
+  MetricLearningOptions learning[2] = {o.learning, o.learning};
+  if (d.learned != LearnedFeatures::kPaper) {
+    learning[0].groups = learning_groups(d.feature_names);
+    learning[1].groups = with_params(learning[0].groups, static_cast<int>(d.params.cols()));
+  }
   const Eigen::MatrixXd& D_euclid = d.euclidean;
   const Eigen::MatrixXd D_param = parametric_distance_matrix(d.params);
   const Eigen::MatrixXd D_dom = dominant_target_distance_matrix(d.params);
@@ -67,9 +190,18 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
 
   EvaluationResult r;
   r.repeats = o.repeats;
+  r.unit = o.unit;
+  double train_sum = 0, test_sum = 0;
   const char* names[] = {"Euclidean", "Parametric", "Dominant target", "Uniform weight", "Perceptual",
                          "Perceptual + parametric"};
   std::vector<std::vector<double>> test(6), cv(6);
+  // Per source of the labels (a panel): test accuracies of each metric.
+  const size_t num_sources = d.sources.size();
+  if (num_sources > 0 && d.label_source.size() != d.labels.size()) {
+    throw InputError("labels: " + std::to_string(d.label_source.size()) + " sources for " +
+                     std::to_string(d.labels.size()) + " labels");
+  }
+  std::vector<std::vector<std::vector<double>>> source_test(num_sources, std::vector<std::vector<double>>(6));
   std::vector<std::vector<double>> lambda_cv(o.lambdas.size());
   const int total = o.repeats * (static_cast<int>(o.lambdas.size()) * o.folds * 2 + 2);
   int done = 0;
@@ -78,13 +210,17 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
     if (progress) progress(done, total);
   };
   for (int rep = 0; rep < o.repeats; ++rep) {
-    const Split split = random_split(n, o.train_share, o.seed + static_cast<unsigned long>(rep));
+    std::vector<int> train_expressions;
+    const Split split = split_of(d, o, rep, &train_expressions);
     if (split.test.empty() || split.train.size() < static_cast<size_t>(o.folds)) {
       throw InputError("labels: the 70/30 split leaves an empty part");
     }
+    train_sum += static_cast<double>(split.train.size());
+    test_sum += static_cast<double>(split.test.size());
     r.train_tuples = static_cast<int>(split.train.size());
     r.test_tuples = static_cast<int>(split.test.size());
-    const auto folds = k_folds(split.train, o.folds, o.seed * 7919 + static_cast<unsigned long>(rep));
+    const auto folds =
+        lambda_folds(d, o, split, train_expressions, o.seed * 7919 + static_cast<unsigned long>(rep));
     // Cross-validate each lambda for both learned metrics; keep the best mean.
     double best[2] = {-1, -1}, best_lambda[2] = {o.lambdas[0], o.lambdas[0]};
     for (size_t li = 0; li < o.lambdas.size(); ++li) {
@@ -92,7 +228,7 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
         const Eigen::MatrixXd& feats = which == 0 ? f : fp;
         double acc = 0;
         for (const Split& fold : folds) {
-          acc += learned_accuracy(feats, d.labels, fold.train, fold.test, o.lambdas[li], o.learning);
+          acc += learned_accuracy(feats, d.labels, fold.train, fold.test, o.lambdas[li], learning[which]);
           tick();
         }
         acc /= static_cast<double>(folds.size());
@@ -105,18 +241,38 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
     }
     cv[4].push_back(best[0]);
     cv[5].push_back(best[1]);
-    test[4].push_back(learned_accuracy(f, d.labels, split.train, split.test, best_lambda[0], o.learning));
+    const Eigen::MatrixXd D_perc = learned_distances(f, d.labels, split.train, best_lambda[0], learning[0]);
     tick();
-    test[5].push_back(learned_accuracy(fp, d.labels, split.train, split.test, best_lambda[1], o.learning));
+    const Eigen::MatrixXd D_perc_param = learned_distances(fp, d.labels, split.train, best_lambda[1], learning[1]);
     tick();
-    const Eigen::MatrixXd* baselines[] = {&D_euclid, &D_param, &D_dom, &D_uniform};
-    for (int b = 0; b < 4; ++b) {
-      test[b].push_back(prediction_accuracy(*baselines[b], d.labels, split.test));
-      cv[b].push_back(prediction_accuracy(*baselines[b], d.labels, split.train));
+    const Eigen::MatrixXd* matrices[] = {&D_euclid, &D_param, &D_dom, &D_uniform, &D_perc, &D_perc_param};
+    for (int m = 0; m < 6; ++m) {
+      test[m].push_back(prediction_accuracy(*matrices[m], d.labels, split.test));
+      if (m < 4) cv[m].push_back(prediction_accuracy(*matrices[m], d.labels, split.train));
     }
+    for (size_t src = 0; src < num_sources; ++src) {
+      std::vector<int> part;
+      for (int i : split.test) {
+        if (d.label_source[static_cast<size_t>(i)] == static_cast<int>(src)) part.push_back(i);
+      }
+      if (part.empty()) continue;
+      for (int m = 0; m < 6; ++m) source_test[src][static_cast<size_t>(m)].push_back(prediction_accuracy(*matrices[m], d.labels, part));
+    }
+  }
+  if (o.unit == SplitUnit::kExpressions && o.repeats > 0) {
+    r.train_tuples = static_cast<int>(std::lround(train_sum / o.repeats));
+    r.test_tuples = static_cast<int>(std::lround(test_sum / o.repeats));
   }
   for (int m = 0; m < 6; ++m) {
     r.table1.push_back({names[m], test[m], mean_interval95(test[m]), mean_interval95(cv[m])});
+  }
+  for (size_t src = 0; src < num_sources; ++src) {
+    std::vector<MetricScore> t;
+    for (int m = 0; m < 6; ++m) {
+      const auto& v = source_test[src][static_cast<size_t>(m)];
+      t.push_back({names[m], v, mean_interval95(v), Interval{}});
+    }
+    r.by_source.emplace_back(d.sources[src], std::move(t));
   }
   double best = -1;
   for (size_t li = 0; li < o.lambdas.size(); ++li) {

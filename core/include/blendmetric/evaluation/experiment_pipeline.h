@@ -3,8 +3,9 @@
 //
 // Steps: grid (3.3) -> uniform-by-distance selection -> triplets without imperceptible
 // pairs (3.4) -> responses (SIMULATED observers, or a given responses.csv) -> quality
-// control and labels (4.1) -> the 55 features (3.5) -> Table 1 over repeated seeded
-// splits with cross-validated lambda (4.1-4.2) -> the metric learned on all labels ->
+// control and labels (4.1) -> the features (3.5; region features optionally) -> Table 1
+// over repeated seeded splits of the triplets and of the expressions, with cross-
+// validated lambda (4.1-4.2) -> the metric learned on all labels ->
 // Table 2 correlations -> MDS + k-means clustering accuracy (4.4.2, Eq. 7) -> report.
 #pragma once
 
@@ -39,7 +40,12 @@ struct ExperimentOptions {
   SimulationOptions simulation;
   AggregationOptions aggregation;
   EvaluationOptions evaluation;
+  // Splits of the expressions for the held-out-expressions Table 1 (70% train).
+  int expression_repeats = 50;
   FeatureOptions features;
+  // What the learned metric may weigh (StudyData::learned): the paper's 55 with min-max
+  // ranges by default, as in the paper; region features or both with the rig's span.
+  LearnedFeatures learned = LearnedFeatures::kPaper;
   // Renders one picture per expression into `dir` and returns their file names (one
   // per expression, in order). Set by the app, which has the renderer (core draws
   // nothing); empty: the report has no face thumbnails.
@@ -49,7 +55,8 @@ struct ExperimentOptions {
 
 struct ExperimentSummary {
   int expressions = 0, triplets = 0, labels = 0, responses = 0;
-  EvaluationResult evaluation;
+  EvaluationResult evaluation;             // Table 1 over splits of the triplets
+  EvaluationResult expression_evaluation;  // Table 1 over splits of the expressions
   double seconds = 0;
   std::filesystem::path index_html;
 };

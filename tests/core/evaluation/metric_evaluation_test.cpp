@@ -1,0 +1,88 @@
+// The evaluation protocol's splits and per-source tables, against configurations whose
+// answers are known: expression splits share no expression between training and test,
+// and a distance that agrees with every label of one source and none of another scores
+// 100% and 0% there.
+#include "blendmetric/evaluation/metric_evaluation.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+namespace blendmetric {
+namespace {
+
+// M expressions on a line (feature = position), every triplet labelled by the nearer
+// one; the labels of source 1 reversed.
+StudyData line_study(int m) {
+  StudyData d;
+  d.features.resize(m, 1);
+  d.params.resize(m, 1);
+  d.euclidean.resize(m, m);
+  for (int i = 0; i < m; ++i) {
+    d.ids.push_back("e" + std::to_string(i));
+    d.features(i, 0) = d.params(i, 0) = i;
+    for (int j = 0; j < m; ++j) d.euclidean(i, j) = std::abs(i - j);
+  }
+  d.feature_names = {"disp_x.mean"};
+  d.param_names = {"w"};
+  d.sources = {"agrees", "reversed"};
+  std::mt19937 rng(3);
+  for (int t = 0; t < 2000; ++t) {
+    const int r = static_cast<int>(rng() % m), a = static_cast<int>(rng() % m), c = static_cast<int>(rng() % m);
+    if (r == a || r == c || a == c || std::abs(r - a) == std::abs(r - c)) continue;
+    const int source = t % 2;
+    const int nearer_a = std::abs(r - a) < std::abs(r - c) ? 1 : 0;
+    d.labels.push_back({r, a, c, source == 0 ? nearer_a : 1 - nearer_a, 1, 0});
+    d.label_source.push_back(source);
+  }
+  return d;
+}
+
+TEST(MetricEvaluation, ExpressionSplitsShareNoExpressionBetweenTrainingAndTest) {
+  const StudyData d = line_study(20);
+  EvaluationOptions o;
+  o.unit = SplitUnit::kExpressions;
+  for (int rep = 0; rep < 10; ++rep) {
+    std::vector<int> train_expressions;
+    const Split s = evaluation_split(d, o, rep, &train_expressions);
+    ASSERT_FALSE(s.test.empty());
+    const std::set<int> trained(train_expressions.begin(), train_expressions.end());
+    std::set<int> seen;
+    for (int i : s.train) {
+      for (int e : {d.labels[i].ref, d.labels[i].a, d.labels[i].c}) {
+        EXPECT_TRUE(trained.count(e));
+        seen.insert(e);
+      }
+    }
+    for (int i : s.test) {
+      for (int e : {d.labels[i].ref, d.labels[i].a, d.labels[i].c}) {
+        EXPECT_FALSE(trained.count(e)) << "test triplet " << i << " uses training expression " << e;
+      }
+    }
+  }
+}
+
+TEST(MetricEvaluation, TripletSplitsAreTheSeventyThirtyOfTheLabels) {
+  const StudyData d = line_study(20);
+  const Split s = evaluation_split(d, EvaluationOptions{}, 0);
+  EXPECT_EQ(s.train.size() + s.test.size(), d.labels.size());
+  EXPECT_NEAR(static_cast<double>(s.train.size()) / static_cast<double>(d.labels.size()), 0.7, 0.01);
+}
+
+TEST(MetricEvaluation, PerSourceTablesScoreEachSourceOnItsOwnLabels) {
+  const StudyData d = line_study(20);
+  EvaluationOptions o;
+  o.unit = SplitUnit::kExpressions;
+  o.repeats = 5;
+  const EvaluationResult r = evaluate_metrics(d, o);
+  ASSERT_EQ(r.by_source.size(), 2u);
+  EXPECT_EQ(r.by_source[0].first, "agrees");
+  EXPECT_EQ(r.by_source[0].second[0].name, "Euclidean");
+  EXPECT_DOUBLE_EQ(r.by_source[0].second[0].test.mean, 1.0);
+  EXPECT_DOUBLE_EQ(r.by_source[1].second[0].test.mean, 0.0);
+  EXPECT_EQ(r.unit, SplitUnit::kExpressions);
+}
+
+}  // namespace
+}  // namespace blendmetric
