@@ -319,15 +319,26 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   const size_t runs =
       n == 0 ? 0 : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
 
+  // Where the metric is flat, equally good answers are told apart by their distance from
+  // the anchor: the geometric answer, else the caller's weights, else the neutral.
+  // (Snapped: rounding-level weights of the anchor are not part of the face it means.)
+  const Eigen::VectorXd anchor = snapped(options.geometric_start   ? *options.geometric_start
+                                         : options.initial_weights ? *options.initial_weights
+                                                                   : Eigen::VectorXd::Zero(n));
+  const double tie = kPerceptualTie * std::max(out.distance_before, objective.distance(Eigen::VectorXd::Zero(n)));
+  auto better = [&](double f, const Eigen::VectorXd& w, double f_best, const Eigen::VectorXd& w_best) {
+    if (w_best.size() != w.size() || f < f_best - tie) return true;
+    return f <= f_best + tie && (w - anchor).squaredNorm() < (w_best - anchor).squaredNorm();
+  };
   BestPoint global;
   std::string best_message = n == 0 ? "no targets" : "";
   bool best_converged = n == 0, all_converged = true;
-  for (const FitStart& s : starts) global.offer(s.weights, s.objective);
   std::string best_name = starts[order[0]].name;
   for (const FitStart& s : starts) {
-    if (s.objective == global.objective) {
+    if (better(s.objective, s.weights, global.objective, global.weights)) {
+      global.objective = s.objective;
+      global.weights = s.weights;
       best_name = s.name;
-      break;
     }
   }
 
@@ -392,13 +403,14 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     const Eigen::VectorXd ws = snapped(w_run);
     if (ws != w_run) {
       const double fs = objective.evaluate(ws);
-      if (fs <= f_run + 1e-9 * (1 + std::abs(f_run))) {
+      // Zeros instead of rounding-level weights, when the face is as close perceptually.
+      if (fs <= f_run + std::max(1e-9 * (1 + std::abs(f_run)), tie)) {
         f_run = fs;
         w_run = ws;
       }
     }
     s.final_objective = f_run;
-    if (f_run < global.objective) {
+    if (better(f_run, w_run, global.objective, global.weights)) {
       global.objective = f_run;
       global.weights = w_run;
       best_name = s.name;

@@ -19,14 +19,15 @@
 // |y|^2 with y on the unit sphere of R^(n+1) (Ceres' SphereManifold; the extra
 // coordinate is the slack 1 - sum w) — where the L1 term is a sum of squares too
 // (w_k = q_k^2 with q_k = sin theta_k or y_k / |y|). Exact zeros are reached by a final
-// snap of weights below kSnapThreshold to 0, kept only when it does not raise Eq. 8.
+// snap of weights below kSnapThreshold to 0, kept only when it does not raise Eq. 8
+// by more than the perceptual tie (kPerceptualTie).
 //
 // Robustness: every candidate start — the caller's initial weights, the geometric
 // least-squares answer when the reference has the rig's topology, the neutral, the
 // centre of the constraint set and each target at full weight — is evaluated; the best
 // `num_starts` of them (the geometric and initial ones always among them) are
 // optimised, and the result is the best point evaluated anywhere, so it is never worse
-// than the best start.
+// than the best start (up to kPerceptualTie, which breaks ties toward the anchor).
 //
 // Threads: fit_perceptual runs on the calling thread and only reads `rig` and the
 // other inputs; the Studio runs it on a worker thread, watches `progress` and sets
@@ -47,6 +48,12 @@
 namespace blendmetric {
 
 inline constexpr double kSnapThreshold = 1e-4;
+// Two answers whose Eq. 8 objectives differ by at most this share of the distance at the
+// start (or the neutral's) are equally close perceptually; the one nearer the anchor
+// wins: the geometric answer, else the initial weights, else the neutral. So where the
+// metric is flat (a target it cannot see), the fit never wanders to a visibly different
+// face.
+inline constexpr double kPerceptualTie = 1e-6;
 
 // Reported after each solver iteration (on the fitting thread).
 struct FitProgress {
