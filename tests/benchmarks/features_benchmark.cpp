@@ -19,9 +19,10 @@ namespace {
 // time, so the minimum is the steadier figure of what the code costs.
 double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
-void run(benchmark::State& state, const Rig& rig, int threads = 1) {
+void run(benchmark::State& state, const Rig& rig, int threads = 1, bool regions = false) {
   FeatureOptions options;
   options.threads = threads;
+  options.region_features = regions;
   FeatureExtractor fx(rig, options);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
   int step = 0;
@@ -35,6 +36,7 @@ void run(benchmark::State& state, const Rig& rig, int threads = 1) {
   state.counters["vertices"] = rig.num_vertices();
   state.counters["landmarks"] = static_cast<double>(fx.landmarks().size());
   state.counters["threads"] = threads;
+  state.counters["features"] = fx.num_features();
 }
 
 void BM_FeaturesSampleFace(benchmark::State& state) {
@@ -52,18 +54,33 @@ void BM_FeaturesGrid(benchmark::State& state) {
 // weights): the targets cost differently, so a growth figure must compare like with like.
 BENCHMARK(BM_FeaturesGrid)->Arg(100)->Arg(316)->Iterations(10)->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
 
-void BM_FeaturesIctFace(benchmark::State& state) {
-  std::filesystem::path p = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
-  if (const char* env = std::getenv("BLENDMETRIC_ICT_FACEKIT")) p = env;
-  if (!is_ict_facekit(p)) {
+void BM_FeaturesSampleFaceWithRegions(benchmark::State& state) {
+  static const Rig rig = make_sample_face();
+  run(state, rig, 1, true);
+}
+// The paper's 55 and the 120 region features (FeatureOptions::region_features).
+BENCHMARK(BM_FeaturesSampleFaceWithRegions)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
+
+const Rig* ict_rig(benchmark::State& state) {
+  const std::filesystem::path p = testing::ict_facekit_path();
+  if (p.empty()) {
     state.SkipWithError("ICT-FaceKit not found: set BLENDMETRIC_ICT_FACEKIT");
-    return;
+    return nullptr;
   }
   static const Rig rig = load_rig(p);
-  run(state, rig, static_cast<int>(state.range(0)));
+  return &rig;
+}
+
+void BM_FeaturesIctFace(benchmark::State& state) {
+  if (const Rig* rig = ict_rig(state)) run(state, *rig, static_cast<int>(state.range(0)));
 }
 // Arg: threads per expression (FeatureOptions::threads); the wall time is what counts.
 BENCHMARK(BM_FeaturesIctFace)->Arg(1)->Arg(2)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
+
+void BM_FeaturesIctFaceWithRegions(benchmark::State& state) {
+  if (const Rig* rig = ict_rig(state)) run(state, *rig, 1, true);
+}
+BENCHMARK(BM_FeaturesIctFaceWithRegions)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace blendmetric

@@ -1,5 +1,6 @@
 // The fitting assistant: geometric start + perceptual fit (Eq. 8) of one reference.
-// Targets: the 5-target sample face <= 0.5 s; 50 targets of ~10k vertices <= 5 s.
+// Targets: the 5-target sample face <= 0.5 s; 50 targets of ~10k vertices <= 5 s;
+// ICT-FaceKit with its 53 targets <= 2 s.
 // Run: build/release/tests/benchmarks/blendmetric_benchmarks --benchmark_filter=Fit
 // The metric is adapted to the rig once, outside the timing (adapt_metric: 2n+1
 // feature evaluations, as the CLI and the Studio do once per rig and metric).
@@ -8,24 +9,27 @@
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
 #include "blendmetric/metric/expression_metric.h"
+#include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"
 #include "support/test_rigs.h"
 
 namespace blendmetric {
 namespace {
 
-// A metric on every feature (W = 1), so curvature and saliency are differenced too.
+// A metric on every feature, the paper's 55 and the region features (W = 1, ranges by
+// the rig's span), so curvature and saliency are differenced too.
 LearnedMetric all_features() {
   LearnedMetric m;
-  m.feature_names = feature_names();
-  m.weights = Eigen::VectorXd::Ones(kNumFeatures);
-  m.ranges = {feature_names(), Eigen::VectorXd::Zero(kNumFeatures), Eigen::VectorXd::Ones(kNumFeatures)};
+  m.feature_names = all_feature_names();
+  m.weights = Eigen::VectorXd::Ones(kNumAllFeatures);
+  m.ranges = {all_feature_names(), Eigen::VectorXd::Zero(kNumAllFeatures), Eigen::VectorXd::Ones(kNumAllFeatures),
+              FeatureScaling::kRigSpan};
   return m;
 }
 
 void run(benchmark::State& state, const Rig& rig, const Eigen::VectorXd& truth, const LearnedMetric& stored) {
   const LearnedMetric metric = adapt_metric(stored, rig, {});
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), {}, "reference");
+  const FitReference ref = reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "reference");
   PerceptualFitSummary fit;
   for (auto _ : state) {
     PerceptualFitOptions o;
@@ -68,6 +72,23 @@ void BM_FitGrid50Targets(benchmark::State& state) {
   run(state, rig, grid_truth(50), default_metric());
 }
 BENCHMARK(BM_FitGrid50Targets)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// ICT-FaceKit, all 53 targets: the Studio's case (jawOpen 0.4, both smiles 0.6, both
+// browInnerUp 0.3). Target <= 2 s.
+void BM_FitIct53Targets(benchmark::State& state) {
+  const std::filesystem::path p = testing::ict_facekit_path();
+  if (p.empty()) {
+    state.SkipWithError("ICT-FaceKit not found: set BLENDMETRIC_ICT_FACEKIT");
+    return;
+  }
+  static const Rig rig = load_rig(p);
+  Eigen::VectorXd truth = Eigen::VectorXd::Zero(rig.num_targets());
+  for (const char* t : {"mouthSmile_L", "mouthSmile_R"}) truth[rig.target_index(t)] = 0.6;
+  for (const char* t : {"browInnerUp_L", "browInnerUp_R"}) truth[rig.target_index(t)] = 0.3;
+  truth[rig.target_index("jawOpen")] = 0.4;
+  run(state, rig, truth, default_metric());
+}
+BENCHMARK(BM_FitIct53Targets)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace blendmetric

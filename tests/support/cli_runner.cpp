@@ -49,15 +49,6 @@ std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
-std::filesystem::path ict_facekit_path() {
-  if (const char* env = std::getenv("BLENDMETRIC_ICT_FACEKIT")) {
-    if (std::filesystem::exists(std::filesystem::path(env) / "FaceXModel")) return env;
-  }
-  const auto p = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
-  if (std::filesystem::exists(p / "FaceXModel" / "generic_neutral_mesh.obj")) return p;
-  return {};
-}
-
 void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output) {
   const auto r = run_cli(args);
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;

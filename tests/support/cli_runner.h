@@ -1,6 +1,8 @@
 // Runs the blendmetric executable in tests and captures its exit code and output.
 #pragma once
 
+#include "support/test_rigs.h"  // ict_facekit_path
+
 #include <filesystem>
 #include <string>
 
@@ -32,8 +34,5 @@ void write_text(const std::filesystem::path& path, const std::string& text);
 void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output);
 std::string read_text(const std::filesystem::path& path);
 
-// Where ICT-FaceKit is: $BLENDMETRIC_ICT_FACEKIT or ../shared/ict-facekit beside the
-// repository; empty if absent.
-std::filesystem::path ict_facekit_path();
 
 }  // namespace blendmetric::testing

@@ -1,6 +1,7 @@
 #include "support/test_rigs.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 #include "support/analytic_meshes.h"
@@ -127,6 +128,19 @@ Rig subdivided_rig(const Rig& rig) {
   }
   r.landmarks = rig.landmarks;
   return r;
+}
+
+}  // namespace blendmetric::testing
+
+namespace blendmetric::testing {
+
+std::filesystem::path ict_facekit_path() {
+  if (const char* env = std::getenv("BLENDMETRIC_ICT_FACEKIT")) {
+    if (std::filesystem::exists(std::filesystem::path(env) / "FaceXModel")) return env;
+  }
+  const auto p = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
+  if (std::filesystem::exists(p / "FaceXModel" / "generic_neutral_mesh.obj")) return p;
+  return {};
 }
 
 }  // namespace blendmetric::testing

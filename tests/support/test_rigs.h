@@ -1,6 +1,8 @@
 // Small rigs with known deformations for tests.
 #pragma once
 
+#include <filesystem>
+
 #include "blendmetric/rig/rig.h"
 
 namespace blendmetric::testing {
@@ -34,5 +36,13 @@ Rig many_target_grid_rig(int n, int targets);
 // feature region and explicit landmarks are carried over to the original vertices
 // (and midpoints of region edges).
 Rig subdivided_rig(const Rig& rig);
+
+}  // namespace blendmetric::testing
+
+namespace blendmetric::testing {
+
+// Where ICT-FaceKit is: $BLENDMETRIC_ICT_FACEKIT or ../shared/ict-facekit beside the
+// repository; empty if absent.
+std::filesystem::path ict_facekit_path();
 
 }  // namespace blendmetric::testing
