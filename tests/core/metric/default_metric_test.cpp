@@ -28,6 +28,14 @@ TEST(DefaultMetric, LoadsAndNamesItsProvenance) {
   EXPECT_FALSE(m.protocol.empty());
   EXPECT_FALSE(m.created.empty());
   EXPECT_EQ(metric_provenance(m), "learned from an AI-observer panel");
+  // Held-out-expression accuracies per panel, beside Euclidean's.
+  int recorded = 0;
+  for (const auto& [name, v] : m.accuracy) {
+    if (name.rfind("heldout_expressions_", 0) == 0 || name.rfind("euclidean_heldout_expressions_", 0) == 0) ++recorded;
+    EXPECT_GT(v, 0.5) << name;
+    EXPECT_LE(v, 1.0) << name;
+  }
+  EXPECT_EQ(recorded, 4);
   // Left and right halves of a region are learned as one weight.
   const auto& n = m.feature_names;
   for (size_t j = 0; j < n.size(); ++j) {
