@@ -53,13 +53,14 @@ struct EvalArgs {
   int repeats = 10;
   int folds = 5;
   unsigned long seed = 1;
-  std::string features = "paper";
+  std::string features = "all";
 };
 
 void add_eval_args(CLI::App& cmd, EvalArgs& a) {
   cmd.add_option("--features", a.features,
-                 "What the learned metric may weigh: paper (the 55, min-max; the default), regions (the region "
-                 "features, scaled by the rig's span) or all (both, rig span)")
+                 "What the learned metric may weigh: all (the paper's 55 and the region features, scaled by the "
+                 "rig's span; the default), regions (the region features only) or paper (the paper's pipeline: "
+                 "the 55, min-max over the expressions)")
       ->check(CLI::IsMember({"paper", "regions", "all"}));
   cmd.add_option("--lambda-grid", a.lambdas, "Comma-separated lambdas chosen among by cross-validation (default 0.1)");
   cmd.add_option("--repeats", a.repeats, "Seeded 70/30 splits to average over (default 10)");

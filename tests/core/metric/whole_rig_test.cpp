@@ -1,14 +1,16 @@
 // What a user may take for granted of the default metric over the whole rig, not only
 // over the expressions it was learned on: every target alone at weight 1 visible and
 // none exploding, left and right twins alike, distances rising with the weight,
-// continuity, and an exact reproduction at distance 0. On ICT-FaceKit (skipped when
-// absent) and on the sample face, a rig the metric was not learned on.
+// continuity, and an exact reproduction at distance 0. The default metric on ICT-FaceKit
+// (skipped when absent) and on the sample face, a rig it was not learned on; and the
+// metric the experiment learns on the sample face.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 
+#include "blendmetric/evaluation/experiment_pipeline.h"
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/rig_io.h"
@@ -24,8 +26,8 @@ struct Measured {
 
 class WholeRig {
  public:
-  explicit WholeRig(const Rig& rig)
-      : rig_(rig), metric_(adapt_metric(default_metric(), rig, {})), fx_(rig, metric_feature_options(metric_, {})) {}
+  WholeRig(const Rig& rig, const LearnedMetric& metric)
+      : rig_(rig), metric_(adapt_metric(metric, rig, {})), fx_(rig, metric_feature_options(metric_, {})) {}
   double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return metric_.distance(fx_.compute(a), fx_.compute(b));
   }
@@ -63,8 +65,8 @@ double median(std::map<std::string, double> m) {
   return v[v.size() / 2];
 }
 
-void check_whole_rig(const Rig& rig) {
-  WholeRig w(rig);
+void check_whole_rig(const Rig& rig, const LearnedMetric& metric) {
+  WholeRig w(rig, metric);
   const Measured m = w.singles();
   const double med = median(m.full);
   ASSERT_GT(med, 0);
@@ -100,10 +102,27 @@ void check_whole_rig(const Rig& rig) {
 TEST(WholeRig, DefaultMetricOnIctFaceKit) {
   const auto ict = testing::ict_facekit_path();
   if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit is not in ../shared";
-  check_whole_rig(load_rig(ict));
+  check_whole_rig(load_rig(ict), default_metric());
 }
 
-TEST(WholeRig, DefaultMetricOnTheSampleFace) { check_whole_rig(make_sample_face()); }
+TEST(WholeRig, DefaultMetricOnTheSampleFace) { check_whole_rig(make_sample_face(), default_metric()); }
+
+// A metric `experiment` learns on the sample face by default (SIMULATED observers; the
+// paper's and the region features, rig span), over the sample face's whole rig.
+TEST(WholeRig, AMetricTheExperimentLearnsOnTheSampleFace) {
+  const Rig rig = make_sample_face();
+  ExperimentOptions o;
+  o.learned = LearnedFeatures::kAll;  // the learner chooses among the paper's and the region features
+  o.evaluation.repeats = 2;
+  o.expression_repeats = 2;
+  o.evaluation.lambdas = {0.1, 1};
+  testing::TempDir dir;
+  run_experiment(rig, o, dir / "report");
+  const LearnedMetric m = load_metric(dir / "report" / "metric.json");
+  ASSERT_EQ(m.ranges.scaling, FeatureScaling::kRigSpan);
+  ASSERT_GT(m.weights.tail(kNumRegionFeatures).maxCoeff(), 0);
+  check_whole_rig(rig, m);
+}
 
 }  // namespace
 }  // namespace blendmetric

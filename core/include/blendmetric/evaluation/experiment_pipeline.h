@@ -43,9 +43,10 @@ struct ExperimentOptions {
   // Splits of the expressions for the held-out-expressions Table 1 (70% train).
   int expression_repeats = 50;
   FeatureOptions features;
-  // What the learned metric may weigh (StudyData::learned): the paper's 55 with min-max
-  // ranges by default, as in the paper; region features or both with the rig's span.
-  LearnedFeatures learned = LearnedFeatures::kPaper;
+  // What the learned metric may weigh (StudyData::learned): by default the paper's 55
+  // and the region features, scaled by the rig's span, and the learner chooses;
+  // kPaper is the paper's pipeline (55 features, min-max over the expressions).
+  LearnedFeatures learned = LearnedFeatures::kAll;
   // Renders one picture per expression into `dir` and returns their file names (one
   // per expression, in order). Set by the app, which has the renderer (core draws
   // nothing); empty: the report has no face thumbnails.
