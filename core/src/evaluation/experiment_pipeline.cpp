@@ -253,8 +253,11 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     std::ostringstream weights_csv;
     weights_csv << "feature,weight\n";
     for (int j : order) weights_csv << names[static_cast<size_t>(j)] << ',' << fmt("%.10g", metric.weights[j]) << '\n';
-    for (int k = 0; k < 10 && metric.weights[order[k]] > 0; ++k) {
-      top_names.push_back(names[static_cast<size_t>(order[k])]);
+    // One bar per learning group: a region's modes and halves share their weight.
+    for (size_t k = 0; k < order.size() && top_names.size() < 10 && metric.weights[order[k]] > 0; ++k) {
+      const std::string group = region_feature_group(names[static_cast<size_t>(order[k])]);
+      if (std::find(top_names.begin(), top_names.end(), group) != top_names.end()) continue;
+      top_names.push_back(group);
       top_values.push_back(metric.weights[order[k]]);
     }
     write_text(tmp / "weights.csv", weights_csv.str());
