@@ -1,7 +1,5 @@
 #include "blendmetric/rig/rig_io.h"
 
-#include "blendmetric/rig/face_regions.h"
-
 #include "blendmetric/io/atomic_folder.h"
 
 
@@ -17,6 +15,7 @@
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
 #include "blendmetric/rig/derived_targets.h"
+#include "blendmetric/rig/face_regions.h"
 #include "blendmetric/rig/sample_face.h"
 
 namespace blendmetric {
@@ -198,8 +197,26 @@ json as_ranges(const std::vector<int>& sorted) {
   return out;
 }
 
+// The rig.json files being loaded on this thread, outermost first: a "base" naming one of
+// them is a cycle (a rig.json that names itself, "." or two folders naming each other).
+constexpr size_t kMaxBaseDepth = 16;
+thread_local std::vector<fs::path> loading_chain;
+
 // Any JSON type mismatch the field checks above did not anticipate is still bad input.
 Rig load_rig_json(const fs::path& file) {
+  std::error_code ec;
+  const fs::path key = fs::weakly_canonical(fs::absolute(file, ec), ec);
+  if (std::find(loading_chain.begin(), loading_chain.end(), key) != loading_chain.end()) {
+    throw InputError(loading_chain.back().string(), 0,
+                     "field 'base': the rig's bases form a cycle back to " + file.string());
+  }
+  if (loading_chain.size() >= kMaxBaseDepth) {
+    throw InputError(file.string(), 0, "field 'base': bases nested deeper than " + std::to_string(kMaxBaseDepth));
+  }
+  loading_chain.push_back(key);
+  struct Pop {
+    ~Pop() { loading_chain.pop_back(); }
+  } pop;
   try {
     return load_rig_json_unchecked(file);
   } catch (const json::exception& e) {

@@ -5,6 +5,7 @@
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/rig/derived_targets.h"
+#include "blendmetric/rig/sample_face.h"
 #include "support/cli_runner.h"
 #include "support/test_rigs.h"
 
@@ -57,6 +58,39 @@ TEST(RigIo, BadRigsNameTheFileOrField) {
                       " \"constraint\": \"cube\"}");
   EXPECT_NE(load_error(dir / "rig").find("constraint must be 'simplex' or 'box'"), std::string::npos);
   EXPECT_NE(load_error(dir / "missing").find("no such rig folder"), std::string::npos);
+}
+
+TEST(RigIo, BasesThatFormACycleAreRefusedNotFollowed) {
+  testing::TempDir dir;
+  save_rig(testing::sphere_rig(1), dir / "rig");
+  const std::string base = "{\"format\": \"blendmetric-rig\", \"base\": ";
+  std::filesystem::create_directories(dir / "self");
+  testing::write_text(dir / "self" / "rig.json", base + "\"rig.json\"}");
+  EXPECT_NE(load_error(dir / "self").find("bases form a cycle"), std::string::npos) << load_error(dir / "self");
+  testing::write_text(dir / "self" / "rig.json", base + "\".\"}");
+  EXPECT_NE(load_error(dir / "self").find("bases form a cycle"), std::string::npos);
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  testing::write_text(dir / "a" / "rig.json", base + "\"../b\"}");
+  testing::write_text(dir / "b" / "rig.json", base + "\"../a\"}");
+  EXPECT_NE(load_error(dir / "a").find("bases form a cycle"), std::string::npos);
+  // A chain without a cycle still loads, and a base that is the real rig works.
+  testing::write_text(dir / "a" / "rig.json", base + "\"../rig\"}");
+  testing::write_text(dir / "b" / "rig.json", base + "\"../a\"}");
+  EXPECT_EQ(load_rig(dir / "b").num_targets(), 3);
+}
+
+TEST(RigIo, RegionsRoundTripThroughRigJson) {
+  testing::TempDir dir;
+  const Rig rig = make_sample_face();
+  ASSERT_EQ(static_cast<int>(rig.regions.size()), rig.num_vertices());
+  save_rig(rig, dir / "face");
+  EXPECT_EQ(load_rig(dir / "face").regions, rig.regions);
+  const auto json = dir / "face" / "rig.json";
+  std::string text = testing::read_text(json);
+  text.replace(text.find("\"regions\""), 9, "\"regions\": {\"ears\": [[0, 1]]}, \"unused\"");
+  testing::write_text(json, text);
+  EXPECT_NE(load_error(dir / "face").find("unknown region 'ears'"), std::string::npos) << load_error(dir / "face");
 }
 
 TEST(DerivedTargets, DeltasAreTheWeightedSums) {
