@@ -97,6 +97,49 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig) {
   return o;
 }
 
+namespace {
+
+// Absolute, with symlinks of the existing part resolved and "." and ".." folded.
+std::filesystem::path resolved(const std::filesystem::path& p) {
+  std::error_code ec;
+  const std::filesystem::path a = std::filesystem::absolute(p, ec);
+  if (ec) return p.lexically_normal();
+  const std::filesystem::path c = std::filesystem::weakly_canonical(a, ec);
+  return ec ? a.lexically_normal() : c;
+}
+
+bool within(const std::filesystem::path& path, const std::filesystem::path& folder) {
+  const std::filesystem::path rel = path.lexically_relative(folder);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+}  // namespace
+
+void add_rig_input(CommandInputs& inputs, const RigArgs& rig) {
+  const std::filesystem::path p = rig.rig;
+  // A rig that does not exist is reported by loading it.
+  if (rig.rig.empty() || rig.rig == "sample-face" || !std::filesystem::exists(p)) return;
+  inputs.folders.push_back(std::filesystem::is_directory(p) ? p : p.parent_path().empty() ? "." : p.parent_path());
+}
+
+void refuse_outputs_over_inputs(const CommandInputs& inputs, const std::vector<std::filesystem::path>& outputs) {
+  for (const std::filesystem::path& out : outputs) {
+    if (out.empty()) continue;
+    const std::filesystem::path o = resolved(out);
+    for (const std::filesystem::path& in : inputs.files) {
+      if (!in.empty() && resolved(in) == o) {
+        throw InputError(out.string(), 0, "is an input of this command (" + in.string() + "); choose another output");
+      }
+    }
+    for (const std::filesystem::path& folder : inputs.folders) {
+      if (!folder.empty() && within(o, resolved(folder))) {
+        throw InputError(out.string(), 0,
+                         "lies in the folder " + folder.string() + ", an input of this command; choose an output outside it");
+      }
+    }
+  }
+}
+
 std::filesystem::path beside(const std::string& path, const std::string& suffix) {
   std::filesystem::path p = path;
   return p.parent_path() / (p.stem().string() + suffix);

@@ -42,6 +42,20 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig);
 // is "out/r.quality.json" (files written next to a main output).
 std::filesystem::path beside(const std::string& path, const std::string& suffix);
 
+// What a command reads: files, and folders whose whole contents it depends on (a rig
+// folder — its rig.json's folder —, a study folder).
+struct CommandInputs {
+  std::vector<std::filesystem::path> files;
+  std::vector<std::filesystem::path> folders;
+};
+// The folder a rig argument reads (its folder, or a rig.json's folder); none for
+// "sample-face".
+void add_rig_input(CommandInputs& inputs, const RigArgs& rig);
+// Refuses, before anything is written, an output that resolves (symlinks and ".."
+// included) to one of the inputs or into one of the input folders: InputError naming the
+// output and the input, so the input is never destroyed. Empty paths are ignored.
+void refuse_outputs_over_inputs(const CommandInputs& inputs, const std::vector<std::filesystem::path>& outputs);
+
 // The subcommands; each registers itself on `app`.
 void register_rig_commands(CLI::App& app);         // sample-face, info, blend
 void register_feature_commands(CLI::App& app);     // features, curvature, saliency

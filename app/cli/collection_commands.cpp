@@ -169,6 +169,7 @@ void register_study_export(CLI::App& study) {
       ->required();
   cmd->callback([=] {
     const fs::path d = *dir;
+    refuse_outputs_over_inputs({{}, {d}}, {*out, beside(*out, ".qualification.csv"), beside(*out, ".clusters.csv")});
     if (!fs::is_regular_file(d / "responses.sqlite")) {
       throw InputError((d / "responses.sqlite").string() +
                        ": no answers yet (has `blendmetric serve` run?)");

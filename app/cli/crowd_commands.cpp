@@ -73,6 +73,8 @@ void register_crowd_commands(CLI::App& app) {
                     "<name>.quality.json")
         ->required();
     cmd->callback([=] {
+      refuse_outputs_over_inputs({{*responses, *triplets, *qualification, beside(*responses, ".qualification.csv")}, {}},
+                                 {*out, beside(*out, ".quality.json")});
       AggregationOptions o = *opt;
       o.require_qualification = !*no_qual;
       o.reject_fast_hits = !*no_time;

@@ -115,6 +115,9 @@ void register_feature_commands(CLI::App& app) {
         ->check(CLI::IsMember({"paper", "regions"}));
     cmd->add_option("-o,--output", *out, "Output CSV: id,<feature names>")->required();
     cmd->callback([=] {
+      CommandInputs in{{*expressions, feat->landmarks_file}, {}};
+      add_rig_input(in, *rig_args);
+      refuse_outputs_over_inputs(in, {*out, *ranges_out});
       Rig rig = load_rig_args(*rig_args);
       FeatureOptions opt = feature_options(*feat, rig);
       opt.region_features = *feature_set == "regions";

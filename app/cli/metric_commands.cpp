@@ -64,6 +64,9 @@ void register_metric_commands(CLI::App& app) {
                     "Who made the labels, stored as provenance (e.g. 'simulated observers')");
     cmd->add_option("-o,--output", *out, "Output metric.json")->required();
     cmd->callback([=] {
+      CommandInputs in{{*labels, *features, *parametric}, {}};
+      if (!rig_path->empty()) add_rig_input(in, RigArgs{*rig_path, "", {}});
+      refuse_outputs_over_inputs(in, {*out});
       if (!(*lambda >= 0)) throw InputError("--lambda: must be >= 0");
       FeatureTable f = read_feature_table(*features);
       const bool regions = f.names.size() >= all_feature_names().size() &&
@@ -168,14 +171,17 @@ void register_metric_commands(CLI::App& app) {
                     "parametric, dominant or uniform");
     cmd->add_option("-o,--output", *out, "Output CSV (an .svg heat map is written beside it)")->required();
     cmd->callback([=] {
+      std::filesystem::path svg = *out;
+      svg.replace_extension(".svg");
+      CommandInputs in{{*expressions, *metric, feat->landmarks_file}, {}};
+      add_rig_input(in, *rig_args);
+      refuse_outputs_over_inputs(in, {*out, svg});
       Rig rig = load_rig_args(*rig_args);
       const FeatureOptions opt = feature_options(*feat, rig);
       const ExpressionSet e = read_expression_set(*expressions, rig);
       std::string label;
       const Eigen::MatrixXd d = distance_matrix(rig, e.weights, *metric, opt, &label);
       write_feature_table(*out, "id", FeatureTable{e.ids, e.ids, d});
-      std::filesystem::path svg = *out;
-      svg.replace_extension(".svg");
       write_file_atomically(svg, [&](std::ostream& o) { o << svg_heatmap(label, d, e.ids); });
       std::printf("%s: %d x %d written to %s and %s\n", label.c_str(), e.size(), e.size(), out->c_str(),
                   svg.c_str());

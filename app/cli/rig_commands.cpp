@@ -57,6 +57,9 @@ void register_rig_commands(CLI::App& app) {
     cmd->add_option("--weights", *weights, "Comma-separated weights, one per target")->required();
     cmd->add_option("-o,--output", *out, "Output OBJ")->required();
     cmd->callback([rig_args, weights, out] {
+      CommandInputs in;
+      add_rig_input(in, *rig_args);
+      refuse_outputs_over_inputs(in, {*out});
       const Rig rig = load_rig_args(*rig_args);
       const Eigen::VectorXd w = parse_weights(*weights, rig, "--weights");
       write_obj(*out, rig.neutral, blend(rig, w));

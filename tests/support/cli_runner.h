@@ -1,10 +1,10 @@
 // Runs the blendmetric executable in tests and captures its exit code and output.
 #pragma once
 
-#include "support/test_rigs.h"  // ict_facekit_path
-
 #include <filesystem>
 #include <string>
+
+#include "support/test_rigs.h"  // ict_facekit_path
 
 namespace blendmetric::testing {
 
@@ -33,6 +33,5 @@ void write_text(const std::filesystem::path& path, const std::string& text);
 // stderr containing `needle`, no `output` and no temporary file left beside it.
 void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output);
 std::string read_text(const std::filesystem::path& path);
-
 
 }  // namespace blendmetric::testing
