@@ -230,13 +230,19 @@ void register_serve(CLI::App& app) {
   cmd->add_option("study", *dir, "The study folder (from `study create`)")->required();
   cmd->add_option("--host", opt->host,
                   "Address to listen on (default 127.0.0.1; 0.0.0.0 exposes it)");
-  cmd->add_option("--port", opt->port, "Port (default 8080; 0 picks a free one)");
+  cmd->add_option("--port", opt->port, "Port (default 8080; 0 picks a free one)")->check(CLI::Range(0, 65535));
   cmd->add_option("--token", opt->researcher_token,
                   "Researcher token (default: a random one, printed)");
-  cmd->add_option("--threads", opt->threads, "Worker threads (default 8)");
+  cmd->add_option("--threads", opt->threads, "Worker threads (default 8, at most 256)")->check(CLI::Range(1, 256));
   cmd->add_option(
       "--rate-limit", opt->rate_limit_per_second,
-      "Requests per second per address and per worker, burst 5x (default: study.json's)");
+      "Requests per second per address and per worker, burst 5x (default: study.json's)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double x;
+            return parse_finite_double(v, x) && x > 0 ? std::string() : "must be a finite number > 0";
+          },
+          "RATE > 0"));
   cmd->callback([=] {
     // SIGINT / SIGTERM end the server cleanly; a waiting thread receives them.
     sigset_t set;
@@ -286,7 +292,8 @@ void register_simulate_study(CLI::App& app) {
                   "Expressions CSV (default: 28 selected from the 0.1 grid)");
   cmd->add_option("--triplets", *triplets,
                   "Triplets CSV (default: all triplets of the expressions)");
-  cmd->add_option("--budget", opt->budget, "Judgments per run (default 5 per pool triplet)");
+  cmd->add_option("--budget", opt->budget, "Judgments per run (default 5 per pool triplet)")
+      ->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--checkpoint", opt->checkpoint_every,
                   "Judgments between re-fits and measurements (default budget/20)");
   cmd->add_option("--repeats", opt->repeats, "Runs averaged (default 5)");

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line, as for any bad input (CLI11 would add "Run with --help ...").
+    std::cerr << "blendmetric: " << e.what() << "\n";
     return 2;
   } catch (const blendmetric::InputError& e) {
     std::cerr << "blendmetric: " << e.what() << "\n";

@@ -9,6 +9,7 @@
 #include "blendmetric/rig/expression_set.h"
 #include "cli_common.h"
 #include "progress.h"
+#include "render/image_size.h"
 #include "render/stimuli.h"
 
 namespace blendmetric::cli {
@@ -26,13 +27,9 @@ void add_image_args(CLI::App& cmd, ImageArgs& args) {
 
 render::FaceRenderOptions image_options(const ImageArgs& args) {
   render::FaceRenderOptions o;
-  int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(args.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192) {
-    throw InputError("--size: '" + args.size + "' is not WxH with sides of 1 to 8192 pixels");
-  }
-  o.width = w;
-  o.height = h;
+  const render::ImageSize s = render::parse_image_size(args.size, 1, 8192, "--size");
+  o.width = s.width;
+  o.height = s.height;
   o.background = render::parse_background(args.background, "--background");
   return o;
 }

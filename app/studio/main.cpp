@@ -5,6 +5,7 @@
 
 #include "blendmetric/io/input_error.h"
 #include "headless_host.h"
+#include "render/image_size.h"
 #include "render/window_context.h"
 #include "window_host.h"
 
@@ -33,8 +34,13 @@ int main(int argc, char** argv) {
   if (!rig_positional.empty()) o.rig = rig_positional;
   if (!no_session) o.session_path = session.empty() ? studio::default_session_path() : std::filesystem::path(session);
   int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 240 || w > 8192 || h > 8192) {
+  try {
+    const render::ImageSize s = render::parse_image_size(size, 1, 8192, "--size");
+    w = s.width;
+    h = s.height;
+  } catch (const InputError&) {
+  }
+  if (w < 320 || h < 240) {
     std::cerr << "blendmetric-studio: --size: '" << size << "' is not WxH (320x240 to 8192x8192)\n";
     return 2;
   }

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
+
+#include "blendmetric/io/input_error.h"
 
 namespace blendmetric {
 
@@ -39,11 +42,21 @@ std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transf
   std::erase_if(pool, [&](int i) { return !(var[i] > 0); });
   std::vector<int> out;
   if (options.count <= 0 && options.threshold > 0) {
+    double largest = 0;
     for (int i : pool) {
       if (var[i] > options.threshold) out.push_back(i);
+      largest = std::max(largest, var[i]);
+    }
+    // No landmark would make every feature 0.
+    if (out.empty()) {
+      char what[160];
+      std::snprintf(what, sizeof what, "--landmark-threshold: %g selects no vertex (the largest displacement variance is %g)",
+                    options.threshold, largest);
+      throw InputError(what);
     }
     return out;
   }
+
   size_t keep = options.count > 0
                     ? static_cast<size_t>(options.count)
                     : static_cast<size_t>(std::lround(options.share * static_cast<double>(

@@ -10,6 +10,8 @@ namespace blendmetric {
 
 Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& field) {
   std::vector<double> values;
+  if (text.empty()) throw InputError(field + ": no weights given");
+  if (text.back() == ',') throw InputError(field + ": '" + text + "' ends with a comma (an empty weight)");
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
