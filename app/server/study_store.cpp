@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "blendmetric/io/input_error.h"
+
 namespace blendmetric::server {
 namespace {
 
@@ -109,6 +111,14 @@ StudyStore::StudyStore(const std::string& path) : path_(path) {
     throw std::runtime_error(path + ": cannot open the database: " + msg);
   }
   sqlite3_busy_timeout(db_, 5000);
+  // A file that is not a database (or not ours) is bad input, not an internal error.
+  try {
+    exec("PRAGMA schema_version");
+  } catch (const std::runtime_error&) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError(path, 0, std::string("not a responses database (") + sqlite3_errstr(SQLITE_NOTADB) + ")");
+  }
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA synchronous=FULL");
   exec("PRAGMA foreign_keys=ON");

@@ -28,6 +28,14 @@ FitReference reference_from_positions(const Rig& rig, const Positions& positions
 
 FitReference reference_from_mesh(const Rig& rig, const Mesh& mesh, const Mesh* own_neutral,
                                  const FeatureOptions& options, const std::string& file) {
+  // A neutral given with the reference must be the reference's own, whatever the rig's.
+  if (own_neutral && !same_topology(mesh, *own_neutral)) {
+    throw InputError(file, 0,
+                     "its topology (" + std::to_string(mesh.num_vertices()) + " vertices, " +
+                         std::to_string(mesh.num_triangles()) + " triangles) differs from that of the neutral given with it (" +
+                         std::to_string(own_neutral->num_vertices()) + " vertices, " +
+                         std::to_string(own_neutral->num_triangles()) + " triangles)");
+  }
   if (same_topology(mesh, rig.neutral))
     return reference_from_positions(rig, mesh.vertices, options, file);
   const std::string shape = std::to_string(mesh.num_vertices()) + " vertices, " +
@@ -38,13 +46,6 @@ FitReference reference_from_mesh(const Rig& rig, const Mesh& mesh, const Mesh* o
                          std::to_string(rig.num_vertices()) + " vertices, " +
                          std::to_string(rig.neutral.num_triangles()) +
                          " triangles) and no neutral of its own topology was given");
-  }
-  if (!same_topology(mesh, *own_neutral)) {
-    throw InputError(file, 0,
-                     "its topology (" + shape +
-                         ") differs from that of the neutral given with it (" +
-                         std::to_string(own_neutral->num_vertices()) + " vertices, " +
-                         std::to_string(own_neutral->num_triangles()) + " triangles)");
   }
   Rig own;
   own.name = file;

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <new>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "blendmetric/io/atomic_file.h"
@@ -125,6 +127,51 @@ Mesh parse_obj(const std::string& text, const std::string& file) {
   return mesh;
 }
 
+namespace {
+
+// A PLY or OFF header's element counts checked against the file's size before OpenMesh
+// allocates for them (a header claiming 2e9 vertices in a 100-byte file): each vertex
+// takes at least 6 bytes ("0 0 0\n"; 12 in binary) and each face at least 2.
+void check_header_counts(const std::filesystem::path& path, const std::string& ext) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, "cannot open file");
+  const auto bytes = static_cast<double>(std::filesystem::file_size(path));
+  double vertices = 0, faces = 0;
+  std::string line;
+  if (ext == ".ply") {
+    for (int n = 0; n < 200 && std::getline(in, line); ++n) {
+      std::istringstream ls(line);
+      std::string word, kind;
+      double count = 0;
+      ls >> word;
+      if (word == "end_header") break;
+      if (word == "element" && ls >> kind >> count) {
+        if (kind == "vertex") vertices = count;
+        if (kind == "face") faces = count;
+      }
+    }
+  } else if (ext == ".off") {
+    // "OFF" (possibly with the counts on the same line), comments with '#'.
+    std::string tokens;
+    for (int n = 0; n < 50 && std::getline(in, line); ++n) {
+      if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+      tokens += " " + line;
+      std::istringstream ts(tokens);
+      std::string head;
+      ts >> head;
+      if (ts >> vertices >> faces) break;
+    }
+  }
+  if (!(vertices >= 0) || !(faces >= 0) || 6 * vertices + 2 * faces > bytes + 16) {
+    char what[160];
+    std::snprintf(what, sizeof what, "the header claims %.0f vertices and %.0f faces, more than its %.0f bytes hold",
+                  vertices, faces, bytes);
+    throw InputError(path.string(), 0, what);
+  }
+}
+
+}  // namespace
+
 Mesh read_mesh(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -132,10 +179,25 @@ Mesh read_mesh(const std::filesystem::path& path) {
     return parse_obj(read_file(path), path.string());
   }
   if (!std::filesystem::exists(path)) throw InputError(path.string(), 0, "cannot open file");
+  check_header_counts(path, ext);
   OpenMesh::PolyMesh_ArrayKernelT<> om;
-  if (!OpenMesh::IO::read_mesh(om, path.string())) {
-    throw InputError(path.string(), 0, "OpenMesh cannot read this mesh");
+  // OpenMesh reports problems on its own streams ("ImporterT: ..."); the one line the
+  // user sees is ours.
+  omerr().disable();
+  omlog().disable();
+  omout().disable();
+  bool ok = false;
+  try {
+    ok = OpenMesh::IO::read_mesh(om, path.string());
+  } catch (const std::bad_alloc&) {
+    ok = false;
+  } catch (const std::length_error&) {
+    ok = false;
   }
+  omerr().enable();
+  omlog().enable();
+  omout().enable();
+  if (!ok) throw InputError(path.string(), 0, "OpenMesh cannot read this mesh");
   Mesh mesh;
   mesh.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
   for (auto v : om.vertices()) {

@@ -31,3 +31,39 @@ TEST(BadValues, AreRefusedWithOneLine) {
 
 }  // namespace
 }  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+// Files that claim more than they hold, or are not what they say, are bad input too.
+TEST(BadFiles, HugeHeadersGarbageDatabasesAndMismatchedNeutralsAreOneLine) {
+  testing::TempDir dir;
+  auto p = [&](const std::string& name) { return (dir / name).string(); };
+  testing::write_text(dir / "big.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n");
+  expect_bad_input("curvature " + p("big.ply") + " -o " + p("c.csv"), "the header claims 2000000000 vertices",
+                   dir / "c.csv");
+  testing::write_text(dir / "big.off", "OFF\n2000000000 1 0\n0 0 0\n");
+  expect_bad_input("curvature " + p("big.off") + " -o " + p("c.csv"), "the header claims 2000000000 vertices",
+                   dir / "c.csv");
+  // A reference whose own neutral has another vertex count.
+  ASSERT_EQ(testing::run_cli("blend --weights 0.5,0,0,0,0 -o " + p("f.obj")).exit_code, 0);
+  testing::write_text(dir / "tiny.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  expect_bad_input("fit --reference " + p("f.obj") + " --reference-neutral " + p("tiny.obj") + " -o " + p("fit.json"),
+                   "differs from that of the neutral given with it", dir / "fit.json");
+  // A study whose responses.sqlite is not a database.
+  ASSERT_EQ(testing::run_cli("grid -o " + p("grid.csv")).exit_code, 0);
+  ASSERT_EQ(testing::run_cli("select --from " + p("grid.csv") + " --count 6 -o " + p("e.csv")).exit_code, 0);
+  ASSERT_EQ(testing::run_cli("triplets " + p("e.csv") + " -o " + p("t.csv")).exit_code, 0);
+  std::filesystem::create_directories(dir / "web");
+  testing::write_text(dir / "web" / "index.html", "<!doctype html>");
+  setenv("BLENDMETRIC_WEB_DIR", p("web").c_str(), 1);
+  const auto made = testing::run_cli("study create " + p("e.csv") + " " + p("t.csv") + " --image-size 64 -o " + p("st"));
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  testing::write_text(dir / "st" / "responses.sqlite", std::string(4096, 'x'));
+  expect_bad_input("study export " + p("st") + " -o " + p("r.csv"), "not a responses database", dir / "r.csv");
+}
+
+}  // namespace
+}  // namespace blendmetric
