@@ -241,6 +241,7 @@ void run_prune(const PruneArgs& a) {
   }
   std::filesystem::path assignment = a.out;
   assignment.replace_extension(".assignment.csv");
+  OutputBatch outputs;  // kept.csv and its assignment together or not at all
   write_expression_set(a.out, rig, kept);
   write_file_atomically(assignment, [&](std::ostream& o) {
     o << "id,kept,representative,distance\n";
@@ -251,6 +252,7 @@ void run_prune(const PruneArgs& a) {
         << "\n";
     }
   });
+  outputs.commit();
   const size_t removed = static_cast<size_t>(e.size()) - s.kept.size();
   // A stored expression is a mesh's positions: N vertices x 3 float32.
   const double bytes = static_cast<double>(removed) * rig.num_vertices() * 3 * 4;

@@ -379,12 +379,14 @@ void register_cblearn_export(CLI::App& app) {
   cmd->callback([=] {
     const ExpressionSet e = label_expressions(*labels);
     const auto l = read_labels(*labels, e);
+    OutputBatch outputs;  // the triplets and their ids together or not at all
     write_cblearn_triplets(*out, l);
     write_file_atomically(beside(*out, ".ids.csv"), [&](std::ostream& o) {
       o << "index,id\n";
       for (int i = 0; i < e.size(); ++i)
         o << i << ',' << csv_escape(e.ids[static_cast<size_t>(i)]) << '\n';
     });
+    outputs.commit();
     std::printf("%zu triplets over %d expressions written to %s (ids in %s)\n", l.size(), e.size(),
                 out->c_str(), beside(*out, ".ids.csv").c_str());
   });

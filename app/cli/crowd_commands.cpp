@@ -6,6 +6,7 @@
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/experiment/response_triplets.h"
 #include "blendmetric/experiment/simulated_observers.h"
+#include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/baseline_distances.h"
 #include "cli_common.h"
@@ -106,8 +107,10 @@ void register_crowd_commands(CLI::App& app) {
         key = read_qualification(key_path, rt.expressions);
       }
       const AggregationResult result = aggregate_responses(rows, rt.expressions, rt.triplets, rt.triplet_ids, key, o);
+      OutputBatch outputs;  // the labels and their quality report together or not at all
       write_labels(*out, rt.expressions, result.labels);
       write_quality_report(beside(*out, ".quality.json"), result.report);
+      outputs.commit();
       std::cout << quality_report_text(result.report);
       std::printf("%zu labels written to %s\n", result.labels.size(), out->c_str());
     });

@@ -181,8 +181,10 @@ void register_metric_commands(CLI::App& app) {
       const ExpressionSet e = read_expression_set(*expressions, rig);
       std::string label;
       const Eigen::MatrixXd d = distance_matrix(rig, e.weights, *metric, opt, &label);
+      OutputBatch outputs;  // the CSV and its heat map together or not at all
       write_feature_table(*out, "id", FeatureTable{e.ids, e.ids, d});
       write_file_atomically(svg, [&](std::ostream& o) { o << svg_heatmap(label, d, e.ids); });
+      outputs.commit();
       std::printf("%s: %d x %d written to %s and %s\n", label.c_str(), e.size(), e.size(), out->c_str(),
                   svg.c_str());
     });

@@ -56,3 +56,36 @@ TEST(OutputsOverInputs, AStudyExportIntoItsStudyFolderIsRefused) {
 
 }  // namespace
 }  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+// A command that writes several files writes all or none: when a later one cannot be
+// written (its name is an existing folder), the first is not left behind either.
+TEST(OutputsTogether, ALaterOutputThatFailsLeavesNoEarlierOne) {
+  testing::TempDir dir;
+  auto p = [&](const char* name) { return (dir / name).string(); };
+  ASSERT_EQ(run_cli("grid --step 0.5 -o " + p("e.csv")).exit_code, 0);
+  std::filesystem::create_directories(dir / "m.svg");
+  auto r = run_cli("matrix " + p("e.csv") + " --metric euclidean -o " + p("m.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.csv"));
+  std::filesystem::create_directories(dir / "kept.assignment.csv");
+  r = run_cli("prune " + p("e.csv") + " --metric euclidean --keep 2 -o " + p("kept.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "kept.csv"));
+  // The simulated study gives responses to aggregate.
+  ASSERT_EQ(run_cli("triplets " + p("e.csv") + " -o " + p("t.csv")).exit_code, 0);
+  ASSERT_EQ(run_cli("simulate " + p("t.csv") + " --expressions " + p("e.csv") + " -o " + p("r.csv")).exit_code, 0);
+  std::filesystem::create_directories(dir / "l.quality.json");
+  r = run_cli("aggregate " + p("r.csv") + " -o " + p("l.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "l.csv"));
+  // Nothing temporary is left beside them.
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+}
+
+}  // namespace
+}  // namespace blendmetric

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace blendmetric {
 
@@ -31,5 +33,28 @@ class AtomicFile {
 // Writes a whole file atomically through `write`, which fills the stream.
 void write_file_atomically(const std::filesystem::path& target,
                            const std::function<void(std::ostream&)>& write);
+
+// A run's outputs together or not at all. While an OutputBatch is alive on a thread,
+// every AtomicFile committed there is written and fsynced but only renamed into place
+// by the batch's commit(); a target that is an existing folder fails at once, before any
+// rename. Destroyed without commit() (an exception on the way), the batch removes every
+// temporary file, so no output of the run appears.
+class OutputBatch {
+ public:
+  OutputBatch();
+  ~OutputBatch();
+  OutputBatch(const OutputBatch&) = delete;
+  OutputBatch& operator=(const OutputBatch&) = delete;
+  // Renames every file into place, in the order they were committed.
+  void commit();
+  // For AtomicFile: takes over a written temporary file.
+  void add(const std::filesystem::path& temp, const std::filesystem::path& target);
+  static OutputBatch* current();
+
+ private:
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> files_;  // temp, target
+  OutputBatch* outer_;
+  bool committed_ = false;
+};
 
 }  // namespace blendmetric
