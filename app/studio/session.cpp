@@ -80,6 +80,18 @@ Session load_session(const fs::path& path) {
   return s;
 }
 
+fs::path keep_unreadable_session(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return {};
+  for (int k = 1; k < 1000; ++k) {
+    const fs::path kept = path.string() + ".unreadable-" + std::to_string(k);
+    if (fs::exists(kept, ec)) continue;
+    fs::rename(path, kept, ec);
+    return ec ? fs::path() : kept;
+  }
+  return {};
+}
+
 void save_session(const fs::path& path, const Session& session) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   const std::string text = session_json(session);

@@ -31,6 +31,10 @@ std::filesystem::path default_session_path();
 Session load_session(const std::filesystem::path& path);
 // Writes atomically (temporary file, then rename), creating the folder.
 void save_session(const std::filesystem::path& path, const Session& session);
+// Renames a session file that could not be read to "<path>.unreadable-<k>" (the first
+// free k), so saving the new session loses nothing; returns the new name, or empty when
+// there was no file or it could not be renamed.
+std::filesystem::path keep_unreadable_session(const std::filesystem::path& path);
 std::string session_json(const Session& session);
 
 // Puts `path` first in the recent list (no duplicates, at most 10).

@@ -80,7 +80,9 @@ StudioApp::StudioApp(const StudioOptions& options) : session_path_(options.sessi
     try {
       session_ = load_session(session_path_);
     } catch (const std::exception& e) {
-      session_error = std::string("session not restored: ") + e.what();
+      // Keep the unreadable file (its recent files) beside the one this run will write.
+      const fs::path kept = keep_unreadable_session(session_path_);
+      session_error = std::string("session not restored: ") + e.what() + (kept.empty() ? "" : "; kept as " + kept.string());
     }
   }
   const std::string rig = !options.rig.empty() ? options.rig : session_.rig;
@@ -248,7 +250,6 @@ void StudioApp::load_expressions(const std::string& path) {
     matrices_ = std::move(m);
     thumbnails_.clear();
     session_.expressions = path;
-    mix_file_ = path;
     remember(path);
     set_status("expressions " + path + ": " + std::to_string(matrices_.set.size()), false);
     compute_matrices();
@@ -420,20 +421,8 @@ void StudioApp::show_geometric_fit(bool geometric) {
 void StudioApp::save_mix_as_expression(const std::string& id, const std::string& file) {
   try {
     if (id.empty()) throw InputError("save mix: give the expression an id");
-    ExpressionSet set;
-    if (fs::exists(file)) set = read_expression_set(file, *rig_, {"*"});
-    if (set.index_of(id) >= 0) throw InputError(file, 0, "already has an expression '" + id + "'");
-    const Eigen::VectorXd w = editor_->effective();
-    Eigen::MatrixXd weights(set.size() + 1, rig_->num_targets());
-    if (set.size() > 0) weights.topRows(set.size()) = set.weights;
-    weights.row(set.size()) = w.transpose();
-    Eigen::MatrixXd extra = Eigen::MatrixXd::Constant(set.size() + 1, static_cast<Eigen::Index>(set.extra_names.size()),
-                                                      std::nan(""));
-    if (set.size() > 0 && set.extra.size() > 0) extra.topRows(set.size()) = set.extra;
-    set.ids.push_back(id);
-    set.weights = weights;
-    set.extra = extra;
-    write_expression_set(file, *rig_, set);  // atomic
+    // Appends, keeping every byte of the file (its other columns, its number format).
+    append_expression(file, *rig_, id, editor_->effective());
     set_status("saved '" + id + "' to " + file, false);
     if (file == matrices_.path) load_expressions(file);
   } catch (const std::exception& e) {

@@ -1,11 +1,14 @@
 #include "blendmetric/rig/expression_set.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 
 namespace blendmetric {
 
@@ -76,8 +79,11 @@ ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& 
     for (size_t c = 0; c < table.header.size(); ++c) {
       if (target_of[c] >= 0) set.weights(static_cast<Eigen::Index>(r), target_of[c]) = table.number(r, static_cast<int>(c));
     }
+    // An empty extra cell is unknown (NaN): an expression appended without that column's
+    // value (append_expression) keeps the file readable.
     for (size_t e = 0; e < extra_cols.size(); ++e) {
-      set.extra(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(e)) = table.number(r, extra_cols[e]);
+      set.extra(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(e)) =
+          table.rows[r][static_cast<size_t>(extra_cols[e])].empty() ? std::nan("") : table.number(r, extra_cols[e]);
     }
     try {
       check_weights(rig, set.weights.row(static_cast<Eigen::Index>(r)).transpose(), "weights of '" + id + "'");
@@ -102,6 +108,54 @@ void write_expression_set(const std::filesystem::path& path, const Rig& rig, con
       }
       out << '\n';
     }
+  });
+}
+
+void append_expression(const std::filesystem::path& path, const Rig& rig, const std::string& id,
+                       const Eigen::VectorXd& weights) {
+  check_weights(rig, weights, "weights");
+  if (id.empty()) throw InputError(path.string(), 0, "an expression needs an id");
+  if (!std::filesystem::exists(path)) {
+    ExpressionSet one;
+    one.ids = {id};
+    one.weights = weights.transpose();
+    write_expression_set(path, rig, one);
+    return;
+  }
+  const std::string text = read_file(path);
+  const CsvTable t = parse_csv(text, path.string());
+  if (t.header.empty() || t.header[0] != "id") throw InputError(path.string(), 1, "the first column must be 'id'");
+  for (const auto& row : t.rows) {
+    if (row[0] == id) throw InputError(path.string(), 0, "already has an expression '" + id + "'");
+  }
+  std::vector<int> target_of(t.header.size(), -1);
+  bool any = false;
+  for (size_t c = 1; c < t.header.size(); ++c) {
+    target_of[c] = rig.target_index(t.header[c]);
+    any = any || target_of[c] >= 0;
+  }
+  if (!any) {
+    throw InputError(path.string(), 1, "no column is a target of rig '" + rig.name + "': an expression set of another rig");
+  }
+  for (int k = 0; k < rig.num_targets(); ++k) {
+    if (weights[k] != 0 && std::find(target_of.begin(), target_of.end(), k) == target_of.end()) {
+      throw InputError(path.string(), 1, "has no column for target '" + rig.target_names[static_cast<size_t>(k)] +
+                                             "', which this expression uses");
+    }
+  }
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << text;
+    if (!text.empty() && text.back() != '\n') out << '\n';
+    out << csv_escape(id);
+    char buf[32];
+    for (size_t c = 1; c < t.header.size(); ++c) {
+      out << ',';
+      if (target_of[c] >= 0) {
+        std::snprintf(buf, sizeof buf, "%.10g", weights[target_of[c]]);
+        out << buf;
+      }
+    }
+    out << '\n';
   });
 }
 

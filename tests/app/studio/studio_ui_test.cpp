@@ -179,9 +179,14 @@ TEST(StudioUi, SessionIsSavedAndRestored) {
   testing::write_text(dir / "bad.json", "{not json");
   StudioOptions o;
   o.session_path = dir / "bad.json";
-  HeadlessHost fresh(1024, 700, o);
-  fresh.frame();
-  EXPECT_NE(fresh.app().status().find("bad.json"), std::string::npos);
+  {
+    HeadlessHost fresh(1024, 700, o);
+    fresh.frame();
+    EXPECT_NE(fresh.app().status().find("bad.json"), std::string::npos);
+  }  // closing saves a new session
+  // ... and the unreadable one is kept beside it, not overwritten.
+  EXPECT_EQ(testing::read_text(dir / "bad.json.unreadable-1"), "{not json");
+  EXPECT_TRUE(std::filesystem::exists(dir / "bad.json"));
 }
 
 TEST(StudioUi, ScreenshotCommandWritesTheWholeUi) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "blendmetric/io/input_error.h"
 #include "support/cli_runner.h"
 #include "support/test_rigs.h"
@@ -46,6 +48,50 @@ TEST(ExpressionSet, GlobMatch) {
   EXPECT_TRUE(glob_match("*_L", "browDown_L"));
   EXPECT_FALSE(glob_match("emo_*", "mouthSmile_L"));
   EXPECT_TRUE(glob_match("a?c", "abc"));
+}
+
+TEST(ExpressionSet, AppendingKeepsEveryByteAndTheFilesOwnColumns) {
+  testing::TempDir dir;
+  const Rig rig = testing::sphere_rig(1);  // push_x, pull_y, lift_z
+  // Another program's file: extra columns, its own number format, no final newline.
+  const std::string original = "id,emo_happy,lift_z,push_x\nt01,0.50,0.1000,2.0e-1\nt02,,0.0,0.50";
+  testing::write_text(dir / "e.csv", original);
+  Eigen::Vector3d w(0.25, 0.0, 0.125);
+  append_expression(dir / "e.csv", rig, "mix1", w);
+  const std::string after = testing::read_text(dir / "e.csv");
+  EXPECT_EQ(after.substr(0, original.size()), original);
+  EXPECT_EQ(after.substr(original.size()), "\nmix1,,0.125,0.25\n");
+  const ExpressionSet back = read_expression_set(dir / "e.csv", rig, {"emo_*"});
+  ASSERT_EQ(back.size(), 3);
+  EXPECT_DOUBLE_EQ(back.extra(0, 0), 0.5);
+  EXPECT_TRUE(std::isnan(back.extra(2, 0)));
+  EXPECT_DOUBLE_EQ(back.weights(2, 0), 0.25);
+  EXPECT_DOUBLE_EQ(back.weights(2, 2), 0.125);
+  auto err = [&](const std::string& id, const Eigen::Vector3d& x) {
+    try {
+      append_expression(dir / "e.csv", rig, id, x);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string before = testing::read_text(dir / "e.csv");
+  EXPECT_NE(err("mix1", w).find("already has an expression 'mix1'"), std::string::npos);
+  // pull_y has no column in this file.
+  EXPECT_NE(err("mix2", Eigen::Vector3d(0, 0.3, 0)).find("no column for target 'pull_y'"), std::string::npos);
+  // Another rig's file.
+  testing::write_text(dir / "other.csv", "id,happy,sad\na,0.1,0\n");
+  try {
+    append_expression(dir / "other.csv", rig, "x", w);
+    ADD_FAILURE() << "another rig's file was appended to";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("another rig"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(testing::read_text(dir / "other.csv"), "id,happy,sad\na,0.1,0\n");
+  EXPECT_EQ(testing::read_text(dir / "e.csv"), before);
+  // A new file gets the rig's header.
+  append_expression(dir / "new.csv", rig, "first", w);
+  EXPECT_EQ(read_expression_set(dir / "new.csv", rig).size(), 1);
 }
 
 }  // namespace

@@ -24,13 +24,23 @@ struct ExpressionSet {
 
 // Reads an expression set for `rig`. Columns that are not rig targets are an error
 // naming the column, unless they match one of `extra_patterns` (globs with '*', e.g.
-// "emo_*"), in which case they are kept in `extra`. Every weight row must satisfy the
+// "emo_*"), in which case they are kept in `extra` (an empty cell there is NaN,
+// unknown). Every weight row must satisfy the
 // rig's constraint; ids must be unique and non-empty. Errors name file, line, column.
 ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig,
                                   const std::vector<std::string>& extra_patterns = {});
 
 // Writes `id,<target names>` rows atomically.
 void write_expression_set(const std::filesystem::path& path, const Rig& rig, const ExpressionSet& set);
+
+// Appends one expression to an expressions CSV, keeping every byte already there: the
+// row follows the file's own header (its target columns in its order, its other
+// columns empty). A new file gets `id,<target names>`. Refused (InputError naming the
+// file) when `id` is already there, when no column of the header is a target of `rig`
+// (another rig's file), or when a target with a non-zero weight has no column. Written
+// atomically.
+void append_expression(const std::filesystem::path& path, const Rig& rig, const std::string& id,
+                       const Eigen::VectorXd& weights);
 
 // Glob match with '*' (any run) and '?' (one character).
 bool glob_match(const std::string& pattern, const std::string& text);
