@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "blendmetric/assistant/geometric_fit.h"
+#include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/perceptual_fit.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/rig_io.h"
@@ -89,6 +90,28 @@ void BM_FitIct53Targets(benchmark::State& state) {
   run(state, rig, truth, default_metric());
 }
 BENCHMARK(BM_FitIct53Targets)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+// Pruning a library: the default metric's distance matrix over M random sample-face
+// mixes and the greedy set cover at threshold 0 (every distinct face kept, the worst
+// case of the cover). Target: a 10,000-expression library in seconds.
+void BM_PruneSampleFaceLibrary(benchmark::State& state) {
+  static const Rig rig = make_sample_face();
+  const int m = static_cast<int>(state.range(0));
+  Eigen::MatrixXd w = (Eigen::MatrixXd::Random(m, rig.num_targets()).array() + 1.0) / (2.0 * rig.num_targets());
+  size_t kept = 0;
+  for (auto _ : state) {
+    const Eigen::MatrixXd d = distance_matrix(rig, w, "default", {});
+    kept = prune_by_threshold(d, 0.0).kept.size();
+  }
+  state.counters["kept"] = static_cast<double>(kept);
+}
+BENCHMARK(BM_PruneSampleFaceLibrary)->Arg(1000)->Arg(10000)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace blendmetric

@@ -1,5 +1,7 @@
 #include "blendmetric/metric/expression_metric.h"
 
+#include <cmath>
+
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/rig_span.h"
 #include "blendmetric/io/input_error.h"
@@ -141,16 +143,24 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
     return weighted_feature_distance_matrix(n, Eigen::VectorXd::Ones(kNumFeatures));
   }
   if (label) *label = "Perceptual (" + metric_provenance(m) + ")";
+  // Each row normalised once, and only the weighed features kept (times sqrt(w)), so a
+  // pair costs one short difference: a 10,000-expression library is 5e7 pairs.
   const Eigen::Index m_rows = weights.rows();
-  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m_rows, m_rows);
-  std::vector<Eigen::VectorXd> x(static_cast<size_t>(m_rows));
-  for (Eigen::Index i = 0; i < m_rows; ++i) {
-    x[static_cast<size_t>(i)] = metric_input(m, f.row(i).transpose(), weights.row(i).transpose(), rig, metric);
+  std::vector<Eigen::Index> active;
+  for (Eigen::Index j = 0; j < m.weights.size(); ++j) {
+    if (m.weights[j] > 0) active.push_back(j);
   }
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(active.size()), m_rows);  // one column per expression
   for (Eigen::Index i = 0; i < m_rows; ++i) {
-    for (Eigen::Index j = i + 1; j < m_rows; ++j) {
-      d(i, j) = d(j, i) = m.distance(x[static_cast<size_t>(i)], x[static_cast<size_t>(j)]);
+    Eigen::VectorXd x = metric_input(m, f.row(i).transpose(), weights.row(i).transpose(), rig, metric);
+    apply_ranges(m.ranges, x);
+    for (size_t k = 0; k < active.size(); ++k) {
+      y(static_cast<Eigen::Index>(k), i) = std::sqrt(m.weights[active[k]]) * x[active[k]];
     }
+  }
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m_rows, m_rows);
+  for (Eigen::Index i = 0; i < m_rows; ++i) {
+    for (Eigen::Index j = i + 1; j < m_rows; ++j) d(i, j) = d(j, i) = (y.col(i) - y.col(j)).norm();
   }
   return d;
 }
