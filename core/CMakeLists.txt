@@ -27,4 +27,6 @@ target_compile_definitions(blendmetric_core PUBLIC BLENDMETRIC_VERSION="${PROJEC
 
 # OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized inside libstdc++
 # when sanitizers are on (a false positive in the package's headers, not our code).
-set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()

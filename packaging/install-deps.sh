@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config
+  build-essential clang cmake ninja-build pkg-config
   libopenmesh-dev libeigen3-dev libceres-dev libglm-dev
   libglfw3-dev libimgui-dev libosmesa6-dev libgl-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev googletest libbenchmark-dev

@@ -1,0 +1,16 @@
+// metric.json and derived-target presets.
+#include "blendmetric/io/input_error.h"
+#include "blendmetric/metric/learned_metric.h"
+#include "blendmetric/rig/derived_targets.h"
+#include "fuzz_target.h"
+
+BLENDMETRIC_FUZZ_TARGET({
+  try {
+    blendmetric::parse_metric(text, "fuzz.json");
+  } catch (const blendmetric::InputError&) {
+  }
+  try {
+    blendmetric::parse_derived_preset(text, "fuzz.json");
+  } catch (const blendmetric::InputError&) {
+  }
+})

@@ -1,0 +1,19 @@
+// The experiment server's JSON request bodies.
+#include "fuzz_target.h"
+#include "request_parser.h"
+
+BLENDMETRIC_FUZZ_TARGET({
+  using namespace blendmetric::server;
+  try {
+    parse_session_request(text);
+  } catch (const RequestError&) {
+  }
+  try {
+    parse_answer_request(text);
+  } catch (const RequestError&) {
+  }
+  try {
+    parse_complete_request(text);
+  } catch (const RequestError&) {
+  }
+})
