@@ -162,6 +162,10 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
   for (Eigen::Index i = 0; i < m_rows; ++i) {
     for (Eigen::Index j = i + 1; j < m_rows; ++j) d(i, j) = d(j, i) = (y.col(i) - y.col(j)).norm();
   }
+  // Finite weights can still overflow a distance (weights of 1e300).
+  if (!d.allFinite()) {
+    throw InputError(metric, 0, "field 'weights': a distance overflows (weights too large to be a metric)");
+  }
   return d;
 }
 

@@ -67,3 +67,40 @@ TEST(BadFiles, HugeHeadersGarbageDatabasesAndMismatchedNeutralsAreOneLine) {
 
 }  // namespace
 }  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+TEST(BadFiles, AMetricWhoseDistancesOverflowIsRefused) {
+  testing::TempDir dir;
+  auto p = [&](const std::string& name) { return (dir / name).string(); };
+  ASSERT_EQ(testing::run_cli("grid --step 0.5 -o " + p("e.csv")).exit_code, 0);
+  // Weights of 1e308: every number finite, every distance not (55 terms of about 1e308).
+  std::string mins, maxs, weights;
+  for (int j = 0; j < 55; ++j) {
+    const std::string sep = j ? ", " : "";
+    mins += sep + "0";
+    maxs += sep + "1e-300";
+    weights += sep + "1e308";
+  }
+  // The names must be the paper's 55: take them from a features file's header.
+  ASSERT_EQ(testing::run_cli("features --weights 0,0,0,0,0 -o " + p("f.csv")).exit_code, 0);
+  const std::string text = testing::read_text(dir / "f.csv");
+  const std::string header = text.substr(3, text.find('\n') - 3);  // after "id,"
+  std::string names;
+  size_t start = 0;
+  while (start < header.size()) {
+    const size_t comma = header.find(',', start);
+    const std::string n = header.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    names += (names.empty() ? "\"" : ", \"") + n + "\"";
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  testing::write_text(dir / "m.json", "{\"format\": \"blendmetric-metric\", \"version\": 1, \"feature_names\": [" + names +
+                                          "], \"ranges\": {\"min\": [" + mins + "], \"max\": [" + maxs +
+                                          "]}, \"weights\": [" + weights + "], \"lambda\": 0.1}");
+  expect_bad_input("matrix " + p("e.csv") + " --metric " + p("m.json") + " -o " + p("d.csv"), "overflows", dir / "d.csv");
+}
+
+}  // namespace
+}  // namespace blendmetric
