@@ -528,7 +528,12 @@ struct StudyServer::Impl {
 
   template <class F>
   void guarded(const httplib::Request& req, httplib::Response& res, F&& f) {
-    if (!address_limit.allow("a:" + req.remote_addr, now()))
+    // The researcher, once authenticated, is not one of the participants an address limit
+    // is for (a burst of them, or a reverse proxy, would lock the researcher out); a wrong
+    // token still counts against the address.
+    const bool authenticated =
+        same_secret(req.get_header_value("Authorization"), "Bearer " + opt.researcher_token);
+    if (!authenticated && !address_limit.allow("a:" + req.remote_addr, now()))
       return send_error(res, 429, "too many requests; slow down");
     try {
       f();

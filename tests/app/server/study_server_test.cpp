@@ -44,11 +44,11 @@ Reply call(httplib::Client& c, const std::string& path, const json& body) {
 // A server on a free loopback port in this process, with a clock the test moves.
 class LiveServer {
  public:
-  explicit LiveServer(const std::filesystem::path& dir, std::atomic<double>* clock = nullptr) {
+  explicit LiveServer(const std::filesystem::path& dir, std::atomic<double>* clock = nullptr, double rate = 1e6) {
     ServerOptions o;
     o.port = 0;
     o.researcher_token = "secret-token";
-    o.rate_limit_per_second = 1e6;
+    o.rate_limit_per_second = rate;
     if (clock) o.clock = [clock] { return clock->load(); };
     server_ = std::make_unique<StudyServer>(dir, o);
     port_ = server_->bind();
@@ -101,6 +101,30 @@ void finish_hit(httplib::Client& c, const Session& s) {
   }
   ASSERT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).status,
             200);
+}
+
+// A burst from one address (participants behind one proxy, or an attacker) uses up the
+// address's budget; the researcher's authenticated requests from that address still pass,
+// and a wrong token is still limited.
+TEST(StudyServer, TheResearcherIsNotLockedOutByTheParticipantsRateLimit) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  std::atomic<double> clock{1000.0};  // frozen: no tokens come back during the test
+  LiveServer server(tmp / "s", &clock, 1.0);
+  auto c = server.client();
+  int limited = 0;
+  for (int i = 0; i < 20; ++i) limited += call(c, "/api/session", {{"worker", "w" + std::to_string(i)}}).status == 429;
+  EXPECT_GT(limited, 0);
+  httplib::Headers good{{"Authorization", "Bearer secret-token"}};
+  for (int i = 0; i < 5; ++i) {
+    auto r = c.Get("/api/researcher/progress", good);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << r->body;
+  }
+  httplib::Headers bad{{"Authorization", "Bearer wrong"}};
+  auto r = c.Get("/api/researcher/progress", bad);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 429);
 }
 
 TEST(StudyServer, ResubmittingAnAnswerIsIdempotentAndChangingItIsRefused) {
