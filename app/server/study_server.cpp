@@ -298,7 +298,12 @@ struct StudyServer::Impl {
     }
     if (auto it = active_of.find(s.worker); it != active_of.end()) {
       Live& l = live.at(it->second);
-      if (!same_secret(s.token, l.row.token)) {
+      // Without the token the page may never have received it (the server died between
+      // committing the assignment and replying): an assignment with no answer yet holds
+      // nothing to protect, so the same participant resumes it. One with answers stays
+      // with the page that has its token.
+      const bool untouched = l.hit_answers.empty() && l.qual_answers.empty();
+      if (!same_secret(s.token, l.row.token) && !untouched) {
         return send_error(res, 409,
                           "this participant already has a HIT open in another window or browser");
       }

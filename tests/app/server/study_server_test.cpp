@@ -106,6 +106,28 @@ void finish_hit(httplib::Client& c, const Session& s) {
 // A burst from one address (participants behind one proxy, or an attacker) uses up the
 // address's budget; the researcher's authenticated requests from that address still pass,
 // and a wrong token is still limited.
+// The server commits an assignment and dies before its reply reaches the page (or the
+// reply is lost): the page has no token. An assignment nobody has answered yet goes back
+// to the same participant, across a restart too, instead of 409 until it times out.
+TEST(StudyServer, AnUnansweredAssignmentWhoseReplyWasLostIsResumed) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  std::string assignment;
+  {
+    LiveServer srv(tmp / "s");
+    auto c = srv.client();
+    const Reply lost = call(c, "/api/session", {{"worker", "crashed"}});
+    ASSERT_EQ(lost.status, 200);
+    assignment = lost.body.value("assignment", "");
+  }  // the server stops; the page never saw the token
+  LiveServer again(tmp / "s");
+  auto c = again.client();
+  const Reply resumed = call(c, "/api/session", {{"worker", "crashed"}});
+  ASSERT_EQ(resumed.status, 200) << resumed.body.dump();
+  EXPECT_EQ(resumed.body.value("assignment", ""), assignment);
+  EXPECT_FALSE(resumed.body.value("token", "").empty());
+}
+
 TEST(StudyServer, TheResearcherIsNotLockedOutByTheParticipantsRateLimit) {
   TempDir tmp;
   testing::make_test_study(tmp / "s");
