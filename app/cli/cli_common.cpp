@@ -38,17 +38,21 @@ Rig load_rig_args(const RigArgs& args) {
   return rig;
 }
 
+CLI::Validator positive_finite() {
+  return CLI::Validator(
+      [](std::string& v) {
+        double x;
+        return parse_finite_double(v, x) && x > 0 ? std::string() : "must be a finite number > 0";
+      },
+      "X > 0");
+}
+
 void add_feature_args(CLI::App& cmd, FeatureArgs& args) {
   cmd.add_option("--landmark-count", args.landmark_count, "Use the K most varying vertices as landmarks")
       ->check(CLI::Range(1, 100000000));
   cmd.add_option("--landmark-threshold", args.landmark_threshold,
                  "Use vertices whose displacement variance (unit-box units^2) exceeds T")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            double x;
-            return parse_finite_double(v, x) && x > 0 ? std::string() : "must be a finite number > 0";
-          },
-          "T > 0"));
+      ->check(positive_finite());
   cmd.add_option("--landmark-share", args.landmark_share,
                  "Share of feature-region vertices used as landmarks (default 0.18, the paper's 382/2126)");
   cmd.add_option("--landmarks", args.landmarks_file,

@@ -35,6 +35,8 @@ struct FeatureArgs {
   double radius_factor = CurvatureOptions{}.radius_factor;
 };
 void add_feature_args(CLI::App& cmd, FeatureArgs& args);
+// A CLI11 check: the value is a finite number > 0 (NaN, infinities and signs refused).
+CLI::Validator positive_finite();
 // Options for `rig`; an explicit --landmarks file is stored into rig.landmarks.
 FeatureOptions feature_options(const FeatureArgs& args, Rig& rig);
 

@@ -237,12 +237,7 @@ void register_serve(CLI::App& app) {
   cmd->add_option(
       "--rate-limit", opt->rate_limit_per_second,
       "Requests per second per address and per worker, burst 5x (default: study.json's)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            double x;
-            return parse_finite_double(v, x) && x > 0 ? std::string() : "must be a finite number > 0";
-          },
-          "RATE > 0"));
+      ->check(positive_finite());
   cmd->callback([=] {
     // SIGINT / SIGTERM end the server cleanly; a waiting thread receives them.
     sigset_t set;
