@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential clang cmake ninja-build pkg-config
+  build-essential clang libclang-rt-14-dev cmake ninja-build pkg-config
   libopenmesh-dev libeigen3-dev libceres-dev libglm-dev
   libglfw3-dev libimgui-dev libosmesa6-dev libgl-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
