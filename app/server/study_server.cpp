@@ -1,7 +1,5 @@
 #include "study_server.h"
 
-#include <sys/socket.h>
-
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -13,6 +11,8 @@
 #include <sstream>
 #include <thread>
 #include <unordered_map>
+#include <unordered_set>
+#include <deque>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
 #include "blendmetric/experiment/aggregation.h"
@@ -30,7 +30,7 @@
 
 // After Eigen: <resolv.h>, pulled in by httplib, defines a macro `_res` that Eigen uses
 // as a parameter name.
-#include <httplib.h>
+#include "guarded_http_server.h"
 
 namespace blendmetric::server {
 namespace fs = std::filesystem;
@@ -87,12 +87,49 @@ double system_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+std::string format_minutes(double minutes) {
+  std::ostringstream o;
+  o << minutes << (minutes == 1 ? " minute" : " minutes");
+  return o.str();
+}
+
+ConnectionLimits connection_limits(const ServerOptions& o) {
+  ConnectionLimits c;
+  c.request_seconds = o.request_seconds;
+  c.connections_per_address = o.trust_proxy ? 0 : o.connections_per_address;
+  return c;
+}
+
+// Ids of claims withdrawn unanswered, remembered (boundedly) so that a late page is told
+// what happened instead of "unknown assignment".
+class RecentIds {
+ public:
+  explicit RecentIds(size_t capacity) : capacity_(capacity) {}
+  void add(const std::string& id) {
+    if (!set_.insert(id).second) return;
+    order_.push_back(id);
+    if (order_.size() > capacity_) {
+      set_.erase(order_.front());
+      order_.pop_front();
+    }
+  }
+  bool contains(const std::string& id) const { return set_.count(id) > 0; }
+
+ private:
+  size_t capacity_;
+  std::deque<std::string> order_;
+  std::unordered_set<std::string> set_;
+};
+
 }  // namespace
 
 struct StudyServer::Impl {
   struct Live {
     AssignmentRow row;
     std::map<int, std::string> hit_answers, qual_answers;  // question -> choice
+    std::string address;  // the client's, for the per-address limit; empty after a restart
+    int answers_in_flight = 0;  // being committed with the state unlocked
+    bool unanswered() const { return hit_answers.empty() && qual_answers.empty(); }
   };
 
   fs::path dir;
@@ -100,7 +137,7 @@ struct StudyServer::Impl {
   StudyConfig config;
   StudyPlan plan;
   StudyStore store;
-  httplib::Server http;
+  GuardedHttpServer http;
   RateLimiter address_limit, worker_limit;
 
   std::mutex mutex;  // guards everything below
@@ -109,13 +146,14 @@ struct StudyServer::Impl {
   std::unordered_map<std::string, Live> live;
   std::unordered_map<std::string, std::string> active_of;  // worker -> active assignment
   std::set<std::string> qualified, screened;
+  std::unordered_map<std::string, int> unanswered_of;  // address -> claims with no answer
+  RecentIds withdrawn{100000};
   // Adaptive mode.
   Eigen::MatrixXd features;  // normalised, empty when the study has none
   std::vector<int> votes_a, votes_c, assigned_votes;
   std::vector<double> uncertainty;
   long answers_since_fit = 0;
   long judgments = 0;
-  int listen_socket = -1;
   // httplib's stop() does nothing until listen has begun, so a stop() racing run() would
   // be lost and run() would block in accept() for ever. run() marks itself listening
   // unless a stop came first; stop() waits for a listening run() to be running.
@@ -128,6 +166,7 @@ struct StudyServer::Impl {
         config(read_study_config(d / "study.json")),
         plan(read_study_plan(d / "plan.json")),
         store((d / "responses.sqlite").string()),
+        http(connection_limits(o)),
         address_limit(rate(), 5 * rate()),
         worker_limit(rate(), 5 * rate()),
         hits(all_hits(plan, store)),
@@ -168,7 +207,8 @@ struct StudyServer::Impl {
 
   void restore() {
     for (const AssignmentRow& a : store.assignments()) {
-      Live l{a, {}, {}};
+      Live l;
+      l.row = a;
       balancer.assigned(a.hit, a.worker);
       count_assignment(hits.at(static_cast<size_t>(a.hit)), 1);
       if (a.status == AssignmentStatus::kComplete) balancer.completed(a.hit);
@@ -216,20 +256,60 @@ struct StudyServer::Impl {
     if (const auto r = qualification_result(l); r && *r) qualified.insert(l.row.worker);
   }
 
+  // The claim stops counting against its address (answered, released or withdrawn).
+  void settle_claim(Live& l) {
+    if (l.address.empty()) return;
+    auto it = unanswered_of.find(l.address);
+    if (it != unanswered_of.end() && --it->second <= 0) unanswered_of.erase(it);
+    l.address.clear();
+  }
+
   void release(Live& l, AssignmentStatus status) {
     store.set_status(l.row.id, status, now());
     l.row.status = status;
     balancer.released(l.row.hit);
     count_assignment(hits.at(static_cast<size_t>(l.row.hit)), -1);
     active_of.erase(l.row.worker);
+    settle_claim(l);
   }
 
+  // Releases HITs whose last answer is older than hit_timeout_minutes, and withdraws
+  // claims never answered within claim_timeout_minutes: those are deleted, from the
+  // database too, so sessions that never answer (made-up worker ids) leave nothing.
   void expire_abandoned() {
-    const double limit = now() - 60.0 * config.hit_timeout_minutes;
-    for (auto& [id, l] : live) {
-      if (l.row.status == AssignmentStatus::kActive && l.row.last_seen < limit)
-        release(l, AssignmentStatus::kAbandoned);
+    const double abandoned = now() - 60.0 * config.hit_timeout_minutes;
+    const double unclaimed = now() - 60.0 * config.claim_timeout_minutes;
+    for (auto it = live.begin(); it != live.end();) {
+      Live& l = it->second;
+      if (l.row.status != AssignmentStatus::kActive || l.answers_in_flight > 0) {
+        ++it;
+      } else if (l.unanswered() && l.row.last_seen < unclaimed &&
+                 store.delete_unanswered(l.row.id)) {
+        balancer.withdrawn(l.row.hit, l.row.worker);
+        count_assignment(hits.at(static_cast<size_t>(l.row.hit)), -1);
+        active_of.erase(l.row.worker);
+        settle_claim(l);
+        withdrawn.add(l.row.id);
+        it = live.erase(it);
+      } else {
+        if (l.row.last_seen < abandoned) release(l, AssignmentStatus::kAbandoned);
+        ++it;
+      }
     }
+  }
+
+  // The client's address: the peer's, or behind a trusted reverse proxy the last
+  // X-Forwarded-For entry (the one the proxy itself added; earlier ones are the client's
+  // word).
+  std::string client_address(const httplib::Request& req) const {
+    if (opt.trust_proxy && req.has_header("X-Forwarded-For")) {
+      std::string v = req.get_header_value("X-Forwarded-For");
+      if (const auto comma = v.rfind(','); comma != std::string::npos) v = v.substr(comma + 1);
+      const auto b = v.find_first_not_of(" \t");
+      const auto e = v.find_last_not_of(" \t");
+      if (b != std::string::npos) return v.substr(b, e - b + 1);
+    }
+    return req.remote_addr;
   }
 
   bool needs_qualification(const std::string& worker) const {
@@ -311,6 +391,17 @@ struct StudyServer::Impl {
       store.touch(l.row.id, l.row.last_seen);
       return send_json(res, 200, session_reply(l));
     }
+    const std::string address = client_address(req);
+    if (config.max_unanswered_per_address > 0) {
+      auto it = unanswered_of.find(address);
+      if (it != unanswered_of.end() && it->second >= config.max_unanswered_per_address) {
+        return send_json(
+            res, 429,
+            {{"error", "too many HITs were started from this network and not answered yet; "
+                       "try again in a few minutes"},
+             {"status", "busy"}});
+      }
+    }
     const int target =
         config.adaptive.enabled ? config.adaptive.initial_votes : plan.hits.votes_per_triplet;
     std::optional<int> hit = balancer.choose(s.worker, target);
@@ -337,12 +428,20 @@ struct StudyServer::Impl {
     active_of[a.worker] = a.id;
     Live& l = live[a.id];
     l.row = a;
+    l.address = address;
+    ++unanswered_of[address];
     send_json(res, 200, session_reply(l));
   }
 
   // The assignment a request names, checked against its token; null after replying.
   Live* authorised(const std::string& id, const std::string& token, httplib::Response& res) {
     auto it = live.find(id);
+    if (it == live.end() && withdrawn.contains(id)) {
+      send_error(res, 410,
+                 "this HIT was given back after " + format_minutes(config.claim_timeout_minutes) +
+                     " without an answer; reload the page to start again");
+      return nullptr;
+    }
     if (it == live.end() || !same_secret(token, it->second.row.token)) {
       send_error(res, 403, "unknown assignment or wrong token");
       return nullptr;
@@ -390,9 +489,18 @@ struct StudyServer::Impl {
     AnswerRow row{l->row.id, a.qualification, a.question, a.choice, a.rt_ms, now()};
     // Commit (and fsync) without holding the state lock, so other requests go on
     // meanwhile; the store decides a race between two copies of one answer.
+    ++l->answers_in_flight;  // keeps the claim (and `l`) from being withdrawn meanwhile
     lock.unlock();
-    const AnswerOutcome outcome = store.record_answer(row);  // committed and synced here
+    AnswerOutcome outcome;
+    try {
+      outcome = store.record_answer(row);  // committed and synced here
+    } catch (...) {
+      lock.lock();
+      --l->answers_in_flight;
+      throw;
+    }
     lock.lock();
+    --l->answers_in_flight;
     if (outcome == AnswerOutcome::kConflict) {
       return send_error(res, 409,
                         "this question was already answered differently; answers are final");
@@ -400,6 +508,7 @@ struct StudyServer::Impl {
     l->row.last_seen = std::max(l->row.last_seen, row.received);
     if (outcome == AnswerOutcome::kDuplicate) return send_json(res, 200, {{"status", "duplicate"}});
     answers[a.question] = a.choice;
+    settle_claim(*l);  // answered: no longer an empty claim
     json reply{{"status", "stored"}};
     if (a.qualification) {
       if (const auto passed = qualification_result(*l)) {
@@ -538,7 +647,7 @@ struct StudyServer::Impl {
     // token still counts against the address.
     const bool authenticated =
         same_secret(req.get_header_value("Authorization"), "Bearer " + opt.researcher_token);
-    if (!authenticated && !address_limit.allow("a:" + req.remote_addr, now()))
+    if (!authenticated && !address_limit.allow("a:" + client_address(req), now()))
       return send_error(res, 429, "too many requests; slow down");
     try {
       f();
@@ -548,17 +657,8 @@ struct StudyServer::Impl {
   }
 
   void routes() {
-    // Debian's cpp-httplib listens with a backlog of 5: with a few hundred participants
-    // connecting at once the kernel drops SYNs and clients wait a 1 s retransmit. Keep
-    // the socket and listen again with a deep backlog after binding (see bind()).
-    http.set_socket_options([this](int sock) {
-      const int yes = 1;
-      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-      listen_socket = sock;
-    });
     http.set_payload_max_length(kMaxBodyBytes);
-    http.set_read_timeout(10, 0);
-    http.set_write_timeout(10, 0);
+    // Read and write timeouts, keep-alive and slow clients: guarded_http_server.h.
     const int threads = std::max(2, opt.threads);
     http.new_task_queue = [threads] {
       return new httplib::ThreadPool(static_cast<size_t>(threads));
@@ -639,17 +739,11 @@ StudyServer::StudyServer(const fs::path& study_dir, const ServerOptions& options
 StudyServer::~StudyServer() = default;
 
 int StudyServer::bind() {
-  int port = impl_->opt.port;
-  if (port == 0) {
-    port = impl_->http.bind_to_any_port(impl_->opt.host);
-  } else if (!impl_->http.bind_to_port(impl_->opt.host, port)) {
-    port = -1;
-  }
+  const int port = impl_->http.bind(impl_->opt.host, impl_->opt.port);
   if (port < 0) {
     throw InputError("serve: cannot listen on " + impl_->opt.host + ":" +
                      std::to_string(impl_->opt.port));
   }
-  if (impl_->listen_socket >= 0) ::listen(impl_->listen_socket, 1024);  // a deep backlog
   return port;
 }
 

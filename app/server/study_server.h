@@ -13,7 +13,10 @@
 //   GET  /researcher            the researcher view (token in the URL fragment)
 //   GET  /api/researcher/progress, /api/researcher/responses.csv
 //                               need "Authorization: Bearer TOKEN"
-// Bad requests get a 4xx with a one-line JSON error and change nothing.
+// Bad requests get a 4xx with a one-line JSON error and change nothing. Hostile clients
+// are bounded: requests per address and per worker (rate limits), HITs held unanswered
+// per address (study.json's max_unanswered_per_address), claims never answered withdrawn
+// after claim_timeout_minutes without a trace, and slow or too many connections cut.
 #pragma once
 
 #include <filesystem>
@@ -28,8 +31,17 @@ struct ServerOptions {
   int port = 8080;                // 0: any free port (see bound_port)
   std::string researcher_token;   // empty: a random one
   std::function<double()> clock;  // seconds; empty: the system clock (tests inject one)
-  int threads = 8;
+  int threads = 32;  // connections served at once (slow or idle ones hold one each)
   double rate_limit_per_second = -1;  // < 0: study.json's
+  // Slow and greedy clients (guarded_http_server.h): a request must arrive whole within
+  // request_seconds of its first byte; one address holds at most connections_per_address
+  // connections (0: no limit).
+  double request_seconds = 10;
+  int connections_per_address = 8;  // a browser opens at most 6 per server
+  // Behind a reverse proxy: the client's address is the last X-Forwarded-For entry (the
+  // one the proxy added), for the rate limits and the per-address HIT limit, and the
+  // connection limit is off (every connection comes from the proxy).
+  bool trust_proxy = false;
 };
 
 class StudyServer {

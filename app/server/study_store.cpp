@@ -222,6 +222,16 @@ void StudyStore::touch(const std::string& id, double now) {
   s.step();
 }
 
+bool StudyStore::delete_unanswered(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_,
+              "DELETE FROM assignments WHERE id=? AND NOT EXISTS (SELECT 1 FROM answers WHERE "
+              "assignment=?)");
+  s.text(1, id).text(2, id);
+  s.step();
+  return sqlite3_changes(db_) > 0;
+}
+
 AnswerOutcome StudyStore::record_answer(const AnswerRow& r) {
   Pending p{r, AnswerOutcome::kStored, nullptr, false};
   {

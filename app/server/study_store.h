@@ -54,6 +54,9 @@ class StudyStore {
   void insert_assignment(const AssignmentRow& row);
   void set_status(const std::string& assignment, AssignmentStatus status, double now);
   void touch(const std::string& assignment, double now);
+  // Deletes an assignment that has no answer (a claim withdrawn unanswered); false, and
+  // nothing changes, when it has any answer.
+  bool delete_unanswered(const std::string& assignment);
   // Records an answer in a committed transaction (and touches the assignment); blocks
   // until that transaction is synced.
   // The same (assignment, phase, question) again: kDuplicate when the choice is the

@@ -31,6 +31,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
 #include "study_store.h"
 #include "support/cli_runner.h"
@@ -52,7 +53,8 @@ pid_t launch(const std::string& dir, int port) {
   if (pid == 0) {
     const std::string p = std::to_string(port);
     execl(BLENDMETRIC_CLI, BLENDMETRIC_CLI, "serve", dir.c_str(), "--port", p.c_str(),
-          "--rate-limit", "1000000", "--threads", "16", static_cast<char*>(nullptr));
+          "--rate-limit", "1000000", "--threads", "16", "--connections-per-address", "0",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   httplib::Client c("127.0.0.1", port);
@@ -108,6 +110,14 @@ int main(int argc, char** argv) {
   blendmetric::testing::make_test_study(dir, 20, blendmetric::StudyType::kTriplet, 28);
   const blendmetric::StudyPlan plan =
       blendmetric::read_study_plan(std::filesystem::path(dir) / "plan.json");
+  {
+    // Every simulated participant comes from loopback, as a lab behind one address would:
+    // no per-address limit on HITs starting at once (connections: see launch()).
+    const auto config_path = std::filesystem::path(dir) / "study.json";
+    blendmetric::StudyConfig config = blendmetric::read_study_config(config_path);
+    config.max_unanswered_per_address = 0;
+    blendmetric::write_study_config(config_path, config);
+  }
   const int port = 20000 + static_cast<int>(getpid() % 20000);
   g_port = port;
   pid_t server = launch(dir, port);

@@ -60,6 +60,17 @@ void HitBalancer::completed(int hit) {
 
 void HitBalancer::released(int hit) { --active_.at(static_cast<size_t>(hit)); }
 
+void HitBalancer::withdrawn(int hit, const std::string& worker) {
+  released(hit);
+  auto it = seen_.find(worker);
+  if (it == seen_.end()) return;
+  // A worker's HITs never share an item (choose() refuses a clash), so these items were
+  // seen through this HIT alone.
+  for (int item : items_[static_cast<size_t>(hit)]) it->second[static_cast<size_t>(item)] = 0;
+  if (std::none_of(it->second.begin(), it->second.end(), [](char c) { return c != 0; }))
+    seen_.erase(it);
+}
+
 bool HitBalancer::has_seen(const std::string& worker, int item) const {
   const std::vector<char>* s = seen(worker);
   return s && (*s)[static_cast<size_t>(item)];

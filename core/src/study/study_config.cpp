@@ -150,6 +150,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   top.text("payment_note", c.payment_note);
   top.flag("qualification_gate", c.qualification_gate);
   top.number("hit_timeout_minutes", c.hit_timeout_minutes, 0.1, 24 * 60);
+  top.number("claim_timeout_minutes", c.claim_timeout_minutes, 0.1, 24 * 60);
+  top.integer("max_unanswered_per_address", c.max_unanswered_per_address, 0, 1000000);
   top.number("rate_limit_per_second", c.rate_limit_per_second, 0.1, 1e6);
   if (const json* v = top.get("completion")) {
     Fields f(*v, "completion", source);
@@ -193,6 +195,8 @@ std::string study_config_json(const StudyConfig& c) {
   j["payment_note"] = c.payment_note;
   j["qualification_gate"] = c.qualification_gate;
   j["hit_timeout_minutes"] = c.hit_timeout_minutes;
+  j["claim_timeout_minutes"] = c.claim_timeout_minutes;
+  j["max_unanswered_per_address"] = c.max_unanswered_per_address;
   j["rate_limit_per_second"] = c.rate_limit_per_second;
   j["completion"] = {{"code", c.completion.code},
                      {"redirect_url", c.completion.redirect_url},

@@ -9,11 +9,14 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <functional>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "blendmetric/experiment/aggregation.h"
+#include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
 #include "study_export.h"
 #include "study_store.h"
@@ -44,12 +47,15 @@ Reply call(httplib::Client& c, const std::string& path, const json& body) {
 // A server on a free loopback port in this process, with a clock the test moves.
 class LiveServer {
  public:
-  explicit LiveServer(const std::filesystem::path& dir, std::atomic<double>* clock = nullptr, double rate = 1e6) {
+  explicit LiveServer(const std::filesystem::path& dir, std::atomic<double>* clock = nullptr,
+                      double rate = 1e6,
+                      const std::function<void(ServerOptions&)>& configure = nullptr) {
     ServerOptions o;
     o.port = 0;
     o.researcher_token = "secret-token";
     o.rate_limit_per_second = rate;
     if (clock) o.clock = [clock] { return clock->load(); };
+    if (configure) configure(o);
     server_ = std::make_unique<StudyServer>(dir, o);
     port_ = server_->bind();
     thread_ = std::thread([this] { server_->run(); });
@@ -59,6 +65,7 @@ class LiveServer {
     thread_.join();
   }
   httplib::Client client() const { return httplib::Client("127.0.0.1", port_); }
+  int port() const { return port_; }
 
  private:
   std::unique_ptr<StudyServer> server_;
@@ -103,9 +110,6 @@ void finish_hit(httplib::Client& c, const Session& s) {
             200);
 }
 
-// A burst from one address (participants behind one proxy, or an attacker) uses up the
-// address's budget; the researcher's authenticated requests from that address still pass,
-// and a wrong token is still limited.
 // The server commits an assignment and dies before its reply reaches the page (or the
 // reply is lost): the page has no token. An assignment nobody has answered yet goes back
 // to the same participant, across a restart too, instead of 409 until it times out.
@@ -128,6 +132,120 @@ TEST(StudyServer, AnUnansweredAssignmentWhoseReplyWasLostIsResumed) {
   EXPECT_FALSE(resumed.body.value("token", "").empty());
 }
 
+Reply call_from(httplib::Client& c, const std::string& address, const std::string& path,
+                const json& body) {
+  auto r = c.Post(path.c_str(), {{"X-Forwarded-For", address}}, body.dump(), "application/json");
+  if (!r) return {};
+  return {r->status, json::parse(r->body, nullptr, false)};
+}
+
+void trust_proxy(ServerOptions& o) { o.trust_proxy = true; }
+
+// One script claiming HITs under made-up worker ids gets only the address's share of
+// empty claims (429 "busy" beyond it), so a real participant arriving next still gets a
+// HIT; an answered HIT no longer counts as an empty claim. Behind a trusted proxy the
+// address is the proxy's last X-Forwarded-For entry; without trust, the header is ignored.
+TEST(StudyServer, OneAddressCannotClaimEveryHit) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  const int cap = StudyConfig{}.max_unanswered_per_address;
+  ASSERT_LT(cap + 1, static_cast<int>(plan.hits.hits.size()) * 3) << "the study must have room";
+  {
+    LiveServer srv(tmp / "s", nullptr, 1e6, trust_proxy);
+    auto c = srv.client();
+    std::vector<Session> claims;
+    int busy = 0;
+    for (int i = 0; i < 600; ++i) {
+      const Reply r = call_from(c, "10.1.1.1, 198.51.100.66", "/api/session",
+                                {{"worker", "bot" + std::to_string(i)}});
+      if (r.status == 200 && r.body.value("status", "") == "assigned") {
+        claims.push_back({r.body["assignment"], r.body["token"], r.body["hit"], {}});
+      } else {
+        EXPECT_EQ(r.status, 429) << r.body.dump();
+        EXPECT_EQ(r.body.value("status", ""), "busy");
+        ++busy;
+      }
+    }
+    EXPECT_EQ(static_cast<int>(claims.size()), cap);
+    EXPECT_EQ(busy, 600 - cap);
+    // The first entry of X-Forwarded-For is the client's own word: changing it changes nothing.
+    EXPECT_EQ(call_from(c, "10.9.9.9, 198.51.100.66", "/api/session", {{"worker", "bot-x"}}).status,
+              429);
+    const Reply real = call_from(c, "203.0.113.7", "/api/session", {{"worker", "real"}});
+    EXPECT_EQ(real.body.value("status", ""), "assigned") << real.body.dump();
+    // One of the script's HITs answered: it is a participant's, and one more claim fits.
+    ASSERT_EQ(call(c, "/api/answer",
+                   answer(claims[0], "qualification", 1,
+                          std::string(1, plan.qualification[0].answer)))
+                  .status,
+              200);
+    EXPECT_EQ(call_from(c, "198.51.100.66", "/api/session", {{"worker", "bot-y"}}).status, 200);
+  }
+  // Without --trust-proxy the header is the client's to forge: every request is loopback's.
+  TempDir tmp2;
+  testing::make_test_study(tmp2 / "s");
+  LiveServer srv(tmp2 / "s");
+  auto c = srv.client();
+  int assigned = 0;
+  for (int i = 0; i < 40; ++i) {
+    assigned += call_from(c, "198.51.100." + std::to_string(i), "/api/session",
+                          {{"worker", "spoof" + std::to_string(i)}})
+                    .status == 200;
+  }
+  EXPECT_EQ(assigned, cap);
+}
+
+// Claims never answered are withdrawn after claim_timeout_minutes, from the database too:
+// made-up worker ids leave nothing behind, their HITs go to real participants, and a late
+// page is told to reload. A participant who has answered keeps the HIT (hit timeout).
+TEST(StudyServer, ClaimsNeverAnsweredAreWithdrawnWithoutATrace) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  const double claim_minutes = StudyConfig{}.claim_timeout_minutes;
+  std::atomic<double> clock{1000.0};
+  std::string real_assignment;
+  {
+    LiveServer srv(tmp / "s", &clock, 1e6, trust_proxy);
+    auto c = srv.client();
+    const Reply real = call_from(c, "203.0.113.7", "/api/session", {{"worker", "real"}});
+    ASSERT_EQ(real.status, 200);
+    const Session r{real.body["assignment"], real.body["token"], real.body["hit"], {}};
+    real_assignment = r.assignment;
+    qualify(c, r, plan);
+    std::vector<Session> ghosts;
+    for (int k = 0; k < 400; ++k) {
+      const Reply g = call_from(c, "198.51.100." + std::to_string(k % 50), "/api/session",
+                                {{"worker", "ghost" + std::to_string(k)}});
+      if (g.body.value("status", "") == "assigned")
+        ghosts.push_back({g.body["assignment"], g.body["token"], g.body["hit"], {}});
+    }
+    ASSERT_FALSE(ghosts.empty());
+    EXPECT_EQ(call_from(c, "203.0.113.8", "/api/session", {{"worker", "newcomer"}}).body["status"],
+              "full")
+        << "the ghosts hold every HIT for now";
+    clock = 1000.0 + 60 * claim_minutes + 1;
+    const Reply newcomer = call_from(c, "203.0.113.8", "/api/session", {{"worker", "newcomer"}});
+    EXPECT_EQ(newcomer.body.value("status", ""), "assigned") << newcomer.body.dump();
+    const Reply late = call(c, "/api/answer",
+                            answer(ghosts[0], "qualification", 1,
+                                   std::string(1, plan.qualification[0].answer)));
+    EXPECT_EQ(late.status, 410);
+    EXPECT_NE(late.body.value("error", "").find("reload"), std::string::npos) << late.body.dump();
+    // The participant who answered still has the same HIT.
+    const Session again = start(c, "real", r.token);
+    EXPECT_EQ(again.assignment, r.assignment);
+  }
+  const StudyStore store((tmp / "s" / "responses.sqlite").string());
+  std::set<std::string> workers;
+  for (const AssignmentRow& a : store.assignments()) workers.insert(a.worker);
+  EXPECT_EQ(workers, (std::set<std::string>{"real", "newcomer"}));
+}
+
+// A burst from one address (participants behind one proxy, or an attacker) uses up the
+// address's budget; the researcher's authenticated requests from that address still pass,
+// and a wrong token is still limited.
 TEST(StudyServer, TheResearcherIsNotLockedOutByTheParticipantsRateLimit) {
   TempDir tmp;
   testing::make_test_study(tmp / "s");
@@ -241,16 +359,20 @@ TEST(StudyServer, AbandonedHitIsReassignedAfterTheTimeoutAndLateAnswersAreRefuse
   std::atomic<double> clock{1000.0};
   LiveServer srv(tmp / "s", &clock);
   auto c = srv.client();
+  // Participants who start answering (one practice answer each), then go away.
+  const std::string key(1, plan.qualification[0].answer);
   std::vector<Session> sessions;
-  for (size_t h = 0; h < plan.hits.hits.size(); ++h)
+  for (size_t h = 0; h < plan.hits.hits.size(); ++h) {
     sessions.push_back(start(c, "w" + std::to_string(h)));
+    ASSERT_EQ(call(c, "/api/answer", answer(sessions.back(), "qualification", 1, key)).status, 200);
+  }
   EXPECT_EQ(call(c, "/api/session", {{"worker", "next"}}).body["status"], "full");
   clock = 1000.0 + 29 * 60;  // still within the 30-minute timeout
   EXPECT_EQ(call(c, "/api/session", {{"worker", "next"}}).body["status"], "full");
   clock = 1000.0 + 31 * 60;
   const Session taken = start(c, "next");
   EXPECT_EQ(taken.hit["id"], sessions[0].hit["id"]);  // the first abandoned one, in plan order
-  EXPECT_EQ(call(c, "/api/answer", answer(sessions[0], "qualification", 1, "a")).status, 410);
+  EXPECT_EQ(call(c, "/api/answer", answer(sessions[0], "qualification", 2, "a")).status, 410);
 }
 
 TEST(StudyServer, AReloadResumesTheSameHitOnlyWithItsToken) {

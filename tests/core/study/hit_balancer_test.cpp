@@ -84,5 +84,35 @@ TEST(HitBalancer, ReleasedHitIsGivenToTheNextWorker) {
   EXPECT_TRUE(!again || *again != *h1) << "a has seen that HIT's triplets";
 }
 
+// A claim withdrawn unanswered is as if it never happened: the HIT is free again, the
+// worker may be given it again, and a worker with nothing else seen leaves no state.
+TEST(HitBalancer, AWithdrawnClaimLeavesNoTraceOfTheWorker) {
+  const HitPlan plan = plan_hits(20, HitDesignOptions{});  // 2 HITs
+  HitBalancer b(plan.hits, 20);
+  const auto h1 = b.choose("ghost", 1);
+  ASSERT_TRUE(h1);
+  b.assigned(*h1, "ghost");
+  EXPECT_EQ(b.workers(), 1u);
+  EXPECT_EQ(b.in_progress(*h1), 1);
+  b.withdrawn(*h1, "ghost");
+  EXPECT_EQ(b.in_progress(*h1), 0);
+  EXPECT_EQ(b.workers(), 0u);
+  EXPECT_FALSE(b.has_seen("ghost", plan.hits[static_cast<size_t>(*h1)].questions[0].triplet));
+
+  // A worker who finished one HIT keeps it seen when a later claim is withdrawn.
+  const auto done = b.choose("real", 1);
+  ASSERT_TRUE(done);
+  b.assigned(*done, "real");
+  b.completed(*done);
+  const auto later = b.choose("real", 1);
+  ASSERT_TRUE(later);
+  ASSERT_NE(*later, *done);
+  b.assigned(*later, "real");
+  b.withdrawn(*later, "real");
+  EXPECT_EQ(b.workers(), 1u);
+  EXPECT_TRUE(b.has_seen("real", plan.hits[static_cast<size_t>(*done)].questions[0].triplet));
+  EXPECT_FALSE(b.has_seen("real", plan.hits[static_cast<size_t>(*later)].questions[0].triplet));
+}
+
 }  // namespace
 }  // namespace blendmetric

@@ -32,6 +32,11 @@ class HitBalancer {
   void assigned(int hit, const std::string& worker);  // in progress
   void completed(int hit);                            // in progress -> done
   void released(int hit);                             // in progress -> abandoned / screened out
+  // In progress -> as if never assigned (a claim that expired with no answer): the HIT's
+  // items are unseen by `worker` again, and a worker left with nothing seen is forgotten,
+  // so made-up worker ids leave no state behind.
+  void withdrawn(int hit, const std::string& worker);
+  size_t workers() const { return seen_.size(); }  // workers with any item seen
 
   int in_progress(int hit) const { return active_.at(static_cast<size_t>(hit)); }
   int done(int hit) const { return complete_.at(static_cast<size_t>(hit)); }

@@ -36,6 +36,12 @@ struct StudyConfig {
   CompletionSettings completion;
   bool qualification_gate = true;     // end the session of a participant who fails it
   double hit_timeout_minutes = 30;    // an unfinished HIT is given to someone else after this
+  // A HIT claimed but not answered at all is withdrawn after this (and leaves no trace),
+  // so sessions that never answer cannot hold the study's slots for hit_timeout_minutes.
+  double claim_timeout_minutes = 5;
+  // HITs one client address may hold unanswered at once (0: no limit). Participants behind
+  // one network (a lab) start a few at a time; a script claiming every HIT is stopped.
+  int max_unanswered_per_address = 8;
   double rate_limit_per_second = 20;  // requests per address (and per worker), burst 5x
   AdaptiveSettings adaptive;
 };
