@@ -17,6 +17,7 @@
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 #include "blendmetric/report/svg_charts.h"
 #include "blendmetric/study/response_import.h"
 #include "blendmetric/study/study_folder.h"
@@ -176,12 +177,16 @@ void register_study_export(CLI::App& study) {
     }
     const StudyPlan plan = read_study_plan(d / "plan.json");
     const server::StudyStore store((d / "responses.sqlite").string());
+    OutputBatch outputs;  // the responses and their qualification key together or not at all
     if (plan.type == StudyType::kTriplet) {
       const auto rows = server::export_responses(plan, store);
       write_responses(*out, rows);
-      std::error_code ec;
-      fs::copy_file(d / "qualification.csv", beside(*out, ".qualification.csv"),
-                    fs::copy_options::overwrite_existing, ec);
+      if (fs::is_regular_file(d / "qualification.csv")) {
+        const std::string key = read_file(d / "qualification.csv");
+        write_file_atomically(beside(*out, ".qualification.csv"),
+                              [&](std::ostream& o) { o << key; });
+      }
+      outputs.commit();
       std::printf("%zu responses written to %s (qualification key %s; triplets: %s)\n", rows.size(),
                   out->c_str(), beside(*out, ".qualification.csv").c_str(),
                   (d / "triplets.csv").c_str());
@@ -190,6 +195,7 @@ void register_study_export(CLI::App& study) {
       write_file_atomically(*out, [&](std::ostream& o) { o << server::categorisation_csv(rows); });
       write_file_atomically(beside(*out, ".clusters.csv"),
                             [&](std::ostream& o) { o << server::clusters_csv(plan, rows); });
+      outputs.commit();
       std::printf("%zu categorisation answers written to %s, majority clusters to %s\n",
                   rows.size(), out->c_str(), beside(*out, ".clusters.csv").c_str());
     }
@@ -233,11 +239,21 @@ void register_serve(CLI::App& app) {
   cmd->add_option("--port", opt->port, "Port (default 8080; 0 picks a free one)")->check(CLI::Range(0, 65535));
   cmd->add_option("--token", opt->researcher_token,
                   "Researcher token (default: a random one, printed)");
-  cmd->add_option("--threads", opt->threads, "Worker threads (default 8, at most 256)")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", opt->threads, "Connections served at once (default 32, at most 256)")->check(CLI::Range(1, 256));
   cmd->add_option(
       "--rate-limit", opt->rate_limit_per_second,
       "Requests per second per address and per worker, burst 5x (default: study.json's)")
       ->check(positive_finite());
+  cmd->add_option("--request-timeout", opt->request_seconds,
+                  "Seconds a request may take to arrive whole; slower connections are cut "
+                  "(default 10)")
+      ->check(positive_finite());
+  cmd->add_option("--connections-per-address", opt->connections_per_address,
+                  "Open connections one address may hold (default 8; 0: no limit)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_flag("--trust-proxy", opt->trust_proxy,
+                "Behind a reverse proxy: take the client's address from X-Forwarded-For "
+                "(its last entry) and leave connection limits to the proxy");
   cmd->callback([=] {
     // SIGINT / SIGTERM end the server cleanly; a waiting thread receives them.
     sigset_t set;

@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "support/cli_runner.h"
+#include "support/study_fixture.h"
+#include "study_store.h"
 
 namespace blendmetric {
 namespace {
@@ -81,6 +83,18 @@ TEST(OutputsTogether, ALaterOutputThatFailsLeavesNoEarlierOne) {
   r = run_cli("aggregate " + p("r.csv") + " -o " + p("l.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "l.csv"));
+  // A study export and the qualification key beside it.
+  testing::make_test_study(dir / "st");
+  { const server::StudyStore created((dir / "st" / "responses.sqlite").string()); }
+  std::filesystem::create_directories(dir / "x.qualification.csv");
+  r = run_cli("study export " + p("st") + " -o " + p("x.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
+  std::filesystem::remove(dir / "x.qualification.csv");
+  r = run_cli("study export " + p("st") + " -o " + p("x.csv"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::read_text(dir / "x.qualification.csv"),
+            testing::read_text(dir / "st" / "qualification.csv"));
   // Nothing temporary is left beside them.
   for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
