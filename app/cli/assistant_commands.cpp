@@ -13,6 +13,7 @@
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/expression_set.h"
+#include "blendmetric/rig/gltf_export.h"
 #include "blendmetric/rig/rig_io.h"
 #include "cli_common.h"
 #include "progress.h"
@@ -24,7 +25,7 @@ struct FitArgs {
   RigArgs rig;
   FeatureArgs features;
   std::string reference, weights, id, reference_neutral, metric, solver = "perceptual", out,
-                                                                 write_obj;
+      write_obj, write_gltf;
   double alpha = 0;
   int starts = 3;
 };
@@ -51,7 +52,7 @@ FitReference load_reference(const FitArgs& a, const Rig& rig, const FeatureOptio
     throw InputError("--weights: only with a rig as --reference");
   if (csv) {
     if (a.id.empty()) throw InputError("--id: required with an expressions file as --reference");
-    const ExpressionSet e = read_expression_set(a.reference, rig);
+    const ExpressionSet e = read_expressions(a.reference, rig);
     const int row = e.index_of(a.id);
     if (row < 0) throw InputError(a.reference, 0, "no expression with id '" + a.id + "'");
     FitReference r = reference_from_rig(rig, rig, e.weights.row(row).transpose(), opt, a.reference);
@@ -84,6 +85,10 @@ void run_fit(const FitArgs& a) {
   }
   if (!(a.alpha >= 0)) throw InputError("--alpha: must be >= 0");
   if (a.starts < 1) throw InputError("--starts: must be at least 1");
+  CommandInputs in;
+  add_rig_input(in, a.rig);
+  in.files = {a.reference, a.reference_neutral, a.metric};
+  refuse_outputs_over_inputs(in, {a.out, a.write_obj, a.write_gltf});
   Rig rig = load_rig_args(a.rig);
   const FeatureOptions opt = feature_options(a.features, rig);
   const LearnedMetric stored = a.metric.empty() ? default_metric() : load_metric(a.metric);
@@ -177,9 +182,12 @@ void run_fit(const FitArgs& a) {
   j["weights"] = by_name(rig, answer);
   j["perceptual_distance"] = perceptual ? perceptual->distance : geometric_distance;
 
-  // Every output is complete before any is written, and each is written atomically.
+  // Every output is complete before any is written; they appear together or not at all.
+  OutputBatch outputs;
   if (!a.write_obj.empty()) write_obj(a.write_obj, rig.neutral, blend(rig, answer));
+  if (!a.write_gltf.empty()) write_gltf_pose(rig, answer, a.write_gltf);
   write_file_atomically(a.out, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  outputs.commit();
 
   std::printf("%-20s %12s %12s\n", "target", "perceptual", "geometric");
   for (int k = 0; k < rig.num_targets(); ++k) {
@@ -204,8 +212,8 @@ void run_fit(const FitArgs& a) {
   } else {
     std::printf("geometric fit:  n/a (the reference has another topology)\n");
   }
-  std::printf("wrote %s%s%s\n", a.out.c_str(), a.write_obj.empty() ? "" : " and ",
-              a.write_obj.c_str());
+  std::printf("wrote %s%s%s%s%s\n", a.out.c_str(), a.write_obj.empty() ? "" : " and ",
+              a.write_obj.c_str(), a.write_gltf.empty() ? "" : " and ", a.write_gltf.c_str());
 }
 
 struct PruneArgs {
@@ -221,7 +229,7 @@ void run_prune(const PruneArgs& a) {
     throw InputError("prune: give exactly one of --threshold and --keep");
   Rig rig = load_rig_args(a.rig);
   const FeatureOptions opt = feature_options(a.features, rig);
-  const ExpressionSet e = read_expression_set(a.expressions, rig);
+  const ExpressionSet e = read_expressions(a.expressions, rig);
   if (e.size() == 0) throw InputError(a.expressions, 0, "no expressions");
   if (a.threshold && !(*a.threshold >= 0)) throw InputError("--threshold: must be >= 0");
   if (a.keep && (*a.keep < 1 || *a.keep > e.size())) {
@@ -298,6 +306,9 @@ void register_assistant_commands(CLI::App& app) {
     cmd->add_option("--starts", a->starts, "Starts optimised by the perceptual solver (default 3)");
     cmd->add_option("-o,--output", a->out, "Output fit.json")->required();
     cmd->add_option("--write-obj", a->write_obj, "Also write the fitted face as an OBJ");
+    cmd->add_option("--write-gltf", a->write_gltf,
+                    "Also write the rig posed with the fitted weights as .glb/.gltf (a glTF rig: "
+                    "its own file with those default weights)");
     cmd->callback([a] { run_fit(*a); });
   }
   {

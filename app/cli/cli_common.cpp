@@ -1,16 +1,20 @@
 #include "cli_common.h"
 
+#include <cstdio>
 #include <fstream>
 
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/rig/derived_targets.h"
+#include "blendmetric/rig/gltf_rig.h"
 #include "blendmetric/rig/rig_io.h"
 
 namespace blendmetric::cli {
 
 void add_rig_args(CLI::App& cmd, RigArgs& args, const std::vector<std::pair<std::string*, std::string>>& files) {
-  const char* rig_help = "Rig folder, its rig.json, an ICT-FaceKit folder, or 'sample-face' (default)";
+  const char* rig_help =
+      "Rig folder, its rig.json, an ICT-FaceKit folder, a .gltf/.glb file, or 'sample-face' "
+      "(default)";
   if (files.empty()) {
     cmd.add_option("rig", args.rig, rig_help);
   } else {
@@ -30,12 +34,22 @@ void add_rig_args(CLI::App& cmd, RigArgs& args, const std::vector<std::pair<std:
   cmd.add_option("--derive", args.derive,
                  "Replace the targets by derived targets: a preset file or a shipped preset "
                  "name (facs-emotions)");
+  cmd.add_option("--mesh", args.mesh,
+                 "glTF: the mesh to use as the face when the file has several with morph "
+                 "targets (default: the one with the most; `info` lists them)");
 }
 
 Rig load_rig_args(const RigArgs& args) {
-  Rig rig = load_rig(args.rig);
+  Rig rig = load_rig(args.rig, {args.mesh});
   if (!args.derive.empty()) rig = derive_targets(rig, load_derived_preset(args.derive));
   return rig;
+}
+
+ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig,
+                               const std::vector<std::string>& extra_patterns) {
+  ExpressionSet set = read_expression_set(path, rig, extra_patterns);
+  for (const auto& note : set.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
+  return set;
 }
 
 CLI::Validator positive_finite() {
@@ -130,6 +144,11 @@ void add_rig_input(CommandInputs& inputs, const RigArgs& rig) {
   const std::filesystem::path p = rig.rig;
   // A rig that does not exist is reported by loading it.
   if (rig.rig.empty() || rig.rig == "sample-face" || !std::filesystem::exists(p)) return;
+  // A glTF file is one file (outputs beside it are fine); a rig.json is its whole folder.
+  if (!std::filesystem::is_directory(p) && is_gltf_file(p)) {
+    inputs.files.push_back(p);
+    return;
+  }
   inputs.folders.push_back(std::filesystem::is_directory(p) ? p : p.parent_path().empty() ? "." : p.parent_path());
 }
 

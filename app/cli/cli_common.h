@@ -17,13 +17,18 @@ namespace blendmetric::cli {
 struct RigArgs {
   std::string rig = "sample-face";
   std::string derive;
+  std::string mesh;  // glTF: the main mesh
   std::vector<std::string> positionals;  // [RIG] FILE... when files follow the rig
 };
-// Adds [RIG] and --derive. `files` are required positionals after the optional RIG
+// Adds [RIG], --derive and --mesh. `files` are required positionals after the optional RIG
 // (e.g. expressions.csv): given one value fewer than rig + files, the RIG is left out.
 void add_rig_args(CLI::App& cmd, RigArgs& args,
                   const std::vector<std::pair<std::string*, std::string>>& files = {});
 Rig load_rig_args(const RigArgs& args);
+
+// read_expression_set, with its notes (a capture take's unmapped columns) on stderr.
+ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig,
+                               const std::vector<std::string>& extra_patterns = {});
 
 // Feature-extraction options (landmark rule, normalisation, curvature radius).
 struct FeatureArgs {

@@ -132,7 +132,7 @@ void register_study_create(CLI::App& study) {
     o.seeds.clear();
     std::stringstream ss(*seeds);
     for (std::string s; std::getline(ss, s, ',');) o.seeds.push_back(s);
-    const ExpressionSet e = read_expression_set(*expressions, rig);
+    const ExpressionSet e = read_expressions(*expressions, rig);
     std::vector<Triplet> t;
     std::vector<std::string> ids;
     if (o.type == StudyType::kTriplet) t = read_triplets(*triplets, e, &ids);
@@ -320,7 +320,7 @@ void register_simulate_study(CLI::App& app) {
     const FeatureOptions fo = feature_options(*feat, rig);
     const ExpressionSet e = expressions->empty()
                                 ? select_uniform_by_distance(rig, expression_grid(rig, 0.1), 28)
-                                : read_expression_set(*expressions, rig);
+                                : read_expressions(*expressions, rig);
     const std::vector<Triplet> t =
         triplets->empty() ? all_triplets(rig, e, 0.001) : read_triplets(*triplets, e);
     FeatureExtractor fx(rig, fo);

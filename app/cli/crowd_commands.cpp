@@ -34,7 +34,7 @@ void register_crowd_commands(CLI::App& app) {
         ->required();
     cmd->callback([=] {
       const Rig rig = load_rig_args(*rig_args);
-      const ExpressionSet e = read_expression_set(*expressions, rig);
+      const ExpressionSet e = read_expressions(*expressions, rig);
       std::vector<std::string> ids;
       const auto t = read_triplets(*triplets, e, &ids);
       const PerceptionModel model = make_perception_model(rig.target_names);

@@ -39,7 +39,7 @@ void register_experiment_commands(CLI::App& app) {
     cmd->add_option("-o,--output", *out, "Output expressions CSV")->required();
     cmd->callback([=] {
       const Rig rig = load_rig_args(*rig_args);
-      const ExpressionSet candidates = read_expression_set(*from, rig);
+      const ExpressionSet candidates = read_expressions(*from, rig);
       std::vector<double> d;
       const ExpressionSet chosen = select_uniform_by_distance(rig, candidates, *count, &d);
       write_expression_set(*out, rig, chosen);
@@ -60,7 +60,7 @@ void register_experiment_commands(CLI::App& app) {
     cmd->callback([=] {
       if (!(*min_distance >= 0)) throw InputError("--min-distance: must be >= 0");
       const Rig rig = load_rig_args(*rig_args);
-      const ExpressionSet e = read_expression_set(*expressions, rig);
+      const ExpressionSet e = read_expressions(*expressions, rig);
       const auto all = all_triplets(rig, e, 0.0);
       const auto kept = all_triplets(rig, e, *min_distance);
       write_triplets(*out, e, kept);

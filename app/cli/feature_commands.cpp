@@ -124,7 +124,7 @@ void register_feature_commands(CLI::App& app) {
       const std::vector<std::string>& names = feature_names(opt);
       ExpressionSet set;
       if (!expressions->empty()) {
-        set = read_expression_set(*expressions, rig);
+        set = read_expressions(*expressions, rig);
       } else if (!weights->empty()) {
         set.ids = {"expression"};
         set.weights = parse_weights(*weights, rig, "--weights").transpose();

@@ -65,7 +65,7 @@ void register_metric_commands(CLI::App& app) {
     cmd->add_option("-o,--output", *out, "Output metric.json")->required();
     cmd->callback([=] {
       CommandInputs in{{*labels, *features, *parametric}, {}};
-      if (!rig_path->empty()) add_rig_input(in, RigArgs{*rig_path, "", {}});
+      if (!rig_path->empty()) add_rig_input(in, RigArgs{*rig_path, "", "", {}});
       refuse_outputs_over_inputs(in, {*out});
       if (!(*lambda >= 0)) throw InputError("--lambda: must be >= 0");
       FeatureTable f = read_feature_table(*features);
@@ -82,7 +82,7 @@ void register_metric_commands(CLI::App& app) {
       const bool span = *scaling == "rig-span";
       if (span && rig_path->empty()) throw InputError("--scaling rig-span: give --rig, the rig the features came from");
       std::unique_ptr<Rig> rig;
-      if (!rig_path->empty()) rig = std::make_unique<Rig>(load_rig_args(RigArgs{*rig_path, "", {}}));
+      if (!rig_path->empty()) rig = std::make_unique<Rig>(load_rig_args(RigArgs{*rig_path, "", "", {}}));
       if (!parametric->empty()) {
         const FeatureTable p = read_feature_table(*parametric);
         Eigen::MatrixXd joined(f.values.rows(), f.values.cols() + p.values.cols());
@@ -178,7 +178,7 @@ void register_metric_commands(CLI::App& app) {
       refuse_outputs_over_inputs(in, {*out, svg});
       Rig rig = load_rig_args(*rig_args);
       const FeatureOptions opt = feature_options(*feat, rig);
-      const ExpressionSet e = read_expression_set(*expressions, rig);
+      const ExpressionSet e = read_expressions(*expressions, rig);
       std::string label;
       const Eigen::MatrixXd d = distance_matrix(rig, e.weights, *metric, opt, &label);
       OutputBatch outputs;  // the CSV and its heat map together or not at all

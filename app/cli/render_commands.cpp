@@ -72,7 +72,7 @@ void register_render_commands(CLI::App& app) {
       Eigen::VectorXd wv = Eigen::VectorXd::Zero(rig.num_targets());
       if (!expressions->empty()) {
         if (id->empty()) throw InputError("--expressions: give the expression's --id");
-        const ExpressionSet set = read_expression_set(*expressions, rig);
+        const ExpressionSet set = read_expressions(*expressions, rig);
         const int row = set.index_of(*id);
         if (row < 0) throw InputError(*expressions, 0, "no expression with id '" + *id + "'");
         wv = set.weights.row(row).transpose();
@@ -130,7 +130,7 @@ void register_render_commands(CLI::App& app) {
     cmd->add_option("-o,--output", *out, "Output folder (must not exist or be empty)")->required();
     cmd->callback([=] {
       const Rig rig = load_rig_args(*rig_args);
-      const ExpressionSet set = read_expression_set(*expressions, rig);
+      const ExpressionSet set = read_expressions(*expressions, rig);
       const render::FaceRenderOptions o = image_options(*img);
       Progress bar("stimuli", set.size());
       write_folder_atomically(*out, [&](const std::filesystem::path& dir) {

@@ -128,7 +128,7 @@ void register_study_commands(CLI::App& app) {
       std::vector<std::string> sources;
       std::vector<int> label_source;
       for (size_t p = 0; p < files.size(); ++p) {
-        const ExpressionSet part = read_expression_set(files[p].first, rig, *params);
+        const ExpressionSet part = read_expressions(files[p].first, rig, *params);
         const int offset = e.size();
         for (const std::string& id : part.ids) {
           if (e.index_of(id) >= 0) throw InputError(files[p].first, 0, "expression id '" + id + "' is in an earlier panel too");

@@ -1,6 +1,7 @@
 #include "face_renderer.h"
 
 #include "blendmetric/features/landmarks.h"
+#include "blendmetric/geometry/vertex_welding.h"
 #include "blendmetric/io/input_error.h"
 #include "image_annotation.h"
 
@@ -34,7 +35,8 @@ FaceRenderer::FaceRenderer(const Rig& rig, const FaceRenderOptions& options, GlC
   mesh_->set_mesh(rig.neutral);
   if (options.landmarks) mesh_->set_landmarks(default_landmarks(rig));
   if (options.overlay != OverlayField::kNone) {
-    analyzer_ = std::make_unique<SurfaceAnalyzer>(rig.neutral.triangles, rig.num_vertices());
+    analyzer_ = std::make_unique<SurfaceAnalyzer>(weld_triangles(rig.neutral.triangles, rig.surface_vertex),
+                                                  rig.num_vertices());
   }
   camera_ = front_view(rig, static_cast<float>(options.width) / static_cast<float>(options.height));
 }
@@ -52,7 +54,8 @@ Image FaceRenderer::render(const Eigen::VectorXd& weights, const Positions* refe
   const bool overlay = options_.overlay != OverlayField::kNone;
   if (overlay) {
     const Eigen::VectorXd values =
-        overlay_values(*analyzer_, options_.overlay, positions_, rig_.neutral.vertices, reference);
+        overlay_values(*analyzer_, options_.overlay, positions_, rig_.neutral.vertices, reference,
+                       rig_.surface_vertex);
     mesh_->set_scalars(values);
     const bool symmetric = overlay_is_signed(options_.overlay);
     last_range_ = options_.range ? *options_.range : robust_range(values, symmetric);

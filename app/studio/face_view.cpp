@@ -5,7 +5,7 @@
 namespace blendmetric::studio {
 
 FaceView::FaceView(const Rig& rig)
-    : rig_(rig), target_(4), fast_target_(1), analyzer_(rig.neutral.triangles, rig.num_vertices()), positions_(rig.neutral.vertices) {
+    : rig_(rig), target_(4), fast_target_(1), analyzer_(weld_triangles(rig.neutral.triangles, rig.surface_vertex), rig.num_vertices()), positions_(rig.neutral.vertices) {
   mesh_.set_mesh(rig.neutral);
 }
 
@@ -34,7 +34,8 @@ void FaceView::draw(int width, int height, const render::Camera& camera, const O
   const bool can_show = overlay.field != OverlayField::kDistance || reference != nullptr;
   if (overlay.field != OverlayField::kNone && can_show) {
     if (values_stale_ || values_field_ != overlay.field || values_reference_ != reference) {
-      values_ = overlay_values(analyzer_, overlay.field, positions_, rig_.neutral.vertices, reference);
+      values_ = overlay_values(analyzer_, overlay.field, positions_, rig_.neutral.vertices, reference,
+                               rig_.surface_vertex);
       mesh_.set_scalars(values_);
       values_stale_ = false;
       values_field_ = overlay.field;

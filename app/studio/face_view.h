@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "blendmetric/features/vertex_overlay.h"
+#include "blendmetric/geometry/vertex_welding.h"
 #include "render/camera.h"
 #include "render/mesh_renderer.h"
 #include "render/render_target.h"

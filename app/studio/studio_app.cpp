@@ -160,8 +160,10 @@ void StudioApp::install_rig(std::unique_ptr<Rig> rig, const std::string& source)
   reference_view_->set_landmarks(landmarks_);
   thumbnail_mesh_ = std::make_unique<render::MeshRenderer>();
   thumbnail_mesh_->set_mesh(rig_->neutral);
-  front_camera_ = render::front_view(*rig_, 1.0f);  // expression_bounds walks every delta: once per rig
+  render::expression_bounds(*rig_, front_lo_, front_hi_);  // walks every delta: once per rig
+  front_camera_ = render::front_view(front_lo_, front_hi_, 1.0f);
   camera_ = front_camera_;
+  camera_framed_ = true;
   reference_weights_ = Eigen::VectorXd::Zero(rig_->num_targets());
   reference_label_ = "neutral";
   last_weights_ = Eigen::VectorXd::Constant(rig_->num_targets(), -1.0);  // forces the first update
@@ -574,7 +576,7 @@ void StudioApp::draw_menu_bar() {
     ImGui::MenuItem("Side by side with reference", nullptr, &side_by_side_);
     ImGui::MenuItem("Wireframe", nullptr, &overlay_.wireframe);
     ImGui::MenuItem("Landmarks", nullptr, &overlay_.landmarks);
-    if (ImGui::MenuItem("Reset camera")) camera_ = front_camera_;
+    if (ImGui::MenuItem("Reset camera")) camera_ = front_camera_, camera_framed_ = true;
     ImGui::EndMenu();
   }
   ImGui::TextDisabled("  %s  |  %d targets, %s  |  metric %s", rig_->name.c_str(), rig_->num_targets(),
@@ -696,6 +698,7 @@ void StudioApp::draw_morph_panel(float x, float y, float w, float h) {
 void StudioApp::draw_face_image(FaceView& view, float w, float h, const char* caption, bool interactive) {
   const int pw = std::max(16, static_cast<int>(w)), ph = std::max(16, static_cast<int>(h));
   const Positions* reference = &live_->reference_positions();
+  if (camera_framed_) camera_ = render::front_view(front_lo_, front_hi_, static_cast<float>(pw) / static_cast<float>(ph));
   view.draw(pw, ph, camera_, overlay_, reference, interacting_);
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImGui::Image(as_texture(view.texture()), ImVec2(w, h), ImVec2(0, 1), ImVec2(1, 0));
@@ -706,6 +709,7 @@ void StudioApp::draw_face_image(FaceView& view, float w, float h, const char* ca
     const ImGuiIO& io = ImGui::GetIO();
     camera_moving_ = ImGui::IsMouseDragging(ImGuiMouseButton_Left) || ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
                      ImGui::IsMouseDragging(ImGuiMouseButton_Middle) || io.MouseWheel != 0;
+    if (camera_moving_) camera_framed_ = false;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
       render::orbit(camera_, io.MouseDelta.x * 0.01f, io.MouseDelta.y * 0.01f);
     }
@@ -713,7 +717,7 @@ void StudioApp::draw_face_image(FaceView& view, float w, float h, const char* ca
       render::pan(camera_, io.MouseDelta.x / h, io.MouseDelta.y / h);
     }
     if (io.MouseWheel != 0) render::zoom(camera_, std::pow(0.9f, io.MouseWheel));
-    if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) camera_ = front_camera_;
+    if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) camera_ = front_camera_, camera_framed_ = true;
   }
   if (overlay_.field != OverlayField::kNone) {
     // Colour bar at the right edge with the range's ends and middle.
@@ -1240,7 +1244,7 @@ void StudioApp::draw_file_browser() {
   }
   ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Open file")) return;
-  ImGui::TextDisabled("A rig folder, an ICT-FaceKit folder, an OBJ, expressions.csv or metric.json");
+  ImGui::TextDisabled("A rig folder, an ICT-FaceKit folder, a .gltf/.glb, an OBJ, expressions.csv or metric.json");
   ImGui::SetNextItemWidth(-1);
   ImGui::InputText("##browser", &browser_path_);
   ImGui::BeginChild("entries", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() - 4), true);

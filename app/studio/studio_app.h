@@ -157,6 +157,10 @@ class StudioApp {
 
   std::unique_ptr<FaceView> current_view_, reference_view_;
   render::Camera camera_, front_camera_;  // the view, and its reset (front_view of the rig)
+  // The rig's bounds over every expression, and whether the view is the reset front view:
+  // then each view is framed for its own aspect, so a wide head is never cropped.
+  glm::vec3 front_lo_{0.0f}, front_hi_{0.0f};
+  bool camera_framed_ = true;
   OverlaySettings overlay_;
   bool side_by_side_ = true;
   bool mirror_ = false;

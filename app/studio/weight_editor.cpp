@@ -1,5 +1,7 @@
 #include "weight_editor.h"
 
+#include "blendmetric/rig/arkit_names.h"
+
 #include <algorithm>
 #include <cctype>
 #include <utility>
@@ -24,12 +26,22 @@ bool starts_with(const std::string& s, const std::string& t) {
 }  // namespace
 
 std::string target_group(const std::string& name) {
+  // ARKit names in any spelling group by the region they move ("eyeBlinkLeft" and
+  // "eyeBlink_L" -> "eye"), so two rigs' panels agree.
+  if (std::string region = arkit_region(name); !region.empty()) return region;
   size_t i = 0;
   while (i < name.size() && std::islower(static_cast<unsigned char>(name[i]))) ++i;
-  if (i > 0 && i < name.size() && std::isupper(static_cast<unsigned char>(name[i]))) return name.substr(0, i);
-  const size_t sep = name.find_first_of("_.");
-  if (sep != std::string::npos && sep > 0) return name.substr(0, sep);
-  return name;
+  std::string group = name;
+  if (i > 0 && i < name.size() && std::isupper(static_cast<unsigned char>(name[i]))) {
+    group = name.substr(0, i);
+  } else if (const size_t sep = name.find_first_of("_."); sep != std::string::npos && sep > 0) {
+    group = name.substr(0, sep);
+  }
+  // One group for a region however it is spelt: "eyes_closed" joins "eye".
+  for (const char* region : {"brow", "eye", "cheek", "nose", "jaw", "mouth", "lip"}) {
+    if (group == std::string(region) + "s") return region;
+  }
+  return group;
 }
 
 int mirror_partner(const Rig& rig, int target) {

@@ -1,5 +1,7 @@
 #include "blendmetric/features/feature_extractor.h"
 
+#include "blendmetric/geometry/vertex_welding.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -80,11 +82,19 @@ Triangles region_triangles(const Triangles& triangles, const std::vector<int>& r
   return out;
 }
 
+// The feature region as surface vertices: seam duplicates (Rig::surface_vertex) left out.
+std::vector<int> surface_region(const Rig& rig) {
+  std::vector<int> region = feature_vertices(rig);
+  if (!rig.surface_vertex.empty())
+    std::erase_if(region, [&](int v) { return surface_vertex_of(rig, v) != v; });
+  return region;
+}
+
 FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options)
     : rig_(rig),
       options_(options),
-      region_(feature_vertices(rig)),
-      analyzer_(region_triangles(rig.neutral.triangles, region_, rig.num_vertices()),
+      region_(surface_region(rig)),
+      analyzer_(region_triangles(surface_triangles(rig), region_, rig.num_vertices()),
                 static_cast<int>(region_.size())),
       runner_(options.threads) {
   transform_ = unit_box_transform(rig.neutral.vertices, rig.feature_region);
@@ -92,7 +102,8 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   std::vector<int> local(static_cast<size_t>(rig.num_vertices()), -1);
   for (size_t i = 0; i < region_.size(); ++i) local[region_[i]] = static_cast<int>(i);
   for (int l : landmarks_) {
-    if (local[l] >= 0) landmark_local_.push_back(local[l]);
+    const int v = local[surface_vertex_of(rig, l)];
+    if (v >= 0) landmark_local_.push_back(v);
   }
   neutral_region_ = gather_rows(rig.neutral.vertices, region_);
   apply_transform(transform_, neutral_region_, neutral_normalized_);
@@ -103,6 +114,7 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   surface_options_.saliency = options.saliency;
   // The k_* features need the tensor at the landmarks only (paper 3.5).
   std::sort(landmark_local_.begin(), landmark_local_.end());
+  landmark_local_.erase(std::unique(landmark_local_.begin(), landmark_local_.end()), landmark_local_.end());
   surface_options_.curvature.vertices = &landmark_local_;
   if (surface_options_.saliency.epsilon <= 0) {
     const Eigen::RowVector3d extent =

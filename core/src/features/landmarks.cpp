@@ -39,7 +39,8 @@ std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transf
     pool.resize(static_cast<size_t>(rig.num_vertices()));
     std::iota(pool.begin(), pool.end(), 0);
   }
-  std::erase_if(pool, [&](int i) { return !(var[i] > 0); });
+  // A seam duplicate is its surface vertex again: only the surface vertex can be picked.
+  std::erase_if(pool, [&](int i) { return !(var[i] > 0) || surface_vertex_of(rig, i) != i; });
   std::vector<int> out;
   if (options.count <= 0 && options.threshold > 0) {
     double largest = 0;
@@ -57,10 +58,16 @@ std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transf
     return out;
   }
 
+  // The share is of surface vertices: seam duplicates do not add landmarks.
+  size_t surface = 0;
+  if (candidates.empty()) {
+    for (int v = 0; v < rig.num_vertices(); ++v) surface += surface_vertex_of(rig, v) == v;
+  } else {
+    for (int v : candidates) surface += surface_vertex_of(rig, v) == v;
+  }
   size_t keep = options.count > 0
                     ? static_cast<size_t>(options.count)
-                    : static_cast<size_t>(std::lround(options.share * static_cast<double>(
-                          candidates.empty() ? rig.num_vertices() : candidates.size())));
+                    : static_cast<size_t>(std::lround(options.share * static_cast<double>(surface)));
   keep = std::min(keep, pool.size());
   // Ties broken by vertex index so the selection is deterministic.
   std::partial_sort(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(keep), pool.end(),

@@ -30,7 +30,8 @@ bool overlay_is_signed(OverlayField f) {
 }
 
 Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, const Positions& positions,
-                               const Positions& neutral, const Positions* reference) {
+                               const Positions& neutral, const Positions* reference,
+                               const std::vector<int>& surface_vertex) {
   switch (field) {
     case OverlayField::kNone:
       return {};
@@ -48,18 +49,26 @@ Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, co
   opt.curvature.radius = 0;  // radius_factor x mean edge length, at every vertex
   opt.compute_saliency = field == OverlayField::kSaliency;
   const SurfaceFields& f = analyzer.compute(positions, opt);
+  Eigen::VectorXd v;
   switch (field) {
     case OverlayField::kSaliency:
-      return f.saliency;
+      v = f.saliency;
+      break;
     case OverlayField::kMeanCurvature:
-      return f.k_mean;
+      v = f.k_mean;
+      break;
     case OverlayField::kGaussCurvature:
-      return f.k_gauss;
+      v = f.k_gauss;
+      break;
     case OverlayField::kMinCurvature:
-      return f.curvature.k_min;
+      v = f.curvature.k_min;
+      break;
     default:
-      return f.curvature.k_max;
+      v = f.curvature.k_max;
   }
+  for (size_t i = 0; i < surface_vertex.size() && i < static_cast<size_t>(v.size()); ++i)
+    v[static_cast<Eigen::Index>(i)] = v[surface_vertex[i]];
+  return v;
 }
 
 }  // namespace blendmetric

@@ -6,6 +6,7 @@
 
 #include "blendmetric/io/embedded_assets.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/rig/arkit_names.h"
 #include "blendmetric/io/read_file.h"
 
 namespace blendmetric {
@@ -71,14 +72,19 @@ DerivedTargetPreset load_derived_preset(const std::string& name_or_path) {
 Rig derive_targets(const Rig& base, const DerivedTargetPreset& preset) {
   Eigen::MatrixXd mix = Eigen::MatrixXd::Zero(base.num_targets(),
                                               static_cast<Eigen::Index>(preset.target_names.size()));
+  std::vector<char> used(static_cast<size_t>(base.num_targets()), 0);
   for (size_t k = 0; k < preset.mix.size(); ++k) {
     for (const auto& [name, c] : preset.mix[k]) {
-      const int i = base.target_index(name);
-      if (i < 0) {
+      // By name, or by ARKit shape under the rig's own spelling (arkit_names.h).
+      const auto targets = resolve_arkit_target(base, name);
+      if (targets.empty()) {
         throw InputError(preset.name, 0, "target '" + preset.target_names[k] + "' mixes '" + name +
                                              "', which rig '" + base.name + "' does not have");
       }
-      mix(i, static_cast<Eigen::Index>(k)) += c;
+      for (const auto& [i, share] : targets) {
+        mix(i, static_cast<Eigen::Index>(k)) += share * c;
+        used[static_cast<size_t>(i)] = 1;
+      }
     }
   }
   Rig rig;
@@ -89,6 +95,18 @@ Rig derive_targets(const Rig& base, const DerivedTargetPreset& preset) {
   rig.constraint = preset.constraint;
   rig.feature_region = base.feature_region;
   rig.landmarks = base.landmarks;
+  rig.regions = base.regions;
+  rig.surface_vertex = base.surface_vertex;
+  rig.notes = base.notes;
+  std::string list;
+  int count = 0;
+  for (int i = 0; i < base.num_targets(); ++i) {
+    if (!used[static_cast<size_t>(i)]) continue;
+    list += (list.empty() ? "" : ", ") + base.target_names[static_cast<size_t>(i)];
+    ++count;
+  }
+  rig.notes.push_back("derived '" + preset.name + "' from " + std::to_string(count) + " of " +
+                      std::to_string(base.num_targets()) + " targets: " + list);
   return rig;
 }
 

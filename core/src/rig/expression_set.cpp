@@ -9,6 +9,7 @@
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
+#include "blendmetric/rig/arkit_names.h"
 
 namespace blendmetric {
 
@@ -39,10 +40,76 @@ bool glob_match(const std::string& pattern, const std::string& text) {
   return p == pattern.size();
 }
 
+namespace {
+
+// A take recorded by an ARKit face-capture app (Live Link Face: Timecode,
+// BlendShapeCount, EyeBlinkLeft, ...): one expression per frame, columns mapped onto the
+// rig's targets by ARKit shape (arkit_names.h); other columns (head and eye rotations)
+// kept as extra data and reported.
+ExpressionSet read_capture_take(const CsvTable& table, const Rig& rig) {
+  const std::string& file = table.file;
+  const int time_col = table.require_column("Timecode");
+  const int count_col = table.column("BlendShapeCount");
+  ExpressionSet set;
+  std::vector<std::vector<std::pair<int, double>>> maps(table.header.size());
+  std::vector<int> extra_cols;
+  std::vector<char> mapped(static_cast<size_t>(rig.num_targets()), 0);
+  std::string unmapped;
+  for (size_t c = 0; c < table.header.size(); ++c) {
+    if (static_cast<int>(c) == time_col || static_cast<int>(c) == count_col) continue;
+    maps[c] = resolve_arkit_target(rig, table.header[c]);
+    for (const auto& [k, share] : maps[c]) mapped[static_cast<size_t>(k)] = 1;
+    if (maps[c].empty()) {
+      extra_cols.push_back(static_cast<int>(c));
+      set.extra_names.push_back(table.header[c]);
+      unmapped += (unmapped.empty() ? "" : ", ") + table.header[c];
+    }
+  }
+  if (table.rows.empty()) throw InputError(file, 0, "no frames");
+  const Eigen::Index m = static_cast<Eigen::Index>(table.rows.size());
+  set.weights = Eigen::MatrixXd::Zero(m, rig.num_targets());
+  set.extra.resize(m, static_cast<Eigen::Index>(extra_cols.size()));
+  std::set<std::string> seen;
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    // The timecode names the frame; frames sharing one (a dropped timecode) get a number.
+    std::string id = table.rows[r][static_cast<size_t>(time_col)];
+    if (id.empty() || seen.count(id)) id = "frame_" + std::to_string(r + 1);
+    if (!seen.insert(id).second) throw InputError(file, table.row_lines[r], "duplicate frame id '" + id + "'");
+    set.ids.push_back(id);
+    for (size_t c = 0; c < maps.size(); ++c) {
+      if (maps[c].empty()) continue;
+      const double v = table.number(r, static_cast<int>(c));
+      for (const auto& [k, share] : maps[c]) set.weights(static_cast<Eigen::Index>(r), k) += share * v;
+    }
+    for (size_t e = 0; e < extra_cols.size(); ++e) {
+      double v;
+      set.extra(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(e)) =
+          parse_finite_double(table.rows[r][static_cast<size_t>(extra_cols[e])], v) ? v : std::nan("");
+    }
+    // Capture values are in [0, 1]; a sum of two halves or rounding may pass 1 slightly.
+    Eigen::VectorXd w = set.weights.row(static_cast<Eigen::Index>(r)).transpose();
+    w = project_weights(rig, w);
+    set.weights.row(static_cast<Eigen::Index>(r)) = w.transpose();
+  }
+  int used = 0;
+  for (char c : mapped) used += c;
+  set.notes.push_back(file + ": capture take, " + std::to_string(m) + " frames; " + std::to_string(used) +
+                      " of the rig's " + std::to_string(rig.num_targets()) + " targets driven");
+  if (!unmapped.empty()) set.notes.push_back(file + ": columns matching no target (kept as data): " + unmapped);
+  return set;
+}
+
+}  // namespace
+
+bool is_capture_take(const CsvTable& table) {
+  return table.column("id") < 0 && table.column("Timecode") >= 0 && table.column("BlendShapeCount") >= 0;
+}
+
 ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig,
                                   const std::vector<std::string>& extra_patterns) {
   const CsvTable table = read_csv(path);
   const std::string file = path.string();
+  if (is_capture_take(table)) return read_capture_take(table, rig);
   const int id_col = table.require_column("id");
   std::vector<int> target_of(table.header.size(), -1);
   std::vector<int> extra_cols;

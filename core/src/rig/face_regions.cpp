@@ -54,7 +54,9 @@ std::vector<int> regions_from_motion(const std::vector<std::vector<Eigen::Vector
 FaceRegions face_regions(const Rig& rig) {
   FaceRegions r;
   const int n = rig.num_vertices();
-  const std::vector<int> region = feature_vertices(rig);
+  // Surface vertices only (a seam duplicate takes its surface vertex's region below).
+  std::vector<int> region = feature_vertices(rig);
+  std::erase_if(region, [&](int v) { return surface_vertex_of(rig, v) != v; });
   if (static_cast<int>(rig.regions.size()) == n) {
     r.group = rig.regions;
     r.source = "rig";
@@ -79,7 +81,8 @@ FaceRegions face_regions(const Rig& rig) {
   std::vector<char> in(static_cast<size_t>(n), 0);
   for (int v : region) in[static_cast<size_t>(v)] = 1;
   for (int v = 0; v < n; ++v) {
-    if (!in[static_cast<size_t>(v)]) r.group[static_cast<size_t>(v)] = -1;
+    const int s = surface_vertex_of(rig, v);
+    r.group[static_cast<size_t>(v)] = in[static_cast<size_t>(s)] ? r.group[static_cast<size_t>(s)] : -1;
   }
   double lo = 0, hi = 0;
   for (size_t i = 0; i < region.size(); ++i) {

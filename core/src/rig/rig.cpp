@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "blendmetric/geometry/vertex_welding.h"
 #include "blendmetric/io/input_error.h"
 
 namespace blendmetric {
@@ -22,6 +23,36 @@ int Rig::target_index(const std::string& name) const {
     if (target_names[k] == name) return k;
   }
   return -1;
+}
+
+int weld_seams(Rig& rig) {
+  rig.surface_vertex.clear();
+  if (rig.num_vertices() == 0) return 0;
+  const Positions& v = rig.neutral.vertices;
+  const double diagonal = (v.colwise().maxCoeff() - v.colwise().minCoeff()).norm();
+  std::vector<int> rep = coincident_vertices(v, rig.deltas, 1e-6 * diagonal);
+  const int welded = welded_count(rep);
+  if (welded == 0) return 0;
+  rig.surface_vertex = std::move(rep);
+  rig.notes.push_back("welded " + std::to_string(welded) +
+                      " seam vertices (same place in the neutral and every target) for geometry");
+  return welded;
+}
+
+Triangles surface_triangles(const Rig& rig) {
+  if (rig.surface_vertex.empty()) return rig.neutral.triangles;
+  const std::vector<int> all = feature_vertices(rig);
+  std::vector<char> in(static_cast<size_t>(rig.num_vertices()), 0);
+  for (int v : all) in[static_cast<size_t>(v)] = 1;
+  const Triangles& t = rig.neutral.triangles;
+  Triangles kept(t.rows(), 3);
+  Eigen::Index m = 0;
+  for (Eigen::Index i = 0; i < t.rows(); ++i) {
+    if (in[static_cast<size_t>(t(i, 0))] && in[static_cast<size_t>(t(i, 1))] && in[static_cast<size_t>(t(i, 2))])
+      kept.row(m++) = t.row(i);
+  }
+  kept.conservativeResize(m, 3);
+  return weld_triangles(kept, rig.surface_vertex);
 }
 
 std::vector<int> feature_vertices(const Rig& rig) {

@@ -16,6 +16,7 @@
 #include "blendmetric/io/read_file.h"
 #include "blendmetric/rig/derived_targets.h"
 #include "blendmetric/rig/face_regions.h"
+#include "blendmetric/rig/gltf_rig.h"
 #include "blendmetric/rig/sample_face.h"
 
 namespace blendmetric {
@@ -125,6 +126,8 @@ Rig load_rig_json_unchecked(const fs::path& file) {
   Rig rig;
   if (j.contains("base")) {
     rig = load_rig(dir / get_string(j, "base", f));
+  } else if (j.contains("gltf")) {
+    rig = load_gltf_rig(dir / get_string(j, "gltf", f), {j.contains("mesh") ? get_string(j, "mesh", f) : ""});
   } else {
     std::vector<std::pair<std::string, fs::path>> targets;
     if (!j.contains("targets") || !j["targets"].is_array()) {
@@ -278,7 +281,9 @@ Rig load_ict_facekit(const fs::path& folder) {
   return rig;
 }
 
-Rig load_rig(const fs::path& path) {
+namespace {
+
+Rig load_rig_unwelded(const fs::path& path, const RigLoadOptions& options) {
   if (path == "sample-face") return make_sample_face();
   if (!fs::exists(path)) throw InputError(path.string(), 0, "no such rig folder or file");
   if (fs::is_directory(path)) {
@@ -287,7 +292,16 @@ Rig load_rig(const fs::path& path) {
     throw InputError(path.string(), 0, "folder has no rig.json and is not an ICT-FaceKit folder");
   }
   if (path.extension() == ".json") return load_rig_json(path);
-  throw InputError(path.string(), 0, "a rig is a folder or its rig.json");
+  if (is_gltf_file(path)) return load_gltf_rig(path, {options.mesh});
+  throw InputError(path.string(), 0, "a rig is a folder, its rig.json, or a .gltf/.glb file");
+}
+
+}  // namespace
+
+Rig load_rig(const fs::path& path, const RigLoadOptions& options) {
+  Rig rig = load_rig_unwelded(path, options);
+  if (rig.surface_vertex.empty()) weld_seams(rig);
+  return rig;
 }
 
 void save_rig(const Rig& rig, const fs::path& folder) {

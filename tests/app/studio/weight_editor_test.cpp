@@ -62,6 +62,11 @@ TEST(WeightEditor, GroupsAndMirrorPairsFromArkitNames) {
   EXPECT_EQ(target_group("jaw_open"), "jaw");
   EXPECT_EQ(target_group("browDown_L"), "brow");  // ICT-FaceKit's spelling
   EXPECT_EQ(target_group("happy"), "happy");
+  // One group per region in every spelling: Apple's, ICT's and plurals.
+  EXPECT_EQ(target_group("eyeBlinkLeft"), "eye");
+  EXPECT_EQ(target_group("eyeBlink_L"), "eye");
+  EXPECT_EQ(target_group("eyes_closed"), "eye");
+  EXPECT_EQ(target_group("cheekPuff"), "cheek");
   const Rig rig = named_rig({"eyeBlinkLeft", "eyeBlinkRight", "jawOpen", "brow_L", "brow_R"}, WeightConstraint::kBox);
   EXPECT_EQ(mirror_partner(rig, 0), 1);
   EXPECT_EQ(mirror_partner(rig, 1), 0);

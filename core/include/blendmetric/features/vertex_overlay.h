@@ -40,7 +40,10 @@ bool overlay_is_signed(OverlayField f);
 //   reference  N x 3 reference face, or nullptr (kDistance then throws invalid_argument)
 // Output: N values; empty for kNone. Curvature uses the default ball (2.3 mean edge
 // lengths) at every vertex, saliency the paper's epsilon.
+// `surface_vertex` (Rig::surface_vertex): seam duplicates get their surface vertex's value
+// (the analyzer then being built on weld_triangles).
 Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, const Positions& positions,
-                               const Positions& neutral, const Positions* reference);
+                               const Positions& neutral, const Positions* reference,
+                               const std::vector<int>& surface_vertex = {});
 
 }  // namespace blendmetric

@@ -18,17 +18,28 @@ struct ExpressionSet {
   std::vector<std::string> extra_names;
   Eigen::MatrixXd extra;
 
+  // What reading decided that a user should know (a capture take's unmapped columns).
+  std::vector<std::string> notes;
+
   int size() const { return static_cast<int>(ids.size()); }
   int index_of(const std::string& id) const;  // -1 if absent
 };
 
-// Reads an expression set for `rig`. Columns that are not rig targets are an error
+// Reads an expression set for `rig`: an expressions CSV (id,<targets>) or a take recorded
+// by an ARKit face-capture app (Live Link Face's Timecode,BlendShapeCount,EyeBlinkLeft,...
+// columns; capitalised Apple names mapped onto the rig's targets in either spelling, one
+// expression per frame named by its timecode, unmapped columns kept in `extra` and named
+// in `notes`). In an expressions CSV, columns that are not rig targets are an error
 // naming the column, unless they match one of `extra_patterns` (globs with '*', e.g.
 // "emo_*"), in which case they are kept in `extra` (an empty cell there is NaN,
 // unknown). Every weight row must satisfy the
 // rig's constraint; ids must be unique and non-empty. Errors name file, line, column.
 ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig,
                                   const std::vector<std::string>& extra_patterns = {});
+
+struct CsvTable;
+// True for a capture app's take (no id column; Timecode and BlendShapeCount columns).
+bool is_capture_take(const CsvTable& table);
 
 // Writes `id,<target names>` rows atomically.
 void write_expression_set(const std::filesystem::path& path, const Rig& rig, const ExpressionSet& set);

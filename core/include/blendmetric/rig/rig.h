@@ -36,12 +36,38 @@ struct Rig {
   // empty when the rig defines none (then they come from the target names; see
   // face_regions.h).
   std::vector<int> regions;
+  // Per vertex, the surface vertex it is for geometry: the lowest index that coincides
+  // with it in the neutral and in every target (seam duplicates of glTF and OBJ files);
+  // empty when no vertex coincides with another. Curvature, saliency, normals and
+  // landmarks see each surface vertex once; rendering and export keep every vertex.
+  std::vector<int> surface_vertex;
+  // What loading decided that a user should know (seams welded, names mapped, targets
+  // a preset used, meshes joined); `info` prints them.
+  std::vector<std::string> notes;
+  // For a rig read from glTF: the file and the meshes it was made of (main mesh first),
+  // so results can be written back into that file (gltf_export.h).
+  std::string gltf_file;
+  std::vector<int> gltf_meshes;
 
   int num_vertices() const { return neutral.num_vertices(); }
   int num_targets() const { return static_cast<int>(target_names.size()); }
   // Index of a target by name, or -1.
   int target_index(const std::string& name) const;
 };
+
+// Finds the rig's seam duplicates (vertex_welding.h) within 1e-6 of the neutral's
+// bounding-box diagonal and stores them in surface_vertex (cleared when there are none),
+// with a note naming how many vertices were welded. Returns that count.
+int weld_seams(Rig& rig);
+// The surface vertex of v (v itself when the rig has no seams).
+inline int surface_vertex_of(const Rig& rig, int v) {
+  return rig.surface_vertex.empty() ? v : rig.surface_vertex[static_cast<size_t>(v)];
+}
+
+// The surface the features see: the triangles with every corner in the feature region,
+// corners replaced by their surface vertices (so the surface is one piece across seams;
+// triangles outside the region do not join it). Indices are full-mesh.
+Triangles surface_triangles(const Rig& rig);
 
 // The feature region's vertices, or every vertex when the rig names no region.
 std::vector<int> feature_vertices(const Rig& rig);

@@ -12,6 +12,8 @@
 // or, for targets derived from another rig:
 //   { "format": "blendmetric-rig", "version": 1, "base": "../ict-facekit",
 //     "derive": "facs-emotions" | "my-preset.json", ... }
+// or for a glTF file: { "format": "blendmetric-rig", "version": 1, "gltf": "avatar.glb",
+//     "mesh": "Head" (optional), "constraint": ..., "feature_region": ..., ... }
 // Paths are relative to the rig folder. An ICT-FaceKit folder (holding
 // `FaceXModel/generic_neutral_mesh.obj`, or that folder itself) loads as it is.
 #pragma once
@@ -23,9 +25,14 @@
 
 namespace blendmetric {
 
-// Loads a rig from a folder, its rig.json, an ICT-FaceKit folder, or the name
-// "sample-face" (the built-in face). Throws InputError naming the file and field.
-Rig load_rig(const std::filesystem::path& path);
+struct RigLoadOptions {
+  std::string mesh;  // glTF: the mesh to take (by name) when the file has several
+};
+
+// Loads a rig from a folder, its rig.json, an ICT-FaceKit folder, a glTF 2.0 file
+// (.gltf/.glb; gltf_rig.h), or the name "sample-face" (the built-in face), and finds its
+// seams (weld_seams). Throws InputError naming the file and field.
+Rig load_rig(const std::filesystem::path& path, const RigLoadOptions& options = {});
 
 // Loads an ICT-FaceKit folder: 53 ARKit-named targets, box constraint, feature region
 // = the face area (vertices 0-9408).
