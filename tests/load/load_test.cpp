@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
     const auto config_path = std::filesystem::path(dir) / "study.json";
     blendmetric::StudyConfig config = blendmetric::read_study_config(config_path);
     config.max_unanswered_per_address = 0;
+    config.hits_per_participant = 0;  // each simulated participant takes HIT after HIT
     blendmetric::write_study_config(config_path, config);
   }
   const int port = 20000 + static_cast<int>(getpid() % 20000);

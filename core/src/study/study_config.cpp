@@ -93,28 +93,36 @@ StudyConfig default_study_config(StudyType type, unsigned long seed) {
   for (int i = 0; i < 8; ++i) c.completion.code += alphabet[rng() % 32];
   for (int i = 0; i < 8; ++i) c.completion.screened_out_code += alphabet[rng() % 32];
   c.completion.redirect_url = "https://app.prolific.com/submissions/complete?cc={code}";
+  // A complete text a participant can read as it is; a researcher adds the names, the
+  // institution and the ethics approval their board asks for (README, "Running a crowd
+  // study").
   c.consent =
       "<p>You are invited to take part in a study on how people perceive facial expressions. "
-      "You will see rendered faces and answer which of two faces is more similar to a third. "
-      "It takes about 5 minutes. Your answers are stored without your name; your Prolific ID "
-      "is used only to pay you. You may stop at any time.</p>"
-      "<p>EDIT THIS TEXT in study.json: name the researchers, the institution, the ethics "
-      "approval and a contact address.</p>";
+      "You will see rendered faces and choose which of two faces is more similar to a third. "
+      "It takes about 5 minutes.</p>"
+      "<p>Taking part is voluntary. You may stop at any time by closing this page (on "
+      "Prolific: return the study). Your answers are stored with your Prolific ID only, "
+      "which is used to pay you and is not published; no other personal data are collected. "
+      "For questions, write to the researcher through Prolific's messages.</p>";
   if (type == StudyType::kTriplet) {
     c.title = "Which face is more similar?";
+    // .bm-keys is shown only on a device with a keyboard and a mouse (style.css).
     c.instructions = {
-        "<p>Each screen shows three faces. The face in the <b>middle</b> is the reference.</p>"
-        "<p>Click the face on the left or on the right that looks <b>more similar</b> to the "
-        "reference, or press <b>A</b> (left) or <b>L</b> (right).</p>",
-        "<p>Judge the facial expression as a whole. There are no right or wrong answers, but "
-        "some questions appear twice, and a few easy questions at the start check that the "
-        "task is clear.</p>"};
+        "<p>Each screen shows three faces in a row. The face in the <b>middle</b> is the "
+        "reference.</p>"
+        "<p>Tap or click the face on the left (<b>A</b>) or on the right (<b>C</b>) that looks "
+        "<b>more similar</b> to the reference<span class=\"bm-keys\">, or press the key "
+        "<b>A</b> or <b>C</b></span>.</p>",
+        "<p>Judge the facial expression as a whole. Some questions appear twice.</p>"
+        "<p><b>The practice decides:</b> a few easy questions with clear answers come first. "
+        "If a practice answer differs from the expected one, the study ends after the "
+        "practice (you get a code for Prolific), so take them carefully.</p>"};
   } else {
     c.title = "Which expression is this?";
     c.instructions = {
         "<p>Each screen shows one face at the top and a few example expressions below it.</p>"
-        "<p>Click the example that the face is <b>most similar</b> to, or press its number "
-        "key.</p>"};
+        "<p>Tap or click the example that the face is <b>most similar</b> to<span "
+        "class=\"bm-keys\">, or press its number key</span>.</p>"};
   }
   c.payment_note = "Payment is made through Prolific after the study is completed.";
   return c;
@@ -152,6 +160,7 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   top.number("hit_timeout_minutes", c.hit_timeout_minutes, 0.1, 24 * 60);
   top.number("claim_timeout_minutes", c.claim_timeout_minutes, 0.1, 24 * 60);
   top.integer("max_unanswered_per_address", c.max_unanswered_per_address, 0, 1000000);
+  top.integer("hits_per_participant", c.hits_per_participant, 0, 1000000);
   top.number("rate_limit_per_second", c.rate_limit_per_second, 0.1, 1e6);
   if (const json* v = top.get("completion")) {
     Fields f(*v, "completion", source);
@@ -197,6 +206,7 @@ std::string study_config_json(const StudyConfig& c) {
   j["hit_timeout_minutes"] = c.hit_timeout_minutes;
   j["claim_timeout_minutes"] = c.claim_timeout_minutes;
   j["max_unanswered_per_address"] = c.max_unanswered_per_address;
+  j["hits_per_participant"] = c.hits_per_participant;
   j["rate_limit_per_second"] = c.rate_limit_per_second;
   j["completion"] = {{"code", c.completion.code},
                      {"redirect_url", c.completion.redirect_url},

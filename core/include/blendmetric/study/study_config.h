@@ -42,6 +42,10 @@ struct StudyConfig {
   // HITs one client address may hold unanswered at once (0: no limit). Participants behind
   // one network (a lab) start a few at a time; a script claiming every HIT is stopped.
   int max_unanswered_per_address = 8;
+  // HITs one participant (worker id) may complete (0: no limit). On Prolific a participant
+  // is paid for one submission, so a participant who reopens the link after finishing is
+  // shown the completion page and code again instead of being given a new, unpaid HIT.
+  int hits_per_participant = 1;
   double rate_limit_per_second = 20;  // requests per address (and per worker), burst 5x
   AdaptiveSettings adaptive;
 };
