@@ -56,21 +56,25 @@ bool is_safe_id(std::string_view s) {
 }
 
 SessionRequest parse_session_request(std::string_view body) {
-  const json j = parse_object(body, {"worker", "study_id", "session_id", "token"});
+  const json j = parse_object(
+      body, {"worker", "study_id", "session_id", "token", "assignment", "page"});
   SessionRequest r;
   r.worker = id_field(j, "worker", true);
   r.study_id = id_field(j, "study_id", false);
   r.session_id = id_field(j, "session_id", false);
   r.token = id_field(j, "token", false);
+  r.assignment = id_field(j, "assignment", false);
+  r.page = id_field(j, "page", false);
   return r;
 }
 
 AnswerRequest parse_answer_request(std::string_view body) {
   const json j =
-      parse_object(body, {"assignment", "token", "phase", "question", "choice", "rt_ms"});
+      parse_object(body, {"assignment", "token", "phase", "question", "choice", "rt_ms", "page"});
   AnswerRequest r;
   r.assignment = id_field(j, "assignment", true);
   r.token = id_field(j, "token", true);
+  r.page = id_field(j, "page", false);
   const std::string phase = id_field(j, "phase", true);
   if (phase != "hit" && phase != "qualification")
     bad("field 'phase' must be \"hit\" or \"qualification\"");

@@ -24,17 +24,21 @@ class RequestError : public std::runtime_error {
   int status_;
 };
 
-// POST /api/session: a worker arrives (or comes back after a reload).
+// POST /api/session: a worker arrives (or comes back after a reload); POST /api/status
+// takes the same fields and claims nothing.
 struct SessionRequest {
   std::string worker;      // PROLIFIC_PID, or a lab/local participant id
   std::string study_id;    // Prolific STUDY_ID (may be empty)
   std::string session_id;  // Prolific SESSION_ID (may be empty)
   std::string token;       // the assignment token kept by the page, to resume
+  std::string assignment;  // the assignment the page last held (to be told it timed out)
+  std::string page;        // a random id of this page load: the tab that holds the HIT
 };
 
 // POST /api/answer: one answer; resubmitting the same answer is harmless.
 struct AnswerRequest {
   std::string assignment, token;
+  std::string page;            // the page load sending it (empty: not checked)
   bool qualification = false;  // phase "qualification" or "hit"
   int question = 0;            // 1-based
   std::string choice;          // "a" / "c", or a seed name in a categorisation study

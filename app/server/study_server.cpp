@@ -129,6 +129,14 @@ struct StudyServer::Impl {
     std::map<int, std::string> hit_answers, qual_answers;  // question -> choice
     std::string address;  // the client's, for the per-address limit; empty after a restart
     int answers_in_flight = 0;  // being committed with the state unlocked
+    // (qualification, question) of those answers: a page that takes the HIT over meanwhile
+    // is told they are answered, so it does not ask them again.
+    std::set<std::pair<bool, int>> in_flight;
+    // The page load (tab) that holds the HIT: the last one that asked for it. Answers from
+    // any other page are refused (409 "moved") so that a stale tab is told instead of
+    // answering questions that the holder's page asks too. Not stored: after a restart the
+    // first page that answers holds it.
+    std::string holder;
     bool unanswered() const { return hit_answers.empty() && qual_answers.empty(); }
   };
 
@@ -147,6 +155,7 @@ struct StudyServer::Impl {
   std::unordered_map<std::string, std::string> active_of;  // worker -> active assignment
   std::set<std::string> qualified, screened;
   std::unordered_map<std::string, int> unanswered_of;  // address -> claims with no answer
+  std::unordered_map<std::string, int> completed_of;   // worker -> HITs completed
   RecentIds withdrawn{100000};
   // Adaptive mode.
   Eigen::MatrixXd features;  // normalised, empty when the study has none
@@ -211,7 +220,10 @@ struct StudyServer::Impl {
       l.row = a;
       balancer.assigned(a.hit, a.worker);
       count_assignment(hits.at(static_cast<size_t>(a.hit)), 1);
-      if (a.status == AssignmentStatus::kComplete) balancer.completed(a.hit);
+      if (a.status == AssignmentStatus::kComplete) {
+        balancer.completed(a.hit);
+        ++completed_of[a.worker];
+      }
       if (a.status == AssignmentStatus::kAbandoned || a.status == AssignmentStatus::kScreenedOut) {
         balancer.released(a.hit);
         count_assignment(hits.at(static_cast<size_t>(a.hit)), -1);
@@ -273,29 +285,30 @@ struct StudyServer::Impl {
     settle_claim(l);
   }
 
-  // Releases HITs whose last answer is older than hit_timeout_minutes, and withdraws
-  // claims never answered within claim_timeout_minutes: those are deleted, from the
-  // database too, so sessions that never answer (made-up worker ids) leave nothing.
-  void expire_abandoned() {
-    const double abandoned = now() - 60.0 * config.hit_timeout_minutes;
-    const double unclaimed = now() - 60.0 * config.claim_timeout_minutes;
-    for (auto it = live.begin(); it != live.end();) {
-      Live& l = it->second;
-      if (l.row.status != AssignmentStatus::kActive || l.answers_in_flight > 0) {
-        ++it;
-      } else if (l.unanswered() && l.row.last_seen < unclaimed &&
-                 store.delete_unanswered(l.row.id)) {
-        balancer.withdrawn(l.row.hit, l.row.worker);
-        count_assignment(hits.at(static_cast<size_t>(l.row.hit)), -1);
-        active_of.erase(l.row.worker);
-        settle_claim(l);
-        withdrawn.add(l.row.id);
-        it = live.erase(it);
-      } else {
-        if (l.row.last_seen < abandoned) release(l, AssignmentStatus::kAbandoned);
-        ++it;
-      }
+  // Applies the timeouts to one assignment: a claim never answered within
+  // claim_timeout_minutes is withdrawn, deleted from the database too, so sessions that
+  // never answer (made-up worker ids) leave nothing (the entry is erased: false); a HIT
+  // whose last answer is older than hit_timeout_minutes is released (abandoned).
+  bool expire(std::unordered_map<std::string, Live>::iterator it) {
+    Live& l = it->second;
+    if (l.row.status != AssignmentStatus::kActive || l.answers_in_flight > 0) return true;
+    if (l.unanswered() && l.row.last_seen < now() - 60.0 * config.claim_timeout_minutes &&
+        store.delete_unanswered(l.row.id)) {
+      balancer.withdrawn(l.row.hit, l.row.worker);
+      count_assignment(hits.at(static_cast<size_t>(l.row.hit)), -1);
+      active_of.erase(l.row.worker);
+      settle_claim(l);
+      withdrawn.add(l.row.id);
+      live.erase(it);
+      return false;
     }
+    if (l.row.last_seen < now() - 60.0 * config.hit_timeout_minutes)
+      release(l, AssignmentStatus::kAbandoned);
+    return true;
+  }
+
+  void expire_abandoned() {
+    for (auto it = live.begin(); it != live.end();) expire(it++);
   }
 
   // The client's address: the peer's, or behind a trusted reverse proxy the last
@@ -350,47 +363,131 @@ struct StudyServer::Impl {
 
   json session_reply(const Live& l) const {
     json answered_hit = json::array(), answered_qual = json::array();
-    for (const auto& [q, c] : l.hit_answers) answered_hit.push_back(q);
-    for (const auto& [q, c] : l.qual_answers) answered_qual.push_back(q);
+    std::set<int> hit_done, qual_done;
+    for (const auto& [q, c] : l.hit_answers) hit_done.insert(q);
+    for (const auto& [q, c] : l.qual_answers) qual_done.insert(q);
+    for (const auto& [qual, q] : l.in_flight) (qual ? qual_done : hit_done).insert(q);
+    for (int q : hit_done) answered_hit.push_back(q);
+    for (int q : qual_done) answered_qual.push_back(q);
+    // The timeouts travel with the HIT so that the page can warn before its place is given
+    // to someone else (the claim's while nothing is answered yet).
     json reply{{"status", "assigned"},
                {"assignment", l.row.id},
                {"token", l.row.token},
                {"worker", l.row.worker},
                {"hit", json::parse(hit_json(plan, hits.at(static_cast<size_t>(l.row.hit))))},
-               {"answered", {{"hit", answered_hit}, {"qualification", answered_qual}}}};
+               {"answered", {{"hit", answered_hit}, {"qualification", answered_qual}}},
+               {"hit_timeout_seconds", 60.0 * config.hit_timeout_minutes},
+               {"claim_timeout_seconds", 60.0 * config.claim_timeout_minutes}};
     reply["qualification"] = needs_qualification(l.row.worker)
                                  ? json::parse(qualification_json(plan, false))
                                  : json::array();
     return reply;
   }
 
-  void on_session(const httplib::Request& req, httplib::Response& res) {
+  std::string redirect_url(const std::string& code) const {
+    std::string url = config.completion.redirect_url;
+    const auto p = url.find("{code}");
+    if (p != std::string::npos) url.replace(p, 6, code);
+    return url;
+  }
+
+  json completion_reply() const {
+    return {{"status", "complete"},
+            {"code", config.completion.code},
+            {"redirect_url", redirect_url(config.completion.code)},
+            {"message", config.completion.message}};
+  }
+
+  // The screened-out code goes back to Prolific like the completion code (its own
+  // completion code there, with its own payment).
+  json screened_reply() const {
+    return {{"error", "this participant did not pass the qualification test"},
+            {"status", "screened_out"},
+            {"screened_out_code", config.completion.screened_out_code},
+            {"redirect_url", redirect_url(config.completion.screened_out_code)}};
+  }
+
+  static json full_reply() {
+    return {{"status", "full"},
+            {"message", "this study is full: every place is taken; please return it on Prolific"}};
+  }
+
+  bool finished_all(const std::string& worker) const {
+    if (config.hits_per_participant <= 0) return false;
+    const auto it = completed_of.find(worker);
+    return it != completed_of.end() && it->second >= config.hits_per_participant;
+  }
+
+  // Whether a HIT could be given to `worker` now, without claiming it (adaptive mode: while
+  // the vote budget lasts; the HIT is composed only when claimed).
+  bool has_room(const std::string& worker) const {
+    const int target =
+        config.adaptive.enabled ? config.adaptive.initial_votes : plan.hits.votes_per_triplet;
+    if (balancer.choose(worker, target)) return true;
+    if (!config.adaptive.enabled || plan.type != StudyType::kTriplet) return false;
+    long planned = 0;
+    for (int v : assigned_votes) planned += v;
+    return planned < static_cast<long>(plan.hits.votes_per_triplet) *
+                         static_cast<long>(plan.triplets.size());
+  }
+
+  // POST /api/status: what this participant would meet, before consent, claiming nothing:
+  // "active" (a HIT to resume), "complete" (with the code), "screened_out" (with its code),
+  // "timed_out" (the assignment the page held was given to someone else), "full" or "open".
+  void on_status(const SessionRequest& s, httplib::Response& res) {
+    if (screened.count(s.worker)) {
+      json r = screened_reply();
+      r.erase("error");
+      return send_json(res, 200, r);
+    }
+    // The assignment the page held first: a page whose HIT was given away is told so even
+    // when the participant holds another one by now (started again in another tab).
+    if (!s.assignment.empty()) {
+      const auto it = live.find(s.assignment);
+      const bool abandoned = it != live.end() && it->second.row.worker == s.worker &&
+                             it->second.row.status == AssignmentStatus::kAbandoned;
+      if (abandoned || withdrawn.contains(s.assignment)) {
+        return send_json(res, 200,
+                         {{"status", "timed_out"},
+                          {"minutes", abandoned ? config.hit_timeout_minutes
+                                                : config.claim_timeout_minutes},
+                          {"answered", abandoned},
+                          {"can_restart", active_of.count(s.worker) || has_room(s.worker)}});
+      }
+    }
+    if (active_of.count(s.worker)) return send_json(res, 200, {{"status", "active"}});
+    if (finished_all(s.worker)) return send_json(res, 200, completion_reply());
+    send_json(res, 200, {{"status", has_room(s.worker) ? "open" : "full"}});
+  }
+
+  // A participant's arrival (/api/status, /api/session): the request parsed, the worker's
+  // rate limit, then `f` under the state lock with the timeouts applied.
+  template <class F>
+  void arrival(const httplib::Request& req, httplib::Response& res, F&& f) {
     const SessionRequest s = parse_session_request(req.body);
     if (!worker_limit.allow("w:" + s.worker, now()))
       return send_error(res, 429, "too many requests; slow down");
     std::lock_guard lock(mutex);
     expire_abandoned();
-    if (screened.count(s.worker)) {
-      return send_json(res, 403,
-                       {{"error", "this participant did not pass the qualification test"},
-                        {"status", "screened_out"},
-                        {"screened_out_code", config.completion.screened_out_code}});
-    }
+    f(s);
+  }
+
+  void on_session(const httplib::Request& req, const SessionRequest& s, httplib::Response& res) {
+    if (screened.count(s.worker)) return send_json(res, 403, screened_reply());
     if (auto it = active_of.find(s.worker); it != active_of.end()) {
       Live& l = live.at(it->second);
-      // Without the token the page may never have received it (the server died between
-      // committing the assignment and replying): an assignment with no answer yet holds
-      // nothing to protect, so the same participant resumes it. One with answers stays
-      // with the page that has its token.
-      const bool untouched = l.hit_answers.empty() && l.qual_answers.empty();
-      if (!same_secret(s.token, l.row.token) && !untouched) {
-        return send_error(res, 409,
-                          "this participant already has a HIT open in another window or browser");
-      }
+      // One HIT per participant in any number of tabs and browsers: the page that asks
+      // last, with or without the token, resumes it and holds it (the others are told
+      // when they answer). The worker id is the participant's credential here: it is all
+      // that a second browser (or a page whose reply was lost) has, and a page that knows
+      // it could claim a HIT in that name anyway; the token authenticates the answers.
+      if (!s.page.empty()) l.holder = s.page;
       l.row.last_seen = now();
       store.touch(l.row.id, l.row.last_seen);
       return send_json(res, 200, session_reply(l));
     }
+    if (finished_all(s.worker)) return send_json(res, 200, completion_reply());
     const std::string address = client_address(req);
     if (config.max_unanswered_per_address > 0) {
       auto it = unanswered_of.find(address);
@@ -409,11 +506,7 @@ struct StudyServer::Impl {
       const int composed = compose_adaptive(s.worker);
       if (composed >= 0) hit = composed;
     }
-    if (!hit) {
-      return send_json(res, 200,
-                       {{"status", "full"},
-                        {"message", "There are no more HITs for you in this study. Thank you!"}});
-    }
+    if (!hit) return send_json(res, 200, full_reply());
     AssignmentRow a;
     a.id = random_hex(8);
     a.token = random_hex(16);
@@ -429,6 +522,7 @@ struct StudyServer::Impl {
     Live& l = live[a.id];
     l.row = a;
     l.address = address;
+    l.holder = s.page;
     ++unanswered_of[address];
     send_json(res, 200, session_reply(l));
   }
@@ -437,9 +531,11 @@ struct StudyServer::Impl {
   Live* authorised(const std::string& id, const std::string& token, httplib::Response& res) {
     auto it = live.find(id);
     if (it == live.end() && withdrawn.contains(id)) {
-      send_error(res, 410,
-                 "this HIT was given back after " + format_minutes(config.claim_timeout_minutes) +
-                     " without an answer; reload the page to start again");
+      send_json(res, 410,
+                {{"error", "this HIT was given back after " +
+                               format_minutes(config.claim_timeout_minutes) +
+                               " without an answer; reload the page to start again"},
+                 {"status", "timed_out"}});
       return nullptr;
     }
     if (it == live.end() || !same_secret(token, it->second.row.token)) {
@@ -452,6 +548,12 @@ struct StudyServer::Impl {
   void on_answer(const httplib::Request& req, httplib::Response& res) {
     const AnswerRequest a = parse_answer_request(req.body);
     std::unique_lock lock(mutex);
+    // The timeouts hold for this HIT whether or not another participant has arrived since
+    // (the sweep runs when one does): an answer after them is refused, always.
+    if (auto it = live.find(a.assignment);
+        it != live.end() && same_secret(a.token, it->second.row.token)) {
+      expire(it);
+    }
     Live* l = authorised(a.assignment, a.token, res);
     if (!l) return;
     if (!worker_limit.allow("w:" + l->row.worker, now()))
@@ -478,29 +580,43 @@ struct StudyServer::Impl {
         return send_error(res, 409, "the qualification test comes first");
     }
     auto& answers = a.qualification ? l->qual_answers : l->hit_answers;
-    if (auto it = answers.find(a.question); it != answers.end()) {
-      // Idempotent resubmission, decided from the stored answer (also after a restart).
-      if (it->second == a.choice) return send_json(res, 200, {{"status", "duplicate"}});
+    const auto stored = answers.find(a.question);
+    // Idempotent resubmission, decided from the stored answer (also after a restart).
+    if (stored != answers.end() && stored->second == a.choice)
+      return send_json(res, 200, {{"status", "duplicate"}});
+    if (!a.page.empty()) {
+      if (l->holder.empty()) l->holder = a.page;
+      if (l->holder != a.page) {
+        return send_json(res, 409,
+                         {{"error", "this HIT continues in another tab or window"},
+                          {"status", "moved"}});
+      }
+    }
+    if (stored != answers.end()) {
       return send_error(res, 409,
                         "this question was already answered differently; answers are final");
     }
-    if (l->row.status != AssignmentStatus::kActive)
-      return send_error(res, 410, "this HIT is closed (timed out or done)");
+    if (l->row.status != AssignmentStatus::kActive) return send_closed(*l, res);
     AnswerRow row{l->row.id, a.qualification, a.question, a.choice, a.rt_ms, now()};
     // Commit (and fsync) without holding the state lock, so other requests go on
     // meanwhile; the store decides a race between two copies of one answer.
     ++l->answers_in_flight;  // keeps the claim (and `l`) from being withdrawn meanwhile
+    const bool first_copy = l->in_flight.insert({a.qualification, a.question}).second;
+    const auto landed = [&] {
+      --l->answers_in_flight;
+      if (first_copy) l->in_flight.erase({a.qualification, a.question});
+    };
     lock.unlock();
     AnswerOutcome outcome;
     try {
       outcome = store.record_answer(row);  // committed and synced here
     } catch (...) {
       lock.lock();
-      --l->answers_in_flight;
+      landed();
       throw;
     }
     lock.lock();
-    --l->answers_in_flight;
+    landed();
     if (outcome == AnswerOutcome::kConflict) {
       return send_error(res, 409,
                         "this question was already answered differently; answers are final");
@@ -519,6 +635,7 @@ struct StudyServer::Impl {
           release(*l, AssignmentStatus::kScreenedOut);
           screened.insert(l->row.worker);
           reply["screened_out_code"] = config.completion.screened_out_code;
+          reply["redirect_url"] = redirect_url(config.completion.screened_out_code);
         }
       }
     } else {
@@ -527,11 +644,15 @@ struct StudyServer::Impl {
     send_json(res, 200, reply);
   }
 
-  std::string redirect_url() const {
-    std::string url = config.completion.redirect_url;
-    const auto p = url.find("{code}");
-    if (p != std::string::npos) url.replace(p, 6, config.completion.code);
-    return url;
+  // The reply to a request for a HIT that is no longer open.
+  void send_closed(const Live& l, httplib::Response& res) const {
+    if (l.row.status == AssignmentStatus::kScreenedOut) return send_json(res, 403, screened_reply());
+    if (l.row.status == AssignmentStatus::kComplete)
+      return send_error(res, 410, "this HIT is already complete");
+    send_json(res, 410,
+              {{"error", "this HIT timed out after " + format_minutes(config.hit_timeout_minutes) +
+                             " without an answer and was given to someone else"},
+               {"status", "timed_out"}});
   }
 
   void on_complete(const httplib::Request& req, httplib::Response& res) {
@@ -539,13 +660,8 @@ struct StudyServer::Impl {
     std::lock_guard lock(mutex);
     Live* l = authorised(c.assignment, c.token, res);
     if (!l) return;
-    const json done{{"status", "complete"},
-                    {"code", config.completion.code},
-                    {"redirect_url", redirect_url()},
-                    {"message", config.completion.message}};
-    if (l->row.status == AssignmentStatus::kComplete) return send_json(res, 200, done);
-    if (l->row.status != AssignmentStatus::kActive)
-      return send_error(res, 410, "this HIT is closed (timed out)");
+    if (l->row.status == AssignmentStatus::kComplete) return send_json(res, 200, completion_reply());
+    if (l->row.status != AssignmentStatus::kActive) return send_closed(*l, res);
     const Hit& hit = hits.at(static_cast<size_t>(l->row.hit));
     if (l->hit_answers.size() != hit.questions.size()) {
       return send_error(res, 409, "not every question of the HIT is answered yet");
@@ -555,7 +671,8 @@ struct StudyServer::Impl {
     l->row.completed = now();
     balancer.completed(l->row.hit);
     active_of.erase(l->row.worker);
-    send_json(res, 200, done);
+    ++completed_of[l->row.worker];
+    send_json(res, 200, completion_reply());
   }
 
   bool researcher(const httplib::Request& req, httplib::Response& res) const {
@@ -598,6 +715,7 @@ struct StudyServer::Impl {
            {"assignments", by_status},
            {"workers", workers.size()},
            {"workers_screened_out", screened.size()},
+           {"workers_qualified", qualified.size()},
            {"answers", store.answer_count()},
            {"items", votes.size()},
            {"votes_per_item",
@@ -608,6 +726,37 @@ struct StudyServer::Impl {
            {"minutes_to_complete_median",
             minutes.empty() ? json(nullptr) : json(minutes[minutes.size() / 2])}};
     return p;
+  }
+
+  // Every assignment, oldest first, with the ids a researcher checks Prolific's
+  // submissions against (PROLIFIC_PID, SESSION_ID) and the code the participant was shown.
+  json participants() {
+    std::lock_guard lock(mutex);
+    std::vector<const Live*> all;
+    for (const auto& [id, l] : live) all.push_back(&l);
+    std::sort(all.begin(), all.end(), [](const Live* x, const Live* y) {
+      return std::tie(x->row.created, x->row.id) < std::tie(y->row.created, y->row.id);
+    });
+    json list = json::array();
+    for (const Live* l : all) {
+      const AssignmentRow& r = l->row;
+      std::string code;
+      if (r.status == AssignmentStatus::kComplete) code = config.completion.code;
+      if (r.status == AssignmentStatus::kScreenedOut) code = config.completion.screened_out_code;
+      list.push_back({{"worker", r.worker},
+                      {"study_id", r.study_id},
+                      {"session_id", r.session_id},
+                      {"status", to_string(r.status)},
+                      {"hit", hits.at(static_cast<size_t>(r.hit)).id},
+                      {"answers", l->hit_answers.size()},
+                      {"practice_answers", l->qual_answers.size()},
+                      {"started", r.created},
+                      {"last_seen", r.last_seen},
+                      {"completed", r.status == AssignmentStatus::kComplete ? json(r.completed)
+                                                                             : json(nullptr)},
+                      {"code", code}});
+    }
+    return json{{"participants", list}};
   }
 
   json quality(const std::vector<Response>& rows) const {
@@ -693,11 +842,22 @@ struct StudyServer::Impl {
                    {"title", config.title},
                    {"consent", config.consent},
                    {"instructions", config.instructions},
-                   {"payment_note", config.payment_note}});
+                   {"payment_note", config.payment_note},
+                   // The practice intro says whether a wrong practice answer ends the study.
+                   {"practice_decides", config.qualification_gate &&
+                                            plan.type == StudyType::kTriplet &&
+                                            !plan.qualification.empty()}});
+      });
+    });
+    http.Post("/api/status", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(req, res, [&] {
+        arrival(req, res, [&](const SessionRequest& s) { on_status(s, res); });
       });
     });
     http.Post("/api/session", [this](const httplib::Request& req, httplib::Response& res) {
-      guarded(req, res, [&] { on_session(req, res); });
+      guarded(req, res, [&] {
+        arrival(req, res, [&](const SessionRequest& s) { on_session(req, s, res); });
+      });
     });
     http.Post("/api/answer", [this](const httplib::Request& req, httplib::Response& res) {
       guarded(req, res, [&] { on_answer(req, res); });
@@ -712,6 +872,12 @@ struct StudyServer::Impl {
                  json p = progress();
                  p["quality"] = quality(export_responses(plan, store));
                  send_json(res, 200, p);
+               });
+             });
+    http.Get("/api/researcher/participants",
+             [this](const httplib::Request& req, httplib::Response& res) {
+               guarded(req, res, [&] {
+                 if (researcher(req, res)) send_json(res, 200, participants());
                });
              });
     http.Get("/api/researcher/responses.csv", [this](const httplib::Request& req,

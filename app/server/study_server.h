@@ -5,14 +5,20 @@
 //   GET  /web/NAME, /stimuli/NAME   static files of the study folder; NAME is one safe
 //                                  path segment, so nothing outside can be reached
 //   GET  /api/study             the public texts (title, consent, instructions)
+//   POST /api/status            what a worker would meet, before consent, claiming
+//                                  nothing: active, complete, screened_out, timed_out,
+//                                  full or open
 //   POST /api/session           a worker arrives: a balanced HIT (hit_balancer.h), or
-//                                  the same one again when the page's token resumes it
+//                                  the one they hold again, in whichever tab or browser
+//                                  asks last (that page then holds it); after
+//                                  hits_per_participant completed HITs, the completion
 //   POST /api/answer            one answer, committed before the reply; resending it
-//                                  is harmless (idempotent), changing it is refused
+//                                  is harmless (idempotent), changing it is refused, and
+//                                  one from a page that no longer holds the HIT too
 //   POST /api/complete          the HIT is done: the completion code and redirect
 //   GET  /researcher            the researcher view (token in the URL fragment)
-//   GET  /api/researcher/progress, /api/researcher/responses.csv
-//                               need "Authorization: Bearer TOKEN"
+//   GET  /api/researcher/progress, /api/researcher/participants,
+//       /api/researcher/responses.csv   need "Authorization: Bearer TOKEN"
 // Bad requests get a 4xx with a one-line JSON error and change nothing. Hostile clients
 // are bounded: requests per address and per worker (rate limits), HITs held unanswered
 // per address (study.json's max_unanswered_per_address), claims never answered withdrawn

@@ -33,6 +33,14 @@ TEST(RequestParser, ValidRequestsParse) {
   EXPECT_EQ(a.choice, "a");
   EXPECT_DOUBLE_EQ(a.rt_ms, 1234.5);
   EXPECT_EQ(parse_session_request(kSession).worker, "5f1e2d3c4b5a69788796a5b4");
+  // The page's id and the assignment it last held are optional; when given, they are ids.
+  const SessionRequest s = parse_session_request(
+      R"({"worker":"w1","token":"","assignment":"0123abcd","page":"9f8e7d6c5b4a3210"})");
+  EXPECT_EQ(s.assignment, "0123abcd");
+  EXPECT_EQ(s.page, "9f8e7d6c5b4a3210");
+  EXPECT_EQ(parse_answer_request(kAnswer.substr(0, kAnswer.size() - 1) + R"(,"page":"p1"})").page,
+            "p1");
+  EXPECT_EQ(status_of(R"({"worker":"w1","page":"a b"})", 1), 400);
 }
 
 TEST(RequestParser, EachKindOfBadFieldIsA400WithAClearMessage) {

@@ -1,6 +1,8 @@
 // The experiment server through real HTTP on loopback: durability across kill -9,
 // idempotent resubmission, balanced assignment, reassignment after the timeout,
-// resume after a reload, the researcher token, and bad requests changing nothing.
+// resume after a reload or in a second browser (one HIT per participant, a stale tab
+// told), the status before consent, the researcher token and participant list, and bad
+// requests changing nothing.
 #include "study_server.h"
 
 #include <gtest/gtest.h>
@@ -298,9 +300,18 @@ TEST(StudyServer, ResubmittingAnAnswerIsIdempotentAndChangingItIsRefused) {
   EXPECT_EQ(call(c, "/api/answer", answer(again, "hit", 1, "c")).status, 409);
 }
 
+// Participants may come back for more here (hits_per_participant 0), to check that
+// nobody sees a triplet twice.
+void unlimited_hits_per_participant(const std::filesystem::path& study) {
+  StudyConfig config = read_study_config(study / "study.json");
+  config.hits_per_participant = 0;
+  write_study_config(study / "study.json", config);
+}
+
 TEST(StudyServer, AssignmentIsBalancedAndNoWorkerSeesATripletTwice) {
   TempDir tmp;
   testing::make_test_study(tmp / "s", 3);
+  unlimited_hits_per_participant(tmp / "s");
   const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
   LiveServer srv(tmp / "s");
   auto c = srv.client();
@@ -375,7 +386,9 @@ TEST(StudyServer, AbandonedHitIsReassignedAfterTheTimeoutAndLateAnswersAreRefuse
   EXPECT_EQ(call(c, "/api/answer", answer(sessions[0], "qualification", 2, "a")).status, 410);
 }
 
-TEST(StudyServer, AReloadResumesTheSameHitOnlyWithItsToken) {
+// A reload (with the token) and a second browser (the worker id alone, as Prolific hands
+// it over) resume the same HIT; another worker's token opens nothing.
+TEST(StudyServer, AReloadOrASecondBrowserResumesTheSameHit) {
   TempDir tmp;
   testing::make_test_study(tmp / "s");
   const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
@@ -391,7 +404,10 @@ TEST(StudyServer, AReloadResumesTheSameHitOnlyWithItsToken) {
   EXPECT_EQ(resumed.body["answered"]["hit"], json::array({1, 2}));
   EXPECT_TRUE(resumed.body["qualification"].empty())
       << "a qualified worker does not repeat the test";
-  EXPECT_EQ(call(c, "/api/session", {{"worker", "reloader"}}).status, 409) << "without the token";
+  const Reply elsewhere = call(c, "/api/session", {{"worker", "reloader"}});
+  ASSERT_EQ(elsewhere.status, 200) << "without the token";
+  EXPECT_EQ(elsewhere.body["assignment"], s.assignment);
+  EXPECT_EQ(elsewhere.body["answered"]["hit"], json::array({1, 2}));
   // Another worker's token does not open this assignment.
   const Session other = start(c, "other");
   json forged = answer(s, "hit", 3, "a");
@@ -488,6 +504,7 @@ TEST(StudyServer, AdaptiveModeComposesHitsFromUnseenTripletsAfterTheBalancedVote
   auto config = json::parse(testing::read_text(tmp / "s" / "study.json"));
   config["adaptive"] = {
       {"enabled", true}, {"initial_votes", 1}, {"max_votes", 3}, {"refit_every", 20}};
+  config["hits_per_participant"] = 0;  // base0 comes back for an adaptive HIT
   testing::write_text(tmp / "s" / "study.json", config.dump());
   const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
   std::string adaptive_id;
@@ -574,6 +591,198 @@ TEST(StudyServer, AcknowledgedAnswersSurviveKillNine) {
       found = found || (!r.qualification && r.question == q);
     EXPECT_TRUE(found) << a << " question " << q;
   }
+}
+
+
+Reply status_of(httplib::Client& c, const json& body) { return call(c, "/api/status", body); }
+
+json paged(json body, const std::string& page) {
+  body["page"] = page;
+  return body;
+}
+
+// Before consent the page asks what the participant would meet; nothing is claimed. A
+// full study says so then (not after consent and instructions), a participant holding a
+// HIT resumes it, one who finished sees the completion and its code again, one screened
+// out the screened-out code, both with the redirect to Prolific.
+TEST(StudyServer, StatusBeforeConsentClaimsNothingAndNamesWhatComes) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s", 1);
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  const StudyConfig config = read_study_config(tmp / "s" / "study.json");
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  EXPECT_EQ(status_of(c, {{"worker", "first"}}).body["status"], "open");
+  EXPECT_TRUE(StudyStore((tmp / "s" / "responses.sqlite").string()).assignments().empty())
+      << "asking claims nothing";
+  const Session done = start(c, "first");
+  EXPECT_EQ(status_of(c, {{"worker", "first"}}).body["status"], "active");
+  qualify(c, done, plan);
+  finish_hit(c, done);
+  const Reply again = status_of(c, {{"worker", "first"}});
+  EXPECT_EQ(again.body["status"], "complete");
+  EXPECT_EQ(again.body["code"], config.completion.code);
+  EXPECT_NE(again.body.value("redirect_url", "").find(config.completion.code), std::string::npos);
+  // Screened out: a wrong practice answer.
+  const Session wrong = start(c, "wrong");
+  const std::string bad(1, plan.qualification[0].answer == 'a' ? 'c' : 'a');
+  for (size_t q = 1; q <= plan.qualification.size(); ++q)
+    call(c, "/api/answer", answer(wrong, "qualification", static_cast<int>(q), bad));
+  const Reply screened = status_of(c, {{"worker", "wrong"}});
+  EXPECT_EQ(screened.body["status"], "screened_out");
+  EXPECT_EQ(screened.body["screened_out_code"], config.completion.screened_out_code);
+  EXPECT_NE(screened.body.value("redirect_url", "").find(config.completion.screened_out_code),
+            std::string::npos);
+  // Fill the study; a newcomer is told before consent.
+  for (int w = 0; status_of(c, {{"worker", "newcomer"}}).body["status"] == "open"; ++w) {
+    ASSERT_LT(w, 100);
+    const Session s = start(c, "filler" + std::to_string(w));
+    qualify(c, s, plan);
+  }
+  EXPECT_EQ(status_of(c, {{"worker", "newcomer"}}).body["status"], "full");
+  EXPECT_EQ(call(c, "/api/session", {{"worker", "newcomer"}}).body["status"], "full");
+  EXPECT_EQ(status_of(c, {{"bogus", 1}}).status, 400);
+}
+
+// On Prolific a participant is paid once: reopening the link after finishing shows the
+// completion (and its code) again instead of starting a new, unpaid HIT. A study may
+// allow more (hits_per_participant).
+TEST(StudyServer, AParticipantWhoFinishedIsShownTheCompletionNotANewHit) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  {
+    LiveServer srv(tmp / "s");
+    auto c = srv.client();
+    const Session s = start(c, "once");
+    qualify(c, s, plan);
+    finish_hit(c, s);
+    const Reply back = call(c, "/api/session", {{"worker", "once"}});
+    EXPECT_EQ(back.status, 200);
+    EXPECT_EQ(back.body["status"], "complete");
+    EXPECT_FALSE(back.body.contains("assignment"));
+  }
+  {
+    LiveServer srv(tmp / "s");  // remembered across a restart
+    auto c = srv.client();
+    EXPECT_EQ(call(c, "/api/session", {{"worker", "once"}}).body["status"], "complete");
+  }
+  EXPECT_EQ(StudyStore((tmp / "s" / "responses.sqlite").string()).assignments().size(), 1u);
+  StudyConfig config = read_study_config(tmp / "s" / "study.json");
+  config.hits_per_participant = 2;
+  write_study_config(tmp / "s" / "study.json", config);
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  EXPECT_EQ(call(c, "/api/session", {{"worker", "once"}}).body["status"], "assigned");
+}
+
+// Two tabs (or browsers) of one participant: the page that asked last holds the HIT; the
+// other is refused with "moved" before its answer is stored, so it can tell the
+// participant, and the holder is told which questions are answered. The HIT ends with
+// every question answered once and nothing acknowledged lost.
+TEST(StudyServer, TheLastPageToAskHoldsTheHitAndAStaleTabIsTold) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  const Reply r1 = call(c, "/api/session", {{"worker", "twotabs"}, {"page", "tab1"}});
+  ASSERT_EQ(r1.status, 200);
+  const Session s{r1.body["assignment"], r1.body["token"], r1.body["hit"], r1.body["qualification"]};
+  for (size_t i = 0; i < plan.qualification.size(); ++i) {
+    ASSERT_EQ(call(c, "/api/answer",
+                   paged(answer(s, "qualification", static_cast<int>(i) + 1,
+                                std::string(1, plan.qualification[i].answer)),
+                         "tab1"))
+                  .status,
+              200);
+  }
+  ASSERT_EQ(call(c, "/api/answer", paged(answer(s, "hit", 1, "a"), "tab1")).body["status"], "stored");
+  // A second browser (no token) takes over.
+  const Reply r2 = call(c, "/api/session", {{"worker", "twotabs"}, {"page", "tab2"}});
+  ASSERT_EQ(r2.status, 200);
+  EXPECT_EQ(r2.body["assignment"], s.assignment);
+  EXPECT_EQ(r2.body["answered"]["hit"], json::array({1}));
+  const Reply stale = call(c, "/api/answer", paged(answer(s, "hit", 2, "c"), "tab1"));
+  EXPECT_EQ(stale.status, 409);
+  EXPECT_EQ(stale.body["status"], "moved");
+  EXPECT_EQ(call(c, "/api/answer", paged(answer(s, "hit", 1, "a"), "tab1")).body["status"],
+            "duplicate")
+      << "a stale tab resending what was stored is still acknowledged";
+  for (const auto& q : s.hit["questions"]) {
+    const int n = q["question"];
+    if (n == 1) continue;
+    ASSERT_EQ(call(c, "/api/answer", paged(answer(s, "hit", n, n % 2 ? "a" : "c"), "tab2")).status, 200);
+  }
+  ASSERT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).status, 200);
+  StudyStore store((tmp / "s" / "responses.sqlite").string());
+  ASSERT_EQ(store.assignments().size(), 1u);
+  std::map<int, std::string> hit;
+  for (const AnswerRow& a : store.answers(s.assignment)) {
+    if (!a.qualification) EXPECT_TRUE(hit.emplace(a.question, a.choice).second);
+  }
+  EXPECT_EQ(hit.size(), s.hit["questions"].size());
+  EXPECT_EQ(hit[2], "c") << "question 2 is the holder's answer, not the stale tab's";
+}
+
+// Past hit_timeout_minutes without an answer, the HIT is closed for its page even when no
+// other participant has arrived since (the sweep runs on arrivals): 410 "timed_out", and
+// the page asking before consent is told so, with whether a new HIT could start.
+TEST(StudyServer, AnAnswerAfterTheTimeoutIsRefusedAndThePageIsToldWhy) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  const StudyConfig config = read_study_config(tmp / "s" / "study.json");
+  std::atomic<double> clock{1000.0};
+  LiveServer srv(tmp / "s", &clock);
+  auto c = srv.client();
+  const Reply r = call(c, "/api/session", {{"worker", "breaker"}});
+  EXPECT_EQ(r.body["hit_timeout_seconds"], 60 * config.hit_timeout_minutes);
+  EXPECT_EQ(r.body["claim_timeout_seconds"], 60 * config.claim_timeout_minutes);
+  const Session s{r.body["assignment"], r.body["token"], r.body["hit"], r.body["qualification"]};
+  qualify(c, s, plan);
+  clock = 1000.0 + 60 * config.hit_timeout_minutes - 1;
+  ASSERT_EQ(call(c, "/api/answer", answer(s, "hit", 1, "a")).status, 200) << "just in time";
+  clock = clock + 60 * config.hit_timeout_minutes + 1;
+  const Reply late = call(c, "/api/answer", answer(s, "hit", 2, "a"));
+  EXPECT_EQ(late.status, 410);
+  EXPECT_EQ(late.body["status"], "timed_out");
+  const Reply st = status_of(c, {{"worker", "breaker"}, {"assignment", s.assignment}});
+  EXPECT_EQ(st.body["status"], "timed_out");
+  EXPECT_EQ(st.body["can_restart"], true);
+  EXPECT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).body["status"],
+            "timed_out");
+}
+
+// The researcher's list of participants: the ids Prolific's submissions are checked
+// against (PROLIFIC_PID, SESSION_ID), each assignment's status and the code it was shown.
+TEST(StudyServer, TheParticipantListNamesSessionIdsStatusesAndCodes) {
+  TempDir tmp;
+  testing::make_test_study(tmp / "s");
+  const StudyPlan plan = read_study_plan(tmp / "s" / "plan.json");
+  const StudyConfig config = read_study_config(tmp / "s" / "study.json");
+  LiveServer srv(tmp / "s");
+  auto c = srv.client();
+  const Reply r = call(c, "/api/session",
+                       {{"worker", "p1"}, {"study_id", "st1"}, {"session_id", "se1"}});
+  const Session s{r.body["assignment"], r.body["token"], r.body["hit"], r.body["qualification"]};
+  qualify(c, s, plan);
+  finish_hit(c, s);
+  start(c, "p2");
+  EXPECT_EQ(c.Get("/api/researcher/participants")->status, 401);
+  auto got = c.Get("/api/researcher/participants", {{"Authorization", "Bearer secret-token"}});
+  ASSERT_TRUE(got);
+  const json list = json::parse(got->body)["participants"];
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0]["worker"], "p1");
+  EXPECT_EQ(list[0]["session_id"], "se1");
+  EXPECT_EQ(list[0]["study_id"], "st1");
+  EXPECT_EQ(list[0]["status"], "complete");
+  EXPECT_EQ(list[0]["code"], config.completion.code);
+  EXPECT_EQ(list[0]["answers"], s.hit["questions"].size());
+  EXPECT_EQ(list[1]["worker"], "p2");
+  EXPECT_EQ(list[1]["status"], "active");
+  EXPECT_EQ(list[1]["code"], "");
 }
 
 }  // namespace
