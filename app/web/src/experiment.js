@@ -1,8 +1,12 @@
 // The Blendmetric crowd experiment. Two ways to run:
 //  - served by `blendmetric serve`: the worker id comes from Prolific's PROLIFIC_PID
-//    (or ?worker=ID), the server assigns a HIT, every answer is sent as it is given and
-//    retried until the server has stored it; a reload resumes the same HIT (the
-//    assignment token is kept in localStorage); the end redirects to Prolific.
+//    (or ?worker=ID). Before consent the page asks the server what this participant
+//    meets (/api/status): a full study, a finished or screened-out participant, or a HIT
+//    to resume are shown at once, without consent again. Every answer is sent as it is
+//    given and retried until the server has stored it; a reload, another tab or another
+//    browser resumes the same HIT (the last page to open holds it: the others are told);
+//    the end redirects to Prolific. Every refusal of the server becomes a participant page
+//    (pages below), and a lost connection is shown and recovers by itself.
 //  - opened from disk (lab mode): one HIT from study-data.js (?hit=h0003, else random),
 //    and the answers are downloaded as CSV at the end.
 // Without a worker id a served page is a preview: consent and instructions only.
@@ -14,18 +18,37 @@
   const safeId = (s) => (typeof s === 'string' && /^[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}$/.test(s) ? s : '');
   const worker = safeId(params.get('PROLIFIC_PID')) || safeId(params.get('worker')) || safeId(params.get('participant'));
   const storeKey = 'blendmetric:' + location.pathname + ':' + worker;
+  // This page load: the server gives the HIT to the page that asked for it last.
+  const pageId = Array.from(crypto.getRandomValues(new Uint8Array(8)), (b) => b.toString(16).padStart(2, '0')).join('');
+  // How to leave a Prolific study without completing it, in Prolific's words.
+  const RETURN = 'please return the study: on Prolific\'s page of this study, click “Cancel participation”.';
 
-  function message(html) {
-    target.innerHTML = '<div class="jspsych-display-element"><div class="jspsych-content-wrapper"><div class="jspsych-content bm-note">' + html + '</div></div></div>';
+  function message(html, id) {
+    target.innerHTML = '<div class="jspsych-content-wrapper"><div class="jspsych-content bm-note"' +
+      (id ? ' id="' + id + '"' : '') + '>' + html + '</div></div>';
+  }
+  // jsPsych keeps what its display element holds: a new timeline starts on an empty page.
+  function newJsPsych(options) {
+    target.replaceChildren();
+    return initJsPsych(Object.assign({ display_element: target }, options));
   }
   function text(s) {  // for anything that came over the network or from the URL
     const d = document.createElement('div');
     d.textContent = String(s);
     return d.innerHTML;
   }
+  function button(label, id, onClick) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = 'jspsych-btn';
+    b.id = id;
+    b.textContent = label;
+    b.addEventListener('click', onClick);
+    target.querySelector('.jspsych-content').append(b);
+  }
 
   // ---- Talking to the server -------------------------------------------------------
-  async function api(path, body) {
+  async function api(path, body) {  // one try; throws when the server cannot be reached
     const res = await fetch(path, body === undefined ? { cache: 'no-store' } : {
       method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body), cache: 'no-store',
     });
@@ -33,18 +56,104 @@
     try { json = await res.json(); } catch (e) { /* empty */ }
     return { status: res.status, json };
   }
-  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-  // Sends one answer until the server confirms it (or refuses it for good).
-  async function deliver(body) {
+  // The connection: a banner while requests fail, gone when one gets through. Waits
+  // between tries can be cut short by its "Try again now".
+  const wakers = new Set();
+  function nap(ms) {
+    return new Promise((resolve) => {
+      const done = () => { clearTimeout(t); wakers.delete(done); resolve(); };
+      const t = setTimeout(done, ms);
+      wakers.add(done);
+    });
+  }
+  let banner = null;
+  function connection(ok) {
+    if (ok) {
+      if (banner) banner.remove();
+      banner = null;
+      return;
+    }
+    if (banner) return;
+    banner = document.createElement('div');
+    banner.id = 'bm-connection-lost';
+    banner.setAttribute('role', 'alert');
+    banner.innerHTML = '<b>Connection lost.</b> Please keep this page open: it reconnects by itself, ' +
+      'and every answer you gave is kept here and saved as soon as the connection is back. ';
+    const retry = document.createElement('button');
+    retry.type = 'button';
+    retry.textContent = 'Try again now';
+    retry.addEventListener('click', () => [...wakers].forEach((w) => w()));
+    banner.append(retry);
+    document.body.prepend(banner);  // above the page, pushing it down: nothing hidden
+  }
+  // Asks until the server answers (any status but a plain rate limit).
+  async function reach(path, body) {
     for (let attempt = 0; ; ++attempt) {
       try {
-        const r = await api('/api/answer', body);
-        if (r.status === 200) return r.json;
-        if (r.status >= 400 && r.status < 500 && r.status !== 429) return { refused: r.status, error: r.json.error };
-      } catch (e) { /* network: retry */ }
-      await sleep(Math.min(8000, 250 * 2 ** attempt));
+        const r = await api(path, body);
+        connection(true);
+        if (r.status !== 429 || r.json.status === 'busy') return r;
+      } catch (e) {
+        connection(false);
+      }
+      await nap(Math.min(4000, 250 * 2 ** attempt));
     }
   }
+
+  // ---- The participant's pages -------------------------------------------------------
+  function codePage(id, title, body, code, url) {
+    message('<h2>' + title + '</h2>' + body +
+      (code ? '<p>Your code for Prolific: <span class="bm-code" id="bm-code">' + text(code) + '</span></p>' : '') +
+      (url ? '<p><a id="bm-return" href="' + text(url) + '">Go back to Prolific</a> (you are taken there in a few seconds)</p>' : ''), id);
+    if (url && /^https?:\/\//.test(url) && !params.has('no_redirect')) setTimeout(() => { location.href = url; }, 4000);
+  }
+  const pages = {
+    complete(r) {
+      localStorage.removeItem(storeKey);
+      codePage('bm-page-complete', text(r.message || 'Thank you!'),
+        '<p>You have completed this study; your answers are saved.</p>', r.code, r.redirect_url);
+    },
+    screenedOut(r) {
+      localStorage.removeItem(storeKey);
+      codePage('bm-page-screened', 'Thank you',
+        '<p>Some practice answers differed from the expected ones, so the study ends here, as the ' +
+        'instructions said. Please submit the code below on Prolific.</p>', r.screened_out_code, r.redirect_url);
+    },
+    full() {
+      localStorage.removeItem(storeKey);
+      message('<h2>This study is full</h2><p>Every place in this study has been taken, so there is no ' +
+        'task for you this time. Thank you for your interest.</p><p>On Prolific, ' + RETURN + '</p>', 'bm-page-full');
+    },
+    declined() {
+      message('<h2>You chose not to take part</h2><p>Thank you. Nothing was recorded. On Prolific, ' + RETURN +
+        '</p>', 'bm-page-declined');
+    },
+    timedOut(r, restart) {
+      const minutes = r.minutes ? ' (' + text(Math.round(r.minutes * 10) / 10) + ' minutes without an answer)' : '';
+      message('<h2>Your time ran out</h2><p>This page waited too long' + minutes + ', so your place was ' +
+        'given to someone else and the questions cannot be finished here.</p>' +
+        (r.can_restart === false ? '<p>The study has no other place free now. On Prolific, ' + RETURN + '</p>'
+          : '<p>You can start again with new questions (the practice is not repeated), or, on Prolific, ' + RETURN + '</p>'),
+      'bm-page-timeout');
+      if (r.can_restart !== false) button('Start again', 'bm-restart', () => { localStorage.removeItem(storeKey); restart(); });
+    },
+    moved(resume) {
+      message('<h2>This study continues in another tab</h2><p>You opened this study again in another tab ' +
+        'or browser, so it goes on there, where every question not yet saved is asked again. ' +
+        'You can close this tab.</p>', 'bm-page-moved');
+      button('Continue in this tab instead', 'bm-take-back', resume);
+    },
+    busy(again) {
+      message('<h2>Please wait a moment</h2><p>Many people on your network are starting this study at ' +
+        'once. This page tries again by itself in a minute; please keep it open.</p>', 'bm-page-busy');
+      setTimeout(again, 60000);
+    },
+    error(r) {
+      message('<h2>Something went wrong</h2><p>The study server said: ' + text(r.json.error || ('error ' + r.status)) +
+        '.</p><p>Please reload the page. If it happens again, ' + RETURN + ' and write to the researcher ' +
+        'through Prolific\'s messages.</p>', 'bm-page-error');
+    },
+  };
 
   // ---- Timeline pieces ----------------------------------------------------------------
   function consentTrials(study) {
@@ -99,68 +208,142 @@
     };
   }
 
+  function practiceIntro(study, n) {
+    return '<p class="bm-note">First ' + n + ' practice questions whose answers are clear. ' +
+      (study.practice_decides
+        ? '<b>They decide whether you continue:</b> if one is answered differently from the expected answer, the ' +
+          'study ends after the practice and you get a code for Prolific.'
+        : 'They check that the task works for you.') + '</p>';
+  }
+
   // ---- Served mode --------------------------------------------------------------------
+  function saved() {
+    try { return JSON.parse(localStorage.getItem(storeKey) || '{}'); } catch (e) { return {}; }
+  }
+
   async function served() {
-    const info = await api('/api/study');
-    if (info.status !== 200) return message('The study is not available right now (' + text(info.status) + ').');
+    message('<p>Loading the study…</p>');
+    const info = await reach('/api/study');
+    if (info.status !== 200) return pages.error(info);
     const study = info.json;
     if (!worker) {
-      const jsPsych = initJsPsych({ display_element: target, on_finish: () => message(
+      const jsPsych = newJsPsych({ on_finish: () => message(
         '<h3>Preview</h3><p>This is a preview of the study. Open it from Prolific to take part.</p>') });
       return jsPsych.run(consentTrials(study));
     }
-    const saved = JSON.parse(localStorage.getItem(storeKey) || '{}');
-    if (saved.token) return startHit(study, saved.token);
-    const jsPsych = initJsPsych({ display_element: target });
+    const mine = saved();
+    const st = await reach('/api/status', { worker, token: mine.token || '', assignment: mine.assignment || '' });
+    if (st.status !== 200) return pages.error(st);
+    const restart = () => startHit(study);
+    switch (st.json.status) {
+      case 'complete': return pages.complete(st.json);
+      case 'screened_out': return pages.screenedOut(st.json);
+      case 'full': return pages.full();
+      case 'timed_out': return pages.timedOut(st.json, restart);
+      case 'active': return startHit(study);  // consent was given in this or another browser
+      default: break;
+    }
+    const jsPsych = newJsPsych();
     const timeline = consentTrials(study);
+    let agreed = false;
     timeline[0].on_finish = (data) => {
-      if (data.response !== 0) {
-        jsPsych.abortExperiment('<p>You chose not to take part. You can close this page (on Prolific, please return the study).</p>');
-      }
+      agreed = data.response === 0;
+      if (!agreed) jsPsych.abortExperiment('');
     };
-    timeline.push({ type: jsPsychCallFunction, func: () => {} });
-    jsPsych.run(timeline).then(() => {
-      if (!jsPsych.data.get().filter({ phase: 'consent' }).values().every((d) => d.response === 0)) return;
-      startHit(study, '');
-    });
+    await jsPsych.run(timeline);
+    if (!agreed) return pages.declined();
+    startHit(study);
   }
 
-  async function startHit(study, token) {
-    const s = await api('/api/session', {
-      worker, token, study_id: safeId(params.get('STUDY_ID')), session_id: safeId(params.get('SESSION_ID')),
+  async function startHit(study) {
+    message('<p>Preparing your questions…</p>');
+    const mine = saved();
+    const s = await reach('/api/session', {
+      worker, token: mine.token || '', page: pageId,
+      study_id: safeId(params.get('STUDY_ID')), session_id: safeId(params.get('SESSION_ID')),
     });
-    if (s.status === 403 && s.json.status === 'screened_out') return screenedOut(s.json.screened_out_code);
-    if (s.status !== 200) return message('<p>' + text(s.json.error || ('Error ' + s.status)) + '</p>');
-    if (s.json.status === 'full') return message('<p>' + text(s.json.message) + '</p>');
-    const session = s.json;
-    localStorage.setItem(storeKey, JSON.stringify({ token: session.token }));
+    if (s.status === 403 && s.json.status === 'screened_out') return pages.screenedOut(s.json);
+    if (s.status === 429) return pages.busy(() => startHit(study));
+    if (s.status !== 200) return pages.error(s);
+    if (s.json.status === 'full') return pages.full();
+    if (s.json.status === 'complete') return pages.complete(s.json);
+    runHit(study, s.json);
+  }
+
+  // One HIT in this page. Answers are delivered in the background (the next question does
+  // not wait for the network); a refusal ends the HIT here with its page at once.
+  function runHit(study, session) {
+    const state = { assignment: session.assignment, token: session.token, page: pageId };
+    localStorage.setItem(storeKey, JSON.stringify(state));
+    const jsPsych = newJsPsych();
+    let closed = false, ran = null;
+    const close = (show) => {
+      if (closed) return;
+      closed = true;
+      watch.stop();
+      window.removeEventListener('storage', onStorage);
+      jsPsych.abortExperiment('');
+      ran.then(show);
+    };
+    const restart = () => startHit(study);
+    const refused = (r) => {
+      if (r.json.status === 'moved') close(() => pages.moved(restart));
+      else if (r.json.status === 'timed_out') close(() => pages.timedOut({ minutes: 0, can_restart: true }, restart));
+      else if (r.json.status === 'screened_out') close(() => pages.screenedOut(r.json));
+      else close(() => pages.error(r));
+    };
+    // Another tab of this browser took the HIT over: say so now, not at the next answer.
+    const onStorage = (e) => {
+      if (e.key !== storeKey) return;
+      let now = {};
+      try { now = JSON.parse(e.newValue || '{}'); } catch (x) { /* ignore */ }
+      if (now.page && now.page !== pageId) close(() => pages.moved(restart));
+    };
+    window.addEventListener('storage', onStorage);
+    const watch = timeoutWatch(session, state, (r) => close(() => {
+      if (r.status === 'complete') pages.complete(r);
+      else if (r.status === 'screened_out') pages.screenedOut(r);
+      else pages.timedOut(r, restart);
+    }));
     const pending = [];
+    let verdict = null;  // the last qualification reply with a verdict
+    const deliver = async (body) => {
+      for (let attempt = 0; ; ++attempt) {
+        try {
+          const r = await api('/api/answer', body);
+          connection(true);
+          if (r.status === 200) {
+            watch.contact(true);
+            if (r.json.qualified !== undefined) verdict = r.json;
+            return;
+          }
+          if (r.status >= 400 && r.status < 500 && r.status !== 429) return refused(r);
+        } catch (e) {
+          connection(false);
+        }
+        await nap(Math.min(4000, 250 * 2 ** attempt));
+      }
+    };
     const onAnswer = (q, phase, data) => {
-      pending.push(deliver({ assignment: session.assignment, token: session.token, phase, question: q.question,
-        choice: data.choice, rt_ms: data.rt }));
+      if (closed) return;
+      pending.push(deliver({ assignment: session.assignment, token: session.token, page: pageId, phase,
+        question: q.question, choice: data.choice, rt_ms: data.rt }));
     };
     const doneHit = new Set(session.answered.hit), doneQual = new Set(session.answered.qualification);
     const qual = session.qualification.filter((q) => !doneQual.has(q.question));
     const todo = session.hit.questions.filter((q) => !doneHit.has(q.question));
-    const jsPsych = initJsPsych({ display_element: target });
+    const who = { worker, hit: session.hit.id };
     const timeline = [preload(session.hit, session.qualification)];
     if (session.qualification.length > 0) {
       if (doneQual.size === 0) {
-        timeline.push({ type: jsPsychHtmlButtonResponse, choices: ['Start'],
-          stimulus: '<p class="bm-note">First a few practice questions whose answers are clear. ' +
-            'They check that the task works for you.</p>' });
+        timeline.push({ type: jsPsychHtmlButtonResponse, choices: ['Start the practice'],
+          stimulus: practiceIntro(study, session.qualification.length) });
       }
-      qual.forEach((q) => timeline.push(questionTrial(q, 'qualification', q.question, session.qualification.length, onAnswer, { worker, hit: session.hit.id })));
+      qual.forEach((q) => timeline.push(questionTrial(q, 'qualification', q.question, session.qualification.length, onAnswer, who)));
       timeline.push({ type: jsPsychCallFunction, async: true, func: (done) => {
-        Promise.all(pending).then((replies) => {
-          const verdict = replies.map((r) => r.qualified).filter((v) => v !== undefined).pop();
-          const refused = replies.find((r) => r.refused);
-          if (verdict === false) {
-            localStorage.removeItem(storeKey);
-            jsPsych.abortExperiment('');
-            screenedOut(replies.map((r) => r.screened_out_code).filter(Boolean).pop() || '');
-          } else if (refused) {
-            jsPsych.abortExperiment('<p>' + text(refused.error || 'The server refused an answer.') + '</p>');
+        Promise.all(pending).then(() => {
+          if (verdict && verdict.qualified === false && verdict.screened_out_code !== undefined) {
+            close(() => pages.screenedOut(verdict));
           }
           done();
         });
@@ -168,32 +351,104 @@
       timeline.push({ type: jsPsychHtmlButtonResponse, choices: ['Start the study'],
         stimulus: '<p class="bm-note">Thank you. Now the study itself: ' + session.hit.questions.length + ' questions.</p>' });
     }
-    todo.forEach((q) => timeline.push(questionTrial(q, 'hit', q.question, session.hit.questions.length, onAnswer, { worker, hit: session.hit.id })));
+    todo.forEach((q) => timeline.push(questionTrial(q, 'hit', q.question, session.hit.questions.length, onAnswer, who)));
     timeline.push({ type: jsPsychCallFunction, async: true, func: (done) => {
-      message('<p>Saving your answers…</p>');
-      Promise.all(pending).then(() => api('/api/complete', { assignment: session.assignment, token: session.token }))
-        .then((r) => { done(); finished(r); });
+      message('<p>Saving your answers…</p>', 'bm-saving');
+      Promise.all(pending).then(async () => {
+        if (closed) return done();
+        const r = await reach('/api/complete', { assignment: session.assignment, token: session.token });
+        if (closed) return done();
+        closed = true;
+        watch.stop();
+        window.removeEventListener('storage', onStorage);
+        done();
+        if (r.status === 200) return pages.complete(r.json);
+        // Not every question stored (another tab's answer was refused meanwhile): ask the
+        // rest, in this page.
+        if (r.status === 409) return restart();
+        if (r.json.status === 'timed_out') return pages.timedOut({ minutes: 0, can_restart: true }, restart);
+        pages.error(r);
+      });
     } });
-    jsPsych.run(timeline);
+    ran = jsPsych.run(timeline);
   }
 
-  function finished(r) {
-    if (r.status !== 200) return message('<p>' + text(r.json.error || ('Error ' + r.status)) + '</p>');
-    localStorage.removeItem(storeKey);
-    const url = r.json.redirect_url;
-    message('<h3>' + text(r.json.message) + '</h3>' +
-      (r.json.code ? '<p>Your completion code: <span class="bm-code" id="bm-completion-code">' + text(r.json.code) + '</span></p>' : '') +
-      (url ? '<p><a id="bm-return" href="' + text(url) + '">Return to Prolific</a> (you will be sent there in a few seconds)</p>' : ''));
-    if (url && /^https?:\/\//.test(url) && !params.has('no_redirect')) setTimeout(() => { location.href = url; }, 4000);
-  }
-
-  function screenedOut(code) {
-    localStorage.removeItem(storeKey);
-    message('<h3>Thank you</h3><p>Unfortunately the practice answers did not match what this study needs, so it ends here.</p>' +
-      (code ? '<p>Your code for Prolific: <span class="bm-code">' + text(code) + '</span></p>' : ''));
+  // Warns before the HIT's place is given to someone else (the claim's timeout while nothing
+  // is answered, then the HIT's after the last answer): from `warn` seconds before it a
+  // notice counts down with a "Continue" that keeps the place (a break can go on as long
+  // as the participant comes back before each countdown ends). Past the timeout the
+  // server is asked, and a HIT it gave away ends with the timeout page.
+  function timeoutWatch(session, state, onGone) {
+    let answered = session.answered.hit.length + session.answered.qualification.length > 0;
+    let last = performance.now(), notice = null, checking = false;
+    const limit = () => (answered ? session.hit_timeout_seconds : session.claim_timeout_seconds) || 1800;
+    const warnBefore = () => Math.min(120, limit() / 4);
+    const hide = () => { if (notice) notice.remove(); notice = null; };
+    const contact = (gotAnswer) => {
+      last = performance.now();
+      if (gotAnswer) answered = true;
+      hide();
+    };
+    // "Continue": the HIT is resumed (which keeps its place) only while the server still
+    // holds it for this participant; asking for a session otherwise would start a new one.
+    const keep = async () => {
+      const st = await reach('/api/status', { worker, token: state.token, assignment: state.assignment });
+      if (st.json.status !== 'active') return tick(true);
+      const r = await reach('/api/session', { worker, token: state.token, page: pageId });
+      if (r.status === 200 && r.json.assignment === state.assignment) contact(false);
+      else tick(true);
+    };
+    const tick = async (force) => {
+      const idle = (performance.now() - last) / 1000, left = limit() - idle;
+      if (left <= 0 || force === true) {
+        if (checking) return;
+        checking = true;
+        const r = await reach('/api/status', { worker, token: state.token, assignment: state.assignment });
+        checking = false;
+        if (r.json.status === 'active') return;  // the server still holds it (an answer in flight)
+        if (r.json.status === 'timed_out' || r.json.status === 'complete' || r.json.status === 'screened_out') return onGone(r.json);
+        return onGone({ status: 'timed_out', minutes: limit() / 60, can_restart: r.json.status === 'open' });
+      }
+      if (left > warnBefore()) return hide();
+      if (!notice) {
+        notice = document.createElement('div');
+        notice.id = 'bm-timeout-warning';
+        notice.setAttribute('role', 'alertdialog');
+        notice.innerHTML = '<p><b>Are you still there?</b> Your place in this study is kept for another ' +
+          '<span id="bm-timeout-left"></span>. Press Continue to keep it; you can take a break and ' +
+          'continue later, as long as you press Continue before the time runs out.</p>';
+        const b = document.createElement('button');
+        b.type = 'button';
+        b.className = 'jspsych-btn';
+        b.id = 'bm-keep';
+        b.textContent = 'Continue';
+        b.addEventListener('click', keep);
+        notice.append(b);
+        document.body.append(notice);
+      }
+      const s = Math.max(0, Math.ceil(left));
+      notice.querySelector('#bm-timeout-left').textContent = Math.floor(s / 60) + ':' + String(s % 60).padStart(2, '0');
+    };
+    const timer = setInterval(tick, 1000);
+    const onVisible = () => { if (!document.hidden) tick(); };  // a phone woken after a while
+    document.addEventListener('visibilitychange', onVisible);
+    return {
+      contact,
+      stop() { clearInterval(timer); document.removeEventListener('visibilitychange', onVisible); hide(); },
+    };
   }
 
   // ---- Lab mode (opened from disk) ------------------------------------------------------
+  // study-data.js is loaded only here: the server does not serve it (it holds the
+  // qualification answers), so a served page must not ask for it.
+  function loadLabData() {
+    const s = document.createElement('script');
+    s.src = 'study-data.js';
+    s.onload = lab;
+    s.onerror = () => message('<p>study-data.js is missing: open the index.html inside a study folder.</p>');
+    document.head.append(s);
+  }
+
   function lab() {
     const study = window.BLENDMETRIC_STUDY;
     if (!study) return message('<p>study-data.js is missing: open the index.html inside a study folder.</p>');
@@ -202,7 +457,7 @@
     const hit = study.hits.find((h) => h.id === wanted) || study.hits[Math.floor(Math.random() * study.hits.length)];
     const rows = [];
     const onAnswer = (q, phase, data) => rows.push({ q, phase, choice: data.choice, rt: data.rt });
-    const jsPsych = initJsPsych({ display_element: target });
+    const jsPsych = newJsPsych();
     // As in jsPsych's own examples: a lab can save jsPsych.data.get().csv() from the
     // console or its own wrapper; `blendmetric study import --jspsych` reads that file.
     window.jsPsych = jsPsych;
@@ -244,5 +499,5 @@
     return out.join('\n') + '\n';
   }
 
-  if (offline) lab(); else served().catch((e) => message('<p>Something went wrong: ' + text(e.message) + '</p>'));
+  if (offline) loadLabData(); else served().catch((e) => message('<p>Something went wrong: ' + text(e.message) + '. Please reload the page.</p>'));
 })();

@@ -1,12 +1,15 @@
 // jsPsych plugin: one triplet question. The reference face in the middle, candidates A
-// (left) and C (right) either side; the participant clicks the one more similar to the
-// reference, or presses the left / right key. Records choice 'a' or 'c' as shown and
-// the response time from the moment the faces are on screen.
+// (left) and C (right) either side, in one row on any screen; the participant taps or
+// clicks the one more similar to the reference, or presses A / C (or the left / right
+// arrow). Records choice 'a' or 'c' as shown and the response time from the moment the
+// faces are on screen. Input is ignored until the faces have been visible for lock_ms
+// (input-lock.js), so a double tap or a repeated key answers one question, not also
+// the next one unseen.
 var jsPsychBlendmetricTriplet = (function (jspsych) {
   'use strict';
   const info = {
     name: 'blendmetric-triplet',
-    version: '1.0.0',
+    version: '1.1.0',
     parameters: {
       ref_image: { type: jspsych.ParameterType.IMAGE, default: undefined },
       a_image: { type: jspsych.ParameterType.IMAGE, default: undefined },
@@ -14,7 +17,8 @@ var jsPsychBlendmetricTriplet = (function (jspsych) {
       prompt: { type: jspsych.ParameterType.HTML_STRING, default: 'Which face is more similar to the face in the middle?' },
       progress: { type: jspsych.ParameterType.STRING, default: '' },
       left_key: { type: jspsych.ParameterType.KEY, default: 'a' },
-      right_key: { type: jspsych.ParameterType.KEY, default: 'l' },
+      right_key: { type: jspsych.ParameterType.KEY, default: 'c' },
+      lock_ms: { type: jspsych.ParameterType.INT, default: BlendmetricInput.LOCK_MS },
     },
     data: {
       choice: { type: jspsych.ParameterType.STRING },
@@ -26,16 +30,6 @@ var jsPsychBlendmetricTriplet = (function (jspsych) {
     constructor(jsPsych) { this.jsPsych = jsPsych; }
 
     trial(display, trial) {
-      const root = document.createElement('div');
-      root.className = 'bm-trial';
-      const head = document.createElement('div');
-      head.className = 'bm-prompt';
-      head.innerHTML = trial.prompt;  // the researcher's text
-      const progress = document.createElement('div');
-      progress.className = 'bm-progress';
-      progress.textContent = trial.progress;
-      const row = document.createElement('div');
-      row.className = 'bm-row';
       const panel = (src, label, key, cls) => {
         const b = document.createElement(key ? 'button' : 'div');
         b.className = 'bm-face ' + cls;
@@ -46,7 +40,13 @@ var jsPsychBlendmetricTriplet = (function (jspsych) {
         img.draggable = false;
         const cap = document.createElement('div');
         cap.className = 'bm-caption';
-        cap.textContent = key ? label + ' (key ' + key.toUpperCase() + ')' : label;
+        cap.textContent = label;
+        if (key) {
+          const hint = document.createElement('span');
+          hint.className = 'bm-keys';  // shown only with a keyboard and mouse (style.css)
+          hint.textContent = ' (key ' + key.toUpperCase() + ')';
+          cap.append(hint);
+        }
         b.append(img, cap);
         return b;
       };
@@ -55,29 +55,18 @@ var jsPsychBlendmetricTriplet = (function (jspsych) {
       const right = panel(trial.c_image, 'C', trial.right_key, 'bm-candidate');
       left.dataset.choice = 'a';
       right.dataset.choice = 'c';
+      const row = document.createElement('div');
+      row.className = 'bm-row';
       row.append(left, middle, right);
-      root.append(progress, head, row);
-      display.replaceChildren(root);
-
-      const start = performance.now();
-      let done = false;
-      const finish = (choice) => {
-        if (done) return;
-        done = true;
-        const rt = Math.round(performance.now() - start);
-        (choice === 'a' ? left : right).classList.add('bm-picked');
-        if (listener) this.jsPsych.pluginAPI.cancelKeyboardResponse(listener);
-        // A short visible confirmation, then the next question.
-        this.jsPsych.pluginAPI.setTimeout(() => this.jsPsych.finishTrial({ choice, rt }), 150);
-      };
-      left.addEventListener('click', () => finish('a'));
-      right.addEventListener('click', () => finish('c'));
-      const listener = this.jsPsych.pluginAPI.getKeyboardResponse({
-        callback_function: (info) => finish(this.jsPsych.pluginAPI.compareKeys(info.key, trial.left_key) ? 'a' : 'c'),
-        valid_responses: [trial.left_key, trial.right_key],
-        rt_method: 'performance',
-        persist: false,
-        allow_held_key: false,
+      const turn = document.createElement('div');
+      turn.className = 'bm-turn';
+      turn.textContent = 'Tip: turn your phone sideways to see the faces larger.';
+      BlendmetricInput.run(this.jsPsych, display, trial, {
+        row,
+        after: turn,
+        buttons: [left, right],
+        choices: ['a', 'c'],
+        keys: [[trial.left_key, 'arrowleft'], [trial.right_key, 'arrowright']],
       });
     }
   }
