@@ -27,10 +27,15 @@ gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONME
 # skips itself, with a message, when chromium, playwright-core or the page is missing.
 if(BLENDMETRIC_NODE)
   add_test(NAME web_browser_hit COMMAND ${BLENDMETRIC_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_hit.test.mjs)
-  set_tests_properties(web_browser_hit PROPERTIES TIMEOUT 300
+  set_tests_properties(web_browser_hit PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium
+    ENVIRONMENT "BLENDMETRIC_CLI=$<TARGET_FILE:blendmetric>;BLENDMETRIC_WEB_DIR=${BLENDMETRIC_WEB_BUILD_DIR};${LSAN_ENV}")
+  # The participant pages at phone (portrait, landscape) and desktop sizes: refusals,
+  # double taps, tabs, timeouts, a server down; bounded to about 3 minutes on 2 cores.
+  add_test(NAME web_participant_pages COMMAND ${BLENDMETRIC_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/participant_pages.test.mjs)
+  set_tests_properties(web_participant_pages PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium
     ENVIRONMENT "BLENDMETRIC_CLI=$<TARGET_FILE:blendmetric>;BLENDMETRIC_WEB_DIR=${BLENDMETRIC_WEB_BUILD_DIR};${LSAN_ENV}")
 else()
-  message(STATUS "Node.js not found: the browser test of the web experiment is not run")
+  message(STATUS "Node.js not found: the browser tests of the web experiment are not run")
 endif()
 
 # Load and crash test of the experiment server (a program, bounded): 50 participants,

@@ -7,63 +7,14 @@
 // Environment: BLENDMETRIC_CLI, BLENDMETRIC_WEB_DIR, BLENDMETRIC_SCREENSHOT_DIR (optional: where the trial screenshot goes).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn, execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join, dirname } from 'node:path';
-import { fileURLToPath } from 'node:url';
-
-const here = dirname(fileURLToPath(import.meta.url));
-const cli = process.env.BLENDMETRIC_CLI || join(here, '../../build/release/app/cli/blendmetric');
-const webDir = process.env.BLENDMETRIC_WEB_DIR || join(here, '../../build/release/web');
-const chromiumPath = '/usr/bin/chromium';
-const playwrightPath = join(here, '../../app/web/node_modules/playwright-core');
-const missing = [[chromiumPath, 'chromium'], [playwrightPath, 'playwright-core (npm ci in app/web)'],
-  [join(webDir, 'index.html'), 'the built web page'], [cli, 'the blendmetric executable']]
-  .filter(([p]) => !existsSync(p)).map(([, what]) => what);
-const skip = missing.length ? 'browser test skipped: missing ' + missing.join(', ') : false;
-
-function csvRows(text) {
-  const [head, ...lines] = text.trim().split('\n');
-  const cols = head.split(',');
-  return lines.map((l) => Object.fromEntries(l.split(',').map((v, i) => [cols[i], v])));
-}
-
-function makeStudy(dir) {
-  const run = (...args) => execFileSync(cli, args, { cwd: dir, env: { ...process.env, BLENDMETRIC_WEB_DIR: webDir } });
-  run('grid', '-o', 'grid.csv');
-  run('select', '--from', 'grid.csv', '--count', '8', '-o', 'expressions.csv');
-  run('triplets', 'expressions.csv', '-o', 'triplets.csv');
-  // Stimuli from the renderer (headless OSMesa), as a researcher makes them.
-  run('study', 'create', 'expressions.csv', 'triplets.csv', '--image-size', '256', '--votes', '2', '-o', 'study');
-  return join(dir, 'study');
-}
-
-async function startServer(study) {
-  const proc = spawn(cli, ['serve', study, '--port', '0', '--token', 'browser-test-token']);
-  const port = await new Promise((resolve, reject) => {
-    let out = '';
-    proc.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/on http:\/\/127\.0\.0\.1:(\d+)\//);
-      if (m) resolve(Number(m[1]));
-    });
-    proc.on('exit', (code) => reject(new Error('serve exited with ' + code + ': ' + out)));
-  });
-  return { proc, port };
-}
-
-// Answers the trial whose progress line reads `label`; returns the choice clicked.
-async function answerTrial(page, label, choice) {
-  await page.waitForSelector(`.bm-progress:text-is("${label}")`);
-  await page.click(`.bm-trial button[data-choice="${choice}"]`);
-  await page.waitForSelector(`.bm-progress:text-is("${label}")`, { state: 'detached' });
-  return choice;
-}
+import { join } from 'node:path';
+import { answerTrial, chromiumPath, cli, csvRows, makeStudy, playwright, skip, startServer } from './support.mjs';
 
 test('a HIT through the real page lands in SQLite and the export, and lab mode downloads a CSV', { skip, timeout: 180000 }, async () => {
-  const { chromium } = createRequire(import.meta.url)(playwrightPath);
+  const { chromium } = playwright();
   const dir = mkdtempSync(join(tmpdir(), 'blendmetric-browser-'));
   const study = makeStudy(dir);
   const key = csvRows(readFileSync(join(study, 'qualification.csv'), 'utf8'));
@@ -89,7 +40,7 @@ test('a HIT through the real page lands in SQLite and the export, and lab mode d
     await page.click('text=I agree to take part');
     await page.click('#jspsych-instructions-next');
     await page.click('#jspsych-instructions-next');
-    await page.click('text=Start');
+    await page.click('text=Start the practice');
     for (let i = 0; i < key.length; ++i) await answerTrial(page, `Practice question ${i + 1} of ${key.length}`, key[i].answer);
     await page.click('text=Start the study');
     const clicks = {};
@@ -104,8 +55,8 @@ test('a HIT through the real page lands in SQLite and the export, and lab mode d
         await page.reload();
       }
     }
-    await page.waitForSelector('#bm-completion-code');
-    assert.equal(await page.textContent('#bm-completion-code'), code);
+    await page.waitForSelector('#bm-code');
+    assert.equal(await page.textContent('#bm-code'), code);
     assert.match(await page.getAttribute('#bm-return', 'href'), new RegExp('cc=' + code));
     assert.deepEqual(errors, []);
 
