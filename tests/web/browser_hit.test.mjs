@@ -71,6 +71,18 @@ test('a HIT through the real page lands in SQLite and the export, and lab mode d
     const viaServer = await (await fetch(`http://127.0.0.1:${port}/api/researcher/responses.csv`,
       { headers: { Authorization: 'Bearer browser-test-token' } })).text();
     assert.equal(viaServer, readFileSync(join(dir, 'export.csv'), 'utf8'));
+    // The researcher view, on a phone: the participant list with the ids to check
+    // Prolific's submissions against, and the vote histogram drawn.
+    const phone = await browser.newPage({ viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
+    await phone.goto(`http://127.0.0.1:${port}/researcher#token=browser-test-token`);
+    await phone.waitForSelector(`#participants td:text-is("${worker}")`);
+    const listed = await phone.$$eval('#participants tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+    assert.deepEqual(listed.map((r) => r.slice(0, 5)), [[worker, 'se1', 'st1', 'complete', code]]);
+    assert.ok(await phone.locator('#histogram svg rect').count() > 0);
+    assert.equal(await phone.evaluate(() => document.documentElement.scrollWidth), 390, 'no sideways scrolling of the page');
+    if (process.env.BLENDMETRIC_SCREENSHOT_DIR) {
+      await phone.screenshot({ path: join(process.env.BLENDMETRIC_SCREENSHOT_DIR, 'researcher-phone.png'), fullPage: true });
+    }
     // The export feeds `aggregate` as it is.
     execFileSync(cli, ['aggregate', join(dir, 'export.csv'), '--triplets', join(study, 'triplets.csv'), '-o', join(dir, 'labels.csv')]);
 
