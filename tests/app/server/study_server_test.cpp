@@ -719,7 +719,8 @@ TEST(StudyServer, TheLastPageToAskHoldsTheHitAndAStaleTabIsTold) {
   ASSERT_EQ(store.assignments().size(), 1u);
   std::map<int, std::string> hit;
   for (const AnswerRow& a : store.answers(s.assignment)) {
-    if (!a.qualification) EXPECT_TRUE(hit.emplace(a.question, a.choice).second);
+    if (a.qualification) continue;
+    EXPECT_TRUE(hit.emplace(a.question, a.choice).second) << "question " << a.question << " twice";
   }
   EXPECT_EQ(hit.size(), s.hit["questions"].size());
   EXPECT_EQ(hit[2], "c") << "question 2 is the holder's answer, not the stale tab's";
