@@ -39,12 +39,8 @@ int add_accessor(tinygltf::Model& m, int view, int component, int type, size_t c
   return static_cast<int>(m.accessors.size()) - 1;
 }
 
-}  // namespace
-
-GltfFile write_rig_glb(const Rig& rig, const GltfLayout& layout) {
-  tinygltf::Model m;
-  m.asset.version = "2.0";
-  m.buffers.emplace_back();
+// Adds `rig` as a mesh (and its vertex map to `out`).
+void add_mesh(tinygltf::Model& m, const Rig& rig, const GltfLayout& layout, GltfFile& out) {
   Eigen::Affine3d world = Eigen::Affine3d::Identity();
   world.translate(layout.translation);
   world.rotate(Eigen::AngleAxisd(layout.rotation_z, Eigen::Vector3d::UnitZ()));
@@ -59,7 +55,6 @@ GltfFile write_rig_glb(const Rig& rig, const GltfLayout& layout) {
   } else {
     parts = {{0, nt}};
   }
-  GltfFile out;
   tinygltf::Mesh mesh;
   mesh.name = layout.mesh_name;
   for (const auto& [first, last] : parts) {
@@ -130,6 +125,16 @@ GltfFile write_rig_glb(const Rig& rig, const GltfLayout& layout) {
     mesh.extras = tinygltf::Value(extras);
   }
   m.meshes.push_back(mesh);
+}
+
+}  // namespace
+
+GltfFile write_rig_glb(const Rig& rig, const GltfLayout& layout) {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.buffers.emplace_back();
+  GltfFile out;
+  add_mesh(m, rig, layout, out);
   tinygltf::Node node;
   node.mesh = 0;
   node.translation = {layout.translation.x(), layout.translation.y(), layout.translation.z()};
@@ -139,6 +144,17 @@ GltfFile write_rig_glb(const Rig& rig, const GltfLayout& layout) {
   m.nodes.push_back(node);
   tinygltf::Scene scene;
   scene.nodes = {0};
+  for (const auto& [name, extra] : layout.extra_meshes) {
+    GltfLayout plain;
+    plain.mesh_name = name;
+    GltfFile part;
+    add_mesh(m, extra, plain, part);
+    out.extra_source_vertex.push_back(part.source_vertex);
+    tinygltf::Node n;
+    n.mesh = static_cast<int>(m.meshes.size()) - 1;
+    m.nodes.push_back(n);
+    scene.nodes.push_back(static_cast<int>(m.nodes.size()) - 1);
+  }
   m.scenes.push_back(scene);
   m.defaultScene = 0;
   std::ostringstream bytes;

@@ -26,12 +26,16 @@ struct GltfLayout {
   bool normalized_second_target = false;  // target 1 as normalised shorts (|delta| <= 1)
   bool names = true;                      // extras.targetNames
   std::string mesh_name = "face";
+  // Further meshes, each on its own untransformed node (teeth, eyes); their vertices
+  // follow the main mesh's, mapped in GltfFile::extra_source_vertex.
+  std::vector<std::pair<std::string, Rig>> extra_meshes;
 };
 
 // The file's vertex k is rig vertex source_vertex[k].
 struct GltfFile {
   std::string bytes;  // a .glb
   std::vector<int> source_vertex;
+  std::vector<std::vector<int>> extra_source_vertex;  // per extra mesh
 };
 
 GltfFile write_rig_glb(const Rig& rig, const GltfLayout& layout = {});

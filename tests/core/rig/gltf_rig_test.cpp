@@ -18,6 +18,7 @@
 #include "blendmetric/rig/sample_face.h"
 #include "support/cli_runner.h"
 #include "support/gltf_files.h"
+#include "support/test_rigs.h"
 
 namespace blendmetric {
 namespace {
@@ -126,13 +127,43 @@ TEST(GltfRig, UnnamedTargetsAreNumberedAndSaidSo) {
 }
 
 TEST(GltfRig, AMeshSharingTheTargetNamesJoinsAndMeshPicksAnother) {
-  // Two meshes in one file: "face" (5 targets) and "teeth" whose one target is also a
-  // face target. Built by splicing the second file's JSON into the first is fiddly;
-  // instead write both rigs and load each, then a file with the face named differently.
+  // "face" (5 targets), "teeth" whose two targets are face targets, and "prop" whose
+  // target is not: teeth join the face rig, the prop does not; --mesh picks the prop.
   const Rig face = make_sample_face();
-  const std::string glb = testing::write_rig_glb(face).bytes;
-  EXPECT_NE(error_of(glb, {"nose"}).find("no mesh named 'nose' (meshes: face)"), std::string::npos);
-  EXPECT_EQ(parse_gltf_rig(glb, "f.glb", {"face"}).num_targets(), 5);
+  Rig teeth = testing::sphere_rig(1);
+  teeth.target_names = {"sad", "happy"};
+  teeth.deltas = teeth.deltas.leftCols(2).eval();
+  Rig prop = testing::sphere_rig(1);
+  prop.target_names = {"spin"};
+  prop.deltas = prop.deltas.leftCols(1).eval();
+  GltfLayout layout;
+  layout.extra_meshes = {{"teeth", teeth}, {"prop", prop}};
+  const auto file = testing::write_rig_glb(face, layout);
+  const std::string glb = file.bytes;
+  const Rig rig = parse_gltf_rig(glb, "head.glb");
+  EXPECT_EQ(rig.target_names, face.target_names);
+  ASSERT_EQ(rig.num_vertices(), face.num_vertices() + teeth.num_vertices());
+  // Features see the face only.
+  ASSERT_EQ(static_cast<int>(rig.feature_region.size()), face.num_vertices());
+  // The teeth's "sad" moves under the rig's "sad" (column 2), "happy" under column 0.
+  const int t0 = face.num_vertices();
+  double sad = 0, happy = 0, angry = 0;
+  for (int k = 0; k < teeth.num_vertices(); ++k) {
+    const int v = file.extra_source_vertex[0][static_cast<size_t>(k)];
+    sad = std::max(sad, (rig.deltas.block<3, 1>(3 * (t0 + k), 2) - teeth.deltas.block<3, 1>(3 * v, 0)).cwiseAbs().maxCoeff());
+    happy = std::max(happy, (rig.deltas.block<3, 1>(3 * (t0 + k), 0) - teeth.deltas.block<3, 1>(3 * v, 1)).cwiseAbs().maxCoeff());
+    angry = std::max(angry, rig.deltas.block<3, 1>(3 * (t0 + k), 1).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(sad, 1e-6);
+  EXPECT_LT(happy, 1e-6);
+  EXPECT_EQ(angry, 0.0) << "the teeth have no 'angry'";
+  bool noted = false;
+  for (const auto& n : rig.notes) noted = noted || n.find("joined meshes sharing its target names: teeth") != std::string::npos;
+  EXPECT_TRUE(noted);
+  const Rig other = parse_gltf_rig(glb, "head.glb", {"prop"});
+  EXPECT_EQ(other.target_names, (std::vector<std::string>{"spin"}));
+  EXPECT_EQ(other.num_vertices(), prop.num_vertices());
+  EXPECT_NE(error_of(glb, {"nose"}).find("no mesh named 'nose' (meshes: face, teeth, prop)"), std::string::npos);
 }
 
 TEST(GltfRig, MalformedFilesAreOneLineInputErrors) {
