@@ -58,3 +58,13 @@ if(NOT BLENDMETRIC_SANITIZE)
            COMMAND ${PROJECT_SOURCE_DIR}/packaging/check-package.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(Packaging.InstallAndDebianPackage PROPERTIES ENVIRONMENT "${LSAN_ENV}")
 endif()
+
+# The layering as a check: no include crosses a layer (tests/layering/check_layering.cmake),
+# and the check itself fails on a fixture tree with two crossings.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
+add_test(NAME layering_check_fails_on_a_crossing COMMAND ${CMAKE_COMMAND}
+         -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/crossing
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
+set_tests_properties(layering_check_fails_on_a_crossing PROPERTIES PASS_REGULAR_EXPRESSION
+  "core/src/bad.cpp: #include \"render/camera.h\" \\(core must not include render\\).*app/render/uses_cli.cpp")

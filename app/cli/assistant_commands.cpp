@@ -12,6 +12,7 @@
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/expression_metric.h"
+#include "blendmetric/assistant/reference_fit.h"
 #include "blendmetric/rig/expression_set.h"
 #include "blendmetric/rig/gltf_export.h"
 #include "blendmetric/rig/rig_io.h"
@@ -106,25 +107,15 @@ void run_fit(const FitArgs& a) {
               refit ? "; feature ranges refit on this rig" : "");
   std::printf("reference: %s\n", ref.description.c_str());
 
-  std::optional<GeometricFitSummary> geometric;
-  if (ref.has_positions()) {
-    geometric = fit_geometric(rig, ref.positions);
-  } else if (a.solver == "geometric") {
-    throw InputError(
-        "--solver geometric: the reference has another topology than the rig, so vertex positions "
-        "cannot be compared; use the perceptual solver");
-  }
-  PerceptualObjective measure(rig, ref.features, metric, opt, 0.0);
-  std::optional<PerceptualFitSummary> perceptual;
-  if (a.solver == "perceptual") {
-    PerceptualFitOptions po;
-    po.alpha = a.alpha;
-    po.num_starts = a.starts;
-    if (geometric) po.geometric_start = geometric->weights;
-    Progress bar("fitting", 1000);
-    po.progress = [&](const FitProgress& p) { bar.step(static_cast<long>(1000 * p.fraction)); };
-    perceptual = fit_perceptual(rig, ref, metric, opt, po);
-  }
+  ReferenceFitOptions fo;
+  fo.solver = a.solver == "geometric" ? FitSolver::kGeometric : FitSolver::kPerceptual;
+  fo.alpha = a.alpha;
+  fo.starts = a.starts;
+  Progress bar("fitting", 1000);
+  fo.progress = [&](const std::string&, double f) { bar.step(static_cast<long>(1000 * f)); };
+  const ReferenceFitSummary fit = fit_to_reference(rig, ref, metric, opt, fo);
+  const std::optional<GeometricFitSummary>& geometric = fit.geometric;
+  const std::optional<PerceptualFitSummary>& perceptual = fit.perceptual;
 
   nlohmann::json j;
   j["format"] = "blendmetric-fit";
@@ -138,6 +129,7 @@ void run_fit(const FitArgs& a) {
                  {"ranges_refit", refit}};
   j["solver"] = a.solver;
   j["alpha"] = a.alpha;
+  PerceptualObjective measure(rig, ref.features, metric, opt, 0.0);
   j["perceptual_distance_neutral"] = measure.distance(Eigen::VectorXd::Zero(rig.num_targets()));
   if (perceptual) {
     const PerceptualFitSummary& p = *perceptual;
@@ -166,9 +158,8 @@ void run_fit(const FitArgs& a) {
   } else {
     j["perceptual"] = nullptr;
   }
-  double geometric_distance = -1;
+  const double geometric_distance = fit.geometric_perceptual_distance;
   if (geometric) {
-    geometric_distance = measure.distance(geometric->weights);
     j["geometric"] = {{"weights", by_name(rig, geometric->weights)},
                       {"perceptual_distance", geometric_distance},
                       {"vertex_rms", geometric->vertex_rms},
@@ -195,23 +186,7 @@ void run_fit(const FitArgs& a) {
                 perceptual ? std::to_string(perceptual->weights[k]).c_str() : "-",
                 geometric ? std::to_string(geometric->weights[k]).c_str() : "-");
   }
-  if (perceptual) {
-    std::printf(
-        "perceptual fit: distance %.6g (before %.6g), vertex RMS %s, %d iterations, %d "
-        "evaluations, %.3f s%s\n",
-        perceptual->distance, perceptual->distance_before,
-        perceptual->vertex_rms >= 0 ? std::to_string(perceptual->vertex_rms).c_str()
-                                    : "n/a (other topology)",
-        perceptual->iterations, perceptual->evaluations, perceptual->seconds,
-        perceptual->converged ? "" : " (not converged)");
-  }
-  if (geometric) {
-    std::printf("geometric fit:  distance %.6g, vertex RMS %.6g, %d iterations, %.3f s\n",
-                geometric_distance, geometric->vertex_rms, geometric->iterations,
-                geometric->seconds);
-  } else {
-    std::printf("geometric fit:  n/a (the reference has another topology)\n");
-  }
+  std::printf("%s\n", fit.brief_report().c_str());
   std::printf("wrote %s%s%s%s%s\n", a.out.c_str(), a.write_obj.empty() ? "" : " and ",
               a.write_obj.c_str(), a.write_gltf.empty() ? "" : " and ", a.write_gltf.c_str());
 }

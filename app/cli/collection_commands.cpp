@@ -12,7 +12,7 @@
 
 #include "blendmetric/evaluation/metric_evaluation.h"
 #include "blendmetric/experiment/expression_grid.h"
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/experiment/simulated_observers.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/feature_table.h"
 #include "blendmetric/features/rig_span.h"

@@ -390,27 +390,24 @@ void StudioApp::fit_to_reference() {
       [=, &rig](JobControl& control) {
         const FeatureOptions features = metric_feature_options(metric, {});
         const FitReference ref = reference_from_positions(rig, reference, features, label);
-        // The geometric answer first: it is the comparison and the perceptual fit's best start.
-        result->geometric = fit_geometric(rig, reference, GeometricFitOptions{});
-        result->has_geometric = true;
-        FeatureExtractor fx(rig, features);
-        result->geometric_perceptual_distance = metric.distance(fx.compute(result->geometric.weights), ref.features);
-        control.progress = 0.05;
-        PerceptualFitOptions o;
+        // The one sequence `fit` runs too: the geometric answer, then Eq. 8 from it.
+        ReferenceFitOptions o;
         o.alpha = alpha;
         o.initial_weights = start;
-        o.geometric_start = result->geometric.weights;
         o.cancel = &control.cancel;
-        o.progress = [&control](const FitProgress& p) { control.progress = 0.05 + 0.95 * p.fraction; };
-        result->perceptual = fit_perceptual(rig, ref, metric, features, o);
+        o.progress = [&control](const std::string&, double f) { control.progress = f; };
+        const ReferenceFitSummary s = blendmetric::fit_to_reference(rig, ref, metric, features, o);
+        result->has_geometric = s.geometric.has_value();
+        if (s.geometric) result->geometric = *s.geometric;
+        result->geometric_perceptual_distance = s.geometric_perceptual_distance;
+        result->perceptual = *s.perceptual;
+        result->report = s.brief_report();
       },
       [this, result] {
         fit_result_ = *result;
         showing_geometric_ = false;
         editor_->set_all(result->perceptual.weights);  // one undo step
-        set_status("fitted: perceptual distance " + format("%.5f", result->perceptual.distance_before) + " -> " +
-                       format("%.5f", result->perceptual.distance) + " in " + format("%.2f s", result->perceptual.seconds),
-                   false);
+        set_status(result->report, false);
       });
 }
 
@@ -947,7 +944,7 @@ void StudioApp::draw_fit_section() {
     };
     row("perceptual distance", f.perceptual.distance, f.geometric_perceptual_distance, "%.5f");
     row("vertex RMS", f.perceptual.vertex_rms, f.geometric.vertex_rms, "%.5f");
-    row("non-zero weights", f.perceptual.nonzero, static_cast<double>((f.geometric.weights.array() > 0).count()), "%.0f");
+    row("non-zero weights", f.perceptual.nonzero, f.geometric.nonzero, "%.0f");
     row("seconds", f.perceptual.seconds, f.geometric.seconds, "%.3f");
     ImGui::EndTable();
   }

@@ -15,6 +15,7 @@
 #include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
+#include "blendmetric/assistant/reference_fit.h"
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/rig/expression_set.h"
 #include "face_view.h"
@@ -98,6 +99,7 @@ class StudioApp {
     GeometricFitSummary geometric;
     bool has_geometric = false;
     double geometric_perceptual_distance = 0;  // D at the geometric fit's weights
+    std::string report;                        // ReferenceFitSummary::brief_report()
   };
   const std::optional<FitResult>& fit_result() const { return fit_result_; }
   bool busy() const { return job_.running(); }

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 
 namespace blendmetric::testing {
 

@@ -89,6 +89,7 @@ GeometricFitSummary fit_geometric(const Rig& rig, const Positions& reference,
   GeometricFitSummary s;
   s.weights = constrained_least_squares(G, c, rig.constraint, options, &s.iterations, &s.converged);
   s.vertex_rms = vertex_rms_error(rig, s.weights, reference, vertices);
+  s.nonzero = static_cast<int>((s.weights.array() > 0).count());
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }

@@ -17,7 +17,7 @@
 #include "blendmetric/evaluation/correlation.h"
 #include "blendmetric/evaluation/embedding.h"
 #include "blendmetric/experiment/expression_grid.h"
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/experiment/response_triplets.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/feature_table.h"

@@ -3,7 +3,7 @@
 // one-command `experiment` report; plus the bad-input cases of the learning steps.
 #include <gtest/gtest.h>
 
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/metric/learned_metric.h"
 #include "support/cli_runner.h"

@@ -26,6 +26,7 @@ struct GeometricFitOptions {
 struct GeometricFitSummary {
   Eigen::VectorXd weights;  // satisfies the constraint exactly (a projection's output)
   double vertex_rms = 0;    // sqrt(mean |f(w) - x_ref|^2) over the fitted vertices (mesh units)
+  int nonzero = 0;          // weights > 0
   int iterations = 0;
   double seconds = 0;
   bool converged = false;

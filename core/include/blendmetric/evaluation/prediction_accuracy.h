@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 
 namespace blendmetric {
 

@@ -32,7 +32,7 @@
 
 #include "blendmetric/experiment/dawid_skene.h"
 #include "blendmetric/experiment/hit_design.h"
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/experiment/responses.h"
 
 namespace blendmetric {

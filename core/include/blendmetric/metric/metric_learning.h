@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/learned_metric.h"
 
 namespace blendmetric {

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/experiment/triplets.h"
 #include "blendmetric/metric/metric_learning.h"
 

@@ -1,4 +1,5 @@
-// Aggregated triplet labels (paper 4.1): for reference B and candidates A, C, r = 1
+// Aggregated triplet labels (paper 4.1), below both the experiment that produces them and
+// the metric learning that consumes them: for reference B and candidates A, C, r = 1
 // when the majority chose A as closer to B, r = 0 when it chose C.
 #pragma once
 

@@ -1,4 +1,4 @@
-#include "blendmetric/experiment/labels.h"
+#include "blendmetric/judgments/labels.h"
 
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"

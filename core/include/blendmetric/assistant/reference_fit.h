@@ -1,0 +1,60 @@
+// The novice assistant's one-click fit (paper 5.2) as one sequence that the CLI's `fit`
+// and the Studio's "Fit to reference" both run: the geometric answer first (when the
+// reference has the rig's topology; it is the comparison and the perceptual solver's
+// best start), then the perceptual fit of Eq. 8. Options in, summary out, after Ceres:
+// the options name a bad field, the summary says how the run ended and gives one brief
+// report that both front ends print as it is.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "blendmetric/assistant/fit_reference.h"
+#include "blendmetric/assistant/geometric_fit.h"
+#include "blendmetric/assistant/perceptual_fit.h"
+#include "blendmetric/metric/learned_metric.h"
+
+namespace blendmetric {
+
+enum class FitSolver { kPerceptual, kGeometric };
+
+struct ReferenceFitOptions {
+  FitSolver solver = FitSolver::kPerceptual;
+  double alpha = 0;   // L1 weight of Eq. 8, >= 0
+  int starts = 3;     // perceptual starts optimised, >= 1
+  std::optional<Eigen::VectorXd> initial_weights;  // the user's weights now (a start)
+  // One progress callback for the whole sequence: the stage ("geometric", "perceptual")
+  // and the share of all the work done, 0..1.
+  std::function<void(const std::string& stage, double fraction)> progress;
+  const std::atomic<bool>* cancel = nullptr;  // set to true to stop (the best so far stands)
+  // Empty when valid; else "field: why" for the first bad field.
+  std::string invalid() const;
+};
+
+enum class FitTermination { kConverged, kIterationLimit, kCancelled, kFailed };
+const char* to_string(FitTermination t);
+
+struct ReferenceFitSummary {
+  std::optional<GeometricFitSummary> geometric;  // when the reference has the rig's topology
+  double geometric_perceptual_distance = -1;     // Eq. 6 at the geometric answer
+  std::optional<PerceptualFitSummary> perceptual;
+  Eigen::VectorXd weights;  // the answer: the perceptual one, else the geometric one
+  double distance = 0;      // Eq. 6 at `weights`
+  int nonzero = 0;          // weights > 0 in the answer
+  FitTermination termination = FitTermination::kFailed;
+  std::string message;  // why the answer's run stopped
+  double seconds = 0;   // the whole sequence
+  // One line: "perceptual fit: distance 0.12 (before 0.5), 4 non-zero weights, 31
+  // iterations, 0.42 s, converged" (and the geometric answer beside it).
+  std::string brief_report() const;
+};
+
+// Throws InputError naming the field when `options` are invalid, and as
+// fit_perceptual / fit_geometric do.
+ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& reference,
+                                     const LearnedMetric& metric, const FeatureOptions& features,
+                                     const ReferenceFitOptions& options = {});
+
+}  // namespace blendmetric
