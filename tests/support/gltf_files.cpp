@@ -141,6 +141,12 @@ GltfFile write_rig_glb(const Rig& rig, const GltfLayout& layout) {
   const Eigen::Quaterniond q(Eigen::AngleAxisd(layout.rotation_z, Eigen::Vector3d::UnitZ()));
   node.rotation = {q.x(), q.y(), q.z(), q.w()};
   node.scale = {layout.scale, layout.scale, layout.scale};
+  if (layout.skinned) {
+    tinygltf::Skin skin;
+    skin.joints = {0};
+    m.skins.push_back(skin);
+    node.skin = 0;
+  }
   m.nodes.push_back(node);
   tinygltf::Scene scene;
   scene.nodes = {0};

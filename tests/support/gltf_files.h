@@ -25,6 +25,7 @@ struct GltfLayout {
   bool sparse_first_target = false;      // target 0 as a sparse accessor (non-zero rows only)
   bool normalized_second_target = false;  // target 1 as normalised shorts (|delta| <= 1)
   bool names = true;                      // extras.targetNames
+  bool skinned = false;  // the node has a skin: glTF draws it in bind pose, ignoring the node's TRS
   std::string mesh_name = "face";
   // Further meshes, each on its own untransformed node (teeth, eyes); their vertices
   // follow the main mesh's, mapped in GltfFile::extra_source_vertex.

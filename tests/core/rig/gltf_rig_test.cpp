@@ -102,6 +102,23 @@ TEST(GltfRig, LoadsVertexForVertexAsTheSourceRig) {
   }
 }
 
+// A skinned mesh is in bind pose as stored: its node's transform is not applied.
+TEST(GltfRig, ASkinnedMeshIsTakenInBindPose) {
+  const Rig source = make_sample_face();
+  GltfLayout layout;
+  layout.translation = {5.0, 0.0, 0.0};
+  layout.skinned = true;
+  const auto file = testing::write_rig_glb(source, layout);
+  const Rig rig = parse_gltf_rig(file.bytes, "skinned.glb");
+  double err = 0;
+  for (int k = 0; k < rig.num_vertices(); ++k) {
+    const int v = file.source_vertex[static_cast<size_t>(k)];
+    const Eigen::RowVector3d stored = source.neutral.vertices.row(v) - Eigen::RowVector3d(5.0, 0.0, 0.0);
+    err = std::max(err, (rig.neutral.vertices.row(k) - stored).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(err, 1e-5);
+}
+
 TEST(GltfRig, SeamDuplicatesOfTwoPrimitivesAreWeldedForGeometry) {
   const Rig source = make_sample_face();
   GltfLayout layout;
