@@ -168,8 +168,7 @@ bool GuardedHttpServer::admit(const std::string& address) {
   std::lock_guard lock(mutex_);
   int& n = open_[address];
   if (limits_.connections_per_address > 0 && n >= limits_.connections_per_address) {
-    if (n == 0) open_.erase(address);
-    ++counters_.refused;
+    ++counters_.refused;  // n > 0 here, so the entry is the open connections' own
     return false;
   }
   ++n;

@@ -126,38 +126,28 @@ class Reader {
     }
   }
 
+  template <class T>
+  static double load(const unsigned char* p) {
+    T x;
+    std::memcpy(&x, p, sizeof x);
+    return static_cast<double>(x);
+  }
+
+  // One component as a double; normalised integers map to [0, 1] or [-1, 1] (glTF 3.11).
   static double component(const unsigned char* p, int type, bool normalized) {
     switch (type) {
-      case TINYGLTF_COMPONENT_TYPE_BYTE: {
-        int8_t x;
-        std::memcpy(&x, p, 1);
-        return normalized ? std::max(x / 127.0, -1.0) : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-        uint8_t x;
-        std::memcpy(&x, p, 1);
-        return normalized ? x / 255.0 : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        int16_t x;
-        std::memcpy(&x, p, 2);
-        return normalized ? std::max(x / 32767.0, -1.0) : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        uint16_t x;
-        std::memcpy(&x, p, 2);
-        return normalized ? x / 65535.0 : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-        uint32_t x;
-        std::memcpy(&x, p, 4);
-        return x;
-      }
-      default: {
-        float x;
-        std::memcpy(&x, p, 4);
-        return x;
-      }
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+        return normalized ? std::max(load<int8_t>(p) / 127.0, -1.0) : load<int8_t>(p);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return normalized ? load<uint8_t>(p) / 255.0 : load<uint8_t>(p);
+      case TINYGLTF_COMPONENT_TYPE_SHORT:
+        return normalized ? std::max(load<int16_t>(p) / 32767.0, -1.0) : load<int16_t>(p);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return normalized ? load<uint16_t>(p) / 65535.0 : load<uint16_t>(p);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        return load<uint32_t>(p);
+      default:
+        return load<float>(p);
     }
   }
 
@@ -248,14 +238,15 @@ bool is_gltf_file(const fs::path& path) {
 
 namespace {
 
-std::vector<GltfMeshCandidate> candidates_of(const tg::Model& m, const Reader& r) {
+std::vector<GltfMeshCandidate> candidates_of(const tg::Model& m, const Reader& r,
+                                             const std::vector<Instance>& instances) {
   std::vector<GltfMeshCandidate> out(m.meshes.size());
   for (size_t i = 0; i < m.meshes.size(); ++i) {
     out[i].name = m.meshes[i].name.empty() ? "mesh_" + std::to_string(i) : m.meshes[i].name;
     out[i].targets = gltf_detail::morph_target_count(m.meshes[i]);
     for (const auto& p : m.meshes[i].primitives) out[i].vertices += primitive_vertices(p, r);
   }
-  for (const Instance& in : mesh_instances(m, r)) ++out[static_cast<size_t>(in.mesh)].instances;
+  for (const Instance& in : instances) ++out[static_cast<size_t>(in.mesh)].instances;
   return out;
 }
 
@@ -264,7 +255,7 @@ std::vector<GltfMeshCandidate> candidates_of(const tg::Model& m, const Reader& r
 std::vector<GltfMeshCandidate> gltf_mesh_candidates(const fs::path& file) {
   const tg::Model m = gltf_detail::load_model(file);
   const Reader r(m, file.string());
-  std::vector<GltfMeshCandidate> all = candidates_of(m, r), out;
+  std::vector<GltfMeshCandidate> all = candidates_of(m, r, mesh_instances(m, r)), out;
   for (const auto& c : all)
     if (c.targets > 0) out.push_back(c);
   return out;
@@ -277,7 +268,8 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
   gltf_detail::refuse_compression(m, f);
   const Reader r(m, f);
   if (m.meshes.empty()) r.fail("the file has no mesh");
-  const std::vector<GltfMeshCandidate> cands = candidates_of(m, r);
+  const std::vector<Instance> all = mesh_instances(m, r);
+  const std::vector<GltfMeshCandidate> cands = candidates_of(m, r, all);
 
   // The main mesh: named, else the most targets (then the most vertices).
   int main = -1;
@@ -337,7 +329,6 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
 
   // Instances of the rig's meshes: the main mesh's first.
   std::vector<Instance> instances;
-  const std::vector<Instance> all = mesh_instances(m, r);
   for (int mesh : meshes) {
     const size_t before = instances.size();
     for (const Instance& in : all)
