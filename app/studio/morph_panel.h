@@ -1,0 +1,24 @@
+// The Morph targets panel: one slider per target of the document's rig (grouped by name
+// prefix, filtered by name) with mute, solo, reset and a perceptual-sensitivity bar; undo,
+// redo, reset all, mirrored editing; and saving the current mix as an expression.
+#pragma once
+
+#include <string>
+
+#include "panel_context.h"
+#include "rig_document.h"
+
+namespace blendmetric::studio {
+
+class MorphPanel {
+ public:
+  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "slider:<target>".
+  void draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h);
+
+ private:
+  std::string filter_;
+  bool mirror_ = false;
+  std::string mix_id_ = "mix1", mix_file_;
+};
+
+}  // namespace blendmetric::studio

@@ -1,0 +1,40 @@
+// The Viewport: the current face and, side by side, the reference, drawn with one orbit
+// camera (drag to orbit, right/middle drag to pan, wheel to zoom, double-click to reset)
+// and the overlay the toolbar picks (field, range, isolines, wireframe, landmarks), with
+// a colour bar. Until the camera moves each view is framed for its own aspect.
+#pragma once
+
+#include <cstdint>
+
+#include "face_view.h"
+#include "panel_context.h"
+#include "render/camera.h"
+#include "rig_document.h"
+
+namespace blendmetric::studio {
+
+class ViewportPanel {
+ public:
+  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "view:<caption>".
+  // The views draw fast while the document's weights or the camera move.
+  void draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h);
+  // Back to the document's front view, framed per view.
+  void reset_camera(const RigDocument& doc);
+
+  OverlaySettings& overlay() { return overlay_; }
+  const OverlaySettings& overlay() const { return overlay_; }
+  bool& side_by_side() { return side_by_side_; }
+  bool side_by_side() const { return side_by_side_; }
+
+ private:
+  void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, float w, float h, const char* caption, bool fast);
+
+  OverlaySettings overlay_;
+  bool side_by_side_ = true;
+  render::Camera camera_;
+  bool camera_framed_ = true;  // the reset front view: each view framed for its own aspect
+  bool camera_moving_ = false;
+  std::uint64_t camera_document_ = 0;  // RigDocument::id() the camera was reset for
+};
+
+}  // namespace blendmetric::studio
