@@ -235,3 +235,33 @@ TEST(StudioUi, FitButtonRecoversAReferenceOfTheRig) {
 
 }  // namespace
 }  // namespace blendmetric::studio
+
+namespace blendmetric::studio {
+namespace {
+
+// Opening a rig replaces the document: what pointed into the old rig (its job, matrices,
+// judge session and fit) goes with it, even while its job runs.
+TEST(StudioUi, OpeningARigReplacesTheDocumentWithWhatPointedIntoIt) {
+  TempDir dir;
+  auto hosted = studio_with_expressions(dir);
+  HeadlessHost& host = *hosted;
+  host.app().start_judging("", (dir / "responses.csv").string(), 3);
+  ASSERT_TRUE(host.app().judge_session());
+  host.app().pin_reference();
+  host.app().fit_to_reference();
+  ASSERT_TRUE(host.app().busy());
+  const std::uint64_t before = host.app().document().id();
+  host.app().open_rig("sample-face");
+  EXPECT_NE(host.app().document().id(), before);
+  EXPECT_FALSE(host.app().busy());
+  EXPECT_EQ(host.app().matrices().set.size(), 0);
+  EXPECT_EQ(host.app().judge_session(), nullptr);
+  EXPECT_FALSE(host.app().fit_result());
+  host.frame();
+  host.frame();
+  EXPECT_EQ(host.app().distances().perceptual, 0.0);
+  EXPECT_TRUE(host.app().widget("slider:happy"));
+}
+
+}  // namespace
+}  // namespace blendmetric::studio
