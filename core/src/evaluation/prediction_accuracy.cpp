@@ -5,6 +5,8 @@
 #include <numeric>
 #include <random>
 
+#include "blendmetric/judgments/triplet_credit.h"
+
 namespace blendmetric {
 
 double prediction_accuracy(const Eigen::MatrixXd& D, const std::vector<LabeledTriplet>& labels,
@@ -12,12 +14,7 @@ double prediction_accuracy(const Eigen::MatrixXd& D, const std::vector<LabeledTr
   double correct = 0;
   size_t n = 0;
   auto score = [&](const LabeledTriplet& l) {
-    const double da = D(l.ref, l.a), dc = D(l.ref, l.c);
-    if (da == dc) {
-      correct += 0.5;
-    } else if ((da < dc) == (l.r == 1)) {
-      correct += 1;
-    }
+    correct += triplet_credit(l, D(l.ref, l.a), D(l.ref, l.c));
     ++n;
   };
   if (subset.empty()) {

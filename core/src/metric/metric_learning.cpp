@@ -12,6 +12,7 @@
 
 #include "blendmetric/features/region_features.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/judgments/triplet_credit.h"
 
 namespace blendmetric {
 namespace {
@@ -288,14 +289,7 @@ double prediction_accuracy(const Eigen::VectorXd& weights, const Eigen::MatrixXd
     return weights.dot((features.row(i) - features.row(j)).array().square().matrix().transpose());
   };
   double correct = 0;
-  for (const auto& l : labels) {
-    const double qa = q(l.ref, l.a), qc = q(l.ref, l.c);
-    if (qa == qc) {
-      correct += 0.5;
-    } else if ((qa < qc) == (l.r == 1)) {
-      correct += 1;
-    }
-  }
+  for (const auto& l : labels) correct += triplet_credit(l, q(l.ref, l.a), q(l.ref, l.c));
   return correct / static_cast<double>(labels.size());
 }
 

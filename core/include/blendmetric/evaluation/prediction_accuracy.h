@@ -8,8 +8,8 @@
 
 namespace blendmetric {
 
-// Share of `labels` (indices `subset`, all if empty) for which D[ref][a] < D[ref][c]
-// agrees with r = 1 (and > with r = 0). A tie counts half: the metric cannot decide.
+// Mean triplet_credit of D over `labels` (indices `subset`, all if empty): the share for
+// which D[ref][a] < D[ref][c] agrees with r = 1 (and > with r = 0), a tie counting half.
 double prediction_accuracy(const Eigen::MatrixXd& D, const std::vector<LabeledTriplet>& labels,
                            const std::vector<int>& subset = {});
 

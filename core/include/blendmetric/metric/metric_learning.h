@@ -119,11 +119,10 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
                            const MetricLearningOptions& options = {},
                            MetricLearningSummary* summary = nullptr);
 
-// Fraction of `labels` whose r the weighted distance predicts: a triplet counts 1 when
-// D(ref, a) < D(ref, c) and r = 1, or D(ref, a) > D(ref, c) and r = 0, and 1/2 when
-// the distances tie (the model's P is then exactly 1/2, a coin flip), so all-zero
-// weights score 0.5. Uses the exact distances (no guard). `features` are normalised,
-// M x F; labels must index its rows. Returns 0 for no labels.
+// Fraction of `labels` whose r the weighted distance predicts: the mean triplet_credit
+// (1 when the nearer candidate is the majority's, 1/2 on a tie, where the model's P is
+// exactly 1/2), so all-zero weights score 0.5. Uses the exact distances (no guard);
+// `features` are normalised, M x F; labels must index its rows. Returns 0 for no labels.
 double prediction_accuracy(const Eigen::VectorXd& weights, const Eigen::MatrixXd& features,
                            const std::vector<LabeledTriplet>& labels);
 
