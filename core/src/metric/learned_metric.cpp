@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -10,6 +9,7 @@
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
+#include "../io/json_fields.h"
 
 namespace blendmetric {
 namespace {
@@ -18,83 +18,31 @@ using nlohmann::json;
 
 constexpr const char* kFormat = "blendmetric-metric";
 
-// Field access that reports "<file>: field '<name>': <what>".
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw InputError(file_, 0, "field '" + field + "': " + what);
-  }
-
-  const json& require(const json& obj, const std::string& key, const std::string& field) const {
-    if (!obj.contains(key)) fail(field, "missing");
-    return obj.at(key);
-  }
-
-  double number(const json& j, const std::string& field) const {
-    if (!j.is_number()) fail(field, "must be a number");
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(field, "must be finite");
-    return v;
-  }
-
-  int count(const json& j, const std::string& field) const {
-    if (!j.is_number_integer() || j.get<long long>() < 0 ||
-        j.get<long long>() > std::numeric_limits<int>::max()) {
-      fail(field, "must be a non-negative integer");
-    }
-    return static_cast<int>(j.get<long long>());
-  }
-
-  std::string text(const json& j, const std::string& field) const {
-    if (!j.is_string()) fail(field, "must be a string");
-    return j.get<std::string>();
-  }
-
-  // A finite number array of exactly n entries (nlohmann parses NaN/Infinity as errors
-  // and null for non-finite output, so a non-number entry is the usual way NaN shows).
-  Eigen::VectorXd vector(const json& j, size_t n, const std::string& field) const {
-    if (!j.is_array()) fail(field, "must be an array of numbers");
-    if (j.size() != n) {
-      fail(field,
-           "has " + std::to_string(j.size()) + " entries, feature_names has " + std::to_string(n));
-    }
-    Eigen::VectorXd v(static_cast<Eigen::Index>(n));
-    for (size_t i = 0; i < n; ++i) {
-      v[static_cast<Eigen::Index>(i)] = number(j[i], field + "[" + std::to_string(i) + "]");
-    }
-    return v;
-  }
-
- private:
-  std::string file_;
-};
-
 // The consistency rules shared by saving and loading.
-void validate(const LearnedMetric& m, const Reader& in) {
+void validate(const LearnedMetric& m, const std::string& source) {
+  auto fail = [&](const std::string& field, const std::string& what) { detail::fail_field(source, field, what); };
   const auto f = static_cast<Eigen::Index>(m.feature_names.size());
-  if (f == 0) in.fail("feature_names", "must not be empty");
+  if (f == 0) fail("feature_names", "must not be empty");
   std::set<std::string> seen;
   for (const auto& name : m.feature_names) {
-    if (name.empty()) in.fail("feature_names", "names must not be empty");
-    if (!seen.insert(name).second) in.fail("feature_names", "repeated name '" + name + "'");
+    if (name.empty()) fail("feature_names", "names must not be empty");
+    if (!seen.insert(name).second) fail("feature_names", "repeated name '" + name + "'");
   }
-  if (m.weights.size() != f) in.fail("weights", "length differs from feature_names");
+  if (m.weights.size() != f) fail("weights", "length differs from feature_names");
   if (m.ranges.min.size() != f || m.ranges.max.size() != f)
-    in.fail("ranges", "length differs from feature_names");
+    fail("ranges", "length differs from feature_names");
   for (Eigen::Index j = 0; j < f; ++j) {
     const std::string at = "[" + std::to_string(j) + "]";
-    if (!std::isfinite(m.weights[j])) in.fail("weights" + at, "must be finite");
-    if (m.weights[j] < 0) in.fail("weights" + at, "must be >= 0");
+    if (!std::isfinite(m.weights[j])) fail("weights" + at, "must be finite");
+    if (m.weights[j] < 0) fail("weights" + at, "must be >= 0");
     if (!std::isfinite(m.ranges.min[j]) || !std::isfinite(m.ranges.max[j]))
-      in.fail("ranges" + at, "must be finite");
-    if (m.ranges.min[j] > m.ranges.max[j]) in.fail("ranges" + at, "min is greater than max");
+      fail("ranges" + at, "must be finite");
+    if (m.ranges.min[j] > m.ranges.max[j]) fail("ranges" + at, "min is greater than max");
   }
-  if (!std::isfinite(m.lambda) || m.lambda < 0) in.fail("lambda", "must be finite and >= 0");
-  if (!std::isfinite(m.training.objective)) in.fail("objective", "must be finite");
+  if (!std::isfinite(m.lambda) || m.lambda < 0) fail("lambda", "must be finite and >= 0");
+  if (!std::isfinite(m.training.objective)) fail("objective", "must be finite");
   if (!std::isfinite(m.training.seconds) || m.training.seconds < 0) {
-    in.fail("training.seconds", "must be finite and >= 0");
+    fail("training.seconds", "must be finite and >= 0");
   }
 }
 
@@ -128,7 +76,7 @@ double LearnedMetric::distance(const Eigen::VectorXd& fa_raw, const Eigen::Vecto
 }
 
 void save_metric(const LearnedMetric& m, const std::filesystem::path& path) {
-  validate(m, Reader(path.string()));
+  validate(m, path.string());
   const MetricTraining& t = m.training;
   json j = {
       {"format", kFormat},
@@ -159,18 +107,12 @@ void save_metric(const LearnedMetric& m, const std::filesystem::path& path) {
 }
 
 LearnedMetric parse_metric(const std::string& text, const std::string& file_name) {
-  const Reader in(file_name);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(file_name, 0, std::string("invalid JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw InputError(file_name, 0, "metric.json must be a JSON object");
-  if (in.text(in.require(j, "format", "format"), "format") != kFormat) {
+  const json j = detail::parse_json(text, file_name);
+  detail::JsonFields in(j, file_name);
+  if (in.text(in.require("format"), "format") != kFormat) {
     in.fail("format", std::string("must be \"") + kFormat + "\"");
   }
-  const json& version = in.require(j, "version", "version");
+  const json& version = in.require("version");
   if (!version.is_number_integer()) in.fail("version", "must be an integer");
   if (version.get<long long>() < 1 || version.get<long long>() > kMetricFormatVersion) {
     in.fail("version", "unsupported version " + version.dump() + " (this build reads 1 to " +
@@ -178,62 +120,52 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
   }
 
   LearnedMetric m;
-  const json& names = in.require(j, "feature_names", "feature_names");
-  if (!names.is_array()) in.fail("feature_names", "must be an array of strings");
-  for (size_t i = 0; i < names.size(); ++i) {
-    m.feature_names.push_back(in.text(names[i], "feature_names[" + std::to_string(i) + "]"));
-  }
+  m.feature_names = in.texts(in.require("feature_names"), "feature_names");
   if (m.feature_names.empty()) in.fail("feature_names", "must not be empty");
   const size_t f = m.feature_names.size();
-  const json& ranges = in.require(j, "ranges", "ranges");
-  if (!ranges.is_object()) in.fail("ranges", "must be an object with 'min' and 'max'");
+  if (!in.require("ranges").is_object()) in.fail("ranges", "must be an object with 'min' and 'max'");
+  detail::JsonFields ranges = in.object("ranges");
   m.ranges.names = m.feature_names;
-  m.ranges.min = in.vector(in.require(ranges, "min", "ranges.min"), f, "ranges.min");
-  m.ranges.max = in.vector(in.require(ranges, "max", "ranges.max"), f, "ranges.max");
-  m.weights = in.vector(in.require(j, "weights", "weights"), f, "weights");
-  if (j.contains("scaling")) {
-    const std::string sc = in.text(j["scaling"], "scaling");
+  m.ranges.min = in.numbers(ranges.require("min"), f, "ranges.min", "feature_names");
+  m.ranges.max = in.numbers(ranges.require("max"), f, "ranges.max", "feature_names");
+  m.weights = in.numbers(in.require("weights"), f, "weights", "feature_names");
+  if (const json* v = in.find("scaling")) {
+    const std::string sc = in.text(*v, "scaling");
     if (sc == "rig-span") {
       m.ranges.scaling = FeatureScaling::kRigSpan;
     } else if (sc != "min-max") {
       in.fail("scaling", "must be \"min-max\" or \"rig-span\"");
     }
   }
-  m.lambda = in.number(in.require(j, "lambda", "lambda"), "lambda");
+  m.lambda = in.number(in.require("lambda"), "lambda");
 
-  if (j.contains("objective")) m.training.objective = in.number(j["objective"], "objective");
-  if (j.contains("training")) {
-    const json& t = j["training"];
-    if (!t.is_object()) in.fail("training", "must be an object");
-    if (t.contains("iterations"))
-      m.training.iterations = in.count(t["iterations"], "training.iterations");
-    if (t.contains("seconds")) m.training.seconds = in.number(t["seconds"], "training.seconds");
-    if (t.contains("seed")) m.training.seed = in.count(t["seed"], "training.seed");
-    if (t.contains("nonzero")) m.training.nonzero = in.count(t["nonzero"], "training.nonzero");
-    if (t.contains("tuples")) m.training.tuples = in.count(t["tuples"], "training.tuples");
-    if (t.contains("converged")) {
-      if (!t["converged"].is_boolean()) in.fail("training.converged", "must be true or false");
-      m.training.converged = t["converged"].get<bool>();
-    }
+  if (const json* v = in.find("objective")) m.training.objective = in.number(*v, "objective");
+  if (in.find("training") != nullptr) {
+    detail::JsonFields t = in.object("training");
+    MetricTraining& tr = m.training;
+    if (const json* v = t.find("iterations")) tr.iterations = t.count(*v, "training.iterations");
+    if (const json* v = t.find("seconds")) tr.seconds = t.number(*v, "training.seconds");
+    if (const json* v = t.find("seed")) tr.seed = t.count(*v, "training.seed");
+    if (const json* v = t.find("nonzero")) tr.nonzero = t.count(*v, "training.nonzero");
+    if (const json* v = t.find("tuples")) tr.tuples = t.count(*v, "training.tuples");
+    t.flag("converged", tr.converged);
   }
-  if (j.contains("rig_fingerprint"))
-    m.rig_fingerprint = in.text(j["rig_fingerprint"], "rig_fingerprint");
-  if (j.contains("provenance")) {
-    const json& p = j["provenance"];
-    if (!p.is_object()) in.fail("provenance", "must be an object");
-    if (p.contains("observers")) m.observers = in.text(p["observers"], "provenance.observers");
-    if (p.contains("software")) m.software = in.text(p["software"], "provenance.software");
-    if (p.contains("face")) m.face = in.text(p["face"], "provenance.face");
-    if (p.contains("protocol")) m.protocol = in.text(p["protocol"], "provenance.protocol");
-    if (p.contains("created")) m.created = in.text(p["created"], "provenance.created");
-    if (p.contains("accuracy")) {
-      if (!p["accuracy"].is_object()) in.fail("provenance.accuracy", "must be an object");
-      for (const auto& [name, value] : p["accuracy"].items()) {
-        m.accuracy.emplace_back(name, in.number(value, "provenance.accuracy." + name));
+  in.text("rig_fingerprint", m.rig_fingerprint);
+  if (in.find("provenance") != nullptr) {
+    detail::JsonFields p = in.object("provenance");
+    p.text("observers", m.observers);
+    p.text("software", m.software);
+    p.text("face", m.face);
+    p.text("protocol", m.protocol);
+    p.text("created", m.created);
+    if (const json* v = p.find("accuracy")) {
+      if (!v->is_object()) p.fail("provenance.accuracy", "must be an object");
+      for (const auto& [name, value] : v->items()) {
+        m.accuracy.emplace_back(name, p.number(value, "provenance.accuracy." + name));
       }
     }
   }
-  validate(m, in);
+  validate(m, file_name);
   return m;
 }
 

@@ -6,7 +6,7 @@
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
-#include "parse_json.h"
+#include "../io/json_fields.h"
 
 namespace blendmetric {
 namespace {
@@ -14,70 +14,6 @@ namespace {
 using nlohmann::json;
 
 const char* const kFormat = "blendmetric-study-config";
-
-// Reads typed fields of one JSON object and rejects keys nobody read.
-class Fields {
- public:
-  Fields(const json& j, std::string where, std::string source)
-      : j_(j), where_(std::move(where)), source_(std::move(source)) {
-    if (!j_.is_object()) fail(where_.empty() ? "the top level" : where_, "must be an object");
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw InputError(source_ + ": '" + key + "': " + what);
-  }
-  std::string path(const std::string& key) const {
-    return where_.empty() ? key : where_ + "." + key;
-  }
-  const json* get(const std::string& key) {
-    read_.push_back(key);
-    auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  void text(const std::string& key, std::string& out) {
-    if (const json* v = get(key)) {
-      if (!v->is_string()) fail(path(key), "must be a string");
-      out = v->get<std::string>();
-    }
-  }
-  void number(const std::string& key, double& out, double lo, double hi) {
-    if (const json* v = get(key)) {
-      if (!v->is_number()) fail(path(key), "must be a number");
-      const double x = v->get<double>();
-      if (!(x >= lo && x <= hi)) {
-        fail(path(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-      }
-      out = x;
-    }
-  }
-  void integer(const std::string& key, int& out, int lo, int hi) {
-    if (const json* v = get(key)) {
-      if (!v->is_number_integer()) fail(path(key), "must be an integer");
-      const long long x = v->get<long long>();
-      if (x < lo || x > hi) {
-        fail(path(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-      }
-      out = static_cast<int>(x);
-    }
-  }
-  void flag(const std::string& key, bool& out) {
-    if (const json* v = get(key)) {
-      if (!v->is_boolean()) fail(path(key), "must be true or false");
-      out = v->get<bool>();
-    }
-  }
-  void finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (std::find(read_.begin(), read_.end(), it.key()) == read_.end()) {
-        fail(path(it.key()), "unknown key");
-      }
-    }
-  }
-
- private:
-  const json& j_;
-  std::string where_, source_;
-  std::vector<std::string> read_;
-};
 
 }  // namespace
 
@@ -131,7 +67,7 @@ StudyConfig default_study_config(StudyType type, unsigned long seed) {
 StudyConfig parse_study_config(const std::string& text, const std::string& source) {
   const json j = detail::parse_json(text, source);
   StudyConfig c;
-  Fields top(j, "", source);
+  detail::JsonFields top(j, source);
   std::string format, type = "triplet";
   top.text("format", format);
   if (format != kFormat) top.fail("format", std::string("must be \"") + kFormat + "\"");
@@ -147,13 +83,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   }
   top.text("title", c.title);
   top.text("consent", c.consent);
-  if (const json* v = top.get("instructions")) {
-    if (!v->is_array()) top.fail("instructions", "must be an array of strings");
-    c.instructions.clear();
-    for (const json& page : *v) {
-      if (!page.is_string()) top.fail("instructions", "must be an array of strings");
-      c.instructions.push_back(page.get<std::string>());
-    }
+  if (const json* v = top.find("instructions")) {
+    c.instructions = top.texts(*v, "instructions");
   }
   top.text("payment_note", c.payment_note);
   top.flag("qualification_gate", c.qualification_gate);
@@ -162,8 +93,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
   top.integer("max_unanswered_per_address", c.max_unanswered_per_address, 0, 1000000);
   top.integer("hits_per_participant", c.hits_per_participant, 0, 1000000);
   top.number("rate_limit_per_second", c.rate_limit_per_second, 0.1, 1e6);
-  if (const json* v = top.get("completion")) {
-    Fields f(*v, "completion", source);
+  if (top.find("completion") != nullptr) {
+    detail::JsonFields f = top.object("completion");
     f.text("code", c.completion.code);
     f.text("redirect_url", c.completion.redirect_url);
     f.text("screened_out_code", c.completion.screened_out_code);
@@ -174,8 +105,8 @@ StudyConfig parse_study_config(const std::string& text, const std::string& sourc
       f.fail("completion.redirect_url", "must start with https:// or http://");
     }
   }
-  if (const json* v = top.get("adaptive")) {
-    Fields f(*v, "adaptive", source);
+  if (top.find("adaptive") != nullptr) {
+    detail::JsonFields f = top.object("adaptive");
     f.flag("enabled", c.adaptive.enabled);
     f.integer("initial_votes", c.adaptive.initial_votes, 1, 100000);
     f.integer("max_votes", c.adaptive.max_votes, 1, 100000);

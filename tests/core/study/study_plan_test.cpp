@@ -91,5 +91,30 @@ TEST(StudyConfig, RoundTripsAndRejectsUnknownOrMistypedKeys) {
   EXPECT_THROW(parse_study_config(j.dump(), "study.json"), InputError);
 }
 
+// study.json and plan.json report a bad field the way metric.json does.
+TEST(StudyConfig, ErrorsNameFileAndFieldInTheOneFormat) {
+  const StudyConfig c = default_study_config(StudyType::kTriplet, 3);
+  auto error = [](const nlohmann::json& j) {
+    try {
+      parse_study_config(j.dump(), "study.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto j = nlohmann::json::parse(study_config_json(c));
+  j["completion"]["redirekt_url"] = "x";
+  EXPECT_EQ(error(j), "study.json: field 'completion.redirekt_url': unknown key");
+  j = nlohmann::json::parse(study_config_json(c));
+  j["adaptive"]["max_votes"] = 0;
+  EXPECT_EQ(error(j), "study.json: field 'adaptive.max_votes': must be in [1, 100000]");
+  j = nlohmann::json::parse(study_config_json(c));
+  j["instructions"][1] = 3;
+  EXPECT_EQ(error(j), "study.json: field 'instructions[1]': must be a string");
+  j = nlohmann::json::parse(study_config_json(c));
+  j["completion"] = 3;
+  EXPECT_EQ(error(j), "study.json: field 'completion': must be an object");
+}
+
 }  // namespace
 }  // namespace blendmetric
