@@ -5,10 +5,10 @@
 #include <thread>
 
 #include "blendmetric/features/feature_ranges.h"
+#include "blendmetric/features/feature_ranges_io.h"
 #include "blendmetric/features/feature_table.h"
 #include "blendmetric/features/surface_fields.h"
 #include "blendmetric/geometry/mesh_io.h"
-#include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/rig/expression_set.h"
@@ -135,17 +135,7 @@ void register_feature_commands(CLI::App& app) {
       if (*normalize) {
         const FeatureRanges ranges = fit_ranges(values, names);
         apply_ranges(ranges, values);
-        if (!ranges_out->empty()) {
-          write_file_atomically(*ranges_out, [&](std::ostream& o) {
-            o << "{\n  \"format\": \"blendmetric-feature-ranges\",\n  \"version\": 1,\n  \"features\": [\n";
-            const size_t nf = names.size();
-            for (size_t j = 0; j < nf; ++j) {
-              o << "    {\"name\": \"" << ranges.names[j] << "\", \"min\": " << ranges.min[static_cast<Eigen::Index>(j)]
-                << ", \"max\": " << ranges.max[static_cast<Eigen::Index>(j)] << "}" << (j + 1 < nf ? ",\n" : "\n");
-            }
-            o << "  ]\n}\n";
-          });
-        }
+        if (!ranges_out->empty()) save_feature_ranges(ranges, *ranges_out);
       }
       std::vector<std::string> header{"id"};
       header.insert(header.end(), names.begin(), names.end());

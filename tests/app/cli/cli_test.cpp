@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/features/feature_ranges_io.h"
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/rig/rig_io.h"
@@ -76,7 +77,11 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
     EXPECT_GE(tn.number(0, j), 0.0);
     EXPECT_LE(tn.number(1, j), 1.0);
   }
-  EXPECT_TRUE(std::filesystem::exists(dir / "r.json"));
+  const FeatureRanges saved = load_feature_ranges(dir / "r.json");
+  ASSERT_EQ(static_cast<int>(saved.names.size()), kNumFeatures);
+  EXPECT_EQ(saved.names.front(), t.header[1]);
+  const double min0 = std::min(t.number(0, 1), t.number(1, 1));
+  EXPECT_NEAR(saved.min[0], min0, 1e-12 * (1 + std::abs(min0)));
 
   // curvature and saliency of the blended OBJ, one row per vertex.
   ASSERT_EQ(run_cli("curvature " + (dir / "mix.obj").string() + " -o " + (dir / "k.csv").string()).exit_code, 0);
