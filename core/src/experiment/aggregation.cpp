@@ -26,10 +26,12 @@ struct Submission {
   bool complete_time = true;
   int controls = 0, inconsistent = 0;
   bool rejected_time = false, rejected_controls = false;
+  bool rejected() const { return rejected_time || rejected_controls; }
 };
 
+// One worker's qualification answers.
 struct WorkerState {
-  int answered_items = 0, correct_items = 0;
+  int answered_items = 0;
   std::vector<char> item_answered;
   bool any_wrong = false;
 };
@@ -45,49 +47,57 @@ std::string percent(double x) {
   return buf;
 }
 
-}  // namespace
+// --- Indexing -------------------------------------------------------------------------
 
-AggregationResult aggregate_responses(const std::vector<Response>& responses,
-                                      const ExpressionSet& e, const std::vector<Triplet>& triplets,
-                                      const std::vector<std::string>& triplet_ids,
-                                      const std::vector<QualificationItem>& qualification,
-                                      const AggregationOptions& o) {
-  if (triplet_ids.size() != triplets.size()) {
-    throw std::invalid_argument("aggregate_responses: one id per triplet expected");
-  }
-  const detail::ResponseIndex ix = detail::index_responses(responses, "responses", nullptr);
-  const int num_triplets = static_cast<int>(triplets.size());
+// Per distinct triplet id of the rows (ResponseIndex::triplet_ids): its index in the
+// triplet list and in the answer key, -1 where absent.
+struct IdLookup {
+  std::vector<int> list_of, item_of;
+};
+
+IdLookup look_up_ids(const detail::ResponseIndex& ix, const std::vector<std::string>& triplet_ids,
+                     const std::vector<QualificationItem>& qualification) {
   std::unordered_map<std::string_view, int> triplet_index, item_index;
-  triplet_index.reserve(triplets.size() * 2);
-  for (int t = 0; t < num_triplets; ++t) triplet_index.emplace(triplet_ids[t], t);
-  for (size_t q = 0; q < qualification.size(); ++q) {
+  triplet_index.reserve(triplet_ids.size() * 2);
+  for (size_t t = 0; t < triplet_ids.size(); ++t)
+    triplet_index.emplace(triplet_ids[t], static_cast<int>(t));
+  for (size_t q = 0; q < qualification.size(); ++q)
     item_index.emplace(qualification[q].id, static_cast<int>(q));
-  }
-  // Per distinct triplet id of the rows: index into the list / the key, -1 if absent.
-  std::vector<int> list_of(ix.triplet_ids.size(), -1), item_of(ix.triplet_ids.size(), -1);
+  IdLookup out;
+  out.list_of.assign(ix.triplet_ids.size(), -1);
+  out.item_of.assign(ix.triplet_ids.size(), -1);
   for (size_t k = 0; k < ix.triplet_ids.size(); ++k) {
-    if (const auto it = triplet_index.find(ix.triplet_ids[k]); it != triplet_index.end()) {
-      list_of[k] = it->second;
-    }
-    if (const auto it = item_index.find(ix.triplet_ids[k]); it != item_index.end()) {
-      item_of[k] = it->second;
-    }
+    if (const auto it = triplet_index.find(ix.triplet_ids[k]); it != triplet_index.end())
+      out.list_of[k] = it->second;
+    if (const auto it = item_index.find(ix.triplet_ids[k]); it != item_index.end())
+      out.item_of[k] = it->second;
   }
+  return out;
+}
 
-  AggregationResult res;
-  QualityReport& rep = res.report;
-  rep.method = o.method == LabelMethod::kMajority ? "majority" : "dawid-skene";
-  rep.responses = static_cast<long>(responses.size());
-  rep.triplets = num_triplets;
-  const int num_workers = static_cast<int>(ix.worker_ids.size());
-  rep.workers = num_workers;
-  std::vector<WorkerState> ws(num_workers);
+// --- Row checks -----------------------------------------------------------------------
 
-  // Pass over rows: qualification answers, submissions, canonical orientation.
-  std::vector<int> row_triplet(responses.size(), -1);
-  std::vector<char> row_swapped(responses.size(), 0);
-  std::vector<Submission> subs;
-  std::vector<int> sub_of(ix.submissions, -1);  // index's (worker, hit) -> HIT submission
+// The rows checked against the triplet list and the answer key: qualification answers
+// per worker, and the other rows in canonical orientation, grouped into submissions.
+struct CheckedRows {
+  std::vector<WorkerState> workers;  // per worker index of the ResponseIndex
+  std::vector<int> triplet;          // per row: index in the triplet list; -1: qualification
+  std::vector<char> swapped;         // per row: shown with canonical A and C exchanged
+  std::vector<Submission> submissions;
+};
+
+// Throws InputError naming worker, HIT and question for a row whose triplet is unknown or
+// shows other expressions than the list (or the answer key) has. Counts the
+// qualification and control rows and the HITs into `rep`.
+CheckedRows check_rows(const std::vector<Response>& responses, const ExpressionSet& e,
+                       const std::vector<Triplet>& triplets,
+                       const std::vector<QualificationItem>& qualification,
+                       const detail::ResponseIndex& ix, const IdLookup& ids, QualityReport& rep) {
+  CheckedRows out;
+  out.workers.resize(ix.worker_ids.size());
+  out.triplet.assign(responses.size(), -1);
+  out.swapped.assign(responses.size(), 0);
+  std::vector<int> sub_of(ix.submissions, -1);  // index's (worker, hit) -> submission
   for (size_t i = 0; i < responses.size(); ++i) {
     const Response& r = responses[i];
     const int w = ix.worker[i];
@@ -98,7 +108,7 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
     if (r.qualification) {
       ++rep.qualification_responses;
       if (qualification.empty()) continue;
-      const int item_index_of_row = item_of[ix.triplet[i]];
+      const int item_index_of_row = ids.item_of[ix.triplet[i]];
       if (item_index_of_row < 0) {
         throw InputError("responses: " + where() + ": qualification item '" + r.triplet +
                          "' is not in the answer key");
@@ -110,17 +120,16 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
         throw InputError("responses: " + where() + ": qualification item '" + r.triplet +
                          "' shows other expressions than the answer key");
       }
-      WorkerState& s = ws[w];
+      WorkerState& s = out.workers[w];
       if (s.item_answered.empty()) s.item_answered.assign(qualification.size(), 0);
       if (!s.item_answered[item_index_of_row]) ++s.answered_items;
       s.item_answered[item_index_of_row] = 1;
       if (r.chosen() != e.ids[item.closer()]) s.any_wrong = true;
       continue;
     }
-    const int listed = list_of[ix.triplet[i]];
-    if (listed < 0) {
+    const int listed = ids.list_of[ix.triplet[i]];
+    if (listed < 0)
       throw InputError("responses: " + where() + ": unknown triplet '" + r.triplet + "'");
-    }
     const Triplet& t = triplets[listed];
     const std::string &ra = e.ids.at(t.ref), &ca = e.ids.at(t.a), &cc = e.ids.at(t.c);
     if (r.ref != ra || !((r.a == ca && r.c == cc) || (r.a == cc && r.c == ca))) {
@@ -128,16 +137,16 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
                        "; " + r.a + ", " + r.c + ") but the triplet list has (" + ra + "; " + ca +
                        ", " + cc + ")");
     }
-    row_triplet[i] = listed;
-    row_swapped[i] = r.a != ca;
+    out.triplet[i] = listed;
+    out.swapped[i] = r.a != ca;
     if (r.control) ++rep.control_responses;
     int& sub = sub_of[ix.submission[i]];
     if (sub < 0) {
-      sub = static_cast<int>(subs.size());
-      subs.emplace_back();
-      subs.back().worker = w;
+      sub = static_cast<int>(out.submissions.size());
+      out.submissions.emplace_back();
+      out.submissions.back().worker = w;
     }
-    Submission& s = subs[sub];
+    Submission& s = out.submissions[sub];
     s.rows.push_back(static_cast<int>(i));
     if (std::isfinite(r.rt_ms)) {
       s.time_ms += r.rt_ms;
@@ -145,31 +154,38 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
       s.complete_time = false;
     }
   }
-  rep.hits = static_cast<int>(subs.size());
+  rep.hits = static_cast<int>(out.submissions.size());
+  return out;
+}
 
-  // (a) Qualification.
-  std::vector<char> qualified(num_workers, 1);
-  {
-    RuleStatus& st = rule(rep, "qualification", o.require_qualification);
-    if (o.require_qualification) {
-      if (qualification.empty()) {
-        st.note = "skipped: no qualification answer key given";
-      } else if (rep.qualification_responses == 0) {
-        st.note = "skipped: the responses hold no qualification rows";
-      } else {
-        st.applied = true;
-        st.note =
-            "workers must answer all " + std::to_string(qualification.size()) + " items correctly";
-        for (int w = 0; w < num_workers; ++w) {
-          qualified[w] =
-              !ws[w].any_wrong && ws[w].answered_items == static_cast<int>(qualification.size());
-          if (!qualified[w]) ++rep.workers_failed_qualification;
-        }
-      }
+// --- The four quality rules -----------------------------------------------------------
+
+// Rule (a): per worker, whether they answered every item of the answer key correctly (all
+// qualified when the rule is off or skipped).
+std::vector<char> qualification_rule(const std::vector<WorkerState>& workers, size_t num_items,
+                                     const AggregationOptions& o, QualityReport& rep) {
+  std::vector<char> qualified(workers.size(), 1);
+  RuleStatus& st = rule(rep, "qualification", o.require_qualification);
+  if (!o.require_qualification) return qualified;
+  if (num_items == 0) {
+    st.note = "skipped: no qualification answer key given";
+  } else if (rep.qualification_responses == 0) {
+    st.note = "skipped: the responses hold no qualification rows";
+  } else {
+    st.applied = true;
+    st.note = "workers must answer all " + std::to_string(num_items) + " items correctly";
+    for (size_t w = 0; w < workers.size(); ++w) {
+      qualified[w] =
+          !workers[w].any_wrong && workers[w].answered_items == static_cast<int>(num_items);
+      if (!qualified[w]) ++rep.workers_failed_qualification;
     }
   }
+  return qualified;
+}
 
-  // (b) Response time, over HITs of qualified workers.
+// The submissions of qualified workers, the HITs rules (b) to (d) judge.
+std::vector<int> judged_submissions(const std::vector<Submission>& subs,
+                                    const std::vector<char>& qualified, QualityReport& rep) {
   std::vector<int> judged;
   for (size_t s = 0; s < subs.size(); ++s) {
     if (qualified[subs[s].worker]) {
@@ -179,96 +195,115 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
     }
   }
   rep.hits_judged = static_cast<int>(judged.size());
+  return judged;
+}
+
+// Rule (b): the mean and sample standard deviation of the complete HIT times of `judged`
+// into `rep`; a judged HIT faster than the standard deviation is rejected_time.
+void response_time_rule(std::vector<Submission>& subs, const std::vector<int>& judged,
+                        const AggregationOptions& o, QualityReport& rep) {
   rep.hit_time_sd_ms = rep.hit_time_mean_ms = kNaN;
-  {
-    RuleStatus& st = rule(rep, "response_time", o.reject_fast_hits);
-    std::vector<double> times;
-    for (int s : judged) {
-      if (subs[s].complete_time) {
-        times.push_back(subs[s].time_ms);
-      } else {
-        ++rep.hits_without_complete_time;
-      }
-    }
-    if (!times.empty()) {
-      double mean = 0;
-      for (double t : times) mean += t;
-      mean /= static_cast<double>(times.size());
-      rep.hit_time_mean_ms = mean;
-      if (times.size() >= 2) {
-        double ss = 0;
-        for (double t : times) ss += (t - mean) * (t - mean);
-        rep.hit_time_sd_ms = std::sqrt(ss / static_cast<double>(times.size() - 1));
-      }
-    }
-    if (o.reject_fast_hits) {
-      if (times.empty()) {
-        st.note = "skipped: response times unknown (rt_ms empty) in every HIT";
-      } else if (times.size() < 2) {
-        st.note = "skipped: fewer than two HITs with complete response times";
-      } else {
-        st.applied = true;
-        st.note =
-            "HIT time = sum of rt_ms of its questions; rejected when below the standard "
-            "deviation of HIT times";
-        if (rep.hits_without_complete_time > 0) {
-          st.note += "; " + std::to_string(rep.hits_without_complete_time) +
-                     " HITs with unknown times not judged";
-        }
-        for (int s : judged) {
-          if (subs[s].complete_time && subs[s].time_ms < rep.hit_time_sd_ms) {
-            subs[s].rejected_time = true;
-          }
-        }
-      }
+  RuleStatus& st = rule(rep, "response_time", o.reject_fast_hits);
+  std::vector<double> times;
+  for (int s : judged) {
+    if (subs[s].complete_time) {
+      times.push_back(subs[s].time_ms);
+    } else {
+      ++rep.hits_without_complete_time;
     }
   }
-
-  // (c) Controls: consistent when the control picks the same expression as its original.
-  {
-    RuleStatus& st = rule(rep, "controls", o.reject_inconsistent_controls);
-    long controls_seen = 0;
-    for (int s : judged) {
-      Submission& sub = subs[s];
-      for (int i : sub.rows) {
-        const Response& c = responses[i];
-        if (!c.control) continue;
-        ++sub.controls;
-        // Its original (check_responses found it): the latest earlier non-control
-        // showing in the HIT with a and c exchanged.
-        const int original = ix.original[i];
-        if (responses[original].chosen() != c.chosen()) ++sub.inconsistent;
-      }
-      controls_seen += sub.controls;
-      if (sub.controls < o.inconsistent_controls_to_reject) ++rep.hits_with_too_few_controls;
-    }
-    if (o.reject_inconsistent_controls) {
-      if (controls_seen == 0) {
-        st.note = "not applicable: no control questions in the judged HITs";
-      } else {
-        st.applied = true;
-        st.note = "rejected when " + std::to_string(o.inconsistent_controls_to_reject) +
-                  " or more controls pick another expression than their originals";
-        if (rep.hits_with_too_few_controls > 0) {
-          st.note += "; " + std::to_string(rep.hits_with_too_few_controls) + " HITs have fewer " +
-                     "controls and cannot be rejected by this rule";
-        }
-        for (int s : judged) {
-          subs[s].rejected_controls =
-              subs[s].inconsistent >= o.inconsistent_controls_to_reject && subs[s].controls > 0;
-        }
-      }
+  if (!times.empty()) {
+    double mean = 0;
+    for (double t : times) mean += t;
+    mean /= static_cast<double>(times.size());
+    rep.hit_time_mean_ms = mean;
+    if (times.size() >= 2) {
+      double ss = 0;
+      for (double t : times) ss += (t - mean) * (t - mean);
+      rep.hit_time_sd_ms = std::sqrt(ss / static_cast<double>(times.size() - 1));
     }
   }
+  if (!o.reject_fast_hits) return;
+  if (times.empty()) {
+    st.note = "skipped: response times unknown (rt_ms empty) in every HIT";
+  } else if (times.size() < 2) {
+    st.note = "skipped: fewer than two HITs with complete response times";
+  } else {
+    st.applied = true;
+    st.note =
+        "HIT time = sum of rt_ms of its questions; rejected when below the standard "
+        "deviation of HIT times";
+    if (rep.hits_without_complete_time > 0) {
+      st.note += "; " + std::to_string(rep.hits_without_complete_time) +
+                 " HITs with unknown times not judged";
+    }
+    for (int s : judged) {
+      if (subs[s].complete_time && subs[s].time_ms < rep.hit_time_sd_ms)
+        subs[s].rejected_time = true;
+    }
+  }
+}
 
-  // (d) Workers with too many rejected HITs.
-  std::vector<int> rejected_per_worker(num_workers, 0), hits_per_worker(num_workers, 0);
-  for (const Submission& s : subs) ++hits_per_worker[s.worker];
+// Rule (c): counts each judged HIT's controls and the inconsistent ones (a control picking
+// another expression than its original); marks rejected_controls.
+void controls_rule(const std::vector<Response>& responses, const detail::ResponseIndex& ix,
+                   std::vector<Submission>& subs, const std::vector<int>& judged,
+                   const AggregationOptions& o, QualityReport& rep) {
+  RuleStatus& st = rule(rep, "controls", o.reject_inconsistent_controls);
+  long controls_seen = 0;
+  for (int s : judged) {
+    Submission& sub = subs[s];
+    for (int i : sub.rows) {
+      const Response& c = responses[i];
+      if (!c.control) continue;
+      ++sub.controls;
+      // Its original (check_responses found it): the latest earlier non-control
+      // showing in the HIT with a and c exchanged.
+      const int original = ix.original[i];
+      if (responses[original].chosen() != c.chosen()) ++sub.inconsistent;
+    }
+    controls_seen += sub.controls;
+    if (sub.controls < o.inconsistent_controls_to_reject) ++rep.hits_with_too_few_controls;
+  }
+  if (!o.reject_inconsistent_controls) return;
+  if (controls_seen == 0) {
+    st.note = "not applicable: no control questions in the judged HITs";
+    return;
+  }
+  st.applied = true;
+  st.note = "rejected when " + std::to_string(o.inconsistent_controls_to_reject) +
+            " or more controls pick another expression than their originals";
+  if (rep.hits_with_too_few_controls > 0) {
+    st.note += "; " + std::to_string(rep.hits_with_too_few_controls) + " HITs have fewer " +
+               "controls and cannot be rejected by this rule";
+  }
+  for (int s : judged) {
+    subs[s].rejected_controls =
+        subs[s].inconsistent >= o.inconsistent_controls_to_reject && subs[s].controls > 0;
+  }
+}
+
+// Per worker: HITs submitted, HITs rejected by (b) or (c), and dropped by rule (d).
+struct WorkerOutcome {
+  std::vector<int> hits, rejected_hits;
+  std::vector<char> dropped;
+};
+
+// Rule (d), after counting the rejections of (b) and (c) into `rep`.
+WorkerOutcome worker_drop_rule(const std::vector<Submission>& subs, const std::vector<int>& judged,
+                               const std::vector<char>& qualified, const AggregationOptions& o,
+                               QualityReport& rep) {
+  const size_t num_workers = qualified.size();
+  WorkerOutcome out;
+  out.hits.assign(num_workers, 0);
+  out.rejected_hits.assign(num_workers, 0);
+  out.dropped.assign(num_workers, 0);
+  for (const Submission& s : subs) ++out.hits[s.worker];
   for (int s : judged) {
     const Submission& sub = subs[s];
-    if (sub.rejected_time || sub.rejected_controls) {
+    if (sub.rejected()) {
       ++rep.hits_rejected;
-      ++rejected_per_worker[sub.worker];
+      ++out.rejected_hits[sub.worker];
     }
     rep.hits_rejected_response_time += sub.rejected_time;
     rep.hits_rejected_controls += sub.rejected_controls;
@@ -276,31 +311,35 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
   }
   rep.hits_rejected_share =
       rep.hits_judged > 0 ? static_cast<double>(rep.hits_rejected) / rep.hits_judged : 0.0;
-  std::vector<char> dropped(num_workers, 0);
-  {
-    RuleStatus& st = rule(rep, "worker_drop", o.drop_unreliable_workers);
-    if (o.drop_unreliable_workers) {
-      st.applied = true;
-      st.note = "workers with " + std::to_string(o.rejected_hits_to_drop_worker) +
-                " or more rejected HITs are dropped with all their HITs";
-      for (int w = 0; w < num_workers; ++w) {
-        if (qualified[w] && rejected_per_worker[w] >= o.rejected_hits_to_drop_worker) {
-          dropped[w] = 1;
-          ++rep.workers_dropped;
-        }
+  RuleStatus& st = rule(rep, "worker_drop", o.drop_unreliable_workers);
+  if (o.drop_unreliable_workers) {
+    st.applied = true;
+    st.note = "workers with " + std::to_string(o.rejected_hits_to_drop_worker) +
+              " or more rejected HITs are dropped with all their HITs";
+    for (size_t w = 0; w < num_workers; ++w) {
+      if (qualified[w] && out.rejected_hits[w] >= o.rejected_hits_to_drop_worker) {
+        out.dropped[w] = 1;
+        ++rep.workers_dropped;
       }
     }
   }
-  for (int w = 0; w < num_workers; ++w) rep.workers_kept += qualified[w] && !dropped[w];
+  for (size_t w = 0; w < num_workers; ++w) rep.workers_kept += qualified[w] && !out.dropped[w];
+  return out;
+}
 
-  // Votes in canonical orientation.
-  res.votes_a.assign(num_triplets, 0);
-  res.votes_c.assign(num_triplets, 0);
-  std::vector<int> votes_per_worker(num_workers, 0);
-  std::vector<BinaryVote> bvotes;
+// --- Labelling ------------------------------------------------------------------------
+
+// The votes of accepted HITs of kept workers in canonical orientation into res.votes_a and
+// res.votes_c; returns the votes per worker, and fills `binary` for Dawid-Skene.
+std::vector<int> count_votes(const std::vector<Response>& responses, const CheckedRows& rows,
+                             const std::vector<int>& judged, const std::vector<char>& dropped,
+                             const AggregationOptions& o, std::vector<BinaryVote>& binary,
+                             AggregationResult& res) {
+  QualityReport& rep = res.report;
+  std::vector<int> votes_per_worker(dropped.size(), 0);
   for (int s : judged) {
-    const Submission& sub = subs[s];
-    if (sub.rejected_time || sub.rejected_controls) continue;
+    const Submission& sub = rows.submissions[s];
+    if (sub.rejected()) continue;
     if (dropped[sub.worker]) {
       ++rep.hits_of_dropped_workers;
       continue;
@@ -309,23 +348,24 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
     for (int i : sub.rows) {
       const Response& r = responses[i];
       if (r.control) continue;
-      const int t = row_triplet[i];
+      const int t = rows.triplet[i];
       const bool chose_a = r.choice == 'a';
-      if (chose_a != static_cast<bool>(row_swapped[i])) {
-        ++res.votes_a[t];
-      } else {
-        ++res.votes_c[t];
-      }
+      const bool swapped = rows.swapped[i] != 0;
+      ++(chose_a != swapped ? res.votes_a : res.votes_c)[t];
       ++votes_per_worker[sub.worker];
-      if (o.method == LabelMethod::kDawidSkene) {
-        bvotes.push_back({t, sub.worker, static_cast<bool>(row_swapped[i]), chose_a});
-      }
+      if (o.method == LabelMethod::kDawidSkene) binary.push_back({t, sub.worker, swapped, chose_a});
     }
   }
+  return votes_per_worker;
+}
 
-  // Majority and agreement.
+// Per triplet: the majority (1: A, 0: C, -1: tie or no votes), with res.probability_a as
+// the share of A votes, and the vote counts and agreement of the report.
+std::vector<int> majority_vote(AggregationResult& res) {
+  QualityReport& rep = res.report;
+  const int num_triplets = static_cast<int>(res.votes_a.size());
   res.probability_a.assign(num_triplets, 0.5);
-  std::vector<int> majority(num_triplets, -1);  // 1: A, 0: C, -1: tie or no votes
+  std::vector<int> majority(num_triplets, -1);
   long agree = 0, labeled_votes = 0;
   double pairwise = 0;
   int pairwise_n = 0;
@@ -352,45 +392,61 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
   rep.votes_per_triplet.mean = num_triplets > 0 ? static_cast<double>(rep.votes) / num_triplets : 0;
   rep.agreement_with_majority = labeled_votes > 0 ? static_cast<double>(agree) / labeled_votes : 0;
   rep.mean_pairwise_agreement = pairwise_n > 0 ? pairwise / pairwise_n : 0;
+  return majority;
+}
 
-  std::vector<int> label(majority);
-  std::vector<WorkerConfusion> confusion;
-  if (o.method == LabelMethod::kDawidSkene) {
-    const DawidSkeneResult ds = dawid_skene(num_triplets, num_workers, bvotes, o.dawid_skene);
-    rep.em_iterations = ds.iterations;
-    rep.em_converged = ds.converged;
-    confusion = ds.workers;
-    for (int t = 0; t < num_triplets; ++t) {
-      if (res.votes_a[t] + res.votes_c[t] == 0) continue;
-      res.probability_a[t] = ds.posterior_a[t];
-      const double p = ds.posterior_a[t];
-      label[t] = std::abs(p - 0.5) < 1e-12 ? -1 : (p > 0.5 ? 1 : 0);
-      if (majority[t] >= 0 && label[t] >= 0 && label[t] != majority[t]) {
-        ++rep.labels_differing_from_majority;
-      }
-    }
-  }
+// Dawid-Skene's labels in place of the majority's (posterior 1/2: a tie), its posterior
+// as res.probability_a; returns the workers' confusions.
+std::vector<WorkerConfusion> dawid_skene_labels(const std::vector<BinaryVote>& binary,
+                                                int num_workers, const std::vector<int>& majority,
+                                                const AggregationOptions& o,
+                                                std::vector<int>& label, AggregationResult& res) {
+  QualityReport& rep = res.report;
+  const int num_triplets = static_cast<int>(res.votes_a.size());
+  const DawidSkeneResult ds = dawid_skene(num_triplets, num_workers, binary, o.dawid_skene);
+  rep.em_iterations = ds.iterations;
+  rep.em_converged = ds.converged;
   for (int t = 0; t < num_triplets; ++t) {
     if (res.votes_a[t] + res.votes_c[t] == 0) continue;
+    const double p = ds.posterior_a[t];
+    res.probability_a[t] = p;
+    label[t] = std::abs(p - 0.5) < 1e-12 ? -1 : (p > 0.5 ? 1 : 0);
+    if (majority[t] >= 0 && label[t] >= 0 && label[t] != majority[t])
+      ++rep.labels_differing_from_majority;
+  }
+  return ds.workers;
+}
+
+// The labelled triplets of the voted, untied triplets, in triplet-list order.
+void emit_labels(const std::vector<Triplet>& triplets, const std::vector<int>& label,
+                 AggregationResult& res) {
+  for (size_t t = 0; t < triplets.size(); ++t) {
+    if (res.votes_a[t] + res.votes_c[t] == 0) continue;
     if (label[t] < 0) {
-      ++rep.ties;
+      ++res.report.ties;
       continue;
     }
     const Triplet& q = triplets[t];
     res.labels.push_back({q.ref, q.a, q.c, label[t], res.votes_a[t], res.votes_c[t]});
-    res.label_triplet.push_back(t);
+    res.label_triplet.push_back(static_cast<int>(t));
   }
-  rep.triplets_labeled = static_cast<int>(res.labels.size());
+  res.report.triplets_labeled = static_cast<int>(res.labels.size());
+}
 
-  res.workers.resize(num_workers);
-  for (int w = 0; w < num_workers; ++w) {
-    WorkerSummary& s = res.workers[w];
+std::vector<WorkerSummary> summarise_workers(const detail::ResponseIndex& ix,
+                                             const std::vector<char>& qualified,
+                                             const WorkerOutcome& outcome,
+                                             const std::vector<int>& votes,
+                                             const std::vector<WorkerConfusion>& confusion) {
+  std::vector<WorkerSummary> out(qualified.size());
+  for (size_t w = 0; w < out.size(); ++w) {
+    WorkerSummary& s = out[w];
     s.worker = std::string(ix.worker_ids[w]);
-    s.hits = hits_per_worker[w];
-    s.hits_rejected = rejected_per_worker[w];
-    s.votes = votes_per_worker[w];
+    s.hits = outcome.hits[w];
+    s.hits_rejected = outcome.rejected_hits[w];
+    s.votes = votes[w];
     s.qualified = qualified[w];
-    s.dropped = dropped[w];
+    s.dropped = outcome.dropped[w];
     if (confusion.empty()) {
       s.p_first = s.p_second = s.accuracy = kNaN;
     } else {
@@ -399,6 +455,49 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
       s.accuracy = confusion[w].accuracy();
     }
   }
+  return out;
+}
+
+}  // namespace
+
+AggregationResult aggregate_responses(const std::vector<Response>& responses,
+                                      const ExpressionSet& e, const std::vector<Triplet>& triplets,
+                                      const std::vector<std::string>& triplet_ids,
+                                      const std::vector<QualificationItem>& qualification,
+                                      const AggregationOptions& o) {
+  if (triplet_ids.size() != triplets.size()) {
+    throw std::invalid_argument("aggregate_responses: one id per triplet expected");
+  }
+  const detail::ResponseIndex ix = detail::index_responses(responses, "responses", nullptr);
+  AggregationResult res;
+  QualityReport& rep = res.report;
+  rep.method = o.method == LabelMethod::kMajority ? "majority" : "dawid-skene";
+  rep.responses = static_cast<long>(responses.size());
+  rep.triplets = static_cast<int>(triplets.size());
+  rep.workers = static_cast<int>(ix.worker_ids.size());
+
+  CheckedRows rows = check_rows(responses, e, triplets, qualification, ix,
+                                look_up_ids(ix, triplet_ids, qualification), rep);
+  const std::vector<char> qualified =
+      qualification_rule(rows.workers, qualification.size(), o, rep);
+  const std::vector<int> judged = judged_submissions(rows.submissions, qualified, rep);
+  response_time_rule(rows.submissions, judged, o, rep);
+  controls_rule(responses, ix, rows.submissions, judged, o, rep);
+  const WorkerOutcome outcome = worker_drop_rule(rows.submissions, judged, qualified, o, rep);
+
+  res.votes_a.assign(triplets.size(), 0);
+  res.votes_c.assign(triplets.size(), 0);
+  std::vector<BinaryVote> binary;
+  const std::vector<int> votes =
+      count_votes(responses, rows, judged, outcome.dropped, o, binary, res);
+  const std::vector<int> majority = majority_vote(res);
+  std::vector<int> label = majority;
+  std::vector<WorkerConfusion> confusion;
+  if (o.method == LabelMethod::kDawidSkene) {
+    confusion = dawid_skene_labels(binary, rep.workers, majority, o, label, res);
+  }
+  emit_labels(triplets, label, res);
+  res.workers = summarise_workers(ix, qualified, outcome, votes, confusion);
   return res;
 }
 
