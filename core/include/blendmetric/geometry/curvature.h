@@ -24,14 +24,9 @@ namespace blendmetric {
 struct CurvatureOptions {
   // Ball radius r of Eq. 2 in mesh units; <= 0 means radius_factor x mean edge length.
   double radius = 0.0;
-  // 2.3 mean edge lengths h: ~16 vertices and ~30 triangles in the ball. The hard ball
-  // cuts the mesh's edge lines like a Riemann sum of chord lengths, an error that
-  // oscillates with r/h (envelope ~(h/r)^1.5) and jumps where the rim passes a whole
-  // number of line spacings out. On the equilateral and on the square grid, 2.3 h is
-  // 2.6 spacings, a zero of that error between jumps; the usual 2 h sits just past the
-  // jump at 2 spacings. Measured worst median error over the regular test grids: 7% at
-  // 2.0 h, 2.4% at 2.3 h (0.8-1.6% on the finer test meshes). Larger balls reduce it
-  // only slowly while smoothing features (bias ~(r k)^2) and costing more (walk ~r^2).
+  // 2.3 mean edge lengths h: ~16 vertices and ~30 triangles in the ball, a zero of the
+  // hard ball's discretisation error on regular grids (why, and the measured errors:
+  // docs/derivations.md, "Normal-cycle curvature: the ball radius").
   double radius_factor = 2.3;
   // When set, only these vertices are computed; the others get zero curvature and
   // frames (feature extraction needs the tensor at landmarks only). Must outlive the

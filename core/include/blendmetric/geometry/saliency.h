@@ -9,62 +9,18 @@
 // sigma_i = scales[i] * epsilon. The saliency is sum_i N(S_i), where N is Lee's (after Itti)
 // non-linear suppression, defined exactly at suppress_saliency_map below.
 //
-// Exact path. The distinct sigmas (default {2,3,4,5,6,8,10,12} epsilon) are averaged in one
-// pass over the pairs of vertices closer than R = 2 x the largest sigma. Vertices are binned
-// into cells of side R / 2; one SpatialGrid query per cell (radius R + the cell's radius)
-// yields the candidates of all its vertices beyond the cell, its own later members are
-// visited directly. Each pair is weighted once, from its lower index, and added to both
-// ends, with one weight per distinct sigma whose ball holds it: a vectorisable polynomial
-// within a few ulp of std::exp, or, where twice that sigma is exact too, the fourth power
-// of that one's weight (exp(-4 a d^2) = exp(-a d^2)^4); (sum w C, sum w) of all sigmas of
-// a vertex are stored side by side, so a pair's updates touch one or two cache lines. Cost: O(pairs within
-// R) time, O(N x distinct sigmas) memory, no allocation per vertex. With the default epsilon
-// (relative to the bounding box) a ball holds a fixed fraction of the vertices, so this alone is
-// O(N^2).
-//
-// Switch. The mean number of vertices per ball (itself included) of each sigma is estimated
-// from up to 64 sample vertices (the most central of a cell of side R, cells evenly
-// spread; independent of the vertex order). The sigmas whose estimate is at most
-// options.max_exact_neighbours (256) are averaged exactly, as above (R then 2 x the largest
-// of them); the larger ones by cells. With N <= max_exact_neighbours nothing is estimated:
-// every sigma is exact. Meshes like the 2,500-vertex test meshes (largest ball ~70
-// vertices) get the exact path, bit for bit; at the default epsilon the cells take over
-// from ~10,000 vertices (bump plane: 12 epsilon at 10,000; 6..12 at 40,000; 4..12 at
-// 100,000).
-//
-// Cell approximation of G(C, sigma), per sigma:
-//  1. Vertices are sorted into cubic cells of side h = sigma / 2.5 (radix sort on the cell
-//     key; h doubles, coarser, only where the box would be over 2^21 cells wide). Each
-//     cell with a finite curvature is a source: its count n (the exact weights count
-//     vertices), the sum c of C, the centroid m and the first moment f = sum C (x - m).
-//  2. G and its gradient are evaluated once per cell, at the centroid e of all its vertices:
-//     a source contributes n W to the denominator and c W + f . grad W to the numerator (the
-//     first-order Taylor expansion of its vertices' weights about m), W(d) =
-//     exp(-|d|^2 / (2 sigma^2)) chi(|d|), d = m - e. The ball's hard edge becomes a ramp
-//     of one cell: chi = 1 within 2 sigma - h / 2, 0 beyond 2 sigma + h / 2, linear in
-//     |d|^2 between (a cell straddling the edge counts in part; the ramp's derivative is part
-//     of the gradient, as the moving edge is part of dG/dv). One grid query per 2 x 2 x 2
-//     cells gathers the candidates (~130-180 per cell) for a vectorised loop.
-//  3. Each vertex v of the cell gets G(e) + grad G(e) . (v - e), clamped to the range of C.
-// Cost per sigma: O(N) for the sort and the sums plus ~150 kernel terms per cell, and the
-// cells of a surface number ~ area / h^2 whatever N, so the time per vertex stays bounded
-// (per-call times in tests/benchmarks/saliency_benchmark.cpp). A constant curvature stays
-// exactly constant (zero maps) and a neighbourhood without finite curvature gives G = 0,
-// as on the exact path.
-//
-// Measured error of the default options against the exact path (max_exact_neighbours =
-// infinity); S_i error as rms(S_i - exact S_i) / rms(exact S_i):
-//   bump plane, 40,000 vertices, its exact mean curvature: S_i 4-5%, correlation >= 0.9988;
-//     saliency correlation 0.9998, max |difference| 1.6% of the maximum, maxima 1.7 epsilon
-//     apart (at the same height);
-//   the same at 99,856 vertices: S_i 4-8%, correlation >= 0.997; saliency 0.9998, 2.8%;
-//   icosphere, 40,962 vertices, a field with features of a few edges: S_i 2-3%, saliency
-//     correlation 0.9999, 5%; a smooth field plus noise N(0, 0.3): S_i 5%, 0.9991, 3%.
-// For scale: shifting the 40,000 plane's vertices by +-5% (+-20%) of an edge moves the exact
-// S_i by 1-8% (2-15%) and its saliency by 1.7% (4.2%). The suppression factors hang on the
-// local maxima, i.e. on small differences in flat regions: they agree within 2.5% on the
-// bump planes, 4-12% on the icosphere fields, and can differ by up to 20% on a noise-free
-// smooth field (where the +-5% shift moves the exact ones by up to 6%).
+// Two paths, chosen per sigma (options.max_exact_neighbours): the exact Gaussian average
+// over all pairs of vertices within 2 sigma (O(pairs) time, O(N x sigmas) memory, bit for
+// bit on meshes like the 2,500-vertex test meshes), and, for a sigma whose ball holds
+// more than max_exact_neighbours vertices on average (estimated from up to 64 sample
+// vertices, independent of the vertex order), a cell approximation: the averages of cells
+// of side sigma / 2.5, expanded to first order about each cell's centroid, with the ball's
+// hard edge a ramp of one cell and each vertex's G clamped to the range of C. Its time
+// per vertex stays bounded (the cells of a surface number ~ area / h^2 whatever N). A
+// constant curvature stays exactly constant (zero maps) and a neighbourhood without
+// finite curvature gives G = 0 on both paths. The construction of both paths and the
+// measured error of the cells against the exact path: docs/derivations.md, "Mesh
+// saliency"; per-call times: tests/benchmarks/saliency_benchmark.cpp.
 //
 // The default epsilon follows the axis-aligned bounding box (as in the paper), so a rotation
 // can change it slightly; pass options.epsilon for exact rotation invariance.

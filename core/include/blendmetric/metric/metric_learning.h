@@ -6,16 +6,11 @@
 //   L(w)    = -sum_t log P_t + lambda ||w||_1                                 (Eq. 4)
 // Because w >= 0, ||w||_1 = sum_j w_j is linear and L is smooth on the feasible set.
 //
-// Distance guard: the square root is not differentiable where the weighted squared
-// difference q = (f_X - f_Y)^T W (f_X - f_Y) is 0 (a pair with identical features, or
-// w zero on every feature where the pair differs). Learning therefore uses
-// D = sqrt(q + kDistanceEpsilon), which is smooth for w >= 0, changes no distance by
-// more than sqrt(kDistanceEpsilon) = 1e-6 (features are normalised to [0, 1], real
-// distances are orders of magnitude larger) and makes a pair with identical features
-// contribute a constant. A consequence worth knowing: with the exact square root the
-// all-zero weight vector is never optimal for any finite lambda (the data term falls
-// like -sqrt(t) along any better-than-chance direction t u); with the guard it is for
-// lambda above a threshold proportional to 1 / sqrt(kDistanceEpsilon).
+// Distance guard: learning uses D = sqrt(q + kDistanceEpsilon), q the weighted squared
+// difference, which is smooth for w >= 0 (the exact square root is not where q = 0) and
+// changes no distance by more than sqrt(kDistanceEpsilon) = 1e-6; a pair with identical
+// features contributes a constant. Its consequence for all-zero weights:
+// docs/derivations.md, "Metric learning: the distance guard".
 #pragma once
 
 #include <Eigen/Core>
