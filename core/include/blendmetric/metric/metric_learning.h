@@ -6,16 +6,11 @@
 //   L(w)    = -sum_t log P_t + lambda ||w||_1                                 (Eq. 4)
 // Because w >= 0, ||w||_1 = sum_j w_j is linear and L is smooth on the feasible set.
 //
-// Distance guard: the square root is not differentiable where the weighted squared
-// difference q = (f_X - f_Y)^T W (f_X - f_Y) is 0 (a pair with identical features, or
-// w zero on every feature where the pair differs). Learning therefore uses
-// D = sqrt(q + kDistanceEpsilon), which is smooth for w >= 0, changes no distance by
-// more than sqrt(kDistanceEpsilon) = 1e-6 (features are normalised to [0, 1], real
-// distances are orders of magnitude larger) and makes a pair with identical features
-// contribute a constant. A consequence worth knowing: with the exact square root the
-// all-zero weight vector is never optimal for any finite lambda (the data term falls
-// like -sqrt(t) along any better-than-chance direction t u); with the guard it is for
-// lambda above a threshold proportional to 1 / sqrt(kDistanceEpsilon).
+// Distance guard: learning uses D = sqrt(q + kDistanceEpsilon), q the weighted squared
+// difference, which is smooth for w >= 0 (the exact square root is not where q = 0) and
+// changes no distance by more than sqrt(kDistanceEpsilon) = 1e-6; a pair with identical
+// features contributes a constant. Its consequence for all-zero weights:
+// docs/derivations.md, "Metric learning: the distance guard".
 #pragma once
 
 #include <Eigen/Core>
@@ -119,11 +114,10 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
                            const MetricLearningOptions& options = {},
                            MetricLearningSummary* summary = nullptr);
 
-// Fraction of `labels` whose r the weighted distance predicts: a triplet counts 1 when
-// D(ref, a) < D(ref, c) and r = 1, or D(ref, a) > D(ref, c) and r = 0, and 1/2 when
-// the distances tie (the model's P is then exactly 1/2, a coin flip), so all-zero
-// weights score 0.5. Uses the exact distances (no guard). `features` are normalised,
-// M x F; labels must index its rows. Returns 0 for no labels.
+// Fraction of `labels` whose r the weighted distance predicts: the mean triplet_credit
+// (1 when the nearer candidate is the majority's, 1/2 on a tie, where the model's P is
+// exactly 1/2), so all-zero weights score 0.5. Uses the exact distances (no guard);
+// `features` are normalised, M x F; labels must index its rows. Returns 0 for no labels.
 double prediction_accuracy(const Eigen::VectorXd& weights, const Eigen::MatrixXd& features,
                            const std::vector<LabeledTriplet>& labels);
 
