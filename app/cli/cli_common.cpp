@@ -45,9 +45,8 @@ Rig load_rig_args(const RigArgs& args) {
   return rig;
 }
 
-ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig,
-                               const std::vector<std::string>& extra_patterns) {
-  ExpressionSet set = read_expression_set(path, rig, extra_patterns);
+ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig) {
+  ExpressionSet set = read_expression_set(path, rig);
   for (const auto& note : set.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
   return set;
 }

@@ -27,8 +27,7 @@ void add_rig_args(CLI::App& cmd, RigArgs& args,
 Rig load_rig_args(const RigArgs& args);
 
 // read_expression_set, with its notes (a capture take's unmapped columns) on stderr.
-ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig,
-                               const std::vector<std::string>& extra_patterns = {});
+ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig);
 
 // Feature-extraction options (landmark rule, normalisation, curvature radius).
 struct FeatureArgs {

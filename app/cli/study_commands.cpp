@@ -128,7 +128,7 @@ void register_study_commands(CLI::App& app) {
       std::vector<std::string> sources;
       std::vector<int> label_source;
       for (size_t p = 0; p < files.size(); ++p) {
-        const ExpressionSet part = read_expressions(files[p].first, rig, *params);
+        const ExpressionSet part = read_expressions(files[p].first, rig);
         const int offset = e.size();
         for (const std::string& id : part.ids) {
           if (e.index_of(id) >= 0) throw InputError(files[p].first, 0, "expression id '" + id + "' is in an earlier panel too");
@@ -155,9 +155,13 @@ void register_study_commands(CLI::App& app) {
       StudyData d = study_data(rig, e, fo, parse_learned_features(ev->features, "--features"));
       // Several panels: the parametric description is the rig's weights (their extra
       // columns, e.g. emo_*, are read but need not agree).
-      d.params = params->empty() || files.size() > 1 ? e.weights : e.extra;
-      if (!params->empty() && files.size() == 1 && e.extra.cols() == 0) {
-        throw InputError("--parametric-columns: no column matches");
+      d.params = e.weights;
+      if (!params->empty() && files.size() == 1) {
+        try {
+          d.params = extra_columns(e, *params).values;
+        } catch (const InputError& err) {
+          throw InputError(std::string("--parametric-columns: ") + err.what());
+        }
       }
       d.labels = all_labels;
       if (files.size() > 1) {

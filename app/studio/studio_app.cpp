@@ -246,7 +246,7 @@ void StudioApp::load_metric(const std::string& path) {
 void StudioApp::load_expressions(const std::string& path) {
   try {
     ExpressionMatrices m;
-    m.set = read_expression_set(path, *rig_, {"*"});
+    m.set = read_expression_set(path, *rig_);
     m.path = path;
     job_.stop();
     matrices_ = std::move(m);

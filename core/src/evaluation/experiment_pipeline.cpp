@@ -92,7 +92,7 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     ExpressionSet e;
     double grid_count = 0;
     if (!o.expressions_file.empty()) {
-      e = read_expression_set(o.expressions_file, rig, o.parametric_columns);
+      e = read_expression_set(o.expressions_file, rig);
     } else {
       const ExpressionSet grid = expression_grid(rig, o.grid_step);
       grid_count = grid.size();
@@ -102,9 +102,14 @@ ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, con
     Eigen::MatrixXd params = e.weights;
     std::vector<std::string> param_names = rig.target_names;
     if (!o.parametric_columns.empty()) {
-      if (e.extra_names.empty()) throw InputError("--parametric-columns: no column of the expressions file matches");
-      params = e.extra;
-      param_names = e.extra_names;
+      ExtraColumns cols;
+      try {
+        cols = extra_columns(e, o.parametric_columns);
+      } catch (const InputError& err) {
+        throw InputError(std::string("--parametric-columns: ") + err.what());
+      }
+      params = cols.values;
+      param_names = cols.names;
     }
     write_expression_set(tmp / "expressions.csv", rig, e);
     std::vector<std::string> faces;  // thumbnail per expression, relative to the report

@@ -1,6 +1,7 @@
 #include "blendmetric/rig/expression_set.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -105,33 +106,119 @@ bool is_capture_take(const CsvTable& table) {
   return table.column("id") < 0 && table.column("Timecode") >= 0 && table.column("BlendShapeCount") >= 0;
 }
 
-ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig,
-                                  const std::vector<std::string>& extra_patterns) {
+namespace {
+
+// Levenshtein distance of a and b, stopping early: > 1 is reported as 2.
+int edits_up_to_one(const std::string& a, const std::string& b) {
+  if (a == b) return 0;
+  const size_t n = a.size(), m = b.size();
+  if (n > m + 1 || m > n + 1) return 2;
+  size_t i = 0;
+  while (i < n && i < m && a[i] == b[i]) ++i;
+  // After the first difference the rest must match for one substitution, insertion or deletion.
+  if (n == m) return a.compare(i + 1, std::string::npos, b, i + 1, std::string::npos) == 0 ? 1 : 2;
+  if (n > m) return a.compare(i + 1, std::string::npos, b, i, std::string::npos) == 0 ? 1 : 2;
+  return a.compare(i, std::string::npos, b, i + 1, std::string::npos) == 0 ? 1 : 2;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The target a non-target column name was probably meant to be, or -1: equal but for
+// case, or (for names of 5 characters or more) one edit away from a target that has no
+// column of its own.
+int misspelt_target(const Rig& rig, const std::string& name, const std::vector<char>& has_column) {
+  for (int k = 0; k < rig.num_targets(); ++k) {
+    const std::string& t = rig.target_names[static_cast<size_t>(k)];
+    if (lower(t) == lower(name)) return k;
+    if (!has_column[static_cast<size_t>(k)] && name.size() >= 5 && edits_up_to_one(t, name) == 1) return k;
+  }
+  return -1;
+}
+
+}  // namespace
+
+ExpressionSet ExpressionSet::subset(const std::vector<int>& rows) const {
+  ExpressionSet out;
+  out.extra_names = extra_names;
+  out.text_names = text_names;
+  out.notes = notes;
+  out.weights.resize(static_cast<Eigen::Index>(rows.size()), weights.cols());
+  out.extra.resize(static_cast<Eigen::Index>(rows.size()), extra.cols());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Eigen::Index r = rows[i];
+    out.ids.push_back(ids[static_cast<size_t>(r)]);
+    out.weights.row(static_cast<Eigen::Index>(i)) = weights.row(r);
+    if (extra.cols() > 0) out.extra.row(static_cast<Eigen::Index>(i)) = extra.row(r);
+    if (!text_names.empty()) out.text.push_back(text[static_cast<size_t>(r)]);
+  }
+  return out;
+}
+
+ExtraColumns extra_columns(const ExpressionSet& set, const std::vector<std::string>& patterns) {
+  ExtraColumns out;
+  std::vector<Eigen::Index> cols;
+  auto matches = [&](const std::string& name) {
+    for (const auto& p : patterns) {
+      if (glob_match(p, name)) return true;
+    }
+    return false;
+  };
+  for (size_t c = 0; c < set.extra_names.size(); ++c) {
+    if (!matches(set.extra_names[c])) continue;
+    out.names.push_back(set.extra_names[c]);
+    cols.push_back(static_cast<Eigen::Index>(c));
+  }
+  for (const auto& name : set.text_names) {
+    if (matches(name)) throw InputError("column '" + name + "': holds text, not numbers");
+  }
+  if (cols.empty()) {
+    std::string list;
+    for (const auto& p : patterns) list += (list.empty() ? "" : ", ") + p;
+    throw InputError("no numeric column of the expressions matches " + list);
+  }
+  out.values.resize(set.size(), static_cast<Eigen::Index>(cols.size()));
+  for (size_t j = 0; j < cols.size(); ++j) out.values.col(static_cast<Eigen::Index>(j)) = set.extra.col(cols[j]);
+  return out;
+}
+
+ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig) {
   const CsvTable table = read_csv(path);
   const std::string file = path.string();
   if (is_capture_take(table)) return read_capture_take(table, rig);
   const int id_col = table.require_column("id");
   std::vector<int> target_of(table.header.size(), -1);
-  std::vector<int> extra_cols;
-  ExpressionSet set;
+  std::vector<char> has_column(static_cast<size_t>(rig.num_targets()), 0);
   for (size_t c = 0; c < table.header.size(); ++c) {
     if (static_cast<int>(c) == id_col) continue;
     const std::string& name = table.header[c];
     const int k = rig.target_index(name);
-    if (k >= 0) {
-      for (size_t d = 0; d < c; ++d) {
-        if (target_of[d] == k) throw InputError(file, 1, "column '" + name + "' appears twice");
-      }
-      target_of[c] = k;
-      continue;
+    if (k < 0) continue;
+    if (has_column[static_cast<size_t>(k)]) throw InputError(file, 1, "column '" + name + "' appears twice");
+    target_of[c] = k;
+    has_column[static_cast<size_t>(k)] = 1;
+  }
+  // Every other column is data, numeric when each of its non-empty cells is a number.
+  std::vector<int> extra_cols, text_cols;
+  ExpressionSet set;
+  for (size_t c = 0; c < table.header.size(); ++c) {
+    if (static_cast<int>(c) == id_col || target_of[c] >= 0) continue;
+    const std::string& name = table.header[c];
+    const int meant = misspelt_target(rig, name, has_column);
+    if (meant >= 0) {
+      throw InputError(file, 1, "column '" + name + "' is not a target of rig '" + rig.name + "'; did you mean '" +
+                                    rig.target_names[static_cast<size_t>(meant)] + "'?");
     }
-    bool extra = false;
-    for (const auto& pat : extra_patterns) extra = extra || glob_match(pat, name);
-    if (!extra) {
-      throw InputError(file, 1, "column '" + name + "' is not a target of rig '" + rig.name + "'");
+    bool numeric = true;
+    for (const auto& row : table.rows) {
+      double v;
+      const std::string& cell = row[c];
+      numeric = numeric && (cell.empty() || parse_finite_double(cell, v));
     }
-    extra_cols.push_back(static_cast<int>(c));
-    set.extra_names.push_back(name);
+    (numeric ? extra_cols : text_cols).push_back(static_cast<int>(c));
+    (numeric ? set.extra_names : set.text_names).push_back(name);
   }
   if (table.rows.empty()) throw InputError(file, 0, "no expressions");
   const Eigen::Index m = static_cast<Eigen::Index>(table.rows.size());
@@ -152,11 +239,24 @@ ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& 
       set.extra(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(e)) =
           table.rows[r][static_cast<size_t>(extra_cols[e])].empty() ? std::nan("") : table.number(r, extra_cols[e]);
     }
+    if (!text_cols.empty()) {
+      std::vector<std::string> cells;
+      for (int c : text_cols) cells.push_back(table.rows[r][static_cast<size_t>(c)]);
+      set.text.push_back(std::move(cells));
+    }
     try {
       check_weights(rig, set.weights.row(static_cast<Eigen::Index>(r)).transpose(), "weights of '" + id + "'");
     } catch (const InputError& e) {
       throw InputError(file, table.row_lines[r], e.what());
     }
+  }
+  std::vector<std::string> data = set.extra_names;
+  data.insert(data.end(), set.text_names.begin(), set.text_names.end());
+  if (!data.empty()) {
+    std::string list;
+    for (const auto& d : data) list += (list.empty() ? "" : ", ") + d;
+    set.notes.push_back(file + ": " + std::to_string(data.size()) + " column" + (data.size() == 1 ? "" : "s") +
+                        " not targets of rig '" + rig.name + "', kept as data: " + list);
   }
   return set;
 }
@@ -165,6 +265,8 @@ void write_expression_set(const std::filesystem::path& path, const Rig& rig, con
   write_file_atomically(path, [&](std::ostream& out) {
     out << "id";
     for (const auto& n : rig.target_names) out << ',' << csv_escape(n);
+    for (const auto& n : set.extra_names) out << ',' << csv_escape(n);
+    for (const auto& n : set.text_names) out << ',' << csv_escape(n);
     out << '\n';
     char buf[32];
     for (int i = 0; i < set.size(); ++i) {
@@ -173,6 +275,14 @@ void write_expression_set(const std::filesystem::path& path, const Rig& rig, con
         std::snprintf(buf, sizeof buf, ",%.10g", set.weights(i, k));
         out << buf;
       }
+      for (Eigen::Index e = 0; e < set.extra.cols(); ++e) {
+        out << ',';
+        if (std::isfinite(set.extra(i, e))) {
+          std::snprintf(buf, sizeof buf, "%.10g", set.extra(i, e));
+          out << buf;
+        }
+      }
+      for (size_t t = 0; t < set.text_names.size(); ++t) out << ',' << csv_escape(set.text[static_cast<size_t>(i)][t]);
       out << '\n';
     }
   });

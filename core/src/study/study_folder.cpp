@@ -84,6 +84,7 @@ StudyCreateSummary create_study(const Rig& rig, const ExpressionSet& e,
     }
     if (shown.extra.cols() > 0) shown.extra.conservativeResize(shown.size(), Eigen::NoChange);
     if (shown.extra.cols() > 0) shown.extra.bottomRows(seeds.rows()).setZero();
+    if (!shown.text_names.empty()) shown.text.resize(static_cast<size_t>(shown.size()), std::vector<std::string>(shown.text_names.size()));
     HitDesignOptions d = o.design;
     d.questions_per_hit = o.faces_per_hit;
     plan = make_categorisation_plan(shown.ids, faces, seed_rows, o.seeds, d);

@@ -113,9 +113,10 @@ TEST(Cli, BadInputGivesOneLineExitTwoAndNoOutput) {
   expect_bad_input("blend " + face + " --weights 0.5,x,0,0,0 -o " + (dir / "out" / "f.obj").string(),
                    "'x' is not a finite number", dir / "out" / "f.obj");
 
-  testing::write_text(dir / "e.csv", "id,happy,smirk\na,0.1,0.2\n");
+  // A misspelt target is refused (its weights would read as 0); other columns are data.
+  testing::write_text(dir / "e.csv", "id,Happy,smirk\na,0.1,0.2\n");
   expect_bad_input("features " + face + " --expressions " + (dir / "e.csv").string() + o,
-                   "e.csv:1: column 'smirk' is not a target of rig", out);
+                   "e.csv:1: column 'Happy' is not a target of rig", out);
   testing::write_text(dir / "e2.csv", "id,happy\na,0.1\nb,1.5\n");
   expect_bad_input("features " + face + " --expressions " + (dir / "e2.csv").string() + o, "e2.csv:3:", out);
 

@@ -77,7 +77,7 @@ bool load_panel(Panel& p) {
   p.dir = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "panels" / "ict-train-v1";
   if (ict.empty() || !std::filesystem::exists(p.dir / "responses.csv")) return false;
   p.rig = load_rig(ict);
-  p.expressions = read_expression_set(p.dir / "expressions.csv", p.rig, {"emo_*"});
+  p.expressions = read_expression_set(p.dir / "expressions.csv", p.rig);
   p.responses = read_responses(p.dir / "responses.csv");
   return true;
 }

@@ -26,21 +26,58 @@ TEST(ExpressionSet, ReadsColumnsInAnyOrderAndMissingAsZero) {
 TEST(ExpressionSet, BadFilesNameLineAndColumn) {
   testing::TempDir dir;
   const Rig rig = testing::sphere_rig(1);
-  auto err = [&](const std::string& text, const std::vector<std::string>& extra = {}) {
+  auto err = [&](const std::string& text) {
     testing::write_text(dir / "e.csv", text);
     try {
-      read_expression_set(dir / "e.csv", rig, extra);
+      read_expression_set(dir / "e.csv", rig);
     } catch (const InputError& e) {
       return std::string(e.what()).substr((dir / "e.csv").string().size());
     }
     return std::string("no error");
   };
-  EXPECT_EQ(err("id,push_x,smile\na,0.1,0\n"), ":1: column 'smile' is not a target of rig 'sphere-rig'");
-  EXPECT_EQ(err("id,push_x,emo_a\na,0.1,0.3\n", {"emo_*"}), "no error");
+  // A misspelt target would read as weight 0: refused, naming the target meant.
+  EXPECT_EQ(err("id,push_x,Lift_Z\na,0.1,0\n"),
+            ":1: column 'Lift_Z' is not a target of rig 'sphere-rig'; did you mean 'lift_z'?");
+  EXPECT_EQ(err("id,push_x,pul_y\na,0.1,0\n"),
+            ":1: column 'pul_y' is not a target of rig 'sphere-rig'; did you mean 'pull_y'?");
+  // One edit from a target that has its own column is another column, not a typo.
+  EXPECT_EQ(err("id,pull_y,pull_x\na,0.1,0\n"), "no error");
+  EXPECT_EQ(err("id,push_x,emo_a\na,0.1,0.3\n"), "no error");
   EXPECT_EQ(err("id,push_x,pull_y\na,0.7,0.6\n").substr(0, 3), ":2:");
   EXPECT_EQ(err("id,push_x\na,0.1\na,0.2\n"), ":3: duplicate id 'a'");
   EXPECT_EQ(err("push_x\n0.1\n"), ":1: missing column 'id'");
   EXPECT_EQ(err("id,push_x\na,abc\n"), ":2: column 'push_x': 'abc' is not a finite number");
+}
+
+TEST(ExpressionSet, OtherColumnsAreKeptAsDataAndWrittenBack) {
+  testing::TempDir dir;
+  const Rig rig = testing::sphere_rig(1);  // push_x, pull_y, lift_z
+  testing::write_text(dir / "e.csv",
+                      "id,emo_happy,push_x,label,emo_sad\n"
+                      "a,0.5,0.1,\"smile, wide\",\n"
+                      "b,,0.2,neutral,0.25\n");
+  const ExpressionSet s = read_expression_set(dir / "e.csv", rig);
+  ASSERT_EQ(s.size(), 2);
+  EXPECT_EQ(s.extra_names, (std::vector<std::string>{"emo_happy", "emo_sad"}));
+  EXPECT_EQ(s.text_names, (std::vector<std::string>{"label"}));
+  EXPECT_DOUBLE_EQ(s.extra(0, 0), 0.5);
+  EXPECT_TRUE(std::isnan(s.extra(1, 0)));
+  EXPECT_DOUBLE_EQ(s.extra(1, 1), 0.25);
+  EXPECT_EQ(s.text[0][0], "smile, wide");
+  ASSERT_EQ(s.notes.size(), 1u);
+  EXPECT_NE(s.notes[0].find("3 columns not targets of rig 'sphere-rig', kept as data: emo_happy, emo_sad, label"),
+            std::string::npos);
+
+  // A subset (what prune keeps) carries its rows' data; written and read back, equal.
+  const ExpressionSet b = s.subset({1});
+  write_expression_set(dir / "b.csv", rig, b);
+  EXPECT_EQ(testing::read_text(dir / "b.csv"), "id,push_x,pull_y,lift_z,emo_happy,emo_sad,label\nb,0.2,0,0,,0.25,neutral\n");
+
+  const ExtraColumns emo = extra_columns(s, {"emo_*"});
+  EXPECT_EQ(emo.names, (std::vector<std::string>{"emo_happy", "emo_sad"}));
+  EXPECT_DOUBLE_EQ(emo.values(1, 1), 0.25);
+  EXPECT_THROW(extra_columns(s, {"lab*"}), InputError);   // text, not numbers
+  EXPECT_THROW(extra_columns(s, {"pose_*"}), InputError);  // matches nothing
 }
 
 TEST(ExpressionSet, GlobMatch) {
@@ -61,7 +98,7 @@ TEST(ExpressionSet, AppendingKeepsEveryByteAndTheFilesOwnColumns) {
   const std::string after = testing::read_text(dir / "e.csv");
   EXPECT_EQ(after.substr(0, original.size()), original);
   EXPECT_EQ(after.substr(original.size()), "\nmix1,,0.125,0.25\n");
-  const ExpressionSet back = read_expression_set(dir / "e.csv", rig, {"emo_*"});
+  const ExpressionSet back = read_expression_set(dir / "e.csv", rig);
   ASSERT_EQ(back.size(), 3);
   EXPECT_DOUBLE_EQ(back.extra(0, 0), 0.5);
   EXPECT_TRUE(std::isnan(back.extra(2, 0)));

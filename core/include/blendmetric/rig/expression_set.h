@@ -14,34 +14,53 @@ namespace blendmetric {
 struct ExpressionSet {
   std::vector<std::string> ids;
   Eigen::MatrixXd weights;  // one row per expression, one column per rig target
-  // Extra numeric columns kept by name (e.g. "emo_happy"), one row per expression.
+  // Columns that are not rig targets, kept as data: numeric ones (every non-empty cell a
+  // finite number; an empty cell is NaN, unknown) in `extra`, one row per expression,
+  // and the others as text, text[row][column].
   std::vector<std::string> extra_names;
   Eigen::MatrixXd extra;
+  std::vector<std::string> text_names;
+  std::vector<std::vector<std::string>> text;
 
-  // What reading decided that a user should know (a capture take's unmapped columns).
+  // What reading decided that a user should know (columns kept as data, a capture
+  // take's unmapped columns).
   std::vector<std::string> notes;
 
   int size() const { return static_cast<int>(ids.size()); }
   int index_of(const std::string& id) const;  // -1 if absent
+  // The expressions `rows` (indices into this set, in that order), with their extra
+  // columns.
+  ExpressionSet subset(const std::vector<int>& rows) const;
 };
 
-// Reads an expression set for `rig`: an expressions CSV (id,<targets>) or a take recorded
-// by an ARKit face-capture app (Live Link Face's Timecode,BlendShapeCount,EyeBlinkLeft,...
-// columns; capitalised Apple names mapped onto the rig's targets in either spelling, one
-// expression per frame named by its timecode, unmapped columns kept in `extra` and named
-// in `notes`). In an expressions CSV, columns that are not rig targets are an error
-// naming the column, unless they match one of `extra_patterns` (globs with '*', e.g.
-// "emo_*"), in which case they are kept in `extra` (an empty cell there is NaN,
-// unknown). Every weight row must satisfy the
-// rig's constraint; ids must be unique and non-empty. Errors name file, line, column.
-ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig,
-                                  const std::vector<std::string>& extra_patterns = {});
+// The numeric extra columns of `set` whose names match one of `patterns` (globs with '*'
+// and '?', e.g. "emo_*"): their names and an M x k matrix. InputError naming the patterns
+// when none matches, or naming the column when a matching column holds text.
+struct ExtraColumns {
+  std::vector<std::string> names;
+  Eigen::MatrixXd values;
+};
+ExtraColumns extra_columns(const ExpressionSet& set, const std::vector<std::string>& patterns);
+
+// Reads an expression set for `rig`: an expressions CSV (id,<targets>,<other columns>) or
+// a take recorded by an ARKit face-capture app (Live Link Face's
+// Timecode,BlendShapeCount,EyeBlinkLeft,... columns; capitalised Apple names mapped onto
+// the rig's targets in either spelling, one expression per frame named by its timecode,
+// unmapped columns kept in `extra` and named in `notes`). In an expressions CSV a column
+// that is not a rig target is kept as data (named in `notes`), unless its name looks like
+// a misspelt target (equal to one but for case, or one edit away from a target the file
+// has no column for): then an error naming the column and the target meant, since the
+// weights of a misspelt target would silently read as 0. Missing target columns are 0.
+// Every weight row must satisfy the rig's constraint; ids must be unique and non-empty.
+// Errors name file, line, column.
+ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& rig);
 
 struct CsvTable;
 // True for a capture app's take (no id column; Timecode and BlendShapeCount columns).
 bool is_capture_take(const CsvTable& table);
 
-// Writes `id,<target names>` rows atomically.
+// Writes `id,<target names>,<extra columns>,<text columns>` rows atomically (an unknown
+// extra value as an empty cell).
 void write_expression_set(const std::filesystem::path& path, const Rig& rig, const ExpressionSet& set);
 
 // Appends one expression to an expressions CSV, keeping every byte already there: the
