@@ -16,6 +16,7 @@
 #include "blendmetric/rig/expression_set.h"
 #include "blendmetric/rig/gltf_export.h"
 #include "blendmetric/rig/rig_io.h"
+#include "blendmetric/rig/weight_limits.h"
 #include "cli_common.h"
 #include "progress.h"
 
@@ -29,6 +30,7 @@ struct FitArgs {
       write_obj, write_gltf;
   double alpha = 0;
   int starts = 3;
+  std::vector<std::string> locks, limits;  // --lock, --limit specs (weight_limits.h)
 };
 
 bool has_extension(const std::string& path, std::initializer_list<const char*> extensions) {
@@ -111,6 +113,11 @@ void run_fit(const FitArgs& a) {
   fo.solver = a.solver == "geometric" ? FitSolver::kGeometric : FitSolver::kPerceptual;
   fo.alpha = a.alpha;
   fo.starts = a.starts;
+  if (!a.locks.empty() || !a.limits.empty()) {
+    WeightLimits limits = WeightLimits::full(rig);
+    apply_limit_specs(rig, limits, a.locks, a.limits);
+    fo.limits = limits;
+  }
   Progress bar("fitting", 1000);
   fo.progress = [&](const std::string&, double f) { bar.step(static_cast<long>(1000 * f)); };
   const ReferenceFitSummary fit = fit_to_reference(rig, ref, metric, opt, fo);
@@ -129,6 +136,19 @@ void run_fit(const FitArgs& a) {
                  {"ranges_refit", refit}};
   j["solver"] = a.solver;
   j["alpha"] = a.alpha;
+  if (fo.limits) {
+    nlohmann::json locked = nlohmann::json::object(), limited = nlohmann::json::object();
+    for (int k = 0; k < rig.num_targets(); ++k) {
+      const double lo = fo.limits->lower[k], hi = fo.limits->upper[k];
+      if (lo == hi) {
+        locked[rig.target_names[static_cast<size_t>(k)]] = lo;
+      } else if (lo > 0 || hi < 1) {
+        limited[rig.target_names[static_cast<size_t>(k)]] = {lo, hi};
+      }
+    }
+    j["locked"] = locked;
+    j["limits"] = limited;
+  }
   PerceptualObjective measure(rig, ref.features, metric, opt, 0.0);
   j["perceptual_distance_neutral"] = measure.distance(Eigen::VectorXd::Zero(rig.num_targets()));
   if (perceptual) {
@@ -216,12 +236,7 @@ void run_prune(const PruneArgs& a) {
   const PruneSummary s =
       a.threshold ? prune_by_threshold(d, *a.threshold) : prune_to_budget(d, *a.keep);
 
-  ExpressionSet kept;
-  kept.weights.resize(static_cast<Eigen::Index>(s.kept.size()), rig.num_targets());
-  for (size_t i = 0; i < s.kept.size(); ++i) {
-    kept.ids.push_back(e.ids[static_cast<size_t>(s.kept[i])]);
-    kept.weights.row(static_cast<Eigen::Index>(i)) = e.weights.row(s.kept[i]);
-  }
+  const ExpressionSet kept = e.subset(s.kept);  // with the file's other columns
   std::filesystem::path assignment = a.out;
   assignment.replace_extension(".assignment.csv");
   OutputBatch outputs;  // kept.csv and its assignment together or not at all
@@ -279,6 +294,11 @@ void register_assistant_commands(CLI::App& app) {
     cmd->add_option("--solver", a->solver,
                     "perceptual (default; the geometric fit is reported beside it) or geometric");
     cmd->add_option("--starts", a->starts, "Starts optimised by the perceptual solver (default 3)");
+    cmd->add_option("--lock", a->locks,
+                    "Fit part of the face: hold targets at a value, NAMES[=VALUE] (default 0); NAMES is a "
+                    "target, a glob ('brow*') or a region (brow, eye, cheek, nose, jaw, mouth). Repeatable");
+    cmd->add_option("--limit", a->limits,
+                    "Keep targets within limits, NAMES=LO:HI inside [0, 1] (e.g. jawOpen=0:0.3). Repeatable");
     cmd->add_option("-o,--output", a->out, "Output fit.json")->required();
     cmd->add_option("--write-obj", a->write_obj, "Also write the fitted face as an OBJ");
     cmd->add_option("--write-gltf", a->write_gltf,

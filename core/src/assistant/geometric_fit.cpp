@@ -17,7 +17,9 @@ Eigen::VectorXd constrained_least_squares(const Eigen::MatrixXd& G, const Eigen:
   Rig shape;  // project_weights needs only the constraint and the target count
   shape.constraint = constraint;
   shape.target_names.resize(static_cast<size_t>(n));
-  auto project = [&](const Eigen::VectorXd& w) { return project_weights(shape, w); };
+  auto project = [&](const Eigen::VectorXd& w) {
+    return options.limits ? project_weights(shape, *options.limits, w) : project_weights(shape, w);
+  };
   if (iterations) *iterations = 0;
   if (converged) *converged = true;
   if (n == 0) return Eigen::VectorXd();
@@ -72,6 +74,10 @@ GeometricFitSummary fit_geometric(const Rig& rig, const Positions& reference,
     throw InputError("reference: " + std::to_string(reference.rows()) + " vertices, the rig has " +
                      std::to_string(rig.num_vertices()) +
                      " (the geometric fit needs the rig's topology)");
+  }
+  if (options.limits) {
+    const std::string bad = options.limits->invalid(rig);
+    if (!bad.empty()) throw InputError(bad);
   }
   std::vector<int> vertices = feature_vertices(rig);
   if (!options.feature_region_only) {

@@ -12,24 +12,37 @@
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/metric/metric_learning.h"
+#include "blendmetric/rig/weight_limits.h"
 
 namespace blendmetric {
 namespace {
 
-// Maps unconstrained (box) or unit-sphere (simplex) parameters to feasible weights.
+// Maps unconstrained (box) or unit-sphere (simplex) parameters to feasible weights within
+// the fit's limits: locked targets keep their value; a free target k moves in
+// [lower_k, upper_k] (box: lower + (upper - lower) sin^2 p), or, on a simplex rig, the free
+// targets share the budget the lower limits leave (lower + budget y_k^2 / |y|^2, one slack
+// coordinate; their upper limits are met by projecting the answer).
 class Parametrization {
  public:
-  Parametrization(WeightConstraint c, int n) : simplex_(c == WeightConstraint::kSimplex), n_(n) {}
-  int size() const { return simplex_ ? n_ + 1 : n_; }
+  Parametrization(WeightConstraint c, const WeightLimits& limits)
+      : simplex_(c == WeightConstraint::kSimplex), lower_(limits.lower), upper_(limits.upper) {
+    budget_ = simplex_ ? std::max(0.0, 1.0 - lower_.sum()) : 1.0;
+    for (Eigen::Index k = 0; k < lower_.size(); ++k) {
+      if (upper_[k] > lower_[k] && budget_ > 0) free_.push_back(static_cast<int>(k));
+    }
+  }
+  int num_free() const { return static_cast<int>(free_.size()); }
+  int size() const { return simplex_ ? num_free() + 1 : num_free(); }
 
   Eigen::VectorXd weights(const double* p) const {
-    Eigen::VectorXd w(n_);
+    Eigen::VectorXd w = lower_;
+    const int m = num_free();
     if (simplex_) {
-      const Eigen::Map<const Eigen::VectorXd> y(p, n_ + 1);
+      const Eigen::Map<const Eigen::VectorXd> y(p, m + 1);
       const double s = y.squaredNorm();
-      for (int k = 0; k < n_; ++k) w[k] = s > 0 ? y[k] * y[k] / s : 0.0;
+      for (int i = 0; i < m; ++i) w[free_[i]] += s > 0 ? budget_ * y[i] * y[i] / s : 0.0;
     } else {
-      for (int k = 0; k < n_; ++k) w[k] = std::sin(p[k]) * std::sin(p[k]);
+      for (int i = 0; i < m; ++i) w[free_[i]] += span(i) * std::sin(p[i]) * std::sin(p[i]);
     }
     return w;
   }
@@ -38,64 +51,76 @@ class Parametrization {
   // the parametrisation's derivative vanishes and never move.
   Eigen::VectorXd parameters(const Eigen::VectorXd& w) const {
     constexpr double kInset = 1e-3;
+    const int m = num_free();
     Eigen::VectorXd p(size());
     if (simplex_) {
-      const Eigen::VectorXd inner = (1 - kInset) * w.array() + kInset / (n_ + 1);
-      for (int k = 0; k < n_; ++k) p[k] = std::sqrt(inner[k]);
-      p[n_] = std::sqrt(std::max(kInset / (n_ + 1), 1 - inner.sum()));
+      Eigen::VectorXd share(m);
+      for (int i = 0; i < m; ++i) share[i] = std::max(0.0, w[free_[i]] - lower_[free_[i]]) / budget_;
+      const Eigen::VectorXd inner = (1 - kInset) * share.array() + kInset / (m + 1);
+      for (int i = 0; i < m; ++i) p[i] = std::sqrt(inner[i]);
+      p[m] = std::sqrt(std::max(kInset / (m + 1), 1 - inner.sum()));
       p.normalize();
     } else {
-      for (int k = 0; k < n_; ++k)
-        p[k] = std::asin(std::sqrt(std::clamp(w[k], kInset, 1 - kInset)));
+      for (int i = 0; i < m; ++i) {
+        const double t = (w[free_[i]] - lower_[free_[i]]) / span(i);
+        p[i] = std::asin(std::sqrt(std::clamp(t, kInset, 1 - kInset)));
+      }
     }
     return p;
   }
 
-  // dw/dp, n x size().
+  // dw/dp, n x size() (zero rows for locked targets).
   Eigen::MatrixXd jacobian(const double* p) const {
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n_, size());
+    const int m = num_free();
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(lower_.size(), size());
     if (simplex_) {
-      // w_k = y_k^2 / S: dw_k/dy_m = 2 y_k [k = m] / S - 2 y_k^2 y_m / S^2.
-      const Eigen::Map<const Eigen::VectorXd> y(p, n_ + 1);
+      // w_k = lower_k + B y_k^2 / S: dw_k/dy_m = B (2 y_k [k = m] / S - 2 y_k^2 y_m / S^2).
+      const Eigen::Map<const Eigen::VectorXd> y(p, m + 1);
       const double s = y.squaredNorm();
       if (!(s > 0)) return J;
-      for (int k = 0; k < n_; ++k) {
-        J.row(k) = (-2 * y[k] * y[k] / (s * s)) * y.transpose();
-        J(k, k) += 2 * y[k] / s;
+      for (int i = 0; i < m; ++i) {
+        J.row(free_[i]) = (-2 * budget_ * y[i] * y[i] / (s * s)) * y.transpose();
+        J(free_[i], i) += 2 * budget_ * y[i] / s;
       }
     } else {
-      for (int k = 0; k < n_; ++k) J(k, k) = std::sin(2 * p[k]);
+      for (int i = 0; i < m; ++i) J(free_[i], i) = span(i) * std::sin(2 * p[i]);
     }
     return J;
   }
 
-  // q with q_k^2 = w_k, smooth in p (box: sin theta_k; simplex: y_k / |y|), so the L1
-  // term sum w_k is the sum of squares of the residuals sqrt(c) q_k; and dq/dp.
+  // q with q_i^2 = w_k - lower_k for the free targets, smooth in p (box: sqrt(span) sin
+  // p; simplex: sqrt(B) y_i / |y|), so the L1 term sum w_k is, up to the constant sum of
+  // the lower limits, the sum of squares of the residuals sqrt(c) q_i; and dq/dp.
   Eigen::VectorXd root(const double* p, Eigen::MatrixXd* dq) const {
-    Eigen::VectorXd q(n_);
-    if (dq) dq->setZero(n_, size());
+    const int m = num_free();
+    Eigen::VectorXd q(m);
+    if (dq) dq->setZero(m, size());
     if (simplex_) {
-      const Eigen::Map<const Eigen::VectorXd> y(p, n_ + 1);
-      const double len = y.norm();
-      for (int k = 0; k < n_; ++k) {
-        q[k] = len > 0 ? y[k] / len : 0.0;
+      const Eigen::Map<const Eigen::VectorXd> y(p, m + 1);
+      const double len = y.norm(), b = std::sqrt(budget_);
+      for (int i = 0; i < m; ++i) {
+        q[i] = len > 0 ? b * y[i] / len : 0.0;
         if (dq && len > 0) {
-          dq->row(k) = (-y[k] / (len * len * len)) * y.transpose();
-          (*dq)(k, k) += 1 / len;
+          dq->row(i) = (-b * y[i] / (len * len * len)) * y.transpose();
+          (*dq)(i, i) += b / len;
         }
       }
     } else {
-      for (int k = 0; k < n_; ++k) {
-        q[k] = std::sin(p[k]);
-        if (dq) (*dq)(k, k) = std::cos(p[k]);
+      for (int i = 0; i < m; ++i) {
+        const double r = std::sqrt(span(i));
+        q[i] = r * std::sin(p[i]);
+        if (dq) (*dq)(i, i) = r * std::cos(p[i]);
       }
     }
     return q;
   }
 
  private:
+  double span(int i) const { return upper_[free_[i]] - lower_[free_[i]]; }
   bool simplex_;
-  int n_;
+  Eigen::VectorXd lower_, upper_;
+  double budget_ = 1;
+  std::vector<int> free_;
 };
 
 constexpr double kExactCost = 1e-20;  // 1/2 |r|^2, i.e. D below 1.4e-10
@@ -119,7 +144,7 @@ class Eq8Residuals final : public ceres::CostFunction {
   Eq8Residuals(PerceptualObjective& objective, const Parametrization& param, double c, double alpha,
                BestPoint& best)
       : objective_(objective), param_(param), sqrt_c_(std::sqrt(c)), alpha_(alpha), best_(best) {
-    set_num_residuals(objective.num_residuals() + objective.num_targets());
+    set_num_residuals(objective.num_residuals() + param.num_free());
     mutable_parameter_block_sizes()->push_back(param.size());
   }
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -128,7 +153,7 @@ class Eq8Residuals final : public ceres::CostFunction {
     const Eigen::VectorXd w = param_.weights(p);
     const bool want = jacobians && jacobians[0];
     objective_.residuals(w, r_, want ? &jr_ : nullptr);
-    const Eigen::Index m = r_.size(), nw = n();
+    const Eigen::Index m = r_.size(), nw = param_.num_free();
     if (!r_.allFinite()) return false;
     const Eigen::VectorXd q = param_.root(p, want ? &dq_ : nullptr);
     Eigen::Map<Eigen::VectorXd> out(residuals, m + nw);
@@ -145,7 +170,6 @@ class Eq8Residuals final : public ceres::CostFunction {
   }
 
  private:
-  Eigen::Index n() const { return objective_.num_targets(); }
   PerceptualObjective& objective_;
   const Parametrization& param_;
   double sqrt_c_, alpha_;
@@ -283,14 +307,18 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
                                 options.fd_step);
   const int n = rig.num_targets();
   PerceptualFitSummary out;
+  const WeightLimits limits = options.limits ? *options.limits : WeightLimits::full(rig);
+  if (const std::string bad = limits.invalid(rig); !bad.empty()) throw InputError(bad);
+  // Every start and answer lies within the limits (locked targets at their values).
+  auto feasible = [&](const Eigen::VectorXd& w) { return project_weights(rig, limits, w); };
 
   // Candidate starts, each evaluated once.
   std::vector<FitStart> starts;
   auto add = [&](const std::string& name, const Eigen::VectorXd& w) {
     FitStart s;
     s.name = name;
-    s.weights = w;
-    s.objective = s.final_objective = objective.evaluate(w);
+    s.weights = feasible(w);
+    s.objective = s.final_objective = objective.evaluate(s.weights);
     starts.push_back(std::move(s));
   };
   if (options.initial_weights) {
@@ -306,7 +334,9 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   if (n > 0) {
     add("centre", Eigen::VectorXd::Constant(
                       n, rig.constraint == WeightConstraint::kSimplex ? 1.0 / (n + 1) : 0.5));
-    for (int k = 0; k < n; ++k) add("target:" + rig.target_names[k], Eigen::VectorXd::Unit(n, k));
+    for (int k = 0; k < n; ++k) {
+      if (!limits.locked(k)) add("target:" + rig.target_names[k], Eigen::VectorXd::Unit(n, k));
+    }
   }
   out.distance_before = objective.distance(options.initial_weights ? *options.initial_weights
                                                                    : Eigen::VectorXd::Zero(n));
@@ -317,22 +347,23 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(forced), order.end(),
                    [&](size_t a, size_t b) { return starts[a].objective < starts[b].objective; });
   const size_t runs =
-      n == 0 ? 0 : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
+      n == limits.num_locked() ? 0 : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
 
   // Where the metric is flat, equally good answers are told apart by their distance from
   // the anchor: the geometric answer, else the caller's weights, else the neutral.
   // (Snapped: rounding-level weights of the anchor are not part of the face it means.)
-  const Eigen::VectorXd anchor = snapped(options.geometric_start   ? *options.geometric_start
-                                         : options.initial_weights ? *options.initial_weights
-                                                                   : Eigen::VectorXd::Zero(n));
+  const Eigen::VectorXd anchor = feasible(snapped(options.geometric_start   ? *options.geometric_start
+                                                  : options.initial_weights ? *options.initial_weights
+                                                                            : Eigen::VectorXd::Zero(n)));
   const double tie = kPerceptualTie * std::max(out.distance_before, objective.distance(Eigen::VectorXd::Zero(n)));
   auto better = [&](double f, const Eigen::VectorXd& w, double f_best, const Eigen::VectorXd& w_best) {
     if (w_best.size() != w.size() || f < f_best - tie) return true;
     return f <= f_best + tie && (w - anchor).squaredNorm() < (w_best - anchor).squaredNorm();
   };
   BestPoint global;
-  std::string best_message = n == 0 ? "no targets" : "";
-  bool best_converged = n == 0, all_converged = true;
+  const bool nothing_free = n == limits.num_locked();
+  std::string best_message = n == 0 ? "no targets" : nothing_free ? "every target locked" : "";
+  bool best_converged = nothing_free, all_converged = true;
   std::string best_name = starts[order[0]].name;
   for (const FitStart& s : starts) {
     if (better(s.objective, s.weights, global.objective, global.weights)) {
@@ -342,7 +373,7 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     }
   }
 
-  const Parametrization param(rig.constraint, n);
+  const Parametrization param(rig.constraint, limits);
   FitProgress progress;
   progress.num_starts = static_cast<int>(runs);
   progress.max_iterations = options.max_iterations;
@@ -393,14 +424,14 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     double f_run = s.objective;
     Eigen::VectorXd w_run = s.weights;
     if (run.weights.size() == n) {
-      const Eigen::VectorXd w = project_weights(rig, run.weights);
+      const Eigen::VectorXd w = feasible(run.weights);
       const double f = objective.evaluate(w);
       if (f < f_run) {
         f_run = f;
         w_run = w;
       }
     }
-    const Eigen::VectorXd ws = snapped(w_run);
+    const Eigen::VectorXd ws = feasible(snapped(w_run));
     if (ws != w_run) {
       const double fs = objective.evaluate(ws);
       // Zeros instead of rounding-level weights, when the face is as close perceptually.

@@ -25,6 +25,9 @@ const char* to_string(FitTermination t) {
 
 std::string ReferenceFitSummary::brief_report() const {
   char line[512];
+  auto locks = [&] {
+    return locked > 0 ? "; " + std::to_string(locked) + (locked == 1 ? " target" : " targets") + " locked" : std::string();
+  };
   if (perceptual) {
     const PerceptualFitSummary& p = *perceptual;
     char rms[64] = "n/a (other topology)";
@@ -42,7 +45,7 @@ std::string ReferenceFitSummary::brief_report() const {
     } else {
       out += "; no geometric answer (the reference has another topology)";
     }
-    return out;
+    return out + locks();
   }
   if (geometric) {
     std::snprintf(line, sizeof line,
@@ -50,7 +53,7 @@ std::string ReferenceFitSummary::brief_report() const {
                   "iterations, %.3f s, %s",
                   geometric->vertex_rms, geometric_perceptual_distance, nonzero, geometric->iterations,
                   seconds, to_string(termination));
-    return line;
+    return line + locks();
   }
   return "no fit";
 }
@@ -59,6 +62,9 @@ ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& referen
                                      const LearnedMetric& metric, const FeatureOptions& features,
                                      const ReferenceFitOptions& options) {
   if (const std::string bad = options.invalid(); !bad.empty()) throw InputError(bad);
+  if (options.limits) {
+    if (const std::string bad = options.limits->invalid(rig); !bad.empty()) throw InputError(bad);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   auto report = [&](const char* stage, double f) {
     if (options.progress) options.progress(stage, f);
@@ -67,7 +73,9 @@ ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& referen
   PerceptualObjective measure(rig, reference.features, metric, features, 0.0);
   if (reference.has_positions()) {
     report("geometric", 0);
-    s.geometric = fit_geometric(rig, reference.positions);
+    GeometricFitOptions g;
+    g.limits = options.limits;
+    s.geometric = fit_geometric(rig, reference.positions, g);
     s.geometric_perceptual_distance = measure.distance(s.geometric->weights);
   } else if (options.solver == FitSolver::kGeometric) {
     throw InputError(
@@ -81,6 +89,7 @@ ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& referen
     o.alpha = options.alpha;
     o.num_starts = options.starts;
     o.initial_weights = options.initial_weights;
+    o.limits = options.limits;
     if (s.geometric) o.geometric_start = s.geometric->weights;
     o.cancel = options.cancel;
     o.progress = [&](const FitProgress& p) { report("perceptual", 0.05 + 0.95 * p.fraction); };
@@ -98,6 +107,7 @@ ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& referen
     s.message = s.geometric->converged ? "projected-gradient tolerance reached" : "iteration limit reached";
   }
   s.nonzero = static_cast<int>((s.weights.array() > 0).count());
+  s.locked = options.limits ? options.limits->num_locked() : 0;
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -113,19 +113,25 @@ void check_weights(const Rig& rig, const Eigen::VectorXd& w, const std::string& 
   }
 }
 
-Eigen::VectorXd project_capped_simplex(const Eigen::VectorXd& w, double budget) {
-  Eigen::VectorXd box = w.cwiseMax(0.0).cwiseMin(1.0);
-  if (box.sum() <= budget) return box;
-  if (budget <= 0.0) return Eigen::VectorXd::Zero(w.size());
-  // Projection onto {0 <= x <= 1, sum x = budget}: x = clamp(w - tau, 0, 1) with tau found
-  // by bisection on the monotone sum (exact to machine precision after 100 halvings).
-  double lo = w.minCoeff() - 1.0, hi = w.maxCoeff();
+Eigen::VectorXd project_bounded_simplex(const Eigen::VectorXd& w, const Eigen::VectorXd& lower,
+                                        const Eigen::VectorXd& upper, double budget) {
+  auto clamp = [&](double tau) { return (w.array() - tau).cwiseMax(lower.array()).cwiseMin(upper.array()).matrix().eval(); };
+  const Eigen::VectorXd x = clamp(0.0);
+  if (x.sum() <= budget) return x;
+  if (lower.sum() >= budget) return lower;
+  // The clamped sum falls monotonically in tau, from above the budget at 0 to sum lower at
+  // the largest w - lower: bisection, exact to machine precision after 100 halvings.
+  double lo = 0.0, hi = (w - lower).maxCoeff();
   for (int it = 0; it < 100; ++it) {
     const double tau = 0.5 * (lo + hi);
-    const double s = (w.array() - tau).cwiseMax(0.0).cwiseMin(1.0).sum();
-    (s > budget ? lo : hi) = tau;
+    (clamp(tau).sum() > budget ? lo : hi) = tau;
   }
-  return (w.array() - hi).cwiseMax(0.0).cwiseMin(1.0).matrix();
+  return clamp(hi);
+}
+
+Eigen::VectorXd project_capped_simplex(const Eigen::VectorXd& w, double budget) {
+  if (budget <= 0.0) return Eigen::VectorXd::Zero(w.size());
+  return project_bounded_simplex(w, Eigen::VectorXd::Zero(w.size()), Eigen::VectorXd::Ones(w.size()), budget);
 }
 
 Eigen::VectorXd project_weights(const Rig& rig, const Eigen::VectorXd& w) {

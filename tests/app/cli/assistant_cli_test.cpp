@@ -55,6 +55,26 @@ TEST(AssistantCli, FitAnObjReferenceReportsBothSolversAndWritesTheFace) {
   EXPECT_EQ(fitted.num_vertices(), load_rig(f.rig).num_vertices());
 }
 
+// Fit part of the face: --lock holds targets, --limit bounds them; fit.json records both.
+TEST(AssistantCli, FitWithLockedAndLimitedTargets) {
+  Face f;  // the reference is happy 0.3, angry 0.1, surprised 0.25, bored 0.05
+  const auto r = run_cli("fit " + f.rig + " --reference " + (f.dir / "ref.obj").string() +
+                         " --lock angry=0.2 --lock sad --limit happy=0:0.2 -o " + (f.dir / "fit.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 targets locked"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(testing::read_text(f.dir / "fit.json"));
+  for (const char* part : {"perceptual", "geometric"}) {
+    EXPECT_EQ(j[part]["weights"]["angry"].get<double>(), 0.2) << part;
+    EXPECT_EQ(j[part]["weights"]["sad"].get<double>(), 0.0) << part;
+    EXPECT_LE(j[part]["weights"]["happy"].get<double>(), 0.2 + 1e-12) << part;
+  }
+  EXPECT_EQ(j["locked"]["angry"].get<double>(), 0.2);
+  EXPECT_EQ(j["limits"]["happy"][1].get<double>(), 0.2);
+  const auto err = run_cli("fit " + f.rig + " --reference " + (f.dir / "ref.obj").string() +
+                           " --lock smirk -o " + (f.dir / "x.json").string());
+  EXPECT_NE(err.err.find("--lock: 'smirk' matches no target"), std::string::npos) << err.err;
+}
+
 TEST(AssistantCli, FitAnotherRigsExpressionAndAnExpressionsRow) {
   Face f;
   // Another topology: the subdivided sample face as a rig folder.
@@ -92,6 +112,9 @@ TEST(AssistantCli, FitBadInputIsOneLineExitTwoAndNoOutput) {
       "--reference " + (f.dir / "ref.obj").string() + " --alpha -1",
       "--reference " + (f.dir / "fine").string() + " --weights 0.1,0,0,0,0 --solver geometric",
       "--reference " + (f.dir / "missing.csv").string() + " --id x",
+      "--reference " + (f.dir / "ref.obj").string() + " --lock smirk",
+      "--reference " + (f.dir / "ref.obj").string() + " --limit happy=0.5",
+      "--reference " + (f.dir / "ref.obj").string() + " --limit happy=0:2",
   };
   for (const std::string& c : cases) {
     const auto r = run_cli("fit " + f.rig + " " + c + " -o " + out + " --write-obj " +

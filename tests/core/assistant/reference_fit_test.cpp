@@ -84,3 +84,85 @@ TEST(ReferenceFit, ACancelledRunSaysSoAndKeepsAFeasibleAnswer) {
 
 }  // namespace
 }  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+// Fit part of the face: locked targets keep their value, limited ones stay within their
+// limits, in the geometric answer and in the perceptual one.
+TEST(ReferenceFit, LockedTargetsKeepTheirValueAndLimitsHold) {
+  const Rig rig = make_sample_face();  // simplex, 5 targets
+  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
+  const FeatureOptions features = metric_feature_options(metric, {});
+  Eigen::VectorXd truth(5);
+  truth << 0.3, 0.0, 0.2, 0.0, 0.1;
+  const FitReference ref = reference_from_positions(rig, blend(rig, truth), features, "truth");
+  WeightLimits limits = WeightLimits::full(rig);
+  limits.lock(1, 0.25);     // the user's value of target 1, kept
+  limits.upper[0] = 0.2;    // target 0 may not pass 0.2 (the reference has 0.3)
+  ReferenceFitOptions o;
+  o.limits = limits;
+  Eigen::VectorXd now = Eigen::VectorXd::Zero(5);
+  now[1] = 0.25;
+  o.initial_weights = now;
+  for (FitSolver solver : {FitSolver::kGeometric, FitSolver::kPerceptual}) {
+    o.solver = solver;
+    const ReferenceFitSummary s = fit_to_reference(rig, ref, metric, features, o);
+    EXPECT_EQ(s.weights[1], 0.25) << s.brief_report();
+    EXPECT_LE(s.weights[0], 0.2 + 1e-12);
+    EXPECT_GE(s.weights.minCoeff(), 0.0);
+    EXPECT_LE(s.weights.sum(), 1.0 + 1e-9);
+    EXPECT_EQ(s.locked, 1);
+    EXPECT_NE(s.brief_report().find("; 1 target locked"), std::string::npos) << s.brief_report();
+    ASSERT_TRUE(s.geometric);
+    EXPECT_EQ(s.geometric->weights[1], 0.25);
+    EXPECT_LE(s.geometric->weights[0], 0.2 + 1e-12);
+  }
+}
+
+TEST(ReferenceFit, LockingATargetAtItsTrueValueChangesNothing) {
+  const Rig rig = make_sample_face();
+  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
+  const FeatureOptions features = metric_feature_options(metric, {});
+  Eigen::VectorXd truth(5);
+  truth << 0.3, 0.0, 0.2, 0.0, 0.1;
+  const FitReference ref = reference_from_positions(rig, blend(rig, truth), features, "truth");
+  ReferenceFitOptions o;
+  o.solver = FitSolver::kGeometric;
+  WeightLimits limits = WeightLimits::full(rig);
+  limits.lock(2, 0.2);
+  o.limits = limits;
+  const ReferenceFitSummary s = fit_to_reference(rig, ref, metric, features, o);
+  EXPECT_LT((s.weights - truth).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(s.weights[2], 0.2);
+}
+
+TEST(ReferenceFit, EveryTargetLockedGivesTheLockedFace) {
+  const Rig rig = make_sample_face();
+  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
+  const FeatureOptions features = metric_feature_options(metric, {});
+  const FitReference ref = reference_from_positions(rig, blend(rig, Eigen::VectorXd::Constant(5, 0.1)), features, "r");
+  Eigen::VectorXd held(5);
+  held << 0.1, 0.2, 0.0, 0.3, 0.0;
+  WeightLimits limits = WeightLimits::full(rig);
+  for (int k = 0; k < 5; ++k) limits.lock(k, held[k]);
+  ReferenceFitOptions o;
+  o.limits = limits;
+  const ReferenceFitSummary s = fit_to_reference(rig, ref, metric, features, o);
+  EXPECT_EQ(s.weights, held);
+  EXPECT_EQ(s.locked, 5);
+}
+
+TEST(ReferenceFit, InvalidLimitsNameTheTarget) {
+  const Rig rig = make_sample_face();
+  WeightLimits limits = WeightLimits::full(rig);
+  limits.lower[3] = 0.6;
+  limits.upper[3] = 0.4;
+  ReferenceFitOptions o;
+  o.limits = limits;
+  const std::string m = message_of(o);
+  EXPECT_EQ(m, "limits: target '" + rig.target_names[3] + "' has its lower limit above its upper") << m;
+}
+
+}  // namespace
+}  // namespace blendmetric

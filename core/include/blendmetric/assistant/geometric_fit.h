@@ -10,9 +10,12 @@
 // when the projected-gradient step is below `tolerance`.
 #pragma once
 
+#include <optional>
+
 #include <Eigen/Core>
 
 #include "blendmetric/rig/rig.h"
+#include "blendmetric/rig/weight_limits.h"
 
 namespace blendmetric {
 
@@ -21,6 +24,9 @@ struct GeometricFitOptions {
   // Stop when |w - P(w - grad / L)| <= tolerance * max(1, |w|) (weight units).
   double tolerance = 1e-12;
   bool feature_region_only = true;  // false: every vertex of the mesh counts
+  // Per-target limits and locks within the rig's constraint (weight_limits.h); none: the
+  // constraint alone. Must be valid for the rig (WeightLimits::invalid).
+  std::optional<WeightLimits> limits;
 };
 
 struct GeometricFitSummary {

@@ -44,6 +44,7 @@
 #include "blendmetric/assistant/feature_jacobian.h"
 #include "blendmetric/assistant/fit_reference.h"
 #include "blendmetric/metric/learned_metric.h"
+#include "blendmetric/rig/weight_limits.h"
 
 namespace blendmetric {
 
@@ -80,6 +81,9 @@ struct PerceptualFitOptions {
   // geometric answer (fit_geometric); both optional, checked against the constraint.
   std::optional<Eigen::VectorXd> initial_weights;
   std::optional<Eigen::VectorXd> geometric_start;
+  // Per-target limits and locks (weight_limits.h); none: the rig's constraint alone.
+  // Every start is projected into them, and so is the answer.
+  std::optional<WeightLimits> limits;
   std::function<void(const FitProgress&)> progress;  // optional
   const std::atomic<bool>* cancel = nullptr;         // optional; set to true to stop
 };

@@ -25,6 +25,9 @@ struct ReferenceFitOptions {
   double alpha = 0;   // L1 weight of Eq. 8, >= 0
   int starts = 3;     // perceptual starts optimised, >= 1
   std::optional<Eigen::VectorXd> initial_weights;  // the user's weights now (a start)
+  // Fit part of the face: targets locked at a value and per-target limits (weight_limits.h),
+  // for both the geometric and the perceptual answer; none: the rig's constraint alone.
+  std::optional<WeightLimits> limits;
   // One progress callback for the whole sequence: the stage ("geometric", "perceptual")
   // and the share of all the work done, 0..1.
   std::function<void(const std::string& stage, double fraction)> progress;
@@ -43,6 +46,7 @@ struct ReferenceFitSummary {
   Eigen::VectorXd weights;  // the answer: the perceptual one, else the geometric one
   double distance = 0;      // Eq. 6 at `weights`
   int nonzero = 0;          // weights > 0 in the answer
+  int locked = 0;           // targets the limits held at one value
   FitTermination termination = FitTermination::kFailed;
   std::string message;  // why the answer's run stopped
   double seconds = 0;   // the whole sequence

@@ -91,5 +91,10 @@ void check_weights(const Rig& rig, const Eigen::VectorXd& weights, const std::st
 Eigen::VectorXd project_weights(const Rig& rig, const Eigen::VectorXd& weights);
 // Euclidean projection onto {0 <= w <= 1, sum w <= budget} (budget <= 0 gives zeros).
 Eigen::VectorXd project_capped_simplex(const Eigen::VectorXd& weights, double budget);
+// Euclidean projection onto {lower <= w <= upper, sum w <= budget}: clamp(w - tau, lower,
+// upper) with the smallest tau >= 0 that meets the budget. Needs sum lower <= budget
+// (else the set is empty and the lower limits are returned).
+Eigen::VectorXd project_bounded_simplex(const Eigen::VectorXd& weights, const Eigen::VectorXd& lower,
+                                        const Eigen::VectorXd& upper, double budget);
 
 }  // namespace blendmetric
