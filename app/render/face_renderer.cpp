@@ -58,7 +58,9 @@ Image FaceRenderer::render(const Eigen::VectorXd& weights, const Positions* refe
                        rig_.surface_vertex);
     mesh_->set_scalars(values);
     const bool symmetric = overlay_is_signed(options_.overlay);
-    last_range_ = options_.range ? *options_.range : robust_range(values, symmetric);
+    last_range_ = options_.range ? *options_.range
+                                 : robust_range(values, symmetric, 0.02,
+                                                overlay_resolution(options_.overlay, rig_.neutral.vertices));
     style.overlay = true;
     style.range = last_range_;
     style.colormap = symmetric ? ColorMapKind::kDiverging : ColorMapKind::kViridis;

@@ -70,8 +70,7 @@ void draw_color_bar(Image& image, const ScalarRange& range, ColorMapKind map, co
   const int scale = image.height >= 480 ? 2 : 1;
   const int bar_w = std::max(8, image.width / 40);
   const int bar_h = image.height / 2;
-  const std::string labels[3] = {format_value(range.max), format_value(0.5 * (range.min + range.max)),
-                                 format_value(range.min)};
+  const std::vector<std::string> labels = color_bar_labels(range);
   int label_w = 0;
   for (const auto& l : labels) label_w = std::max(label_w, text_width(l, scale));
   const int margin = 6 * scale;
@@ -80,14 +79,22 @@ void draw_color_bar(Image& image, const ScalarRange& range, ColorMapKind map, co
   const Rgba8 ink{30, 30, 34, 255};
   const Rgba8 backdrop{255, 255, 255, 170};
   fill_rect(image, x0 - margin, y0 - margin - 10 * scale, image.width - margin / 2, y0 + bar_h + margin, backdrop);
-  for (int y = 0; y < bar_h; ++y) {
-    const double t = 1.0 - y / std::max(1.0, bar_h - 1.0);
-    const Rgb c = map == ColorMapKind::kViridis ? viridis(t) : diverging(t);
-    fill_rect(image, x0, y0 + y, x0 + bar_w, y0 + y + 1, {c[0], c[1], c[2], 255});
-  }
   const int text_h = 7 * scale;
-  const int ys[3] = {y0, y0 + bar_h / 2 - text_h / 2, y0 + bar_h - text_h};
-  for (int i = 0; i < 3; ++i) draw_text(image, x0 + bar_w + margin / 2, ys[i], labels[i], scale, ink);
+  if (range.flat) {
+    // Nothing to tell apart: one swatch of the colour the whole face has, and its label.
+    const Rgb c = map == ColorMapKind::kViridis ? viridis(0.0) : diverging(0.5);
+    const int sy = y0 + bar_h / 2 - bar_w / 2;
+    fill_rect(image, x0, sy, x0 + bar_w, sy + bar_w, {c[0], c[1], c[2], 255});
+    draw_text(image, x0 + bar_w + margin / 2, y0 + bar_h / 2 - text_h / 2, labels[0], scale, ink);
+  } else {
+    for (int y = 0; y < bar_h; ++y) {
+      const double t = 1.0 - y / std::max(1.0, bar_h - 1.0);
+      const Rgb c = map == ColorMapKind::kViridis ? viridis(t) : diverging(t);
+      fill_rect(image, x0, y0 + y, x0 + bar_w, y0 + y + 1, {c[0], c[1], c[2], 255});
+    }
+    const int ys[3] = {y0, y0 + bar_h / 2 - text_h / 2, y0 + bar_h - text_h};
+    for (int i = 0; i < 3; ++i) draw_text(image, x0 + bar_w + margin / 2, ys[i], labels[static_cast<size_t>(i)], scale, ink);
+  }
   const int tw = text_width(title, scale);
   draw_text(image, std::max(0, std::min(x0, image.width - margin / 2 - tw)), y0 - margin / 2 - 8 * scale, title, scale, ink);
 }

@@ -1,6 +1,7 @@
 #include "scalar_range.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <vector>
 
@@ -21,22 +22,56 @@ double quantile(std::vector<double>& v, double q) {
 
 }  // namespace
 
-ScalarRange robust_range(const Eigen::VectorXd& values, bool symmetric, double clip) {
+ScalarRange robust_range(const Eigen::VectorXd& values, bool symmetric, double clip, double resolution) {
+  return shared_robust_range({&values}, symmetric, clip, resolution);
+}
+
+ScalarRange shared_robust_range(const std::vector<const Eigen::VectorXd*>& fields, bool symmetric, double clip,
+                                double resolution) {
   std::vector<double> v;
-  v.reserve(static_cast<size_t>(values.size()));
-  for (double x : values) {
-    if (std::isfinite(x)) v.push_back(symmetric ? std::abs(x) : x);
+  for (const Eigen::VectorXd* f : fields) {
+    for (double x : *f) {
+      if (std::isfinite(x)) v.push_back(symmetric ? std::abs(x) : x);
+    }
   }
-  if (v.empty()) return {};
+  resolution = std::isfinite(resolution) ? std::max(0.0, resolution) : 0.0;
+  const double width = resolution > 0 ? resolution : 0.5;
+  if (v.empty()) return {0.0, 1.0, true, 0.0};
+  const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
+  const double lo_all = *lo_it, hi_all = *hi_it;
   clip = std::clamp(clip, 0.0, 0.5);
   if (symmetric) {
-    const double a = quantile(v, 1.0 - clip);
-    return a > 0 ? ScalarRange{-a, a} : ScalarRange{-0.5, 0.5};
+    if (hi_all <= resolution) return {-width, width, true, 0.0};
+    double a = quantile(v, 1.0 - clip);
+    if (!(a > 0)) a = hi_all;
+    return {-a, a, false, 0.0};
   }
-  const double lo = quantile(v, clip);
-  const double hi = quantile(v, 1.0 - clip);
-  if (!(hi > lo)) return {lo - 0.5, lo + 0.5};
-  return {lo, hi};
+  if (hi_all - lo_all <= resolution) {
+    const double c = 0.5 * (lo_all + hi_all);
+    return {c, c + (resolution > 0 ? resolution : 1.0), true, c};
+  }
+  double lo = quantile(v, clip);
+  double hi = quantile(v, 1.0 - clip);
+  if (!(hi > lo)) {
+    lo = lo_all;
+    hi = hi_all;
+  }
+  return {lo, hi, false, 0.0};
+}
+
+std::vector<std::string> color_bar_labels(const ScalarRange& range) {
+  char buf[48];
+  if (range.flat) {
+    if (std::abs(range.value) <= range.max - range.min) return {"no difference"};
+    std::snprintf(buf, sizeof buf, "constant %.3g", range.value);
+    return {buf};
+  }
+  std::vector<std::string> out;
+  for (double x : {range.max, 0.5 * (range.min + range.max), range.min}) {
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    out.push_back(buf);
+  }
+  return out;
 }
 
 std::string colormap_texels(ColorMapKind map) {

@@ -42,7 +42,9 @@ void FaceView::draw(int width, int height, const render::Camera& camera, const O
       values_reference_ = reference;
     }
     signed_ = overlay_is_signed(overlay.field);
-    range_ = overlay.automatic_range ? render::robust_range(values_, signed_) : overlay.range;
+    range_ = overlay.automatic_range
+                 ? render::robust_range(values_, signed_, 0.02, overlay_resolution(overlay.field, rig_.neutral.vertices))
+                 : overlay.range;
     style.overlay = true;
     style.range = range_;
     style.colormap = signed_ ? render::ColorMapKind::kDiverging : render::ColorMapKind::kViridis;

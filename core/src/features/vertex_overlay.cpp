@@ -71,4 +71,22 @@ Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, co
   return v;
 }
 
+double overlay_resolution(OverlayField field, const Positions& neutral) {
+  double side = 0;
+  if (neutral.rows() > 0) side = (neutral.colwise().maxCoeff() - neutral.colwise().minCoeff()).maxCoeff();
+  if (!(side > 0)) side = 1;
+  constexpr double kRelative = 1e-6;
+  switch (field) {
+    case OverlayField::kDisplacement:
+    case OverlayField::kDistance:
+      return kRelative * side;
+    case OverlayField::kGaussCurvature:
+      return kRelative / (side * side);
+    case OverlayField::kNone:
+      return 0;
+    default:
+      return kRelative / side;  // saliency and the curvatures, 1/length
+  }
+}
+
 }  // namespace blendmetric

@@ -31,6 +31,13 @@ const char* to_string(OverlayField f);
 // centred on zero.
 bool overlay_is_signed(OverlayField f);
 
+// The smallest difference of `field` that means anything on a face the size of `neutral`
+// (N x 3): 1e-6 of the bounding box's largest side L for lengths, 1e-6 / L for the
+// curvatures and saliency (1/length) and 1e-6 / L^2 for Gauss curvature. Single-precision
+// positions (OBJ, glTF) carry about 1e-7 L of rounding, so a distance field after an exact
+// fit is below it and shows as "no difference", not as a scale stretched over noise.
+double overlay_resolution(OverlayField field, const Positions& neutral);
+
 // Computes `field` for the face `positions` (N x 3, same connectivity as the analyzer).
 //
 // Inputs:
