@@ -6,6 +6,7 @@
 in vec3 v_position_view;
 in vec3 v_normal_view;
 in float v_scalar;
+in vec3 v_color;
 
 uniform vec3 u_albedo;
 uniform int u_use_scalar;
@@ -32,7 +33,7 @@ void main() {
   vec3 h = normalize(key + v);
   float specular = 0.06 * pow(max(dot(n, h), 0.0), 24.0);
 
-  vec3 base = u_albedo;
+  vec3 base = v_color.r < 0.0 ? u_albedo : v_color;
   float t = 0.0;
   if (u_use_scalar != 0) {
     float span = max(u_scalar_range.y - u_scalar_range.x, 1e-30);

@@ -47,6 +47,8 @@
   X(PFNGLDRAWELEMENTSBASEVERTEXPROC, glDrawElementsBaseVertex)         \
   X(PFNGLENABLEPROC, glEnable)                                         \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, glEnableVertexAttribArray)       \
+  X(PFNGLDISABLEVERTEXATTRIBARRAYPROC, glDisableVertexAttribArray)     \
+  X(PFNGLVERTEXATTRIB3FPROC, glVertexAttrib3f)                         \
   X(PFNGLFINISHPROC, glFinish)                                         \
   X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, glFramebufferRenderbuffer)       \
   X(PFNGLFRAMEBUFFERTEXTURE2DPROC, glFramebufferTexture2D)             \
@@ -136,6 +138,8 @@ BLENDMETRIC_GL_FUNCTIONS(BLENDMETRIC_GL_DECLARE)
 #define glDrawElementsBaseVertex blendmetric_glDrawElementsBaseVertex
 #define glEnable blendmetric_glEnable
 #define glEnableVertexAttribArray blendmetric_glEnableVertexAttribArray
+#define glDisableVertexAttribArray blendmetric_glDisableVertexAttribArray
+#define glVertexAttrib3f blendmetric_glVertexAttrib3f
 #define glFinish blendmetric_glFinish
 #define glFramebufferRenderbuffer blendmetric_glFramebufferRenderbuffer
 #define glFramebufferTexture2D blendmetric_glFramebufferTexture2D

@@ -32,12 +32,49 @@ void set_matrices(const ShaderProgram& p, const Camera& camera, float aspect) {
 
 }  // namespace
 
+MaterialLook material_look(const Mesh& mesh) {
+  MaterialLook look;
+  const size_t nt = static_cast<size_t>(mesh.num_triangles());
+  if (mesh.materials.empty() || mesh.triangle_material.size() != nt ||
+      mesh.polygon_material.size() != static_cast<size_t>(mesh.num_polygons())) {
+    return look;
+  }
+  const int nm = static_cast<int>(mesh.materials.size());
+  auto valid = [&](int m) { return m >= 0 && m < nm; };
+  // The material covering most triangles is the skin: drawn in the clay, as is any
+  // material of the same colour (ICT's back of the head).
+  std::vector<int> count(static_cast<size_t>(nm), 0);
+  for (int m : mesh.triangle_material) {
+    if (valid(m)) ++count[static_cast<size_t>(m)];
+  }
+  const int skin = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+  const auto& skin_color = mesh.materials[static_cast<size_t>(skin)].color;
+  auto drawn = [&](int m) { return !valid(m) || mesh.materials[static_cast<size_t>(m)].opacity >= 0.5; };
+  look.triangle_drawn.resize(nt);
+  for (size_t t = 0; t < nt; ++t) look.triangle_drawn[t] = drawn(mesh.triangle_material[t]) ? 1 : 0;
+  look.polygon_drawn.resize(mesh.polygon_material.size());
+  for (size_t f = 0; f < mesh.polygon_material.size(); ++f) look.polygon_drawn[f] = drawn(mesh.polygon_material[f]) ? 1 : 0;
+  look.vertex_color.assign(3 * static_cast<size_t>(mesh.num_vertices()), -1.0f);
+  for (size_t t = 0; t < nt; ++t) {
+    const int m = mesh.triangle_material[t];
+    if (!valid(m) || m == skin) continue;
+    const auto& c = mesh.materials[static_cast<size_t>(m)].color;
+    if (!c || c == skin_color) continue;
+    for (int k = 0; k < 3; ++k) {
+      const size_t v = static_cast<size_t>(mesh.triangles(static_cast<Eigen::Index>(t), k));
+      for (int ch = 0; ch < 3; ++ch) look.vertex_color[3 * v + static_cast<size_t>(ch)] = static_cast<float>((*c)[static_cast<size_t>(ch)]);
+    }
+  }
+  return look;
+}
+
 MeshRenderer::MeshRenderer()
     : mesh_program_("mesh.vert", "mesh.frag"), line_program_("lines.vert", "lines.frag") {
   glGenVertexArrays(1, &vao_);
   position_vbo_ = make_buffer();
   normal_vbo_ = make_buffer();
   scalar_vbo_ = make_buffer();
+  color_vbo_ = make_buffer();
   triangle_ibo_ = make_buffer();
   edge_ibo_ = make_buffer();
   landmark_ibo_ = make_buffer();
@@ -62,12 +99,15 @@ MeshRenderer::MeshRenderer()
   glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, color_vbo_);
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glVertexAttrib3f(3, -1.0f, -1.0f, -1.0f);  // no material colours: the clay everywhere
   glBindVertexArray(0);
 }
 
 MeshRenderer::~MeshRenderer() {
-  const unsigned buffers[] = {position_vbo_, normal_vbo_, scalar_vbo_, triangle_ibo_, edge_ibo_, landmark_ibo_};
-  glDeleteBuffers(6, buffers);
+  const unsigned buffers[] = {position_vbo_, normal_vbo_, scalar_vbo_, color_vbo_, triangle_ibo_, edge_ibo_, landmark_ibo_};
+  glDeleteBuffers(7, buffers);
   glDeleteTextures(2, colormap_textures_);
   glDeleteVertexArrays(1, &vao_);
 }
@@ -76,14 +116,29 @@ void MeshRenderer::set_mesh(const Mesh& mesh) {
   num_vertices_ = mesh.num_vertices();
   triangles_ = mesh.triangles;
   topology_ = build_topology(triangles_, num_vertices_);
-  std::vector<unsigned> tris(triangles_.data(), triangles_.data() + triangles_.size());
+  const MaterialLook look = material_look(mesh);
+  std::vector<unsigned> tris;
+  tris.reserve(static_cast<size_t>(triangles_.size()));
+  for (Eigen::Index t = 0; t < triangles_.rows(); ++t) {
+    if (!look.triangle_drawn.empty() && !look.triangle_drawn[static_cast<size_t>(t)]) continue;
+    for (int c = 0; c < 3; ++c) tris.push_back(static_cast<unsigned>(triangles_(t, c)));
+  }
   num_triangle_indices_ = static_cast<int>(tris.size());
   glBindVertexArray(vao_);
   upload_indices(triangle_ibo_, tris);
+  if (look.vertex_color.empty()) {
+    glDisableVertexAttribArray(3);
+  } else {
+    glBindBuffer(GL_ARRAY_BUFFER, color_vbo_);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(look.vertex_color.size() * sizeof(float)),
+                 look.vertex_color.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(3);
+  }
 
   // Unique polygon edges: the faces as modelled, not the fan triangulation.
   std::vector<std::pair<unsigned, unsigned>> edges;
   for (int f = 0; f < mesh.num_polygons(); ++f) {
+    if (!look.polygon_drawn.empty() && !look.polygon_drawn[static_cast<size_t>(f)]) continue;
     const int a = mesh.polygon_offsets[static_cast<size_t>(f)], b = mesh.polygon_offsets[static_cast<size_t>(f) + 1];
     for (int i = a; i < b; ++i) {
       unsigned u = static_cast<unsigned>(mesh.polygon_indices[static_cast<size_t>(i)]);

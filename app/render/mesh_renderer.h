@@ -29,6 +29,17 @@ struct DrawStyle {
   std::array<float, 4> landmark_color{0.90f, 0.25f, 0.20f, 1.0f};
 };
 
+// How a mesh's display materials are drawn (Mesh::materials): which triangles and
+// polygons are drawn (materials of opacity below 0.5 are not: transparent overlays), and
+// per vertex an RGB colour, or -1 for the clay. The material covering most triangles is
+// the skin and, with every material of its colour, takes the clay; the others their own
+// colour (MTL Kd). All empty for a mesh without materials.
+struct MaterialLook {
+  std::vector<char> triangle_drawn, polygon_drawn;
+  std::vector<float> vertex_color;  // 3 per vertex
+};
+MaterialLook material_look(const Mesh& mesh);
+
 class MeshRenderer {
  public:
   MeshRenderer();
@@ -52,7 +63,7 @@ class MeshRenderer {
 
  private:
   ShaderProgram mesh_program_, line_program_;
-  unsigned vao_ = 0, position_vbo_ = 0, normal_vbo_ = 0, scalar_vbo_ = 0;
+  unsigned vao_ = 0, position_vbo_ = 0, normal_vbo_ = 0, scalar_vbo_ = 0, color_vbo_ = 0;
   unsigned triangle_ibo_ = 0, edge_ibo_ = 0, landmark_ibo_ = 0;
   unsigned colormap_textures_[2] = {0, 0};
   int num_vertices_ = 0, num_triangle_indices_ = 0, num_edge_indices_ = 0, num_landmarks_ = 0;

@@ -57,6 +57,9 @@ Mesh parse_obj(const std::string& text, const std::string& file) {
   std::vector<int> offsets{0};
   std::vector<long> face_index;  // raw 1-based (positive) or resolved indices
   std::vector<long> face_line;   // line of each face, for range errors
+  std::vector<MeshMaterial> materials;
+  std::vector<int> face_material;  // per face, once a usemtl was seen
+  int material = -1;
   Tokens tok;
   long line = 0;
   const char* p = text.data();
@@ -101,8 +104,20 @@ Mesh parse_obj(const std::string& text, const std::string& file) {
       }
       offsets.push_back(static_cast<int>(face_index.size()));
       face_line.push_back(line);
+      face_material.push_back(material);
+    } else if (key == "usemtl" && tok.items.size() >= 2) {
+      const std::string name(tok.items[1]);
+      material = -1;
+      for (size_t m = 0; m < materials.size(); ++m) {
+        if (materials[m].name == name) material = static_cast<int>(m);
+      }
+      if (material < 0) {
+        if (materials.size() >= 4096) throw InputError(file, line, "too many materials");
+        material = static_cast<int>(materials.size());
+        materials.push_back({name, std::nullopt, 1.0});
+      }
     }
-    // vt, vn, vp, g, o, s, l, usemtl, mtllib and unknown statements carry nothing we use.
+    // vt, vn, vp, g, o, s, l, mtllib and unknown statements carry nothing we use.
   }
 
   Mesh mesh;
@@ -123,8 +138,43 @@ Mesh parse_obj(const std::string& text, const std::string& file) {
       mesh.polygon_indices[k] = static_cast<int>(idx - 1);
     }
   }
+  if (!materials.empty()) {
+    mesh.materials = std::move(materials);
+    mesh.polygon_material = std::move(face_material);
+  }
   triangulate_polygons(mesh);
   return mesh;
+}
+
+void read_mtl_colors(const std::string& text, std::vector<MeshMaterial>& materials) {
+  Tokens tok;
+  MeshMaterial* current = nullptr;
+  const char* p = text.data();
+  const char* end = p + text.size();
+  auto value = [&](size_t i, double& v) { return i < tok.items.size() && to_double(tok.items[i], v) && std::isfinite(v); };
+  while (p < end) {
+    const char* eol = static_cast<const char*>(memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (!eol) eol = end;
+    tok.split(p, std::min(eol, p + kMaxLine));
+    p = eol + 1;
+    if (tok.items.empty()) continue;
+    const std::string_view key = tok.items[0];
+    if (key == "newmtl" && tok.items.size() >= 2) {
+      current = nullptr;
+      for (auto& m : materials) {
+        if (m.name == tok.items[1]) current = &m;
+      }
+    } else if (current && key == "Kd") {
+      std::array<double, 3> c{};
+      if (value(1, c[0]) && value(2, c[1]) && value(3, c[2])) {
+        for (double& x : c) x = std::clamp(x, 0.0, 1.0);
+        current->color = c;
+      }
+    } else if (current && (key == "d" || key == "Tr")) {
+      double v;
+      if (value(1, v)) current->opacity = std::clamp(key == "d" ? v : 1.0 - v, 0.0, 1.0);
+    }
+  }
 }
 
 namespace {
@@ -172,11 +222,48 @@ void check_header_counts(const std::filesystem::path& path, const std::string& e
 
 }  // namespace
 
+namespace {
+
+// The colours of an OBJ's materials from its `mtllib` file: only a file in the OBJ's own
+// folder (no absolute path, no ".."), at most 4 MiB; a missing or unreadable library
+// leaves the materials without colours (appearance only, never an error).
+void read_material_library(const std::string& obj_text, const std::filesystem::path& obj_path,
+                           std::vector<MeshMaterial>& materials) {
+  std::string name;
+  for (size_t at = 0; at < obj_text.size() && name.empty();) {
+    size_t eol = obj_text.find('\n', at);
+    if (eol == std::string::npos) eol = obj_text.size();
+    if (obj_text.compare(at, 7, "mtllib ") == 0) {
+      name = obj_text.substr(at + 7, std::min(eol - at - 7, size_t{4096}));
+      while (!name.empty() && is_space(name.back())) name.pop_back();
+      while (!name.empty() && is_space(name.front())) name.erase(name.begin());
+    }
+    at = eol + 1;
+  }
+  const std::filesystem::path rel(name);
+  if (name.empty() || rel.is_absolute()) return;
+  for (const auto& part : rel) {
+    if (part == "..") return;
+  }
+  const std::filesystem::path file = obj_path.parent_path() / rel;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec) || std::filesystem::file_size(file, ec) > (4u << 20) || ec) return;
+  try {
+    read_mtl_colors(read_file(file), materials);
+  } catch (const InputError&) {
+  }
+}
+
+}  // namespace
+
 Mesh read_mesh(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".obj") {
-    return parse_obj(read_file(path), path.string());
+    const std::string text = read_file(path);
+    Mesh mesh = parse_obj(text, path.string());
+    if (!mesh.materials.empty()) read_material_library(text, path, mesh.materials);
+    return mesh;
   }
   if (!std::filesystem::exists(path)) throw InputError(path.string(), 0, "cannot open file");
   check_header_counts(path, ext);
@@ -233,7 +320,16 @@ void write_obj(const std::filesystem::path& path, const Mesh& mesh, const Positi
                                 positions(i, 1), positions(i, 2));
     buf.append(tmp, static_cast<size_t>(n));
   }
+  // Material groups are kept by name (their colours live in the source's MTL file).
+  const bool materials = mesh.polygon_material.size() == static_cast<size_t>(mesh.num_polygons());
+  int current = -1;
   for (int f = 0; f < mesh.num_polygons(); ++f) {
+    if (materials && mesh.polygon_material[static_cast<size_t>(f)] != current) {
+      current = mesh.polygon_material[static_cast<size_t>(f)];
+      if (current >= 0 && current < static_cast<int>(mesh.materials.size())) {
+        buf += "usemtl " + mesh.materials[static_cast<size_t>(current)].name + "\n";
+      }
+    }
     buf += 'f';
     for (int k = mesh.polygon_offsets[f]; k < mesh.polygon_offsets[f + 1]; ++k) {
       buf += ' ';

@@ -275,6 +275,18 @@ Rig load_ict_facekit(const fs::path& folder) {
   for (const auto& n : names) targets.emplace_back(n, dir / (n + ".obj"));
   Rig rig = assemble("ict-facekit", dir / "generic_neutral_mesh.obj", targets);
   rig.constraint = WeightConstraint::kBox;
+  // The lacrimal fluid, eye blend and eye occlusion meshes are ICT-FaceKit's transparent
+  // overlays over the eyes (its MTL gives them no opacity); drawn opaque they hide the
+  // eyes behind grey shells. The eyelashes are alpha-textured strips: drawn as solid
+  // black they ring the eyes like heavy paint, so they are left out too.
+  // Its MTL gives the sclera the skin's grey; the eyes read as eyes with their own colours.
+  for (MeshMaterial& m : rig.neutral.materials) {
+    if (m.name == "M_LacrimalFluid" || m.name == "M_EyeBlend" || m.name == "M_EyeOcclusion" || m.name == "M_EyeLashes") {
+      m.opacity = 0;
+    }
+    if (m.name == "M_ScleraLeft" || m.name == "M_ScleraRight") m.color = std::array<double, 3>{0.93, 0.91, 0.88};
+    if (m.name == "M_IrisLeft" || m.name == "M_IrisRight") m.color = std::array<double, 3>{0.28, 0.20, 0.14};
+  }
   const int last = std::min(kIctFaceLast, rig.num_vertices() - 1);
   rig.feature_region.resize(static_cast<size_t>(last) + 1);
   for (int i = 0; i <= last; ++i) rig.feature_region[i] = i;

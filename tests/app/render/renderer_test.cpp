@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/report/colormap.h"
 #include "blendmetric/rig/sample_face.h"
 #include "render/face_renderer.h"
@@ -133,6 +134,61 @@ TEST_F(RendererTest, ExpressionsOfOneRigAreFramedIdentically) {
   // The rig's extreme expressions stay inside the frame.
   EXPECT_GT(b.y0, 0);
   EXPECT_LT(b.y1, 255);
+}
+
+}  // namespace
+}  // namespace blendmetric::render
+
+namespace blendmetric::render {
+namespace {
+
+// Two squares side by side, left "skin" (2 triangles + a third polygon), right "paint".
+Mesh two_materials(double paint_opacity) {
+  Mesh m = parse_obj(
+      "v -2 -1 0\nv 0 -1 0\nv 0 1 0\nv -2 1 0\nv 0.1 -1 0\nv 2 -1 0\nv 2 1 0\nv 0.1 1 0\nv -2 -2 0\n"
+      "usemtl skin\nf 1 2 3 4\nf 9 2 1\nusemtl paint\nf 5 6 7 8\n",
+      "two.obj");
+  m.materials[1].color = std::array<double, 3>{0.9, 0.1, 0.1};
+  m.materials[1].opacity = paint_opacity;
+  return m;
+}
+
+TEST(MaterialLook, SkinTakesTheClayOthersTheirColourTransparentOnesAreNotDrawn) {
+  const Mesh m = two_materials(1.0);
+  MaterialLook look = material_look(m);
+  ASSERT_EQ(look.vertex_color.size(), 27u);
+  EXPECT_EQ(look.vertex_color[0], -1.0f);           // vertex 1: skin
+  EXPECT_FLOAT_EQ(look.vertex_color[3 * 4], 0.9f);  // vertex 5: paint's red
+  EXPECT_EQ(look.triangle_drawn, (std::vector<char>{1, 1, 1, 1, 1}));
+  look = material_look(two_materials(0.2));
+  EXPECT_EQ(look.triangle_drawn, (std::vector<char>{1, 1, 1, 0, 0}));
+  EXPECT_EQ(look.polygon_drawn, (std::vector<char>{1, 1, 0}));
+  Mesh plain = two_materials(1.0);
+  plain.materials.clear();
+  EXPECT_TRUE(material_look(plain).vertex_color.empty());
+}
+
+TEST_F(RendererTest, MaterialColoursAreDrawnAndTransparentOverlaysAreNot) {
+  for (double opacity : {1.0, 0.0}) {
+    MeshRenderer renderer;
+    renderer.set_mesh(two_materials(opacity));
+    const Camera cam = front_view(glm::vec3(-2, -1, 0), glm::vec3(2, 1, 0), 2.0f);
+    RenderTarget target(1);
+    target.begin(64, 32, {0, 0, 0, 0});
+    renderer.draw(cam, 2.0f, DrawStyle{});
+    target.resolve();
+    const Image img = target.read_pixels();
+    const std::uint8_t* skin = img.pixel(12, 16);
+    const std::uint8_t* paint = img.pixel(52, 16);
+    EXPECT_EQ(skin[3], 255);
+    EXPECT_NEAR(skin[0] - skin[2], 0, 60);  // the clay: a warm grey, not red
+    if (opacity > 0) {
+      EXPECT_EQ(paint[3], 255);
+      EXPECT_GT(paint[0], 2 * paint[1]);  // red
+    } else {
+      EXPECT_EQ(paint[3], 0);  // not drawn: the background shows
+    }
+  }
 }
 
 }  // namespace

@@ -66,3 +66,38 @@ TEST(MeshIo, MissingFileIsAnInputError) {
 
 }  // namespace
 }  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+TEST(MeshIo, MaterialGroupsAreReadPerPolygonAndTriangleAndWrittenBack) {
+  const Mesh m = parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nusemtl eye\nf 1 2 3 4\nusemtl skin\nf 1 3 4\nusemtl eye\nf 2 3 4\n", "m.obj");
+  ASSERT_EQ(m.materials.size(), 2u);
+  EXPECT_EQ(m.materials[0].name, "eye");
+  EXPECT_EQ(m.polygon_material, (std::vector<int>{-1, 0, 1, 0}));
+  EXPECT_EQ(m.triangle_material, (std::vector<int>{-1, 0, 0, 1, 0}));  // the quad is two triangles
+  testing::TempDir dir;
+  write_obj(dir / "m.obj", m);
+  const Mesh back = read_mesh(dir / "m.obj");
+  EXPECT_EQ(back.polygon_material, m.polygon_material);
+  EXPECT_EQ(back.materials[1].name, "skin");
+}
+
+TEST(MeshIo, MaterialColoursComeFromTheMtlBesideTheObjOnly) {
+  testing::TempDir dir;
+  testing::write_text(dir / "m.mtl", "newmtl eye\nKd 0.9 0.8 2.0\nd 0.25\nnewmtl skin\nKd x y z\nTr 0.1\n");
+  testing::write_text(dir / "m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl eye\nf 1 2 3\nusemtl skin\nf 1 3 2\n");
+  const Mesh m = read_mesh(dir / "m.obj");
+  ASSERT_TRUE(m.materials[0].color);
+  EXPECT_EQ(*m.materials[0].color, (std::array<double, 3>{0.9, 0.8, 1.0}));  // clamped
+  EXPECT_EQ(m.materials[0].opacity, 0.25);
+  EXPECT_FALSE(m.materials[1].color);  // malformed Kd skipped
+  EXPECT_DOUBLE_EQ(m.materials[1].opacity, 0.9);
+  // A library outside the OBJ's folder is not read.
+  std::filesystem::create_directories(dir / "sub");
+  testing::write_text(dir / "sub" / "m.obj", "mtllib ../m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl eye\nf 1 2 3\n");
+  EXPECT_FALSE(read_mesh(dir / "sub" / "m.obj").materials[0].color);
+}
+
+}  // namespace
+}  // namespace blendmetric
