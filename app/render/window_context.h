@@ -13,7 +13,9 @@ class WindowContext final : public GlContext {
  public:
   // Opens a window (GL functions loaded). Throws std::runtime_error when GLFW cannot
   // initialise (no display) or the driver offers no 3.3 core context.
-  WindowContext(int width, int height, const std::string& title);
+  // A width x height window (screen coordinates); with `fit_to_screen` no larger than the
+  // primary monitor's work area.
+  WindowContext(int width, int height, const std::string& title, bool fit_to_screen = false);
   ~WindowContext() override;
   WindowContext(const WindowContext&) = delete;
   WindowContext& operator=(const WindowContext&) = delete;

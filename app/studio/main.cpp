@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   cli.add_option("--weights", o.weights, "Start from these weights (comma-separated)");
   cli.add_option("--overlay", o.overlay, "none, saliency, k_mean, k_gauss, k_min, k_max, displacement, distance");
   cli.add_option("--screenshot", screenshot, "Render one frame of the whole UI headlessly to this PNG and exit");
-  cli.add_option("--size", size, "Window or screenshot size WxH (default 1600x960)");
+  CLI::Option* size_option =
+      cli.add_option("--size", size, "Window or screenshot size WxH (default: 1600x960, the window shrunk to fit the screen)");
   cli.add_option("--session", session, "Session file (default: ~/.config/blendmetric/studio-session.json)");
   cli.add_flag("--no-session", no_session, "Neither restore nor save a session");
   try {
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
       std::cerr << "blendmetric-studio: no display (set DISPLAY, or use --screenshot OUT.png for a headless frame)\n";
       return 2;
     }
-    return studio::run_window(o);
+    // An explicit --size is the window's size; else 1600x960 shrunk to the screen.
+    return studio::run_window(o, w, h, size_option->count() == 0);
   } catch (const InputError& e) {
     std::cerr << "blendmetric-studio: " << e.what() << "\n";
     return 2;

@@ -23,8 +23,8 @@ void on_drop(GLFWwindow*, int count, const char** paths) {
 
 }  // namespace
 
-int run_window(const StudioOptions& options) {
-  render::WindowContext window(1600, 960, "Blendmetric Studio");
+int run_window(const StudioOptions& options, int width, int height, bool fit_to_screen) {
+  render::WindowContext window(width, height, "Blendmetric Studio", fit_to_screen);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
