@@ -201,7 +201,7 @@ void StudioApp::load_metric(const std::string& path) {
 
 void StudioApp::load_expressions(const std::string& path) {
   try {
-    ExpressionSet set = read_expression_set(path, document_->rig(), {"*"});
+    ExpressionSet set = read_expression_set(path, document_->rig());
     document_->set_expressions(std::move(set), path);
     session_.expressions = path;
     remember(path);

@@ -82,7 +82,7 @@ ClusteredMetric cluster_metric(const char* name, const char* file, const Eigen::
 ExperimentExpressions experiment_expressions(const Rig& rig, const ExperimentOptions& o) {
   ExperimentExpressions out;
   if (!o.expressions_file.empty()) {
-    out.expressions = read_expression_set(o.expressions_file, rig, o.parametric_columns);
+    out.expressions = read_expression_set(o.expressions_file, rig);
   } else {
     const ExpressionSet grid = expression_grid(rig, o.grid_step);
     out.grid_size = grid.size();
@@ -95,10 +95,14 @@ ExperimentExpressions experiment_expressions(const Rig& rig, const ExperimentOpt
   out.params = e.weights;
   out.param_names = rig.target_names;
   if (!o.parametric_columns.empty()) {
-    if (e.extra_names.empty())
-      throw InputError("--parametric-columns: no column of the expressions file matches");
-    out.params = e.extra;
-    out.param_names = e.extra_names;
+    ExtraColumns cols;
+    try {
+      cols = extra_columns(e, o.parametric_columns);
+    } catch (const InputError& err) {
+      throw InputError(std::string("--parametric-columns: ") + err.what());
+    }
+    out.params = cols.values;
+    out.param_names = cols.names;
   }
   return out;
 }
