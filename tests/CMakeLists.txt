@@ -1,27 +1,41 @@
-# One test binary for the whole suite (fewer links on a 2-core machine); the sources
-# mirror core/src and app/.
-file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-set(LOAD_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support/cli_runner.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/study_fixture.cpp)
-add_executable(blendmetric_tests ${TEST_SOURCES})
-pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-target_include_directories(blendmetric_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blendmetric_tests PRIVATE blendmetric::core blendmetric_render blendmetric_studio blendmetric::server
-                      PkgConfig::STB GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::TEST_HTTPLIB)
-target_compile_definitions(blendmetric_tests PRIVATE
-  BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>"
-  BLENDMETRIC_STUDIO="$<TARGET_FILE:blendmetric-studio>")
-add_dependencies(blendmetric_tests blendmetric blendmetric-studio)
-if(TARGET web)
-  add_dependencies(blendmetric_tests web)
-endif()
+# One test binary per library, each linking only what it tests (libigl's per-module
+# tests): a test that reached across a layer would not link. The sources mirror
+# core/src and app/; tests/support holds the fixtures they share (core only).
 include(GoogleTest)
+pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # LeakSanitizer reads its suppressions (Mesa's and GLFW's process-lifetime allocations)
 # in every test, and in the executables the tests start.
 set(LSAN_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-gtest_discover_tests(blendmetric_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${LSAN_ENV}")
+
+file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(blendmetric_test_support STATIC ${SUPPORT_SOURCES})
+target_include_directories(blendmetric_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(blendmetric_test_support PUBLIC blendmetric::core GTest::gtest)
+target_compile_definitions(blendmetric_test_support PUBLIC
+  BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>"
+  BLENDMETRIC_STUDIO="$<TARGET_FILE:blendmetric-studio>")
+
+# blendmetric_add_tests(<name> <folder under tests/> <libraries...>): a GoogleTest binary
+# of the folder's *_test.cpp files, linked with the support fixtures and the libraries.
+function(blendmetric_add_tests name folder)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE blendmetric_test_support ${ARGN} GTest::gtest GTest::gtest_main)
+  # The CLI and the Studio are run as programs by some tests (never linked).
+  add_dependencies(${name} blendmetric blendmetric-studio)
+  if(TARGET web)
+    add_dependencies(${name} web)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${LSAN_ENV}")
+endfunction()
+
+blendmetric_add_tests(blendmetric_core_tests core nlohmann_json::nlohmann_json)
+blendmetric_add_tests(blendmetric_render_tests app/render blendmetric::render)
+blendmetric_add_tests(blendmetric_server_tests app/server blendmetric::server nlohmann_json::nlohmann_json
+                      PkgConfig::TEST_HTTPLIB)
+blendmetric_add_tests(blendmetric_cli_tests app/cli blendmetric::server nlohmann_json::nlohmann_json PkgConfig::STB)
+blendmetric_add_tests(blendmetric_studio_tests app/studio blendmetric::studio)
 
 # The browser test of the web experiment (tests/web): chromium + playwright-core. It
 # skips itself, with a message, when chromium, playwright-core or the page is missing.
@@ -41,12 +55,9 @@ endif()
 # Load and crash test of the experiment server (a program, bounded): 50 participants,
 # 3,000 answers, the server killed with SIGKILL halfway and restarted. The full-size
 # runs (200 participants, 20,000 answers, paced and unpaced) are in the README.
-add_executable(blendmetric_load_test ${CMAKE_CURRENT_SOURCE_DIR}/load/load_test.cpp ${LOAD_TEST_SUPPORT})
-target_include_directories(blendmetric_load_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blendmetric_load_test PRIVATE blendmetric::core blendmetric::server GTest::gtest nlohmann_json::nlohmann_json
+add_executable(blendmetric_load_test ${CMAKE_CURRENT_SOURCE_DIR}/load/load_test.cpp)
+target_link_libraries(blendmetric_load_test PRIVATE blendmetric_test_support blendmetric::server nlohmann_json::nlohmann_json
                       PkgConfig::TEST_HTTPLIB)
-target_compile_definitions(blendmetric_load_test PRIVATE BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>")
 add_dependencies(blendmetric_load_test blendmetric)
 add_test(NAME server_load_and_kill COMMAND blendmetric_load_test --workers 50 --answers 3000 --kill-at 0.5)
 set_tests_properties(server_load_and_kill PROPERTIES TIMEOUT 600 ENVIRONMENT "${LSAN_ENV}")
@@ -60,11 +71,11 @@ if(NOT BLENDMETRIC_SANITIZE)
 endif()
 
 # The layering as a check: no include crosses a layer (tests/layering/check_layering.cmake),
-# and the check itself fails on a fixture tree with two crossings.
+# and the check itself fails on a fixture tree with three crossings.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
 add_test(NAME layering_check_fails_on_a_crossing COMMAND ${CMAKE_COMMAND}
          -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/crossing
          -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
 set_tests_properties(layering_check_fails_on_a_crossing PROPERTIES PASS_REGULAR_EXPRESSION
-  "core/src/bad.cpp: #include \"render/camera.h\" \\(core must not include render\\).*app/render/uses_cli.cpp")
+  "core/src/bad.cpp: #include \"render/camera.h\" \\(core must not include render\\).*app/render/uses_cli.cpp.*app/server/uses_studio.cpp: #include \"blendmetric/studio/studio_app.h\" \\(server must not include studio\\)")

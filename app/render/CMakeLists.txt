@@ -14,6 +14,7 @@ add_custom_command(
 
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(blendmetric_render STATIC ${RENDER_SOURCES} ${SHADERS_CPP})
+add_library(blendmetric::render ALIAS blendmetric_render)
 target_include_directories(blendmetric_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/app)
 # No libGL: every GL function is loaded from the current backend (gl_functions.h), and
 # GLFW opens the system's libGL itself.

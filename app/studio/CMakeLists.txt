@@ -18,6 +18,7 @@ target_link_libraries(blendmetric_imgui_gl PUBLIC PkgConfig::IMGUI)
 file(GLOB STUDIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM STUDIO_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(blendmetric_studio STATIC ${STUDIO_SOURCES})
+add_library(blendmetric::studio ALIAS blendmetric_studio)
 target_include_directories(blendmetric_studio PUBLIC ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(blendmetric_studio PUBLIC blendmetric_render blendmetric_imgui_gl PkgConfig::IMGUI glfw
                       PRIVATE nlohmann_json::nlohmann_json)

@@ -5,8 +5,11 @@
 #   app/server   includes nothing of app/cli, app/studio, app/render
 #   app/studio   includes nothing of app/cli, app/server
 #   app/cli      includes nothing of app/studio
-# A quoted include is placed by its path ("render/camera.h": app/render) or, for a bare
-# name, by the folder holding a header of that name (the file's own folder first).
+# The tests obey the same rules (tests/core as core, tests/app/<lib> as <lib>).
+# A quoted include is placed by its include root ("blendmetric/render/camera.h": app/render;
+# any other "blendmetric/..." is core), by a leading library folder ("render/camera.h")
+# or, for a bare name, by the folder holding a header of that name (the file's own
+# folder first).
 # Run: cmake -DROOT=<source tree> -P check_layering.cmake
 cmake_minimum_required(VERSION 3.25)
 if(NOT ROOT)
@@ -19,7 +22,9 @@ set(forbidden_server cli studio render)
 set(forbidden_studio cli server)
 set(forbidden_cli studio)
 foreach(lib ${libs})
-  file(GLOB headers_${lib} RELATIVE ${ROOT}/app/${lib} ${ROOT}/app/${lib}/*.h)
+  file(GLOB top RELATIVE ${ROOT}/app/${lib} ${ROOT}/app/${lib}/*.h)
+  file(GLOB rooted RELATIVE ${ROOT}/app/${lib}/include/blendmetric/${lib} ${ROOT}/app/${lib}/include/blendmetric/${lib}/*.h)
+  set(headers_${lib} ${top} ${rooted})
 endforeach()
 
 set(violations "")
@@ -29,12 +34,16 @@ function(check_layer layer dir)
     file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
     foreach(line ${lines})
       string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" inc "${line}")
-      if(inc MATCHES "^blendmetric/")
-        continue()  # core's public headers: every layer may use them
-      endif()
       set(target "")
+      if(inc MATCHES "^blendmetric/([a-z_]+)/")
+        if(CMAKE_MATCH_1 IN_LIST libs)
+          set(target ${CMAKE_MATCH_1})
+        else()
+          continue()  # core's public headers: every layer may use them
+        endif()
+      endif()
       string(REGEX MATCH "^([a-z_]+)/" first "${inc}")
-      if(first)
+      if(first AND NOT target)
         string(REGEX REPLACE "/$" "" first "${first}")
         if(first IN_LIST libs)
           set(target ${first})
@@ -61,9 +70,15 @@ function(check_layer layer dir)
 endfunction()
 
 check_layer(core ${ROOT}/core)
+if(EXISTS ${ROOT}/tests/core)
+  check_layer(core ${ROOT}/tests/core)
+endif()
 foreach(lib ${libs})
   if(EXISTS ${ROOT}/app/${lib})
     check_layer(${lib} ${ROOT}/app/${lib})
+  endif()
+  if(EXISTS ${ROOT}/tests/app/${lib})
+    check_layer(${lib} ${ROOT}/tests/app/${lib})
   endif()
 endforeach()
 if(violations)
