@@ -141,9 +141,9 @@ void register_study_create(CLI::App& study) {
     const StimulusRenderer render =
         stimuli->empty() ? built_in_renderer(*size, bar) : copy_images_from(*stimuli);
     const StudyCreateSummary s =
-        create_study(rig, e, t, ids, o, render, *out, [&](const std::string& stage, double f) {
-          bar.step(static_cast<long>((stage == "features" ? 0.5 * f : 0.5 + 0.5 * f) * 1000));
-        });
+        create_study(rig, e, t, ids, o, render, *out, RunControl{[&](const std::string& stage, double f) {
+                       bar.step(static_cast<long>((stage == "features" ? 0.5 * f : 0.5 + 0.5 * f) * 1000));
+                     }});
     std::printf(
         "study folder %s: %d expressions with stimuli, %d %s in %d HITs, %d workers per HIT (%ld "
         "answers to "
@@ -335,7 +335,7 @@ void register_simulate_study(CLI::App& app) {
     Progress bar("simulate-study", 1000);
     const StudySimulationResult r =
         simulate_study(e.weights, f, model, t, strategies, *opt,
-                       [&](double x) { bar.step(static_cast<long>(x * 1000)); });
+                       RunControl{[&](const std::string&, double x) { bar.step(static_cast<long>(x * 1000)); }});
     fs::create_directories(*out);
     std::vector<LineSeries> series;
     write_file_atomically(fs::path(*out) / "accuracy.csv", [&](std::ostream& o) {

@@ -169,9 +169,8 @@ void register_study_commands(CLI::App& app) {
         d.label_source = label_source;
       }
       Progress bar("evaluate", 1000);
-      const EvaluationResult r = evaluate_metrics(d, eo, [&](int done, int total) {
-        bar.step(static_cast<long>(done) * 1000 / std::max(1, total));
-      });
+      const EvaluationResult r =
+          evaluate_metrics(d, eo, RunControl{[&](const std::string&, double f) { bar.step(static_cast<long>(f * 1000)); }});
       print_table1(r);
       for (const auto& [source, table] : r.by_source) {
         std::printf("%s:", source.c_str());
@@ -245,13 +244,11 @@ void register_study_commands(CLI::App& app) {
       o.observers = *observers;
       if (!*no_thumbnails) o.thumbnails = report_thumbnails;
       Progress bar("experiment", 1000);
-      const ExperimentSummary s = run_experiment(rig, o, *out, [&](const std::string&, double f) {
-        bar.step(static_cast<long>(f * 1000));
-      });
+      const ExperimentSummary s = run_experiment(
+          rig, o, *out, RunControl{[&](const std::string&, double f) { bar.step(static_cast<long>(f * 1000)); }});
       print_table1(s.evaluation);
       print_table1(s.expression_evaluation);
-      std::printf("%d expressions, %d triplets, %d responses, %d labels; %.1f s\nreport: %s\n", s.expressions,
-                  s.triplets, s.responses, s.labels, s.seconds, s.index_html.c_str());
+      std::printf("%s\nreport: %s\n", s.brief_report().c_str(), s.index_html.c_str());
     });
   }
 }

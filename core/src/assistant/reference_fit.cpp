@@ -14,15 +14,6 @@ std::string ReferenceFitOptions::invalid() const {
   return "";
 }
 
-const char* to_string(FitTermination t) {
-  switch (t) {
-    case FitTermination::kConverged: return "converged";
-    case FitTermination::kIterationLimit: return "iteration limit";
-    case FitTermination::kCancelled: return "cancelled";
-    default: return "failed";
-  }
-}
-
 std::string ReferenceFitSummary::brief_report() const {
   char line[512];
   auto locks = [&] {
@@ -66,9 +57,7 @@ ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& referen
     if (const std::string bad = options.limits->invalid(rig); !bad.empty()) throw InputError(bad);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  auto report = [&](const char* stage, double f) {
-    if (options.progress) options.progress(stage, f);
-  };
+  auto report = [&](const char* stage, double f) { options.report(stage, f); };
   ReferenceFitSummary s;
   PerceptualObjective measure(rig, reference.features, metric, features, 0.0);
   if (reference.has_positions()) {

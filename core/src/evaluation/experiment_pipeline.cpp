@@ -1,6 +1,7 @@
 #include "blendmetric/evaluation/experiment_pipeline.h"
 
 #include <chrono>
+#include <cstdio>
 
 #include "blendmetric/evaluation/experiment_stages.h"
 #include "blendmetric/evaluation/study_data.h"
@@ -36,8 +37,12 @@ void prepare_output(const fs::path& out) {
 // The stages in order, each stage's data files written into `tmp` as it ends, then the
 // report (report/experiment_report.h).
 ExperimentSummary run_stages(const Rig& rig, const ExperimentOptions& o, const fs::path& tmp,
-                             const std::function<void(const std::string&, double)>& stage,
-                             std::chrono::steady_clock::time_point start) {
+                             const RunControl& control, std::chrono::steady_clock::time_point start) {
+  // Each stage begins by reporting itself; a cancel between stages abandons the folder.
+  auto stage = [&](const std::string& s, double f) {
+    if (control.cancelled()) throw Cancelled("experiment");
+    control.report(s, f);
+  };
   ExperimentResults r;
   stage("expressions", 0.0);
   r.expressions = experiment_expressions(rig, o);
@@ -69,7 +74,7 @@ ExperimentSummary run_stages(const Rig& rig, const ExperimentOptions& o, const f
   r.data.params = r.expressions.params;
   r.data.param_names = r.expressions.param_names;
   r.data.labels = r.labels.labels;
-  r.evaluation = experiment_evaluation(r.data, o, stage);
+  r.evaluation = experiment_evaluation(r.data, o, control);
 
   stage("metric", 0.9);
   r.learning = experiment_learning(rig, o, r.data, r.judgments, r.evaluation);
@@ -93,29 +98,33 @@ ExperimentSummary run_stages(const Rig& rig, const ExperimentOptions& o, const f
   summary.evaluation = r.evaluation.triplet_splits;
   summary.expression_evaluation = r.evaluation.expression_splits;
   summary.seconds = r.seconds;
+  summary.termination = Termination::kCompleted;
   return summary;
 }
 
 }  // namespace
 
-ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o,
-                                 const fs::path& out_dir,
-                                 const std::function<void(const std::string&, double)>& progress) {
+std::string ExperimentSummary::brief_report() const {
+  char line[320];
+  std::snprintf(line, sizeof line, "%d expressions, %d triplets, %d responses, %d labels; %.1f s, %s", expressions,
+                triplets, responses, labels, seconds, to_string(termination));
+  return line;
+}
+
+ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, const fs::path& out_dir,
+                                 const RunControl& control) {
   const auto start = std::chrono::steady_clock::now();
-  auto stage = [&](const std::string& s, double f) {
-    if (progress) progress(s, f);
-  };
   prepare_output(out_dir);
   ExperimentSummary summary;
   write_folder_atomically(
       out_dir,
       [&](const fs::path& tmp) {
-        summary = run_stages(rig, o, tmp, stage, start);
+        summary = run_stages(rig, o, tmp, control, start);
         write_text(tmp / kMarker, "blendmetric experiment report\n");
       },
       [](const fs::path& old) { return fs::exists(old / kMarker); });
   summary.index_html = out_dir / "index.html";
-  stage("done", 1.0);
+  control.report("done", 1.0);
   return summary;
 }
 

@@ -153,24 +153,19 @@ ExperimentJudgments experiment_judgments(const Rig& rig, const ExperimentOptions
   return out;
 }
 
-ExperimentEvaluation experiment_evaluation(
-    const StudyData& data, const ExperimentOptions& o,
-    const std::function<void(const std::string&, double)>& progress) {
-  auto stage = [&](const std::string& s, double f) {
-    if (progress) progress(s, f);
-  };
+ExperimentEvaluation experiment_evaluation(const StudyData& data, const ExperimentOptions& o,
+                                           const RunControl& control) {
   ExperimentEvaluation out;
   out.triplet_options = o.evaluation;
   out.triplet_options.seed = o.seed;
-  out.triplet_splits = evaluate_metrics(data, out.triplet_options, [&](int done, int total) {
-    stage("evaluation", 0.2 + 0.45 * done / std::max(1, total));
-  });
+  out.triplet_splits = evaluate_metrics(data, out.triplet_options, control.part(0.2, 0.65, "evaluation"));
+  if (control.cancelled()) throw Cancelled("experiment");
   out.expression_options = out.triplet_options;
   out.expression_options.unit = SplitUnit::kExpressions;
   out.expression_options.repeats = o.expression_repeats;
-  out.expression_splits = evaluate_metrics(data, out.expression_options, [&](int done, int total) {
-    stage("evaluation (held-out expressions)", 0.65 + 0.25 * done / std::max(1, total));
-  });
+  out.expression_splits =
+      evaluate_metrics(data, out.expression_options, control.part(0.65, 0.9, "evaluation (held-out expressions)"));
+  if (control.cancelled()) throw Cancelled("experiment");
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "blendmetric/evaluation/metric_evaluation.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -166,8 +168,17 @@ double cross_validated_accuracy(const Eigen::MatrixXd& f, const std::vector<Labe
   return acc / static_cast<double>(split.size());
 }
 
-EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o,
-                                  const std::function<void(int, int)>& progress) {
+std::string EvaluationResult::brief_report() const {
+  char line[256];
+  std::snprintf(line, sizeof line, "Table 1 over %d split%s of the %s (%d train, %d test): %s", repeats,
+                repeats == 1 ? "" : "s", unit == SplitUnit::kExpressions ? "expressions" : "triplets", train_tuples,
+                test_tuples, to_string(termination));
+  std::string out = line;
+  if (!message.empty()) out += " (" + message + ")";
+  return out;
+}
+
+EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o, const RunControl& control) {
   const int n = static_cast<int>(d.labels.size());
   if (n < 2 * o.folds) {
     throw InputError("labels: " + std::to_string(n) + " labelled triplets are too few for " +
@@ -207,9 +218,11 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
   int done = 0;
   auto tick = [&] {
     ++done;
-    if (progress) progress(done, total);
+    control.report("evaluate", static_cast<double>(done) / std::max(1, total));
   };
-  for (int rep = 0; rep < o.repeats; ++rep) {
+  // Cancelled: the splits finished so far stand (their intervals are wider).
+  int completed = 0;
+  for (int rep = 0; rep < o.repeats && !control.cancelled(); ++rep, ++completed) {
     std::vector<int> train_expressions;
     const Split split = split_of(d, o, rep, &train_expressions);
     if (split.test.empty() || split.train.size() < static_cast<size_t>(o.folds)) {
@@ -259,9 +272,14 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
       for (int m = 0; m < 6; ++m) source_test[src][static_cast<size_t>(m)].push_back(prediction_accuracy(*matrices[m], d.labels, part));
     }
   }
-  if (o.unit == SplitUnit::kExpressions && o.repeats > 0) {
-    r.train_tuples = static_cast<int>(std::lround(train_sum / o.repeats));
-    r.test_tuples = static_cast<int>(std::lround(test_sum / o.repeats));
+  r.repeats = completed;
+  r.termination = completed == o.repeats ? Termination::kCompleted : Termination::kCancelled;
+  if (completed < o.repeats) {
+    r.message = "cancelled after " + std::to_string(completed) + " of " + std::to_string(o.repeats) + " splits";
+  }
+  if (o.unit == SplitUnit::kExpressions && completed > 0) {
+    r.train_tuples = static_cast<int>(std::lround(train_sum / completed));
+    r.test_tuples = static_cast<int>(std::lround(test_sum / completed));
   }
   for (int m = 0; m < 6; ++m) {
     r.table1.push_back({names[m], test[m], mean_interval95(test[m]), mean_interval95(cv[m])});

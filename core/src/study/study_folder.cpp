@@ -46,9 +46,11 @@ StudyCreateSummary create_study(const Rig& rig, const ExpressionSet& e,
                                 const std::vector<std::string>& triplet_ids,
                                 const StudyCreateOptions& o, const StimulusRenderer& render,
                                 const fs::path& out,
-                                const std::function<void(const std::string&, double)>& progress) {
+                                const RunControl& control) {
+  // A cancel between stages or stimuli abandons the folder (write_folder_atomically).
   auto report = [&](const std::string& stage, double f) {
-    if (progress) progress(stage, f);
+    if (control.cancelled()) throw Cancelled("study create");
+    control.report(stage, f);
   };
   std::error_code ec;
   if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec))) {

@@ -80,7 +80,7 @@ StudySimulationResult simulate_study(const Eigen::MatrixXd& weights, const Eigen
                                      const std::vector<Triplet>& triplets,
                                      const std::vector<AllocationStrategy>& strategies,
                                      const StudySimulationOptions& options,
-                                     const std::function<void(double)>& progress) {
+                                     const RunControl& control) {
   StudySimulationOptions o = options;
   if (weights.rows() != f.rows())
     throw InputError("simulate-study: weights and features differ in rows");
@@ -121,7 +121,8 @@ StudySimulationResult simulate_study(const Eigen::MatrixXd& weights, const Eigen
       // The same seed for both strategies: the same split, panel and first draws.
       runs[s].push_back(
           run_once(weights, f, model, pool, test, strategies[s], o, o.budget, o.seed * 7919 + r));
-      if (progress) progress(static_cast<double>(++finished) / total);
+      if (control.cancelled()) throw Cancelled("simulate study");
+      control.report("simulate", static_cast<double>(++finished) / total);
     }
   }
   for (size_t s = 0; s < strategies.size(); ++s) {

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+
 #include <random>
 #include <set>
 
@@ -82,6 +85,38 @@ TEST(MetricEvaluation, PerSourceTablesScoreEachSourceOnItsOwnLabels) {
   EXPECT_DOUBLE_EQ(r.by_source[0].second[0].test.mean, 1.0);
   EXPECT_DOUBLE_EQ(r.by_source[1].second[0].test.mean, 0.0);
   EXPECT_EQ(r.unit, SplitUnit::kExpressions);
+}
+
+// The solver contract: progress as one (stage, fraction) callback; cancelled, the splits
+// done so far stand and the result says so.
+TEST(MetricEvaluation, ProgressRisesToOneAndACancelKeepsTheFinishedSplits) {
+  const StudyData d = line_study(20);
+  EvaluationOptions o;
+  o.repeats = 4;
+  std::vector<double> seen;
+  RunControl control;
+  control.progress = [&](const std::string& stage, double f) {
+    EXPECT_EQ(stage, "evaluate");
+    seen.push_back(f);
+  };
+  const EvaluationResult all = evaluate_metrics(d, o, control);
+  EXPECT_EQ(all.termination, Termination::kCompleted);
+  EXPECT_EQ(all.repeats, 4);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+  EXPECT_EQ(all.brief_report().rfind("Table 1 over 4 splits of the triplets", 0), 0u) << all.brief_report();
+
+  std::atomic<bool> cancel{false};
+  control.cancel = &cancel;
+  control.progress = [&](const std::string&, double f) {
+    if (f >= 0.5) cancel = true;  // halfway: the split in progress finishes, no more
+  };
+  const EvaluationResult part = evaluate_metrics(d, o, control);
+  EXPECT_EQ(part.termination, Termination::kCancelled);
+  EXPECT_EQ(part.repeats, 2);
+  EXPECT_EQ(part.table1[0].test_accuracy.size(), 2u);
+  EXPECT_NE(part.brief_report().find("cancelled after 2 of 4 splits"), std::string::npos) << part.brief_report();
 }
 
 }  // namespace

@@ -15,12 +15,16 @@
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
 #include "blendmetric/metric/learned_metric.h"
+#include "blendmetric/run/run_control.h"
+#include "blendmetric/run/termination.h"
 
 namespace blendmetric {
 
 enum class FitSolver { kPerceptual, kGeometric };
 
-struct ReferenceFitOptions {
+// The run's progress ("geometric", "perceptual": the share of all the work done) and
+// cancel flag (the best answer so far stands) come from RunControl.
+struct ReferenceFitOptions : RunControl {
   FitSolver solver = FitSolver::kPerceptual;
   double alpha = 0;   // L1 weight of Eq. 8, >= 0
   int starts = 3;     // perceptual starts optimised, >= 1
@@ -28,16 +32,11 @@ struct ReferenceFitOptions {
   // Fit part of the face: targets locked at a value and per-target limits (weight_limits.h),
   // for both the geometric and the perceptual answer; none: the rig's constraint alone.
   std::optional<WeightLimits> limits;
-  // One progress callback for the whole sequence: the stage ("geometric", "perceptual")
-  // and the share of all the work done, 0..1.
-  std::function<void(const std::string& stage, double fraction)> progress;
-  const std::atomic<bool>* cancel = nullptr;  // set to true to stop (the best so far stands)
   // Empty when valid; else "field: why" for the first bad field.
   std::string invalid() const;
 };
 
-enum class FitTermination { kConverged, kIterationLimit, kCancelled, kFailed };
-const char* to_string(FitTermination t);
+using FitTermination = Termination;
 
 struct ReferenceFitSummary {
   std::optional<GeometricFitSummary> geometric;  // when the reference has the rig's topology

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
+#include "blendmetric/run/run_control.h"
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/experiment/simulated_observers.h"
 #include "blendmetric/features/feature_extractor.h"
@@ -60,14 +61,17 @@ struct ExperimentSummary {
   EvaluationResult expression_evaluation;  // Table 1 over splits of the expressions
   double seconds = 0;
   std::filesystem::path index_html;
+  Termination termination = Termination::kFailed;  // kCompleted once the report is written
+  // One line: "28 expressions, 1638 triplets, ... labels; 12.3 s, completed".
+  std::string brief_report() const;
 };
 
 // Runs everything and writes the report folder `out_dir` (index.html, figures as SVG,
 // every table as CSV, metric.json, labels, quality report). The folder is assembled
 // under a temporary name and renamed into place; an existing `out_dir` is replaced only
-// if it is empty or an earlier experiment report. `progress(stage, fraction)`
-// reports the stage by name.
+// if it is empty or an earlier experiment report. Progress reports the stage by name;
+// cancelled (control.cancel), it throws Cancelled and writes nothing.
 ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& options, const std::filesystem::path& out_dir,
-                                 const std::function<void(const std::string&, double)>& progress = {});
+                                 const RunControl& control = {});
 
 }  // namespace blendmetric

@@ -27,6 +27,7 @@
 #include "blendmetric/metric/metric_learning.h"
 #include "blendmetric/rig/expression_set.h"
 #include "blendmetric/rig/rig.h"
+#include "blendmetric/run/run_control.h"
 
 namespace blendmetric {
 
@@ -61,11 +62,10 @@ struct ExperimentEvaluation {
   EvaluationResult triplet_splits;     // Table 1, the paper's 70/30 splits of the triplets
   EvaluationResult expression_splits;  // Table 1 over splits of the expressions
 };
-// Both Table 1 protocols on `data` (labels set), seeded with options.seed;
-// `progress(stage, fraction)` as run_experiment reports it (0.2 to 0.9).
-ExperimentEvaluation experiment_evaluation(
-    const StudyData& data, const ExperimentOptions& options,
-    const std::function<void(const std::string&, double)>& progress);
+// Both Table 1 protocols on `data` (labels set), seeded with options.seed; progress as
+// run_experiment reports it (0.2 to 0.9). Throws Cancelled when control.cancel is set.
+ExperimentEvaluation experiment_evaluation(const StudyData& data, const ExperimentOptions& options,
+                                           const RunControl& control);
 
 struct ExperimentLearning {
   Eigen::MatrixXd normalized;  // M x F, the features as the metric sees them

@@ -12,6 +12,8 @@
 #include "blendmetric/evaluation/prediction_accuracy.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/metric/metric_learning.h"
+#include "blendmetric/run/run_control.h"
+#include "blendmetric/run/termination.h"
 
 namespace blendmetric {
 
@@ -88,6 +90,10 @@ struct EvaluationResult {
   // With StudyData::sources: the test accuracies over each source's test labels (splits
   // whose test part has none of a source's labels are left out of its mean; cv unset).
   std::vector<std::pair<std::string, std::vector<MetricScore>>> by_source;
+  Termination termination = Termination::kCompleted;  // kCancelled: `repeats` splits ran
+  std::string message;
+  // One line: "Table 1 over 10 splits of the triplets (1260 train, 540 test): completed".
+  std::string brief_report() const;
 };
 
 // Min-max normalised features (over the M rows) with the parameters appended, for the
@@ -108,8 +114,10 @@ double cross_validated_accuracy(const Eigen::MatrixXd& normalized_features, cons
 Split evaluation_split(const StudyData& data, const EvaluationOptions& options, int repeat,
                        std::vector<int>* train_expressions = nullptr);
 
-// Runs the protocol; `progress(done, total)` is called after each unit of work.
+// Runs the protocol, reporting progress as stage "evaluate". Cancelled (control.cancel),
+// it stops after the split in progress and the result covers the splits done
+// (termination kCancelled).
 EvaluationResult evaluate_metrics(const StudyData& data, const EvaluationOptions& options,
-                                  const std::function<void(int, int)>& progress = {});
+                                  const RunControl& control = {});
 
 }  // namespace blendmetric

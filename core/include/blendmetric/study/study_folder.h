@@ -19,6 +19,7 @@
 
 #include "blendmetric/experiment/hit_design.h"
 #include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/run/run_control.h"
 #include "blendmetric/study/study_plan.h"
 
 namespace blendmetric {
@@ -48,12 +49,12 @@ struct StudyCreateSummary {
 
 // Inputs: the rig and expressions, the triplets (triplet studies; ignored for
 // categorisation) with their ids, options, the renderer, the output folder (must not
-// exist, or be empty). Throws InputError on bad input; nothing is written then.
+// exist, or be empty). Throws InputError on bad input, and Cancelled when control.cancel
+// is set (between stages); nothing is written then.
 StudyCreateSummary create_study(
     const Rig& rig, const ExpressionSet& expressions, const std::vector<Triplet>& triplets,
     const std::vector<std::string>& triplet_ids, const StudyCreateOptions& options,
-    const StimulusRenderer& render, const std::filesystem::path& out_dir,
-    const std::function<void(const std::string&, double)>& progress = {});
+    const StimulusRenderer& render, const std::filesystem::path& out_dir, const RunControl& control = {});
 
 // web/study-data.js for the page opened from disk: the public texts, every HIT and the
 // qualification items with answers (the offline page checks them itself). The server

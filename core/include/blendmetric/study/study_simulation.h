@@ -21,6 +21,7 @@
 #include "blendmetric/experiment/simulated_observers.h"
 #include "blendmetric/experiment/triplets.h"
 #include "blendmetric/metric/metric_learning.h"
+#include "blendmetric/run/run_control.h"
 
 namespace blendmetric {
 
@@ -59,13 +60,13 @@ struct StudySimulationResult {
 //   model               the simulated observers' perception model
 //   triplets            all triplets (canonical orientation)
 //   strategies          which to run
-// Throws InputError on options that do not fit (no pool, budget below one HIT, ...).
+// Throws InputError on options that do not fit (no pool, budget below one HIT, ...), and
+// Cancelled when control.cancel is set. Progress is stage "simulate".
 StudySimulationResult simulate_study(const Eigen::MatrixXd& weights,
                                      const Eigen::MatrixXd& normalized_features,
                                      const PerceptionModel& model,
                                      const std::vector<Triplet>& triplets,
                                      const std::vector<AllocationStrategy>& strategies,
-                                     const StudySimulationOptions& options,
-                                     const std::function<void(double)>& progress = {});
+                                     const StudySimulationOptions& options, const RunControl& control = {});
 
 }  // namespace blendmetric
