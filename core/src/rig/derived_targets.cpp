@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../io/json_fields.h"
 #include "blendmetric/io/embedded_assets.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/rig/arkit_names.h"
@@ -13,35 +14,30 @@ namespace blendmetric {
 using nlohmann::json;
 
 static DerivedTargetPreset parse_preset_unchecked(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(source, 0, std::string("invalid JSON: ") + e.what());
-  }
+  const json j = detail::parse_json(text, source);
   if (!j.is_object() || j.value("format", "") != "blendmetric-derived-targets") {
-    throw InputError(source, 0, "field 'format' must be \"blendmetric-derived-targets\"");
+    detail::fail_field(source, "format", "must be \"blendmetric-derived-targets\"");
   }
   DerivedTargetPreset p;
   p.name = j.value("name", source);
   if (j.contains("constraint")) {
-    if (!j["constraint"].is_string()) throw InputError(source, 0, "field 'constraint' must be a string");
+    if (!j["constraint"].is_string()) detail::fail_field(source, "constraint", "must be a string");
     p.constraint = parse_constraint(j["constraint"].get<std::string>(), source + ": field 'constraint'");
   }
   if (!j.contains("targets") || !j["targets"].is_array() || j["targets"].empty()) {
-    throw InputError(source, 0, "field 'targets' must be a non-empty array");
+    detail::fail_field(source, "targets", "must be a non-empty array");
   }
   for (size_t k = 0; k < j["targets"].size(); ++k) {
     const json& t = j["targets"][k];
     const std::string field = "targets[" + std::to_string(k) + "]";
     if (!t.is_object() || !t.contains("name") || !t["name"].is_string() || !t.contains("mix") ||
         !t["mix"].is_object() || t["mix"].empty()) {
-      throw InputError(source, 0, "field '" + field + "' must be {\"name\": ..., \"mix\": {...}}");
+      detail::fail_field(source, field, "must be {\"name\": ..., \"mix\": {...}}");
     }
     std::vector<std::pair<std::string, double>> mix;
     for (const auto& [name, c] : t["mix"].items()) {
       if (!c.is_number() || !std::isfinite(c.get<double>())) {
-        throw InputError(source, 0, "field '" + field + ".mix." + name + "' must be a finite number");
+        detail::fail_field(source, field + ".mix." + name, "must be a finite number");
       }
       mix.emplace_back(name, c.get<double>());
     }

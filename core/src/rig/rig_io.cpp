@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../io/json_fields.h"
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
@@ -27,14 +28,7 @@ namespace {
 
 constexpr int kIctFaceLast = 9408;  // ICT-FaceKit face area: vertices 0-9408
 
-json parse_json_file(const fs::path& p) {
-  const std::string text = read_file(p);
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(p.string(), 0, std::string("invalid JSON: ") + e.what());
-  }
-}
+json parse_json_file(const fs::path& p) { return detail::parse_json(read_file(p), p.string()); }
 
 // Reads the meshes in parallel (parsing dominates loading a 53-target rig).
 std::vector<Mesh> read_meshes(const std::vector<fs::path>& files) {
@@ -109,19 +103,15 @@ std::vector<int> vertex_set_from_json(const json& j, int num_vertices, const std
 }
 
 std::string get_string(const json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_string()) {
-    throw InputError(file, 0, std::string("field '") + key + "' must be a string");
-  }
+  if (!j.contains(key) || !j[key].is_string()) detail::fail_field(file, key, "must be a string");
   return j[key].get<std::string>();
 }
 
 Rig load_rig_json_unchecked(const fs::path& file) {
   const json j = parse_json_file(file);
   const std::string f = file.string();
-  if (!j.is_object()) throw InputError(f, 0, "rig.json must be a JSON object");
-  if (j.value("format", "") != "blendmetric-rig") {
-    throw InputError(f, 0, "field 'format' must be \"blendmetric-rig\"");
-  }
+  detail::JsonFields top(j, f);  // the top level must be an object
+  if (j.value("format", "") != "blendmetric-rig") detail::fail_field(f, "format", "must be \"blendmetric-rig\"");
   const fs::path dir = file.parent_path();
   Rig rig;
   if (j.contains("base")) {
@@ -131,14 +121,14 @@ Rig load_rig_json_unchecked(const fs::path& file) {
   } else {
     std::vector<std::pair<std::string, fs::path>> targets;
     if (!j.contains("targets") || !j["targets"].is_array()) {
-      throw InputError(f, 0, "field 'targets' must be an array of {name, file}");
+      detail::fail_field(f, "targets", "must be an array of {name, file}");
     }
     for (size_t k = 0; k < j["targets"].size(); ++k) {
       const json& t = j["targets"][k];
       const std::string field = "targets[" + std::to_string(k) + "]";
       if (!t.is_object() || !t.contains("name") || !t["name"].is_string() ||
           !t.contains("file") || !t["file"].is_string()) {
-        throw InputError(f, 0, "field '" + field + "' must be {\"name\": ..., \"file\": ...}");
+        detail::fail_field(f, field, "must be {\"name\": ..., \"file\": ...}");
       }
       targets.emplace_back(t["name"].get<std::string>(), dir / t["file"].get<std::string>());
     }
@@ -164,7 +154,7 @@ Rig load_rig_json_unchecked(const fs::path& file) {
     }
     if (j.contains("regions")) {
       // {"brow": [[first, last], ...], "mouth": ...}: the rig's own face regions.
-      if (!j["regions"].is_object()) throw InputError("field 'regions' must be an object of region: vertices");
+      if (!j["regions"].is_object()) throw InputError("field 'regions': must be an object of region: vertices");
       rig.regions.assign(static_cast<size_t>(rig.num_vertices()), -1);
       const auto& names = region_group_names();
       for (const auto& [name, vertices] : j["regions"].items()) {

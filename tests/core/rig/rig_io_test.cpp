@@ -46,7 +46,7 @@ TEST(RigIo, BadRigsNameTheFileOrField) {
   EXPECT_NE(load_error(dir / "rig").find("push_x.obj: target 'push_x' has 12 vertices, the neutral has 42"),
             std::string::npos);
   testing::write_text(json, "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": 3}");
-  EXPECT_EQ(load_error(dir / "rig"), json.string() + ": field 'targets' must be an array of {name, file}");
+  EXPECT_EQ(load_error(dir / "rig"), json.string() + ": field 'targets': must be an array of {name, file}");
   testing::write_text(json, "{not json");
   EXPECT_NE(load_error(dir / "rig").find(json.string() + ": invalid JSON"), std::string::npos);
   testing::write_text(json,
