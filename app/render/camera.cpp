@@ -16,6 +16,10 @@ glm::mat4 Camera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 
 glm::mat4 Camera::projection(float aspect) const {
   const float near_plane = std::max(distance - 2.0f * scene_radius, 0.02f * distance);
   const float far_plane = distance + 2.0f * scene_radius;
+  if (orthographic) {
+    const float half_h = distance * std::tan(0.5f * fov_y), half_w = half_h * aspect;
+    return glm::ortho(-half_w, half_w, -half_h, half_h, near_plane, far_plane);
+  }
   return glm::perspective(fov_y, aspect, near_plane, far_plane);
 }
 
@@ -55,6 +59,26 @@ Camera front_view(const glm::vec3& lo, const glm::vec3& hi, float aspect) {
   const float fit = std::max(half.y / t, half.x / (t * std::max(aspect, 1e-3f)));
   cam.distance = 1.06f * std::max(fit, 1e-6f) + half.z;
   return cam;
+}
+
+Camera side_view(const glm::vec3& lo, const glm::vec3& hi, float aspect) {
+  // The front view of the bounds turned a quarter about y, then looked at from +x.
+  Camera cam = front_view(glm::vec3(lo.z, lo.y, lo.x), glm::vec3(hi.z, hi.y, hi.x), aspect);
+  cam.target = 0.5f * (lo + hi);
+  cam.yaw = 1.5707963f;
+  return cam;
+}
+
+void widen_to_head(const Mesh& mesh, glm::vec3& lo, glm::vec3& hi) {
+  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
+    const float y = static_cast<float>(mesh.vertices(v, 1));
+    if (y < lo.y || y > hi.y) continue;
+    for (int c : {0, 2}) {
+      const float p = static_cast<float>(mesh.vertices(v, c));
+      lo[c] = std::min(lo[c], p);
+      hi[c] = std::max(hi[c], p);
+    }
+  }
 }
 
 Camera front_view(const Rig& rig, float aspect) {
