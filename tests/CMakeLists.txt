@@ -11,6 +11,7 @@ target_link_libraries(blendmetric_tests PRIVATE blendmetric::core blendmetric_re
                       PkgConfig::STB GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::TEST_HTTPLIB)
 target_compile_definitions(blendmetric_tests PRIVATE
   BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BLENDMETRIC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>"
   BLENDMETRIC_STUDIO="$<TARGET_FILE:blendmetric-studio>")
 add_dependencies(blendmetric_tests blendmetric blendmetric-studio)

@@ -13,11 +13,17 @@ namespace blendmetric::studio {
 
 bool FileBrowser::path_field(const char* label, std::string& path) {
   ImGui::PushID(label);
-  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 110);
+  // The field takes what the two buttons leave, so neither is cut.
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float buttons = ImGui::CalcTextSize("...").x + ImGui::CalcTextSize(label, nullptr, true).x +
+                        4 * style.FramePadding.x + 2 * style.ItemSpacing.x;
+  ImGui::SetNextItemWidth(std::max(60.0f, ImGui::GetContentRegionAvail().x - buttons));
   const bool entered = ImGui::InputText("##path", &path, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (ImGui::Button("...")) {
     target_ = &path;
+    chosen_ = nullptr;
+    action_ = "Open";
     path_ = path.empty() ? fs::current_path().string() : fs::absolute(path).parent_path().string();
     open_requested_ = true;
   }
@@ -29,7 +35,18 @@ bool FileBrowser::path_field(const char* label, std::string& path) {
 
 void FileBrowser::browse_to_open() {
   target_ = nullptr;
+  chosen_ = nullptr;
+  action_ = "Open";
   path_ = fs::current_path().string();
+  open_requested_ = true;
+}
+
+void FileBrowser::browse_to_save(const std::string& action, const std::string& suggested,
+                                 std::function<void(const std::string&)> chosen) {
+  target_ = nullptr;
+  chosen_ = std::move(chosen);
+  action_ = action;
+  path_ = (fs::current_path() / suggested).string();
   open_requested_ = true;
 }
 
@@ -40,7 +57,11 @@ void FileBrowser::draw(StudioCommands& app) {
   }
   ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Open file")) return;
-  ImGui::TextDisabled("A rig folder, an ICT-FaceKit folder, a .gltf/.glb, an OBJ, expressions.csv or metric.json");
+  if (chosen_) {
+    ImGui::TextDisabled("The file to write (type its name after the folder)");
+  } else {
+    ImGui::TextDisabled("A rig folder, an ICT-FaceKit folder, a .gltf/.glb, an OBJ, expressions.csv or metric.json");
+  }
   ImGui::SetNextItemWidth(-1);
   ImGui::InputText("##browser", &path_);
   ImGui::BeginChild("entries", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() - 4), true);
@@ -60,9 +81,11 @@ void FileBrowser::draw(StudioCommands& app) {
     if (ImGui::Selectable(label.c_str(), false, ImGuiSelectableFlags_AllowDoubleClick)) path_ = e.path().string();
   }
   ImGui::EndChild();
-  if (ImGui::Button("Open", ImVec2(120, 0))) {
+  if (ImGui::Button(action_.c_str(), ImVec2(120, 0))) {
     if (target_) {
       *target_ = path_;
+    } else if (chosen_) {
+      chosen_(path_);
     } else {
       app.open(path_);
     }

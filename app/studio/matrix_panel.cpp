@@ -55,25 +55,62 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
     return;
   }
   const int m = set.size();
+  // Axes: the ids (row ids left, column ids above; column numbers when an id is wider
+  // than its cell, the rows then numbered too), and each expression's face, hovered for
+  // a larger preview.
   const bool axis_faces = m <= 24;
-  const float thumb = axis_faces ? std::min(28.0f, 300.0f / m) : 0.0f;
-  const float side = std::min(ImGui::GetContentRegionAvail().x - thumb - 4, 330.0f);
+  const float avail = ImGui::GetContentRegionAvail().x;
+  bool ids_fit_columns = true;
+  float id_w = 0;
+  for (const std::string& id : set.ids) id_w = std::max(id_w, ImGui::CalcTextSize(id.c_str()).x);
+  auto row_label = [&](int i) {
+    return ids_fit_columns ? set.ids[static_cast<size_t>(i)] : std::to_string(i + 1) + " " + set.ids[static_cast<size_t>(i)];
+  };
+  const float label_h = ImGui::GetTextLineHeight() + 2;
+  float label_w = std::min(id_w, 0.25f * avail) + 6;
+  float thumb = axis_faces ? std::min(48.0f, std::min(avail - label_w - 52, 330.0f) / m) : 0.0f;
+  float side = std::min(avail - label_w - thumb - 4, 330.0f);
+  if (id_w > side / m - 2) {
+    ids_fit_columns = false;
+    label_w = std::min(ImGui::CalcTextSize(row_label(m - 1).c_str()).x, 0.3f * avail) + 6;
+    thumb = axis_faces ? std::min(48.0f, std::min(avail - label_w - 52, 330.0f) / m) : 0.0f;
+    side = std::min(avail - label_w - thumb - 4, 330.0f);
+  }
   const float cell = side / m;
   const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const ImVec2 grid(origin.x + thumb + 2, origin.y + thumb + 2);
+  const ImVec2 grid(origin.x + label_w + thumb + 2, origin.y + label_h + thumb + 2);
   ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImU32 text_colour = ImGui::GetColorU32(ImGuiCol_Text);
   const double dmax = std::max(D.maxCoeff(), 1e-12);
+  int preview = -1;  // the axis face under the mouse
+  auto axis_face = [&](int i, ImVec2 a) {
+    const ImVec2 b(a.x + thumb, a.y + thumb);
+    dl->AddImage(as_texture(thumbnail(doc, i)), a, b, ImVec2(0, 1), ImVec2(1, 0));
+    if (ImGui::IsWindowHovered() && ImGui::IsMouseHoveringRect(a, b)) preview = i;
+  };
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < m; ++j) {
       const ImVec2 a(grid.x + j * cell, grid.y + i * cell);
       dl->AddRectFilled(a, ImVec2(a.x + cell, a.y + cell), rgb(viridis(D(i, j) / dmax)));
     }
+    const float ry = grid.y + i * cell, cx = grid.x + i * cell;
+    dl->PushClipRect(ImVec2(origin.x, ry), ImVec2(origin.x + label_w - 2, ry + cell), true);
+    dl->AddText(ImVec2(origin.x, ry + 0.5f * (cell - ImGui::GetTextLineHeight())), text_colour, row_label(i).c_str());
+    dl->PopClipRect();
+    const std::string column = ids_fit_columns ? set.ids[static_cast<size_t>(i)] : std::to_string(i + 1);
+    dl->PushClipRect(ImVec2(cx, origin.y), ImVec2(cx + cell, origin.y + label_h), true);
+    dl->AddText(ImVec2(cx + 1, origin.y), text_colour, column.c_str());
+    dl->PopClipRect();
     if (axis_faces) {
-      dl->AddImage(as_texture(thumbnail(doc, i)), ImVec2(origin.x, grid.y + i * cell),
-                   ImVec2(origin.x + thumb, grid.y + i * cell + thumb), ImVec2(0, 1), ImVec2(1, 0));
-      dl->AddImage(as_texture(thumbnail(doc, i)), ImVec2(grid.x + i * cell, origin.y),
-                   ImVec2(grid.x + i * cell + thumb, origin.y + thumb), ImVec2(0, 1), ImVec2(1, 0));
+      axis_face(i, ImVec2(origin.x + label_w, ry));
+      axis_face(i, ImVec2(cx, origin.y + label_h));
     }
+  }
+  if (preview >= 0) {
+    ImGui::BeginTooltip();
+    ImGui::TextUnformatted(set.ids[static_cast<size_t>(preview)].c_str());
+    ImGui::Image(as_texture(thumbnail(doc, preview)), ImVec2(160, 160), ImVec2(0, 1), ImVec2(1, 0));
+    ImGui::EndTooltip();
   }
   ImGui::SetCursorScreenPos(grid);
   ImGui::InvisibleButton("matrix", ImVec2(side, side));
@@ -108,6 +145,9 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
     const PruneSummary& p = *prune_;
     ImGui::SameLine();
     ImGui::Text("keeps %zu of %d", p.kept.size(), m);
+    std::string kept;
+    for (int i : p.kept) kept += (kept.empty() ? "" : ", ") + set.ids[static_cast<size_t>(i)];
+    ImGui::TextWrapped("kept: %s", kept.c_str());
     // Removed expressions get a red cross over their row and column on the matrix.
     for (int i = 0; i < m; ++i) {
       if (p.representative[static_cast<size_t>(i)] == i) continue;

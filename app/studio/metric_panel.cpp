@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <numeric>
+#include <string>
 #include <vector>
 
 #include "blendmetric/io/embedded_assets.h"
@@ -41,13 +41,18 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
   if (ctx.browser.path_field("Load metric", metric_field_)) ctx.app.load_metric(metric_field_);
   if (!metric_path.empty() && ImGui::Button("Back to the shipped default")) ctx.app.load_metric("");
   ImGui::Separator();
-  ImGui::TextUnformatted("Feature weights (top 20)");
-  std::vector<int> order(static_cast<size_t>(m.num_features()));
-  std::iota(order.begin(), order.end(), 0);
+  // Only the features the metric uses: a zero weight is a feature it ignores.
+  std::vector<int> order;
+  for (int j = 0; j < m.num_features(); ++j) {
+    if (m.weights[j] != 0) order.push_back(j);
+  }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return m.weights[a] > m.weights[b]; });
+  const size_t shown = std::min<size_t>(20, order.size());
+  ImGui::Text("Feature weights: %zu of %d non-zero%s", order.size(), m.num_features(),
+              shown < order.size() ? (", top " + std::to_string(shown) + " shown").c_str() : "");
   const double wmax = std::max(m.weights.maxCoeff(), 1e-12);
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  for (size_t r = 0; r < std::min<size_t>(20, order.size()); ++r) {
+  for (size_t r = 0; r < shown; ++r) {
     const int j = order[r];
     ImGui::TextUnformatted(m.feature_names[static_cast<size_t>(j)].c_str());
     ImGui::SameLine(150);
@@ -76,8 +81,12 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
     if (const std::string* q = find_embedded_asset("metrics/ict-panels-v2.quality.txt")) text = q;
   }
   if (text) {
-    ImGui::BeginChild("quality", ImVec2(0, 0), true);
+    // At least 12 lines high (the tab scrolls to it), long lines wrapped to the panel.
+    const float lines = 12 * ImGui::GetTextLineHeightWithSpacing();
+    ImGui::BeginChild("quality", ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, lines)), true);
+    ImGui::PushTextWrapPos(0);
     ImGui::TextUnformatted(text->c_str());
+    ImGui::PopTextWrapPos();
     ImGui::EndChild();
   } else {
     ImGui::TextDisabled("none beside the metric (an experiment report keeps quality.json next to metric.json)");

@@ -12,10 +12,38 @@
 
 namespace blendmetric::studio {
 
+namespace {
+
+constexpr float kColourBarStrip = 64;  // beside a view with an overlay: bar and labels
+// Keys as GLFW (and ImGui's legacy key indices) number them: the digits, the keypad's.
+constexpr int kKey1 = '1', kKey3 = '3', kKey5 = '5', kKeypad1 = 321, kKeypad3 = 323, kKeypad5 = 325;
+
+bool key_pressed(int key, int keypad_key) { return ImGui::IsKeyPressed(key, false) || ImGui::IsKeyPressed(keypad_key, false); }
+
+// Toolbar layout: the next item goes on the current line when its `width` fits the
+// window, else it starts the next line.
+void same_line_if_fits(float width) {
+  const float right = ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width;
+  if (right <= ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x) ImGui::SameLine();
+}
+float labelled_width(float field, const char* label) {
+  return field + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
+}
+float checkbox_width(const char* label) { return labelled_width(ImGui::GetFrameHeight(), label); }
+float button_width(const char* label) { return ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().FramePadding.x; }
+
+}  // namespace
+
 void ViewportPanel::reset_camera(const RigDocument& doc) {
   camera_ = doc.front_camera();
   camera_framed_ = true;
+  side_ = false;
   camera_document_ = doc.id();
+}
+
+void ViewportPanel::side_camera() {
+  camera_framed_ = true;
+  side_ = true;
 }
 
 void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h) {
@@ -27,38 +55,7 @@ void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, 
   ImGui::Begin("Viewport", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
-  int field = static_cast<int>(overlay_.field);
-  ImGui::SetNextItemWidth(130);
-  if (ImGui::BeginCombo("overlay", to_string(overlay_.field))) {
-    for (size_t i = 0; i < overlay_names().size(); ++i) {
-      if (ImGui::Selectable(overlay_names()[i].c_str(), field == static_cast<int>(i))) {
-        overlay_.field = static_cast<OverlayField>(i);
-        overlay_.automatic_range = true;
-      }
-    }
-    ImGui::EndCombo();
-  }
-  ImGui::SameLine();
-  ImGui::Checkbox("auto range", &overlay_.automatic_range);
-  if (!overlay_.automatic_range) {
-    ImGui::SameLine();
-    float r[2] = {static_cast<float>(overlay_.range.min), static_cast<float>(overlay_.range.max)};
-    ImGui::SetNextItemWidth(150);
-    if (ImGui::DragFloat2("range", r, 0.001f * std::max(1e-6f, std::abs(r[1] - r[0])) + 1e-6f)) {
-      overlay_.range = {r[0], std::max(r[1], r[0] + 1e-9f)};
-    }
-  } else {
-    overlay_.range = doc.current_view().range();
-  }
-  ImGui::SameLine();
-  ImGui::SetNextItemWidth(80);
-  ImGui::SliderInt("isolines", &overlay_.isolines, 0, 20);
-  ImGui::SameLine();
-  ImGui::Checkbox("wire", &overlay_.wireframe);
-  ImGui::SameLine();
-  ImGui::Checkbox("landmarks", &overlay_.landmarks);
-  ImGui::SameLine();
-  ImGui::Checkbox("reference", &side_by_side_);
+  draw_toolbar(doc, ctx);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   if (side_by_side_) {
     const float half = (avail.x - ImGui::GetStyle().ItemSpacing.x) / 2;
@@ -71,11 +68,72 @@ void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, 
   ImGui::End();
 }
 
+void ViewportPanel::draw_toolbar(RigDocument& doc, PanelContext& ctx) {
+  int field = static_cast<int>(overlay_.field);
+  ImGui::SetNextItemWidth(130);
+  if (ImGui::BeginCombo("overlay", to_string(overlay_.field))) {
+    for (size_t i = 0; i < overlay_names().size(); ++i) {
+      if (ImGui::Selectable(overlay_names()[i].c_str(), field == static_cast<int>(i))) {
+        overlay_.field = static_cast<OverlayField>(i);
+        overlay_.automatic_range = true;
+      }
+    }
+    ImGui::EndCombo();
+  }
+  ctx.widgets.note_last_item("toolbar:overlay");
+  same_line_if_fits(checkbox_width("auto range"));
+  ImGui::Checkbox("auto range", &overlay_.automatic_range);
+  ctx.widgets.note_last_item("toolbar:auto range");
+  if (!overlay_.automatic_range) {
+    same_line_if_fits(labelled_width(150, "range"));
+    float r[2] = {static_cast<float>(overlay_.range.min), static_cast<float>(overlay_.range.max)};
+    ImGui::SetNextItemWidth(150);
+    if (ImGui::DragFloat2("range", r, 0.001f * std::max(1e-6f, std::abs(r[1] - r[0])) + 1e-6f)) {
+      overlay_.range = {r[0], std::max(r[1], r[0] + 1e-9f)};
+    }
+    ctx.widgets.note_last_item("toolbar:range");
+  } else {
+    overlay_.range = doc.current_view().range();
+  }
+  same_line_if_fits(labelled_width(80, "isolines"));
+  ImGui::SetNextItemWidth(80);
+  ImGui::SliderInt("isolines", &overlay_.isolines, 0, 20);
+  ctx.widgets.note_last_item("toolbar:isolines");
+  for (auto [label, value] : {std::pair{"wire", &overlay_.wireframe}, std::pair{"landmarks", &overlay_.landmarks},
+                              std::pair{"reference", &side_by_side_}}) {
+    same_line_if_fits(checkbox_width(label));
+    ImGui::Checkbox(label, value);
+    ctx.widgets.note_last_item(std::string("toolbar:") + label);
+  }
+  // Camera presets, with Blender's keys.
+  same_line_if_fits(button_width("Front"));
+  if (ImGui::Button("Front")) reset_camera(doc);
+  ctx.widgets.note_last_item("toolbar:Front");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("front view (key 1)");
+  same_line_if_fits(button_width("Side"));
+  if (ImGui::Button("Side")) side_camera();
+  ctx.widgets.note_last_item("toolbar:Side");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("side view (key 3)");
+  same_line_if_fits(checkbox_width("ortho"));
+  ImGui::Checkbox("ortho", &orthographic_);
+  ctx.widgets.note_last_item("toolbar:ortho");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("orthographic projection (key 5)");
+  if (!ImGui::GetIO().WantTextInput) {
+    if (key_pressed(kKey1, kKeypad1)) reset_camera(doc);
+    if (key_pressed(kKey3, kKeypad3)) side_camera();
+    if (key_pressed(kKey5, kKeypad5)) orthographic_ = !orthographic_;
+  }
+}
+
 void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, float w, float h,
                               const char* caption, bool fast) {
+  const float full_w = w;
+  if (overlay_.field != OverlayField::kNone) w = std::max(16.0f, w - kColourBarStrip);  // the bar's strip
   const int pw = std::max(16, static_cast<int>(w)), ph = std::max(16, static_cast<int>(h));
   const Positions* reference = &doc.live().reference_positions();
-  if (camera_framed_) camera_ = doc.front_view(static_cast<float>(pw) / static_cast<float>(ph));
+  const float aspect = static_cast<float>(pw) / static_cast<float>(ph);
+  if (camera_framed_) camera_ = side_ ? doc.side_view(aspect) : doc.front_view(aspect);
+  camera_.orthographic = orthographic_;
   view.draw(pw, ph, camera_, overlay_, reference, fast);
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImGui::Image(as_texture(view.texture()), ImVec2(w, h), ImVec2(0, 1), ImVec2(1, 0));
@@ -97,8 +155,9 @@ void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& vie
     if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) reset_camera(doc);
   }
   if (overlay_.field != OverlayField::kNone) {
-    // Colour bar at the right edge with the range's ends and middle.
-    const float bx = p.x + w - 54, by = p.y + h * 0.25f, bh = h * 0.5f;
+    // Colour bar in the strip right of the face, with the range's ends and middle.
+    const float bx = p.x + w + 6, by = p.y + h * 0.25f, bh = h * 0.5f;
+    ctx.widgets.set(std::string("colorbar:") + caption, {bx, by - 22, p.x + full_w, by + bh + 8});
     const auto& r = view.range();
     for (int i = 0; i < 64; ++i) {
       const double t = 1.0 - i / 63.0;
@@ -109,8 +168,10 @@ void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& vie
     dl->AddText(ImVec2(bx + 15, by + bh * 0.5f - 6), IM_COL32(235, 235, 235, 255),
                 render::format_value(0.5 * (r.min + r.max)).c_str());
     dl->AddText(ImVec2(bx + 15, by + bh - 6), IM_COL32(235, 235, 235, 255), render::format_value(r.min).c_str());
-    dl->AddText(ImVec2(bx - 10, by - 22), IM_COL32(235, 235, 235, 255), to_string(overlay_.field));
+    dl->AddText(ImVec2(bx, by - 22), IM_COL32(235, 235, 235, 255), to_string(overlay_.field));
   }
+  ImGui::SameLine(0, 0);
+  ImGui::Dummy(ImVec2(full_w - w, h));  // the strip, so the next view starts after it
 }
 
 }  // namespace blendmetric::studio

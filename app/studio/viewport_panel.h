@@ -1,7 +1,9 @@
 // The Viewport: the current face and, side by side, the reference, drawn with one orbit
 // camera (drag to orbit, right/middle drag to pan, wheel to zoom, double-click to reset)
 // and the overlay the toolbar picks (field, range, isolines, wireframe, landmarks), with
-// a colour bar. Until the camera moves each view is framed for its own aspect.
+// a colour bar beside each view (never on the face). Until the camera moves each view is
+// framed for its own aspect. Camera presets as in Blender: 1 front, 3 side, 5 toggles
+// orthographic (toolbar buttons and the View menu too). The toolbar wraps to the panel.
 #pragma once
 
 #include <cstdint>
@@ -15,11 +17,18 @@ namespace blendmetric::studio {
 
 class ViewportPanel {
  public:
-  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "view:<caption>".
+  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "view:<caption>"
+  // (the face's image), "colorbar:<caption>" and "toolbar:<item>".
   // The views draw fast while the document's weights or the camera move.
   void draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h);
   // Back to the document's front view, framed per view.
   void reset_camera(const RigDocument& doc);
+  // The framed side view (from +x) instead of the front; reset_camera() goes back.
+  void side_camera();
+  // Orthographic (parallel) projection on or off, keeping the camera where it is.
+  bool& orthographic() { return orthographic_; }
+  // The camera the views were last drawn with.
+  const render::Camera& camera() const { return camera_; }
 
   OverlaySettings& overlay() { return overlay_; }
   const OverlaySettings& overlay() const { return overlay_; }
@@ -27,12 +36,15 @@ class ViewportPanel {
   bool side_by_side() const { return side_by_side_; }
 
  private:
+  void draw_toolbar(RigDocument& doc, PanelContext& ctx);
   void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, float w, float h, const char* caption, bool fast);
 
   OverlaySettings overlay_;
   bool side_by_side_ = true;
   render::Camera camera_;
-  bool camera_framed_ = true;  // the reset front view: each view framed for its own aspect
+  bool camera_framed_ = true;  // a preset view: each view framed for its own aspect
+  bool side_ = false;          // the framed preset is the side view
+  bool orthographic_ = false;
   bool camera_moving_ = false;
   std::uint64_t camera_document_ = 0;  // RigDocument::id() the camera was reset for
 };
