@@ -25,6 +25,22 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
   const Eigen::VectorXd start = doc.editor().effective();
   const double alpha = alpha_;
   const std::string label = doc.reference_label();
+  const TargetLimits& target_limits = doc.limits();
+  std::optional<WeightLimits> limits;
+  if (target_limits.any()) {
+    limits = target_limits.for_fit(start);
+    if (const std::string why = limits->invalid(rig); !why.empty()) {
+      app.set_status("fit not started: " + why, true);
+      return;
+    }
+  }
+  for (int k = 0; k < rig.num_targets(); ++k) {
+    if (target_limits.locked(k)) {
+      result->locked.push_back(rig.target_names[static_cast<size_t>(k)]);
+    } else if (target_limits.limited(k)) {
+      ++result->limited;
+    }
+  }
   doc.job().start(
       "fit to reference",
       [=, &rig](JobControl& control) {
@@ -34,6 +50,7 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
         ReferenceFitOptions o;
         o.alpha = alpha;
         o.initial_weights = start;
+        o.limits = limits;
         o.cancel = &control.cancel;
         o.progress = [&control](const std::string&, double f) { control.progress = f; };
         const ReferenceFitSummary s = blendmetric::fit_to_reference(rig, ref, metric, features, o);
@@ -100,6 +117,14 @@ void FitPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overla
   }
   ImGui::TextDisabled("before: %.5f; %d iterations, %s", f.perceptual.distance_before, f.perceptual.iterations,
                       f.perceptual.converged ? "converged" : f.perceptual.message.c_str());
+  if (f.locked.empty() && f.limited == 0) {
+    ImGui::TextDisabled("no locks: every target was fitted");
+  } else {
+    std::string held;
+    for (const std::string& name : f.locked) held += (held.empty() ? "" : ", ") + name;
+    ImGui::TextWrapped("locked (kept as they were): %s%s", f.locked.empty() ? "none" : held.c_str(),
+                       f.limited > 0 ? ("; " + std::to_string(f.limited) + " more within their ranges").c_str() : "");
+  }
   bool geometric = showing_geometric_;
   if (ImGui::Checkbox("show the geometric fit", &geometric)) show_geometric(doc, geometric);
   ImGui::SameLine();

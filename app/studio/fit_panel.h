@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
@@ -21,6 +22,8 @@ struct FitResult {
   bool has_geometric = false;
   double geometric_perceptual_distance = 0;  // D at the geometric fit's weights
   std::string report;                        // ReferenceFitSummary::brief_report()
+  std::vector<std::string> locked;           // targets the fit held at their value
+  int limited = 0;                           // other targets held within a narrower range
 };
 
 class FitPanel {
@@ -30,7 +33,9 @@ class FitPanel {
   // sets `overlay` to the distance field.
   void draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overlay);
   // Starts the fit from the current sliders to the reference (the geometric answer, then
-  // Eq. 8 from it: the sequence `blendmetric fit` runs). When it finishes the perceptual
+  // Eq. 8 from it: the sequence `blendmetric fit` runs), within the document's limits
+  // (locked targets keep their current value; the status line says why when the limits
+  // cannot be met, and nothing starts). When it finishes the perceptual
   // weights replace the sliders as one undoable step and its brief report goes to the
   // status line.
   void start(RigDocument& doc, StudioCommands& app);

@@ -21,6 +21,7 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   ImGui::Begin("Morph targets", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##filter", "filter by name", &filter_);
+  ctx.widgets.note_last_item("filter");
   if (ImGui::Button("Reset all")) editor.reset_all();
   ImGui::SameLine();
   ImGui::BeginDisabled(!editor.can_undo());
@@ -32,6 +33,7 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::Checkbox("Mirror L/R", &mirror_);
+  ctx.widgets.note_last_item("checkbox:mirror");
   const Eigen::VectorXd& values = editor.values();
   if (rig.constraint == WeightConstraint::kSimplex) {
     ImGui::TextDisabled("simplex: weights sum to %.3f of 1", values.sum());
@@ -63,6 +65,9 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   const bool flat = std::all_of(groups.begin(), groups.end(), [](const auto& g) { return g.second.size() == 1; });
 
   ImGui::BeginChild("sliders");
+  const ImGuiIO& io = ImGui::GetIO();
+  TargetLimits& limits = doc.limits();
+  const ImVec4 lock_colour(0.25f, 0.45f, 0.85f, 1);
   auto row = [&](int k) {
     const std::string& name = rig.target_names[static_cast<size_t>(k)];
     ImGui::PushID(k);
@@ -77,14 +82,46 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
     ImGui::PopStyleColor();
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("solo");
     ImGui::SameLine();
-    float v = static_cast<float>(values[k]);
-    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 62);
-    const bool changed = ImGui::SliderFloat("##w", &v, 0.0f, 1.0f, (name + " %.3f").c_str());
+    const bool locked = limits.locked(k);
+    ImGui::PushStyleColor(ImGuiCol_Button, locked ? lock_colour : ImGui::GetStyle().Colors[ImGuiCol_Button]);
+    if (ImGui::SmallButton("L")) limits.set_locked(k, !locked);
+    ImGui::PopStyleColor();
+    ctx.widgets.note_last_item("lock:" + name);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip(locked ? "locked: the fit keeps this value (click to unlock)" : "lock: the fit keeps this value");
+    ImGui::SameLine();
+    const float before = static_cast<float>(values[k]);
+    float v = before;
+    const float slider_w = ImGui::GetContentRegionAvail().x - 62;
+    ImGui::SetNextItemWidth(slider_w);
+    std::string format = name + " %.3f";
+    if (limits.limited(k)) format += format_number(" [%.2f", limits.min(k)) + format_number("-%.2f]", limits.max(k));
+    ImGui::BeginDisabled(locked);
+    bool changed = ImGui::SliderFloat("##w", &v, 0.0f, 1.0f, format.c_str());
+    ImGui::EndDisabled();
     ctx.widgets.note_last_item("slider:" + name);
+    if (ImGui::IsItemActive() && io.KeyShift) {
+      // Shift: 10x finer, from where the slider was, whatever the absolute mouse position.
+      v = std::clamp(before + 0.1f * io.MouseDelta.x / std::max(slider_w, 1.0f), 0.0f, 1.0f);
+      changed = v != before;
+    }
     if (ImGui::IsItemActivated()) editor.begin_edit();
     if (changed) editor.set(k, v, mirror_, false);
+    if (ImGui::BeginPopupContextItem("limits")) {
+      ImGui::TextUnformatted(name.c_str());
+      bool lock = limits.locked(k);
+      if (ImGui::Checkbox("lock (the fit keeps this value)", &lock)) limits.set_locked(k, lock);
+      float r[2] = {static_cast<float>(limits.min(k)), static_cast<float>(limits.max(k))};
+      ImGui::SetNextItemWidth(200);
+      if (ImGui::DragFloatRange2("fit range", &r[0], &r[1], 0.005f, 0.0f, 1.0f, "min %.2f", "max %.2f")) {
+        limits.set_range(k, r[0], r[1]);
+      }
+      if (ImGui::Button("full range")) limits.set_range(k, 0, 1);
+      ImGui::EndPopup();
+    }
     if (ImGui::IsItemHovered()) {
-      ImGui::SetTooltip("%s\nCtrl+click to type a value; the x resets it.\nSensitivity dD/dw: %s", name.c_str(),
+      ImGui::SetTooltip("%s\nCtrl+click to type a value, Shift+drag for 10x finer; the x resets it.\n"
+                        "Right-click: lock it or limit the fit's range.\nSensitivity dD/dw: %s",
+                        name.c_str(),
                         std::isfinite(sens[static_cast<size_t>(k)]) ? format_number("%.4f", sens[static_cast<size_t>(k)]).c_str()
                                                                     : "computing");
     }
@@ -108,10 +145,34 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   if (flat) {
     for (const auto& g : order) row(groups[g][0]);
   } else {
+    // A new filter opens every group it matches in; otherwise a group keeps its state.
+    const bool new_filter = filter_ != shown_filter_;
+    shown_filter_ = filter_;
     for (const auto& g : order) {
-      ImGui::SetNextItemOpen(!filter_.empty() || order.size() <= 3, ImGuiCond_Appearing);
-      if (ImGui::CollapsingHeader((g + " (" + std::to_string(groups[g].size()) + ")").c_str())) {
-        for (int k : groups[g]) row(k);
+      const std::vector<int>& members = groups[g];
+      if (new_filter && !filter_.empty()) {
+        ImGui::SetNextItemOpen(true, ImGuiCond_Always);
+      } else {
+        ImGui::SetNextItemOpen(order.size() <= 3, ImGuiCond_Appearing);
+      }
+      const int n_locked = static_cast<int>(std::count_if(members.begin(), members.end(), [&](int k) { return limits.locked(k); }));
+      std::string header = g + " (" + std::to_string(members.size()) + ")";
+      if (n_locked > 0) header += ", " + std::to_string(n_locked) + " locked";
+      const bool open = ImGui::CollapsingHeader((header + "###" + g).c_str(), ImGuiTreeNodeFlags_AllowItemOverlap);
+      // The group's lock: holds every target of it (or frees them when all are held).
+      ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - 56);
+      ImGui::PushID(g.c_str());
+      const bool all = n_locked == static_cast<int>(members.size());
+      ImGui::PushStyleColor(ImGuiCol_Button, all ? lock_colour : ImGui::GetStyle().Colors[ImGuiCol_Button]);
+      if (ImGui::SmallButton(all ? "unlock" : "lock")) {
+        for (int k : members) limits.set_locked(k, !all);
+      }
+      ImGui::PopStyleColor();
+      ctx.widgets.note_last_item("lock-group:" + g);
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("lock every %s target: the fit keeps them as they are", g.c_str());
+      ImGui::PopID();
+      if (open) {
+        for (int k : members) row(k);
       }
     }
   }

@@ -1,6 +1,8 @@
 // The Morph targets panel: one slider per target of the document's rig (grouped by name
-// prefix, filtered by name) with mute, solo, reset and a perceptual-sensitivity bar; undo,
-// redo, reset all, mirrored editing; and saving the current mix as an expression.
+// prefix, filtered by name; a filter opens the groups it matches in) with mute, solo,
+// lock, reset and a perceptual-sensitivity bar; Shift+drag moves a slider 10x finer and
+// right-click edits its fit range; a group's lock holds all of it. Undo, redo, reset
+// all, mirrored editing; and saving the current mix as an expression.
 #pragma once
 
 #include <string>
@@ -12,11 +14,16 @@ namespace blendmetric::studio {
 
 class MorphPanel {
  public:
-  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "slider:<target>".
+  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "slider:<target>",
+  // "lock:<target>" and, for grouped rigs, "lock-group:<group>".
   void draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h);
+  // Mirrored editing (Mirror L/R), kept with the session.
+  bool& mirror() { return mirror_; }
+  bool mirror() const { return mirror_; }
 
  private:
   std::string filter_;
+  std::string shown_filter_;  // the filter the groups were last opened for
   bool mirror_ = false;
   std::string mix_id_ = "mix1", mix_file_;
 };

@@ -22,6 +22,7 @@ RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metri
       rig_(std::move(rig)),
       source_(std::move(source)),
       editor_(rig_),
+      limits_(rig_.num_targets()),
       metric_path_(std::move(metric_path)),
       metric_label_(metric_provenance(metric)),
       live_(std::make_unique<LiveDistances>(rig_, adapt_metric(metric, rig_, FeatureOptions{}))),
@@ -35,10 +36,12 @@ RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metri
   current_view_.set_landmarks(landmarks);
   reference_view_.set_landmarks(landmarks);
   render::expression_bounds(rig_, front_lo_, front_hi_);  // walks every delta: once per rig
+  render::widen_to_head(rig_.neutral, front_lo_, front_hi_);  // the ears in frame too
   front_camera_ = render::front_view(front_lo_, front_hi_, 1.0f);
 }
 
 render::Camera RigDocument::front_view(float aspect) const { return render::front_view(front_lo_, front_hi_, aspect); }
+render::Camera RigDocument::side_view(float aspect) const { return render::side_view(front_lo_, front_hi_, aspect); }
 
 void RigDocument::update() {
   const Eigen::VectorXd w = editor_.effective();

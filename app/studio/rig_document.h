@@ -19,6 +19,7 @@
 #include "face_view.h"
 #include "live_distances.h"
 #include "render/camera.h"
+#include "target_limits.h"
 #include "weight_editor.h"
 
 namespace blendmetric::studio {
@@ -46,6 +47,9 @@ class RigDocument {
   const std::string& source() const { return source_; }
   WeightEditor& editor() { return editor_; }
   const WeightEditor& editor() const { return editor_; }
+  // Locks and per-target ranges the fit honours (the morph panel edits them).
+  TargetLimits& limits() { return limits_; }
+  const TargetLimits& limits() const { return limits_; }
   LiveDistances& live() { return *live_; }
   const LiveDistances& live() const { return *live_; }
   const LearnedMetric& metric() const { return live_->metric(); }  // adapted to the rig
@@ -99,6 +103,8 @@ class RigDocument {
   // The rig's front view at `aspect` (width/height), framing every face it can make, and
   // at aspect 1 (thumbnails, judge mode, the camera reset).
   render::Camera front_view(float aspect) const;
+  // The same bounds seen from the side (+x), at `aspect`.
+  render::Camera side_view(float aspect) const;
   const render::Camera& front_camera() const { return front_camera_; }
 
   // The one background job of the document (matrices, fits): both read the rig.
@@ -112,6 +118,7 @@ class RigDocument {
   Rig rig_;
   std::string source_;
   WeightEditor editor_;
+  TargetLimits limits_;
   std::string metric_path_, metric_label_;
   std::unique_ptr<LiveDistances> live_;  // replaced by load_metric()
   FaceView current_view_, reference_view_;

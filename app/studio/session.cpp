@@ -41,6 +41,9 @@ std::string session_json(const Session& s) {
   j["landmarks"] = s.landmarks;
   j["side_by_side"] = s.side_by_side;
   j["isolines"] = s.isolines;
+  j["mirror"] = s.mirror;
+  j["locked"] = s.locked;
+  j["ranges"] = s.ranges;
   j["recent"] = s.recent;
   return j.dump(2) + "\n";
 }
@@ -76,6 +79,12 @@ Session load_session(const fs::path& path) {
   field("landmarks", s.landmarks);
   field("side_by_side", s.side_by_side);
   field("isolines", s.isolines);
+  field("mirror", s.mirror);
+  field("locked", s.locked);
+  field("ranges", s.ranges);
+  for (const auto& [name, range] : s.ranges) {
+    if (range.size() != 2) throw InputError(path.string() + ": field 'ranges' of '" + name + "' is not [min, max]");
+  }
   field("recent", s.recent);
   return s;
 }

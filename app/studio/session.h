@@ -19,6 +19,9 @@ struct Session {
   std::string overlay = "none";
   bool wireframe = false, landmarks = false, side_by_side = true;
   int isolines = 0;
+  bool mirror = false;                  // Mirror L/R in the morph panel
+  std::vector<std::string> locked;      // targets the fit keeps at their value
+  std::map<std::string, std::vector<double>> ranges;  // fit range [min, max] by target, when narrower than [0, 1]
   std::vector<std::string> recent;      // most recent first, at most 10
 };
 
