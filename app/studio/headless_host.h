@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "render/gl_context.h"
 #include "render/image.h"
@@ -28,6 +29,10 @@ class HeadlessHost {
   void mouse_button(bool down, int button = 0);
   // A key press (one frame down, then up on the next), as a GLFW key code.
   void key_press(int glfw_key);
+  // Shift held (true) or released for the next frames.
+  void hold_shift(bool down);
+  // Text typed into the focused field in the next frame (UTF-8).
+  void type_text(const std::string& text);
   // Runs frames while moving the mouse from (x0, y0) to (x1, y1) with the button held.
   void drag(float x0, float y0, float x1, float y1, int steps = 8);
   void click(float x, float y);

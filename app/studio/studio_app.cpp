@@ -12,6 +12,7 @@
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/weight_list.h"
+#include "mix_export.h"
 
 namespace fs = std::filesystem;
 
@@ -46,6 +47,16 @@ std::map<std::string, double> weights_to_map(const Rig& rig, const Eigen::Vector
     if (w[k] != 0.0) m[rig.target_names[static_cast<size_t>(k)]] = w[k];
   }
   return m;
+}
+
+// The session's locks and fit ranges onto `limits`, by target name (others ignored).
+void restore_limits(const Rig& rig, const Session& session, TargetLimits& limits) {
+  for (const std::string& name : session.locked) {
+    if (const int k = rig.target_index(name); k >= 0) limits.set_locked(k, true);
+  }
+  for (const auto& [name, range] : session.ranges) {
+    if (const int k = rig.target_index(name); k >= 0) limits.set_range(k, range[0], range[1]);
+  }
 }
 
 }  // namespace
@@ -96,6 +107,7 @@ StudioApp::StudioApp(const StudioOptions& options)
   if (!document_) open_rig("sample-face");  // the session's rig is gone: start on the sample face
   if (options.rig.empty() || options.rig == session_.rig) {
     document_->editor().set_all(weights_from_map(document_->rig(), session_.weights));
+    restore_limits(document_->rig(), session_, document_->limits());
     if (!session_.reference_file.empty()) {
       open(session_.reference_file);
     } else if (!session_.reference_weights.empty()) {
@@ -109,6 +121,7 @@ StudioApp::StudioApp(const StudioOptions& options)
   overlay.landmarks = session_.landmarks;
   overlay.isolines = session_.isolines;
   viewport_.side_by_side() = session_.side_by_side;
+  morph_.mirror() = session_.mirror;
   const std::string expressions = !options.expressions.empty() ? options.expressions : session_.expressions;
   if (!expressions.empty()) load_expressions(expressions);
   last_saved_session_ = session_json(snapshot());
@@ -257,6 +270,15 @@ Session StudioApp::snapshot() const {
   s.landmarks = overlay.landmarks;
   s.isolines = overlay.isolines;
   s.side_by_side = viewport_.side_by_side();
+  s.mirror = morph_.mirror();
+  s.locked.clear();
+  s.ranges.clear();
+  const TargetLimits& limits = doc.limits();
+  for (int k = 0; k < doc.rig().num_targets(); ++k) {
+    const std::string& name = doc.rig().target_names[static_cast<size_t>(k)];
+    if (limits.locked(k)) s.locked.push_back(name);
+    if (limits.limited(k)) s.ranges[name] = {limits.min(k), limits.max(k)};
+  }
   return s;
 }
 
@@ -272,6 +294,15 @@ void StudioApp::save_session_now() {
 }
 
 void StudioApp::wait_for_work() { document_->wait_for_work(); }
+
+void StudioApp::export_mix(const std::string& path) {
+  try {
+    studio::export_mix(document_->rig(), document_->editor().effective(), path);
+    set_status("exported the mix to " + path, false);
+  } catch (const std::exception& e) {
+    set_status(e.what(), true);
+  }
+}
 
 // ---------------------------------------------------------------------------------------
 // Frame
@@ -329,6 +360,11 @@ void StudioApp::draw_menu_bar(RigDocument& doc) {
       }
       ImGui::EndMenu();
     }
+    auto export_as = [this](const char* name) {
+      browser_.browse_to_save("Export", name, [this](const std::string& path) { export_mix(path); });
+    };
+    if (ImGui::MenuItem("Export mix as OBJ...")) export_as("mix.obj");
+    if (ImGui::MenuItem("Export mix as glTF...")) export_as("mix.glb");
     if (ImGui::MenuItem("Save session")) save_session_now();
     if (ImGui::MenuItem("Quit")) quit_ = true;
     ImGui::EndMenu();
@@ -343,7 +379,9 @@ void StudioApp::draw_menu_bar(RigDocument& doc) {
     ImGui::MenuItem("Side by side with reference", nullptr, &viewport_.side_by_side());
     ImGui::MenuItem("Wireframe", nullptr, &viewport_.overlay().wireframe);
     ImGui::MenuItem("Landmarks", nullptr, &viewport_.overlay().landmarks);
-    if (ImGui::MenuItem("Reset camera")) viewport_.reset_camera(doc);
+    if (ImGui::MenuItem("Front view", "1")) viewport_.reset_camera(doc);
+    if (ImGui::MenuItem("Side view", "3")) viewport_.side_camera();
+    ImGui::MenuItem("Orthographic", "5", &viewport_.orthographic());
     ImGui::EndMenu();
   }
   const Rig& rig = doc.rig();

@@ -72,6 +72,9 @@ class StudioApp {
   // Shows the geometric fit's weights instead of the perceptual one's (or back).
   void show_geometric_fit(bool geometric);
   void save_session_now();
+  // Writes the current mix (the effective weights) to `path`: ".obj" the blended face,
+  // ".gltf"/".glb" the rig posed with them (mix_export.h). Errors go to the status line.
+  void export_mix(const std::string& path);
   // Finishes background work (matrices, sensitivities) so a test or screenshot sees results.
   void wait_for_work();
 
@@ -98,6 +101,8 @@ class StudioApp {
   bool quit_requested() const { return quit_; }
   const FaceView& current_view() const { return document_->current_view(); }
   const Eigen::VectorXd& reference_weights() const { return document_->reference_weights(); }
+  TargetLimits& limits() { return document_->limits(); }
+  const render::Camera& camera() const { return viewport_.camera(); }
 
  private:
   class PanelRequests;  // StudioCommands for the panels, applied after they drew
