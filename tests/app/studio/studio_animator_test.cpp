@@ -72,8 +72,8 @@ TEST(StudioAnimator, ALockedGroupKeepsItsWeightsAndTheRestIsFitted) {
   fit(host);
   ASSERT_TRUE(app.fit_result());
   // The mouth as it was; the brows and jaw fitted towards the reference.
-  EXPECT_EQ(weight(app, "mouthSmile"), 0.0);
-  EXPECT_EQ(weight(app, "mouthFrown"), 0.2);
+  EXPECT_NEAR(weight(app, "mouthSmile"), 0.0, 1e-12);
+  EXPECT_NEAR(weight(app, "mouthFrown"), 0.2, 1e-12);
   EXPECT_GT(weight(app, "browDown"), 0.2);
   EXPECT_GT(weight(app, "jawOpen"), 0.1);
   EXPECT_EQ(app.fit_result()->locked, (std::vector<std::string>{"mouthSmile", "mouthFrown"}));

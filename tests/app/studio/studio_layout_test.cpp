@@ -61,7 +61,7 @@ void check_layout(const std::string& rig, const std::string& name, int w, int h)
   fs::create_directories(kScreenshots);
   const render::Image shot = host->screenshot();
   render::write_png((kScreenshots / (name + "-" + std::to_string(w) + "x" + std::to_string(h) + ".png")).string(), shot);
-  const StudioApp& app = host->app();
+  StudioApp& app = host->app();
   const std::string reference = "reference: " + app.document().reference_label();
   const auto bar = app.widget("colorbar:" + reference);
   ASSERT_TRUE(bar);
