@@ -13,6 +13,7 @@ target_include_directories(blendmetric_test_support PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(blendmetric_test_support PUBLIC blendmetric::core GTest::gtest)
 target_compile_definitions(blendmetric_test_support PUBLIC
   BLENDMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BLENDMETRIC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   BLENDMETRIC_CLI="$<TARGET_FILE:blendmetric>"
   BLENDMETRIC_STUDIO="$<TARGET_FILE:blendmetric-studio>")
 
