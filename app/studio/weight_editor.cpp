@@ -82,16 +82,32 @@ Eigen::VectorXd WeightEditor::effective() const {
   return w;  // zeroing entries keeps a feasible vector feasible
 }
 
-void WeightEditor::push_undo() {
-  undo_.push_back(values_);
+void WeightEditor::record_since(const Eigen::VectorXd& before) {
+  if (values_ == before) return;  // nothing changed: no step
+  undo_.push_back(before);
   if (undo_.size() > kMaxUndo) undo_.erase(undo_.begin());
   redo_.clear();
 }
 
-void WeightEditor::begin_edit() { push_undo(); }
+void WeightEditor::begin_edit() {
+  end_edit();  // an edit left open is a step of its own
+  edit_start_ = values_;
+}
+
+void WeightEditor::end_edit() {
+  if (!edit_start_) return;
+  const Eigen::VectorXd before = std::move(*edit_start_);
+  edit_start_.reset();
+  record_since(before);
+}
 
 void WeightEditor::set(int k, double v, bool mirror, bool record) {
-  if (record) push_undo();
+  const Eigen::VectorXd before = values_;
+  apply(k, v, mirror);
+  if (record) record_since(before);
+}
+
+void WeightEditor::apply(int k, double v, bool mirror) {
   v = std::clamp(v, 0.0, 1.0);
   const int partner = mirror ? mirror_partner(*rig_, k) : -1;
   values_[k] = v;
@@ -113,28 +129,38 @@ void WeightEditor::set(int k, double v, bool mirror, bool record) {
 }
 
 void WeightEditor::set_all(const Eigen::VectorXd& values) {
-  push_undo();
+  const Eigen::VectorXd before = values_;
   values_ = project_weights(*rig_, values);
+  record_since(before);
 }
 
 void WeightEditor::reset(int k) { set(k, 0.0); }
 
 void WeightEditor::reset_all() {
-  push_undo();
+  const Eigen::VectorXd before = values_;
   values_.setZero();
+  record_since(before);
 }
 
 void WeightEditor::set_muted(int k, bool muted) { muted_[static_cast<size_t>(k)] = muted; }
 void WeightEditor::set_solo(int k, bool solo) { solo_[static_cast<size_t>(k)] = solo; }
 
 void WeightEditor::undo() {
+  end_edit();
   if (undo_.empty()) return;
   redo_.push_back(values_);
   values_ = undo_.back();
   undo_.pop_back();
 }
 
+void WeightEditor::clear_history() {
+  undo_.clear();
+  redo_.clear();
+  edit_start_.reset();
+}
+
 void WeightEditor::redo() {
+  end_edit();
   if (redo_.empty()) return;
   undo_.push_back(values_);
   values_ = redo_.back();

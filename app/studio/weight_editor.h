@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,20 +48,33 @@ class WeightEditor {
   bool muted(int k) const { return muted_[static_cast<size_t>(k)]; }
   bool solo(int k) const { return solo_[static_cast<size_t>(k)]; }
 
-  // Undo/redo of value changes. begin_edit() records the state before a continuous edit.
+  // Undo/redo of value changes: a step is recorded only when the values changed (an edit
+  // that changes nothing, a value clamped back to where it was, adds none).
+  // begin_edit() marks the state before a continuous edit (a slider drag, typing into a
+  // slider) whose set() calls do not record; end_edit() makes it one step, or none when
+  // the values end where they began (Escape). undo() ends an open edit first.
   void begin_edit();
-  bool can_undo() const { return !undo_.empty(); }
+  void end_edit();
+  bool can_undo() const { return !undo_.empty() || edit_changed(); }
   bool can_redo() const { return !redo_.empty(); }
   void undo();
   void redo();
+  // Forgets every undo and redo step: where a document starts (restored or given
+  // weights) is not an edit to undo.
+  void clear_history();
 
  private:
-  void push_undo();
+  // set() without undo: clamps, mirrors and projects onto the constraint.
+  void apply(int k, double v, bool mirror);
+  // Pushes `before` as an undo step when the values differ from it.
+  void record_since(const Eigen::VectorXd& before);
+  bool edit_changed() const { return edit_start_ && values_ != *edit_start_; }
 
   const Rig* rig_;
   Eigen::VectorXd values_;
   std::vector<bool> muted_, solo_;
   std::vector<Eigen::VectorXd> undo_, redo_;
+  std::optional<Eigen::VectorXd> edit_start_;  // between begin_edit() and end_edit()
 };
 
 }  // namespace blendmetric::studio

@@ -56,6 +56,35 @@ TEST(WeightEditor, MuteSoloUndoRedo) {
   EXPECT_EQ(e.values()[1], 0.3);
 }
 
+TEST(WeightEditor, AnEditThatChangesNothingAddsNoUndoStep) {
+  const Rig rig = make_sample_face();
+  WeightEditor e(rig);
+  EXPECT_FALSE(e.can_undo());  // nothing to undo at start
+  e.set_all(Eigen::VectorXd::Zero(5));
+  e.reset_all();
+  e.set(0, -0.4);  // typed into a slider at 0: clamped to 0
+  EXPECT_FALSE(e.can_undo());
+  // A continuous edit that ends where it began (Escape while typing) is no step either.
+  e.begin_edit();
+  e.set(0, 0.6, false, false);
+  e.set(0, 0.0, false, false);
+  e.end_edit();
+  EXPECT_FALSE(e.can_undo());
+  // One that changes something is one step, and an empty one after it keeps redo.
+  e.begin_edit();
+  e.set(0, 0.6, false, false);
+  e.end_edit();
+  ASSERT_TRUE(e.can_undo());
+  e.undo();
+  EXPECT_EQ(e.values()[0], 0.0);
+  EXPECT_FALSE(e.can_undo());
+  ASSERT_TRUE(e.can_redo());
+  e.set(1, -1.0);  // changes nothing
+  EXPECT_TRUE(e.can_redo());
+  e.redo();
+  EXPECT_EQ(e.values()[0], 0.6);
+}
+
 TEST(WeightEditor, GroupsAndMirrorPairsFromArkitNames) {
   EXPECT_EQ(target_group("browInnerUp"), "brow");
   EXPECT_EQ(target_group("mouthSmileLeft"), "mouth");
