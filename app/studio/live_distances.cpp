@@ -46,6 +46,7 @@ void LiveDistances::set_reference(const Eigen::VectorXd& weights) {
   reference_has_weights_ = true;
   reference_positions_ = blend(rig_, weights);
   reference_input_ = metric_input(metric_, extractor_.compute(weights), weights, rig_, "metric");
+  forget_sensitivities();
 }
 
 void LiveDistances::set_reference_positions(const Positions& positions) {
@@ -54,6 +55,12 @@ void LiveDistances::set_reference_positions(const Positions& positions) {
   reference_positions_ = positions;
   reference_weights_ = Eigen::VectorXd::Zero(rig_.num_targets());
   reference_input_ = metric_input(metric_, extractor_.compute_positions(positions), reference_weights_, rig_, "metric");
+  forget_sensitivities();
+}
+
+void LiveDistances::forget_sensitivities() {
+  sensitivities_.assign(sensitivities_.size(), std::numeric_limits<double>::quiet_NaN());
+  ++reference_epoch_;  // what the worker is computing now was against the old reference
 }
 
 double LiveDistances::perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w, const Eigen::VectorXd& reference) const {
@@ -102,6 +109,7 @@ void LiveDistances::worker_loop() {
     if (stop_) return;
     const Eigen::VectorXd w = *request_;
     const Eigen::VectorXd reference = reference_input_;
+    const std::uint64_t epoch = reference_epoch_;
     request_.reset();
     lock.unlock();  // the main thread keeps updating while this runs
     std::vector<double> result(static_cast<size_t>(w.size()));
@@ -116,6 +124,7 @@ void LiveDistances::worker_loop() {
       superseded = request_.has_value() || stop_;
     }
     lock.lock();
+    superseded = superseded || epoch != reference_epoch_;
     if (!superseded) sensitivities_ = std::move(result);
     busy_ = request_.has_value();
     cv_.notify_all();

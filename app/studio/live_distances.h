@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -50,7 +51,8 @@ class LiveDistances {
   void request_sensitivities(const Eigen::VectorXd& weights);
 
   // d(perceptual)/d(w_k) by a one-sided difference of step 0.02 into [0, 1], for the
-  // last weights whose computation finished; NaN where not yet computed.
+  // last weights whose computation finished; NaN where not yet computed, and all NaN
+  // from a change of reference until they are computed against the new one.
   std::vector<double> sensitivities() const;
   // True while the worker is computing.
   bool busy() const { return busy_; }
@@ -64,6 +66,7 @@ class LiveDistances {
  private:
   double perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w, const Eigen::VectorXd& reference) const;
   void worker_loop();
+  void forget_sensitivities();  // with mutex_ held
 
   const Rig& rig_;
   LearnedMetric metric_;
@@ -79,6 +82,7 @@ class LiveDistances {
   mutable std::condition_variable cv_;
   std::optional<Eigen::VectorXd> request_;
   std::vector<double> sensitivities_;
+  std::uint64_t reference_epoch_ = 0;  // counts reference changes
   std::atomic<bool> busy_{false}, stop_{false};
   std::thread worker_;
 };

@@ -25,10 +25,11 @@ RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metri
       metric_path_(std::move(metric_path)),
       metric_label_(metric_provenance(metric)),
       live_(std::make_unique<LiveDistances>(rig_, adapt_metric(metric, rig_, FeatureOptions{}))),
+      typical_(std::make_unique<TypicalScale>(rig_)),
       current_view_(rig_),
       reference_view_(rig_),
       reference_weights_(Eigen::VectorXd::Zero(rig_.num_targets())),
-      last_weights_(Eigen::VectorXd::Constant(rig_.num_targets(), -1.0)),  // forces the first update
+      last_weights_(Eigen::VectorXd::Zero(rig_.num_targets())),
       generation_(next_stamp()),
       expressions_generation_(next_stamp()) {
   const std::vector<int> landmarks = render::default_landmarks(rig_);
@@ -36,21 +37,23 @@ RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metri
   reference_view_.set_landmarks(landmarks);
   render::expression_bounds(rig_, front_lo_, front_hi_);  // walks every delta: once per rig
   front_camera_ = render::front_view(front_lo_, front_hi_, 1.0f);
+  typical_->compute(live_->metric(), live_->feature_options());
 }
 
 render::Camera RigDocument::front_view(float aspect) const { return render::front_view(front_lo_, front_hi_, aspect); }
 
 void RigDocument::update() {
   const Eigen::VectorXd w = editor_.effective();
-  if (w.size() == last_weights_.size() && w == last_weights_) {
+  if (!readout_stale_ && w.size() == last_weights_.size() && w == last_weights_) {
     weights_moving_ = false;
     // The weights rest: now is the time for the sensitivities (not during a drag).
     if (sensitivities_pending_) live_->request_sensitivities(w);
     sensitivities_pending_ = false;
     return;
   }
+  weights_moving_ = w.size() != last_weights_.size() || w != last_weights_;
   last_weights_ = w;
-  weights_moving_ = true;
+  readout_stale_ = false;
   readout_ = live_->update(w, false);
   sensitivities_pending_ = true;
   current_view_.set_positions(live_->current_positions());  // blended once, by update()
@@ -61,17 +64,22 @@ void RigDocument::wait_for_work() {
   if (sensitivities_pending_) live_->request_sensitivities(last_weights_);
   sensitivities_pending_ = false;
   live_->wait_idle();
+  typical_->wait();
+}
+
+void RigDocument::measure_anew() {
+  current_view_.invalidate_overlay();
+  readout_stale_ = true;
+  generation_ = next_stamp();
 }
 
 void RigDocument::adopt_reference(const Eigen::VectorXd& weights, const Positions& positions, std::string label) {
   reference_weights_ = weights;
   live_->set_reference(reference_weights_);
   reference_view_.set_positions(positions);
-  current_view_.invalidate_overlay();
   reference_label_ = std::move(label);
   reference_file_.clear();
-  last_weights_.setConstant(-1.0);  // the readout is measured anew
-  generation_ = next_stamp();
+  measure_anew();
 }
 
 void RigDocument::set_reference(const Eigen::VectorXd& weights, std::string label) {
@@ -92,11 +100,10 @@ void RigDocument::set_reference_expression(int row) {
 void RigDocument::set_reference_face(const Positions& positions, std::string label, std::string file) {
   live_->set_reference_positions(positions);
   reference_view_.set_positions(positions);
-  current_view_.invalidate_overlay();
   reference_weights_.resize(0);
   reference_label_ = std::move(label);
   reference_file_ = std::move(file);
-  generation_ = next_stamp();
+  measure_anew();
 }
 
 void RigDocument::load_pair(int reference_row, int other_row) {
@@ -118,8 +125,8 @@ void RigDocument::load_metric(const std::string& path) {
   live_ = std::move(live);
   metric_path_ = path;
   metric_label_ = std::move(label);
-  last_weights_.setConstant(-1.0);
-  generation_ = next_stamp();
+  typical_->compute(live_->metric(), live_->feature_options());
+  measure_anew();
 }
 
 void RigDocument::set_expressions(ExpressionSet set, std::string path) {

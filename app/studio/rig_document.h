@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "face_view.h"
 #include "live_distances.h"
 #include "render/camera.h"
+#include "typical_scale.h"
 #include "weight_editor.h"
 
 namespace blendmetric::studio {
@@ -60,7 +62,11 @@ class RigDocument {
   bool weights_moving() const { return weights_moving_; }
   // The distances from the current face to the reference at the last update().
   const DistanceReadout& readout() const { return readout_; }
-  // Finishes the background job and the sensitivities of the current weights.
+  // The rig's typical single-target distances under the current metric (what a readout
+  // is relative to); none while they are being computed, off the UI thread.
+  std::optional<TypicalDistances> typical() const { return typical_->distances(); }
+  // Finishes the background job, the sensitivities of the current weights and the
+  // typical distances.
   void wait_for_work();
 
   // The reference. An expression of the rig (num_targets weights, shown as `label`), the
@@ -107,6 +113,9 @@ class RigDocument {
 
  private:
   void adopt_reference(const Eigen::VectorXd& weights, const Positions& positions, std::string label);
+  // After any change of the reference or metric: the readout, the sensitivities and the
+  // overlay are measured anew at the next update().
+  void measure_anew();
 
   std::uint64_t id_;
   Rig rig_;
@@ -114,13 +123,15 @@ class RigDocument {
   WeightEditor editor_;
   std::string metric_path_, metric_label_;
   std::unique_ptr<LiveDistances> live_;  // replaced by load_metric()
+  std::unique_ptr<TypicalScale> typical_;
   FaceView current_view_, reference_view_;
   glm::vec3 front_lo_{0.0f}, front_hi_{0.0f};  // expression_bounds() of the rig
   render::Camera front_camera_;
 
   Eigen::VectorXd reference_weights_;  // empty when the reference is a file
   std::string reference_label_ = "neutral", reference_file_;
-  Eigen::VectorXd last_weights_;        // of the last update(); -1 forces the next one
+  Eigen::VectorXd last_weights_;        // of the last update()
+  bool readout_stale_ = true;           // measure at the next update() even if they rest
   bool sensitivities_pending_ = false;  // weights changed since the last request
   bool weights_moving_ = false;
   DistanceReadout readout_;
