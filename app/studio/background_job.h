@@ -24,11 +24,15 @@ class BackgroundJob {
   BackgroundJob& operator=(const BackgroundJob&) = delete;
 
   // Starts `work` on a thread (cancelling and joining any earlier job). `done` runs on
-  // the UI thread from poll() once the work returned without being cancelled.
-  void start(std::string label, std::function<void(JobControl&)> work, std::function<void()> done) {
+  // the UI thread from poll() once the work returned without being cancelled;
+  // `cancelled` (may be empty) once it returned after cancel() (not after stop(), which
+  // replaces or ends the job silently).
+  void start(std::string label, std::function<void(JobControl&)> work, std::function<void()> done,
+             std::function<void()> cancelled = {}) {
     stop();
     label_ = std::move(label);
     done_ = std::move(done);
+    cancelled_ = std::move(cancelled);
     error_.clear();
     control_.progress = 0;
     control_.cancel = false;
@@ -44,13 +48,15 @@ class BackgroundJob {
       finished_ = true;
     });
   }
-  // Call once a frame: joins a finished job and runs its `done` (unless cancelled or
-  // failed). Returns true when a job finished this call.
+  // Call once a frame: joins a finished job and runs its `done` (or `cancelled`; neither
+  // when it failed). Returns true when a job finished this call.
   bool poll() {
     if (!running_ || !finished_) return false;
     if (thread_.joinable()) thread_.join();
     running_ = false;
-    if (!control_.cancel && error().empty() && done_) done_();
+    if (!error().empty()) return true;
+    if (!control_.cancel && done_) done_();
+    if (control_.cancel && cancelled_) cancelled_();
     return true;
   }
   void cancel() { control_.cancel = true; }
@@ -78,7 +84,7 @@ class BackgroundJob {
 
  private:
   std::string label_;
-  std::function<void()> done_;
+  std::function<void()> done_, cancelled_;
   JobControl control_;
   std::atomic<bool> finished_{false};
   bool running_ = false;

@@ -8,13 +8,14 @@
 #include "blendmetric/assistant/fit_reference.h"
 #include "blendmetric/assistant/reference_fit.h"
 #include "blendmetric/metric/expression_metric.h"
+#include "typical_scale.h"
 #include "widget_rects.h"
 
 namespace blendmetric::studio {
 
 const std::optional<FitResult>& FitPanel::result(const RigDocument& doc) const {
   static const std::optional<FitResult> none;
-  return result_document_ == doc.id() ? result_ : none;
+  return result_generation_ == doc.generation() ? result_ : none;
 }
 
 void FitPanel::start(RigDocument& doc, StudioCommands& app) {
@@ -25,6 +26,8 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
   const Eigen::VectorXd start = doc.editor().effective();
   const double alpha = alpha_;
   const std::string label = doc.reference_label();
+  const std::uint64_t generation = doc.generation();
+  app.set_status("fitting to " + label + "...", false);
   doc.job().start(
       "fit to reference",
       [=, &rig](JobControl& control) {
@@ -37,6 +40,7 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
         o.cancel = &control.cancel;
         o.progress = [&control](const std::string&, double f) { control.progress = f; };
         const ReferenceFitSummary s = blendmetric::fit_to_reference(rig, ref, metric, features, o);
+        if (!s.perceptual) return;  // cancelled before the perceptual stage
         result->has_geometric = s.geometric.has_value();
         if (s.geometric) result->geometric = *s.geometric;
         result->geometric_perceptual_distance = s.geometric_perceptual_distance;
@@ -44,13 +48,18 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
         result->report = s.brief_report();
       },
       // Runs from the document's job, so only while `doc` lives.
-      [this, &doc, &app, result] {
+      [this, &doc, &app, result, generation] {
+        if (doc.generation() != generation) {  // the reference or metric changed meanwhile
+          app.set_status("fit discarded: the reference or metric changed while it ran", false);
+          return;
+        }
         result_ = *result;
-        result_document_ = doc.id();
+        result_generation_ = generation;
         showing_geometric_ = false;
         doc.editor().set_all(result->perceptual.weights);  // one undo step
         app.set_status(result->report, false);
-      });
+      },
+      [&app] { app.set_status("fit cancelled", false); });
 }
 
 void FitPanel::show_geometric(RigDocument& doc, bool geometric) {
@@ -93,6 +102,12 @@ void FitPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overla
       ImGui::Text(fmt, b);
     };
     row("perceptual distance", f.perceptual.distance, f.geometric_perceptual_distance, "%.5f");
+    if (const std::optional<TypicalDistances> typical = doc.typical(); typical && typical->median_perceptual > 0) {
+      // What the distances mean: in typical single-target distances of the rig.
+      row("x a typical target", f.perceptual.distance / typical->median_perceptual,
+          f.geometric_perceptual_distance / typical->median_perceptual, "%.2gx");
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", typical_ratio_help(doc.rig().num_targets()).c_str());
+    }
     row("vertex RMS", f.perceptual.vertex_rms, f.geometric.vertex_rms, "%.5f");
     row("non-zero weights", f.perceptual.nonzero, f.geometric.nonzero, "%.0f");
     row("seconds", f.perceptual.seconds, f.geometric.seconds, "%.3f");

@@ -32,16 +32,17 @@ class FitPanel {
   // Starts the fit from the current sliders to the reference (the geometric answer, then
   // Eq. 8 from it: the sequence `blendmetric fit` runs). When it finishes the perceptual
   // weights replace the sliders as one undoable step and its brief report goes to the
-  // status line.
+  // status line; cancelled, the status line says "fit cancelled" and nothing changes.
   void start(RigDocument& doc, StudioCommands& app);
   // Shows the geometric fit's weights instead of the perceptual one's (or back).
   void show_geometric(RigDocument& doc, bool geometric);
-  // The last fit of `doc`; none before one finished, or when it was of another document.
+  // The last fit of `doc`; none before one finished, or when it was of another document
+  // or of another reference or metric (RigDocument::generation()).
   const std::optional<FitResult>& result(const RigDocument& doc) const;
 
  private:
   std::optional<FitResult> result_;
-  std::uint64_t result_document_ = 0;  // RigDocument::id() the result belongs to
+  std::uint64_t result_generation_ = 0;  // RigDocument::generation() the result was fitted at
   double alpha_ = 0;
   bool showing_geometric_ = false;
 };

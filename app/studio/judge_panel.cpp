@@ -72,9 +72,20 @@ void JudgePanel::answer(const RigDocument& doc, char choice, StudioCommands& app
   const double rt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - trial_shown_).count();
   try {
     session_->answer(choice, rt);
+    if (!session_->current()) {
+      app.set_status("judging finished (" + std::to_string(session_->answered()) + " answered) -> " +
+                         session_->responses_path().string(),
+                     false);
+    }
   } catch (const std::exception& e) {
     app.set_status(e.what(), true);
   }
+}
+
+void JudgePanel::stop(StudioCommands& app) {
+  if (!session_) return;
+  app.set_status("judging stopped (" + std::to_string(session_->answered()) + " answered)", false);
+  session_.reset();
 }
 
 void JudgePanel::draw_tab(RigDocument& doc, PanelContext& ctx) {
@@ -136,7 +147,8 @@ void JudgePanel::draw_window(RigDocument& doc, PanelContext& ctx) {
   ImGui::SameLine(2 * side + 2 * ImGui::GetStyle().ItemSpacing.x + ImGui::GetStyle().WindowPadding.x);
   if (ImGui::Button("C is more similar", ImVec2(side, 40))) answer(doc, 'c', ctx.app);
   ctx.widgets.note_last_item("button:judge-c");
-  if (ImGui::Button("Stop")) session_.reset();
+  if (ImGui::Button("Stop")) stop(ctx.app);
+  ctx.widgets.note_last_item("button:judge-stop");
   if (session_ && !io.WantTextInput) {
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow), false) ||
         ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_A), false)) {

@@ -28,6 +28,8 @@ class JudgePanel {
              StudioCommands& app);
   // Answers the shown trial ('a' or 'c'), with the time since it was shown.
   void answer(const RigDocument& doc, char choice, StudioCommands& app);
+  // Ends the session (the answers so far stay on disk) and says so in the status line.
+  void stop(StudioCommands& app);
   // The session of `doc`; null when none runs (or it was of another document).
   const JudgeSession* session(const RigDocument& doc) const;
 
