@@ -15,6 +15,19 @@ void FaceView::set_positions(const Positions& positions) {
   values_stale_ = drawn_stale_ = true;
 }
 
+const Eigen::VectorXd& FaceView::overlay_values(OverlayField field, const Positions* reference) {
+  if (values_stale_ || values_field_ != field || values_reference_ != reference) {
+    values_ = blendmetric::overlay_values(analyzer_, field, positions_, rig_.neutral.vertices, reference,
+                                          rig_.surface_vertex);
+    mesh_.set_scalars(values_);
+    ++values_version_;
+    values_stale_ = false;
+    values_field_ = field;
+    values_reference_ = reference;
+  }
+  return values_;
+}
+
 void FaceView::draw(int width, int height, const render::Camera& camera, const OverlaySettings& overlay,
                     const Positions* reference, bool fast) {
   if (!drawn_stale_ && fast == drawn_fast_ && width == drawn_w_ && height == drawn_h_ && camera == drawn_camera_ &&
@@ -33,14 +46,7 @@ void FaceView::draw(int width, int height, const render::Camera& camera, const O
   style.isolines = overlay.isolines;
   const bool can_show = overlay.field != OverlayField::kDistance || reference != nullptr;
   if (overlay.field != OverlayField::kNone && can_show) {
-    if (values_stale_ || values_field_ != overlay.field || values_reference_ != reference) {
-      values_ = overlay_values(analyzer_, overlay.field, positions_, rig_.neutral.vertices, reference,
-                               rig_.surface_vertex);
-      mesh_.set_scalars(values_);
-      values_stale_ = false;
-      values_field_ = overlay.field;
-      values_reference_ = reference;
-    }
+    overlay_values(overlay.field, reference);
     signed_ = overlay_is_signed(overlay.field);
     range_ = overlay.automatic_range
                  ? render::robust_range(values_, signed_, 0.02, overlay_resolution(overlay.field, rig_.neutral.vertices))

@@ -2,6 +2,7 @@
 // target, drawn with a camera the views share (side by side, they orbit together).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "blendmetric/features/vertex_overlay.h"
@@ -15,6 +16,7 @@ namespace blendmetric::studio {
 struct OverlaySettings {
   OverlayField field = OverlayField::kNone;
   bool automatic_range = true;  // robust_range() of the values, else `range`
+  bool shared_range = true;     // side by side, one automatic range for both views of a field
   render::ScalarRange range;
   int isolines = 0;
   bool wireframe = false, landmarks = false;
@@ -22,7 +24,8 @@ struct OverlaySettings {
   // Equal when they draw the same: `range` counts only when it is not automatic.
   bool operator==(const OverlaySettings& o) const {
     const bool same_range = automatic_range || (range.min == o.range.min && range.max == o.range.max);
-    return field == o.field && automatic_range == o.automatic_range && same_range && isolines == o.isolines &&
+    return field == o.field && automatic_range == o.automatic_range && same_range && shared_range == o.shared_range &&
+           isolines == o.isolines &&
            wireframe == o.wireframe && landmarks == o.landmarks;
   }
 };
@@ -42,6 +45,10 @@ class FaceView {
   void draw(int width, int height, const render::Camera& camera, const OverlaySettings& overlay,
             const Positions* reference, bool fast = false);
   void invalidate_overlay() { values_stale_ = drawn_stale_ = true; }
+  // The values of `field` on this face (`reference` as for draw()), computed when stale;
+  // values_version() changes whenever they are recomputed.
+  const Eigen::VectorXd& overlay_values(OverlayField field, const Positions* reference);
+  std::uint64_t values_version() const { return values_version_; }
   unsigned texture() const { return drawn_fast_ ? fast_target_.texture() : target_.texture(); }
   // The range the last draw mapped its overlay onto, and whether it was signed.
   const render::ScalarRange& range() const { return range_; }
@@ -56,6 +63,7 @@ class FaceView {
   SurfaceAnalyzer analyzer_;
   Positions positions_;
   Eigen::VectorXd values_;
+  std::uint64_t values_version_ = 0;
   bool values_stale_ = true;
   OverlayField values_field_ = OverlayField::kNone;
   const Positions* values_reference_ = nullptr;

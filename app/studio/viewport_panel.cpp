@@ -5,9 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "imgui_helpers.h"
-#include "render/image_annotation.h"
+#include "render/scalar_range.h"
 #include "widget_rects.h"
 
 namespace blendmetric::studio {
@@ -62,21 +63,43 @@ void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, 
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   if (side_by_side_) {
     const float half = (avail.x - ImGui::GetStyle().ItemSpacing.x) / 2;
-    draw_face(doc, ctx, doc.current_view(), half, avail.y, "current", fast);
+    OverlaySettings current = overlay_, reference = overlay_;
+    if (overlay_.field == OverlayField::kDistance) {
+      reference.field = OverlayField::kNone;  // its distance to itself: zero everywhere
+    } else if (overlay_.field != OverlayField::kNone && overlay_.automatic_range && overlay_.shared_range) {
+      current.automatic_range = reference.automatic_range = false;  // one scale: one colour, one value
+      current.range = reference.range = shared_range(doc);
+    }
+    draw_face(doc, ctx, doc.current_view(), current, half, avail.y, "current", fast);
     ImGui::SameLine();
-    draw_face(doc, ctx, doc.reference_view(), half, avail.y, ("reference: " + doc.reference_label()).c_str(), fast);
+    draw_face(doc, ctx, doc.reference_view(), reference, half, avail.y, ("reference: " + doc.reference_label()).c_str(),
+              fast);
   } else {
-    draw_face(doc, ctx, doc.current_view(), avail.x, avail.y, "current", fast);
+    draw_face(doc, ctx, doc.current_view(), overlay_, avail.x, avail.y, "current", fast);
   }
   ImGui::End();
 }
 
-void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, float w, float h,
-                              const char* caption, bool fast) {
+const render::ScalarRange& ViewportPanel::shared_range(RigDocument& doc) {
+  const Positions* reference = &doc.live().reference_positions();
+  const Eigen::VectorXd& a = doc.current_view().overlay_values(overlay_.field, reference);
+  const Eigen::VectorXd& b = doc.reference_view().overlay_values(overlay_.field, reference);
+  const SharedRangeKey key{doc.id(), overlay_.field, doc.current_view().values_version(),
+                           doc.reference_view().values_version()};
+  if (!(key == shared_range_key_)) {  // the robust range sorts every value: only when they change
+    shared_range_ = render::shared_robust_range({&a, &b}, overlay_is_signed(overlay_.field), 0.02,
+                                                overlay_resolution(overlay_.field, doc.rig().neutral.vertices));
+    shared_range_key_ = key;
+  }
+  return shared_range_;
+}
+
+void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, const OverlaySettings& overlay,
+                              float w, float h, const char* caption, bool fast) {
   const int pw = std::max(16, static_cast<int>(w)), ph = std::max(16, static_cast<int>(h));
   const Positions* reference = &doc.live().reference_positions();
   if (camera_framed_) camera_ = doc.front_view(static_cast<float>(pw) / static_cast<float>(ph));
-  view.draw(pw, ph, camera_, overlay_, reference, fast);
+  view.draw(pw, ph, camera_, overlay, reference, fast);
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImGui::Image(as_texture(view.texture()), ImVec2(w, h), ImVec2(0, 1), ImVec2(1, 0));
   ctx.widgets.set(std::string("view:") + caption, {p.x, p.y, p.x + w, p.y + h});
@@ -96,21 +119,47 @@ void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& vie
     if (io.MouseWheel != 0) render::zoom(camera_, std::pow(0.9f, io.MouseWheel));
     if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) reset_camera(doc);
   }
-  if (overlay_.field != OverlayField::kNone) {
-    // Colour bar at the right edge with the range's ends and middle.
-    const float bx = p.x + w - 54, by = p.y + h * 0.25f, bh = h * 0.5f;
-    const auto& r = view.range();
+  if (overlay.field != OverlayField::kNone) {
+    const WidgetRect bar = draw_color_bar(dl, {p.x, p.y, p.x + w, p.y + h}, view.range(), view.signed_overlay(),
+                                          to_string(overlay.field));
+    ctx.widgets.set(std::string("colorbar:") + caption, bar);
+  } else if (overlay_.field == OverlayField::kDistance) {
+    dl->AddText(ImVec2(p.x + 8, p.y + 6 + ImGui::GetTextLineHeightWithSpacing()), IM_COL32(190, 190, 190, 255),
+                "(distances are measured to this face)");
+  }
+}
+
+WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::ScalarRange& range, bool signed_map,
+                          const char* title) {
+  // Laid out from the measured text, so no label runs past the view's right edge.
+  const std::vector<std::string> labels = render::color_bar_labels(range);
+  float label_w = 0;
+  for (const std::string& l : labels) label_w = std::max(label_w, ImGui::CalcTextSize(l.c_str()).x);
+  const float margin = 8, gap = 4, bar_w = 12, line_h = ImGui::GetTextLineHeight();
+  const float h = view.y1 - view.y0;
+  const float bx = std::max(view.x0 + margin, view.x1 - margin - label_w - gap - bar_w);
+  const float by = view.y0 + h * 0.25f, bh = range.flat ? line_h : h * 0.5f;
+  const ImU32 text = IM_COL32(235, 235, 235, 255);
+  if (range.flat) {
+    // One colour (the map's low end, or a diverging map's zero) and what it means.
+    dl->AddRectFilled(ImVec2(bx, by), ImVec2(bx + bar_w, by + bh), rgb(signed_map ? diverging(0.5) : viridis(0.0)));
+    dl->AddText(ImVec2(bx + bar_w + gap, by), text, labels[0].c_str());
+  } else {
     for (int i = 0; i < 64; ++i) {
       const double t = 1.0 - i / 63.0;
-      const Rgb c = view.signed_overlay() ? diverging(t) : viridis(t);
-      dl->AddRectFilled(ImVec2(bx, by + bh * i / 64.0f), ImVec2(bx + 12, by + bh * (i + 1) / 64.0f), rgb(c));
+      const Rgb c = signed_map ? diverging(t) : viridis(t);
+      dl->AddRectFilled(ImVec2(bx, by + bh * i / 64.0f), ImVec2(bx + bar_w, by + bh * (i + 1) / 64.0f), rgb(c));
     }
-    dl->AddText(ImVec2(bx + 15, by - 6), IM_COL32(235, 235, 235, 255), render::format_value(r.max).c_str());
-    dl->AddText(ImVec2(bx + 15, by + bh * 0.5f - 6), IM_COL32(235, 235, 235, 255),
-                render::format_value(0.5 * (r.min + r.max)).c_str());
-    dl->AddText(ImVec2(bx + 15, by + bh - 6), IM_COL32(235, 235, 235, 255), render::format_value(r.min).c_str());
-    dl->AddText(ImVec2(bx - 10, by - 22), IM_COL32(235, 235, 235, 255), to_string(overlay_.field));
+    for (size_t i = 0; i < labels.size(); ++i) {  // max, middle, min
+      const float y = by + bh * 0.5f * static_cast<float>(i) - 0.5f * line_h;
+      dl->AddText(ImVec2(bx + bar_w + gap, y), text, labels[i].c_str());
+    }
   }
+  const float title_w = ImGui::CalcTextSize(title).x;
+  const float tx = std::max(view.x0 + margin, std::min(bx, view.x1 - margin - title_w));
+  dl->AddText(ImVec2(tx, by - line_h - 8), text, title);
+  return {std::min(bx, tx), by - line_h - 8, std::max(bx + bar_w + gap + label_w, tx + title_w),
+          by + bh + 0.5f * line_h};
 }
 
 }  // namespace blendmetric::studio

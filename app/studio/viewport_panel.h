@@ -1,7 +1,9 @@
 // The Viewport: the current face and, side by side, the reference, drawn with one orbit
 // camera (drag to orbit, right/middle drag to pan, wheel to zoom, double-click to reset)
 // and the overlay the toolbar picks (field, range, isolines, wireframe, landmarks), with
-// a colour bar. Until the camera moves each view is framed for its own aspect.
+// a colour bar. Until the camera moves each view is framed for its own aspect. Under the
+// automatic range both views of one field share one range (OverlaySettings::shared_range);
+// in distance mode the reference view shows its face only.
 #pragma once
 
 #include <cstdint>
@@ -10,8 +12,18 @@
 #include "panel_context.h"
 #include "render/camera.h"
 #include "rig_document.h"
+#include "widget_rects.h"
+
+struct ImDrawList;
 
 namespace blendmetric::studio {
+
+// Draws a colour bar for `range` inside `view` (screen pixels) at its right edge, the
+// labels of render::color_bar_labels beside it (one swatch and "no difference" /
+// "constant c" for a flat range) and `title` above, all measured to fit inside the view.
+// Returns the rectangle they cover.
+WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::ScalarRange& range, bool signed_map,
+                          const char* title);
 
 class ViewportPanel {
  public:
@@ -27,7 +39,18 @@ class ViewportPanel {
   bool side_by_side() const { return side_by_side_; }
 
  private:
-  void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, float w, float h, const char* caption, bool fast);
+  void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, const OverlaySettings& overlay, float w,
+                 float h, const char* caption, bool fast);
+  // The automatic range both views share: shared_robust_range of their values of the
+  // field, cached until either's values change.
+  const render::ScalarRange& shared_range(RigDocument& doc);
+
+  struct SharedRangeKey {
+    std::uint64_t document = 0;
+    OverlayField field = OverlayField::kNone;
+    std::uint64_t current = 0, reference = 0;  // FaceView::values_version()
+    bool operator==(const SharedRangeKey&) const = default;
+  };
 
   OverlaySettings overlay_;
   bool side_by_side_ = true;
@@ -35,6 +58,8 @@ class ViewportPanel {
   bool camera_framed_ = true;  // the reset front view: each view framed for its own aspect
   bool camera_moving_ = false;
   std::uint64_t camera_document_ = 0;  // RigDocument::id() the camera was reset for
+  render::ScalarRange shared_range_;
+  SharedRangeKey shared_range_key_;
 };
 
 }  // namespace blendmetric::studio
