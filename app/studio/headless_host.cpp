@@ -75,6 +75,11 @@ void HeadlessHost::mouse_button(bool down, int button) {
 }
 void HeadlessHost::key_press(int glfw_key) { pending_key_ = glfw_key; }
 
+void HeadlessHost::type_text(const std::string& text) {
+  ImGui::SetCurrentContext(imgui_);
+  ImGui::GetIO().AddInputCharactersUTF8(text.c_str());
+}
+
 void HeadlessHost::drag(float x0, float y0, float x1, float y1, int steps) {
   mouse_move(x0, y0);
   frame();

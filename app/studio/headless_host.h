@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "render/gl_context.h"
 #include "render/image.h"
@@ -28,6 +29,8 @@ class HeadlessHost {
   void mouse_button(bool down, int button = 0);
   // A key press (one frame down, then up on the next), as a GLFW key code.
   void key_press(int glfw_key);
+  // Characters typed into the focused text field, from the next frame.
+  void type_text(const std::string& text);
   // Runs frames while moving the mouse from (x0, y0) to (x1, y1) with the button held.
   void drag(float x0, float y0, float x1, float y1, int steps = 8);
   void click(float x, float y);

@@ -19,8 +19,13 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Morph targets", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (filter_document_ != doc.id()) filter_.clear();  // a filter typed on another rig
+  filter_document_ = doc.id();
   ImGui::SetNextItemWidth(-1);
+  ImGui::PushID(static_cast<int>(doc.id()));  // a field being typed in on the old rig keeps its text: a new field
   ImGui::InputTextWithHint("##filter", "filter by name", &filter_);
+  ImGui::PopID();
+  ctx.widgets.note_last_item("field:filter");
   if (ImGui::Button("Reset all")) editor.reset_all();
   ImGui::SameLine();
   ImGui::BeginDisabled(!editor.can_undo());
@@ -83,10 +88,15 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
     ctx.widgets.note_last_item("slider:" + name);
     if (ImGui::IsItemActivated()) editor.begin_edit();
     if (changed) editor.set(k, v, mirror_, false);
+    if (ImGui::IsItemDeactivated()) editor.end_edit();  // one step, or none if nothing changed
     if (ImGui::IsItemHovered()) {
+      const double sk = sens[static_cast<size_t>(k)];
+      const auto typical = doc.typical();  // a full slider's worth, in typical targets
+      const std::string ratio = typical && typical->median_perceptual > 0
+                                    ? format_number(" (%.2gx a typical target per full slider)", sk / typical->median_perceptual)
+                                    : "";
       ImGui::SetTooltip("%s\nCtrl+click to type a value; the x resets it.\nSensitivity dD/dw: %s", name.c_str(),
-                        std::isfinite(sens[static_cast<size_t>(k)]) ? format_number("%.4f", sens[static_cast<size_t>(k)]).c_str()
-                                                                    : "computing");
+                        std::isfinite(sk) ? (format_number("%.4f", sk) + ratio).c_str() : "computing");
     }
     ImGui::SameLine();
     // Sensitivity: a small bar, full at the rig's most sensitive slider.

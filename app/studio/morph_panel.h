@@ -3,6 +3,7 @@
 // redo, reset all, mirrored editing; and saving the current mix as an expression.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "panel_context.h"
@@ -12,11 +13,13 @@ namespace blendmetric::studio {
 
 class MorphPanel {
  public:
-  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "slider:<target>".
+  // Draws the panel as a fixed window at (x, y), w x h pixels. Records "slider:<target>"
+  // and "field:filter"; a new document starts with an empty filter.
   void draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h);
 
  private:
   std::string filter_;
+  std::uint64_t filter_document_ = 0;  // RigDocument::id() the filter was typed on
   bool mirror_ = false;
   std::string mix_id_ = "mix1", mix_file_;
 };

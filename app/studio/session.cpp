@@ -26,6 +26,24 @@ fs::path default_session_path() {
   return base / "blendmetric" / "studio-session.json";
 }
 
+const char* to_string(RecentKind kind) {
+  switch (kind) {
+    case RecentKind::kByPath: return "";
+    case RecentKind::kRig: return "rig";
+    case RecentKind::kReferenceFace: return "reference face";
+    case RecentKind::kExpressions: return "expressions";
+    case RecentKind::kMetric: return "metric";
+  }
+  return "";
+}
+
+RecentKind parse_recent_kind(const std::string& name) {
+  for (RecentKind k : {RecentKind::kRig, RecentKind::kReferenceFace, RecentKind::kExpressions, RecentKind::kMetric}) {
+    if (name == to_string(k)) return k;
+  }
+  return RecentKind::kByPath;
+}
+
 std::string session_json(const Session& s) {
   json j;
   j["format"] = "blendmetric-studio-session";
@@ -41,7 +59,9 @@ std::string session_json(const Session& s) {
   j["landmarks"] = s.landmarks;
   j["side_by_side"] = s.side_by_side;
   j["isolines"] = s.isolines;
-  j["recent"] = s.recent;
+  json recent = json::array();
+  for (const RecentFile& r : s.recent) recent.push_back(json{{"path", r.path}, {"kind", to_string(r.kind)}});
+  j["recent"] = recent;
   return j.dump(2) + "\n";
 }
 
@@ -76,7 +96,20 @@ Session load_session(const fs::path& path) {
   field("landmarks", s.landmarks);
   field("side_by_side", s.side_by_side);
   field("isolines", s.isolines);
-  field("recent", s.recent);
+  // Each entry {"path", "kind"}; a bare path (sessions before kinds) is opened by path.
+  if (j.contains("recent")) {
+    const json& recent = j.at("recent");
+    if (!recent.is_array()) throw InputError(path.string() + ": field 'recent' has the wrong type");
+    for (const json& r : recent) {
+      if (r.is_string()) {
+        s.recent.push_back({r.get<std::string>(), RecentKind::kByPath});
+      } else if (r.is_object() && r.contains("path") && r.at("path").is_string()) {
+        s.recent.push_back({r.at("path").get<std::string>(), parse_recent_kind(r.contains("kind") && r.at("kind").is_string() ? r.at("kind").get<std::string>() : "")});
+      } else {
+        throw InputError(path.string() + ": field 'recent' has an entry that is neither a path nor {path, kind}");
+      }
+    }
+  }
   return s;
 }
 
@@ -98,9 +131,9 @@ void save_session(const fs::path& path, const Session& session) {
   write_file_atomically(path, [&](std::ostream& o) { o << text; });
 }
 
-void add_recent(Session& s, const std::string& path) {
-  s.recent.erase(std::remove(s.recent.begin(), s.recent.end(), path), s.recent.end());
-  s.recent.insert(s.recent.begin(), path);
+void add_recent(Session& s, const std::string& path, RecentKind kind) {
+  std::erase_if(s.recent, [&](const RecentFile& r) { return r.path == path; });
+  s.recent.insert(s.recent.begin(), RecentFile{path, kind});
   if (s.recent.size() > 10) s.recent.resize(10);
 }
 

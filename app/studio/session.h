@@ -9,6 +9,22 @@
 
 namespace blendmetric::studio {
 
+// What a recent file was opened as, so File > Recent opens it the same way again (an OBJ
+// may be a reference face or a rig of its own). kByPath: from a session written before
+// recent files had kinds, opened by what the path is.
+enum class RecentKind { kByPath, kRig, kReferenceFace, kExpressions, kMetric };
+
+struct RecentFile {
+  std::string path;
+  RecentKind kind = RecentKind::kByPath;
+  bool operator==(const RecentFile&) const = default;
+};
+
+// "rig", "reference face", "expressions", "metric" ("" for kByPath), as the session and
+// the Recent menu write it; and back (an unknown name reads as kByPath).
+const char* to_string(RecentKind kind);
+RecentKind parse_recent_kind(const std::string& name);
+
 struct Session {
   std::string rig = "sample-face";      // as load_rig takes it
   std::map<std::string, double> weights;  // slider values by target name
@@ -19,7 +35,7 @@ struct Session {
   std::string overlay = "none";
   bool wireframe = false, landmarks = false, side_by_side = true;
   int isolines = 0;
-  std::vector<std::string> recent;      // most recent first, at most 10
+  std::vector<RecentFile> recent;       // most recent first, at most 10
 };
 
 // Where the session lives by default: $BLENDMETRIC_STUDIO_SESSION, else
@@ -37,7 +53,7 @@ void save_session(const std::filesystem::path& path, const Session& session);
 std::filesystem::path keep_unreadable_session(const std::filesystem::path& path);
 std::string session_json(const Session& session);
 
-// Puts `path` first in the recent list (no duplicates, at most 10).
-void add_recent(Session& session, const std::string& path);
+// Puts `path`, opened as `kind`, first in the recent list (one entry per path, at most 10).
+void add_recent(Session& session, const std::string& path, RecentKind kind);
 
 }  // namespace blendmetric::studio

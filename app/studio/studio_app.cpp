@@ -58,6 +58,7 @@ class StudioApp::PanelRequests final : public StudioCommands {
   explicit PanelRequests(StudioApp& app) : app_(app) {}
   void open(const std::string& path) override { later([this, path] { app_.open(path); }); }
   void open_rig(const std::string& path) { later([this, path] { app_.open_rig(path); }); }
+  void open_recent(const RecentFile& file) { later([this, file] { app_.open_recent(file); }); }
   void load_expressions(const std::string& path) override { later([this, path] { app_.load_expressions(path); }); }
   void load_metric(const std::string& path) override { later([this, path] { app_.load_metric(path); }); }
   void save_mix_as_expression(const std::string& id, const std::string& file) override {
@@ -97,12 +98,13 @@ StudioApp::StudioApp(const StudioOptions& options)
   if (options.rig.empty() || options.rig == session_.rig) {
     document_->editor().set_all(weights_from_map(document_->rig(), session_.weights));
     if (!session_.reference_file.empty()) {
-      open(session_.reference_file);
+      load_reference_face(session_.reference_file);
     } else if (!session_.reference_weights.empty()) {
       document_->set_reference(weights_from_map(document_->rig(), session_.reference_weights), "restored reference");
     }
   }
   if (!options.weights.empty()) document_->editor().set_all(parse_weights(options.weights, document_->rig(), "--weights"));
+  document_->editor().clear_history();  // the weights it starts from are no edit to undo
   OverlaySettings& overlay = viewport_.overlay();
   overlay.field = parse_overlay(!options.overlay.empty() ? options.overlay : session_.overlay, "--overlay");
   overlay.wireframe = session_.wireframe;
@@ -123,7 +125,7 @@ StudioApp::~StudioApp() {
 
 void StudioApp::set_status(const std::string& text, bool error) { status_.set(text, error); }
 
-void StudioApp::remember(const std::string& name) { add_recent(session_, name); }
+void StudioApp::remember(const std::string& path, RecentKind kind) { add_recent(session_, path, kind); }
 
 void StudioApp::install_rig(Rig rig, const std::string& source) {
   std::string metric_path = document_ ? document_->metric_path() : initial_metric_path_;
@@ -146,12 +148,39 @@ void StudioApp::install_rig(Rig rig, const std::string& source) {
 
 void StudioApp::open_rig(const std::string& path) {
   try {
-    install_rig(load_rig(path), path);
+    if (is_obj(path)) {
+      // An OBJ of its own: its mesh as the neutral of a rig without targets.
+      Rig rig;
+      rig.name = fs::path(path).stem().string();
+      rig.neutral = read_mesh(path);
+      rig.deltas.resize(3 * rig.neutral.num_vertices(), 0);
+      install_rig(std::move(rig), path);
+    } else {
+      install_rig(load_rig(path), path);
+    }
     session_.rig = path;
-    remember(path);
-    set_status("opened " + path + ": " + std::to_string(document_->rig().num_targets()) + " targets, " +
-                   std::to_string(document_->rig().num_vertices()) + " vertices",
+    remember(path, RecentKind::kRig);
+    const Rig& rig = document_->rig();
+    set_status("opened " + path + (rig.num_targets() == 0 ? " as a rig without targets" : "") + ": " +
+                   std::to_string(rig.num_targets()) + " targets, " + std::to_string(rig.num_vertices()) + " vertices",
                false);
+  } catch (const std::exception& e) {
+    set_status(e.what(), true);
+  }
+}
+
+void StudioApp::load_reference_face(const std::string& path) {
+  try {
+    const Mesh mesh = read_mesh(path);
+    const Rig& rig = document_->rig();
+    if (mesh.num_vertices() != rig.num_vertices()) {
+      throw InputError(path + ": " + std::to_string(mesh.num_vertices()) + " vertices, but the rig has " +
+                       std::to_string(rig.num_vertices()) + ": not a face of this rig (open it as a rig with File > Open)");
+    }
+    document_->set_reference_face(mesh.vertices, fs::path(path).filename().string(), path);
+    session_.reference_file = path;
+    remember(path, RecentKind::kReferenceFace);
+    set_status("reference face " + path, false);
   } catch (const std::exception& e) {
     set_status(e.what(), true);
   }
@@ -164,27 +193,23 @@ void StudioApp::open(const std::string& path) {
       load_expressions(path);
     } else if (is_metric(path)) {
       load_metric(path);
-    } else if (is_obj(path)) {
-      Mesh mesh = read_mesh(path);
-      if (document_ && mesh.num_vertices() == document_->rig().num_vertices()) {
-        document_->set_reference_face(mesh.vertices, fs::path(path).filename().string(), path);
-        session_.reference_file = path;
-        set_status("reference face " + path, false);
-      } else {
-        Rig rig;
-        rig.name = fs::path(path).stem().string();
-        rig.neutral = std::move(mesh);
-        rig.deltas.resize(3 * rig.neutral.num_vertices(), 0);
-        install_rig(std::move(rig), path);
-        session_.rig = path;
-        set_status("opened " + path + " as a rig without targets", false);
-      }
-      remember(path);
+    } else if (is_obj(path) && document_ && read_mesh(path).num_vertices() == document_->rig().num_vertices()) {
+      load_reference_face(path);
     } else {
-      open_rig(path);
+      open_rig(path);  // a rig folder, rig.json, ICT folder, or an OBJ of another topology
     }
   } catch (const std::exception& e) {
     set_status(e.what(), true);
+  }
+}
+
+void StudioApp::open_recent(const RecentFile& file) {
+  switch (file.kind) {
+    case RecentKind::kByPath: open(file.path); break;
+    case RecentKind::kRig: open_rig(file.path); break;
+    case RecentKind::kReferenceFace: load_reference_face(file.path); break;
+    case RecentKind::kExpressions: load_expressions(file.path); break;
+    case RecentKind::kMetric: load_metric(file.path); break;
   }
 }
 
@@ -192,7 +217,7 @@ void StudioApp::load_metric(const std::string& path) {
   try {
     document_->load_metric(path);
     if (document_->expressions().set.size() > 0) compute_matrices();
-    if (!path.empty()) remember(path);
+    if (!path.empty()) remember(path, RecentKind::kMetric);
     set_status("metric: " + document_->metric_label(), false);
   } catch (const std::exception& e) {
     set_status(e.what(), true);
@@ -204,7 +229,7 @@ void StudioApp::load_expressions(const std::string& path) {
     ExpressionSet set = read_expression_set(path, document_->rig());
     document_->set_expressions(std::move(set), path);
     session_.expressions = path;
-    remember(path);
+    remember(path, RecentKind::kExpressions);
     set_status("expressions " + path + ": " + std::to_string(document_->expressions().set.size()), false);
     compute_matrices();
   } catch (const std::exception& e) {
@@ -324,8 +349,9 @@ void StudioApp::draw_menu_bar(RigDocument& doc) {
     if (ImGui::MenuItem("Open...")) browser_.browse_to_open();
     if (ImGui::MenuItem("Sample face")) requests_->open_rig("sample-face");
     if (ImGui::BeginMenu("Recent", !session_.recent.empty())) {
-      for (const std::string& r : session_.recent) {
-        if (ImGui::MenuItem(r.c_str())) requests_->open(r);
+      for (const RecentFile& r : session_.recent) {
+        // Opened as it was the last time (an OBJ used as a reference face stays one).
+        if (ImGui::MenuItem(r.path.c_str(), to_string(r.kind))) requests_->open_recent(r);
       }
       ImGui::EndMenu();
     }
@@ -343,6 +369,7 @@ void StudioApp::draw_menu_bar(RigDocument& doc) {
     ImGui::MenuItem("Side by side with reference", nullptr, &viewport_.side_by_side());
     ImGui::MenuItem("Wireframe", nullptr, &viewport_.overlay().wireframe);
     ImGui::MenuItem("Landmarks", nullptr, &viewport_.overlay().landmarks);
+    ImGui::MenuItem("One colour scale for both views", nullptr, &viewport_.overlay().shared_range);
     if (ImGui::MenuItem("Reset camera")) viewport_.reset_camera(doc);
     ImGui::EndMenu();
   }
@@ -361,6 +388,7 @@ void StudioApp::draw_inspector(RigDocument& doc, PanelContext& ctx, float x, flo
     ImGui::ProgressBar(static_cast<float>(job.progress()), ImVec2(-70, 0), job.label().c_str());
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) job.cancel();
+    widgets_.note_last_item("button:cancel");
   }
   const ImVec2 tab_row = ImGui::GetCursorScreenPos();
   if (ImGui::BeginTabBar("tabs")) {

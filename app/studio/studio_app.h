@@ -55,7 +55,13 @@ class StudioApp {
   // it has the rig's vertex count, else a rig without targets), an expressions CSV or a
   // metric.json, by what the path is. Errors go to the status line, never throw.
   void open(const std::string& path);
+  // A rig (an OBJ: a rig without targets), whatever its vertex count.
   void open_rig(const std::string& path);
+  // A face of the rig's topology as the reference; an error (in the status line, nothing
+  // changed) when its vertex count is not the rig's.
+  void load_reference_face(const std::string& path);
+  // A File > Recent entry, opened as it was opened before (RecentFile::kind).
+  void open_recent(const RecentFile& file);
   void load_expressions(const std::string& path);
   void load_metric(const std::string& path);  // empty: the shipped default
   void pin_reference();                       // the current face becomes the reference
@@ -81,6 +87,8 @@ class StudioApp {
   WeightEditor& editor() { return document_->editor(); }
   const DistanceReadout& distances() const { return document_->readout(); }
   std::vector<double> sensitivities() const { return document_->live().sensitivities(); }
+  // The Distances tab's readout lines as last drawn (DistancesPanel::shown_readout).
+  const std::vector<std::string>& shown_readout() const { return distances_.shown_readout(); }
   const LearnedMetric& metric() const { return document_->metric(); }
   const std::string& metric_label() const { return document_->metric_label(); }
   OverlaySettings& overlay() { return viewport_.overlay(); }
@@ -104,7 +112,7 @@ class StudioApp {
 
   // Replaces the document with one on `rig`, keeping the metric when it matches.
   void install_rig(Rig rig, const std::string& source);
-  void remember(const std::string& name);
+  void remember(const std::string& path, RecentKind kind);
   void set_status(const std::string& text, bool error);
   Session snapshot() const;
 
