@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "file_browser.h"
+#include "imgui_helpers.h"
+#include "typical_scale.h"
 #include "widget_rects.h"
 
 namespace blendmetric::studio {
@@ -33,30 +35,44 @@ void DistancesPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& 
   if (ctx.browser.path_field("Load face", reference_file_field_)) ctx.app.open(reference_file_field_);
   ImGui::Separator();
   ImGui::TextWrapped("Perceptual metric: %s", doc.metric_label().c_str());
-  if (ImGui::BeginTable("readout", 2, ImGuiTableFlags_BordersInnerH)) {
-    ImGui::TableSetupColumn("metric", ImGuiTableColumnFlags_WidthStretch);
-    ImGui::TableSetupColumn("distance", ImGuiTableColumnFlags_WidthFixed, 90);
-    auto line = [](const char* name, double v, const char* help) {
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(name);
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", help);
-      ImGui::TableNextColumn();
-      if (std::isfinite(v)) {
-        ImGui::Text("%.5f", v);
-      } else {
-        ImGui::TextDisabled("n/a");
+  // Each distance with what it means: its ratio to the rig's typical single-target one.
+  const std::optional<TypicalDistances> typical = doc.typical();
+  const std::string scale_help = typical_ratio_help(doc.rig().num_targets());
+  const DistanceReadout& readout = doc.readout();
+  shown_readout_.clear();
+  auto line = [&](const char* name, double v, Measure measure, const std::string& help) {
+    const std::string text = distance_text(v, typical, measure);
+    shown_readout_.push_back(std::string(name) + " " + text);
+    ImGui::TextUnformatted(name);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", help.c_str());
+    ImGui::SameLine(90);
+    if (std::isfinite(v)) {
+      ImGui::TextUnformatted(text.c_str());
+      if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("%s\n%s", scale_help.c_str(),
+                          typical ? ("typical target: " + format_number("%.4g", typical_median(*typical, measure))).c_str()
+                                  : "(computing the typical distance)");
       }
-    };
-    const DistanceReadout& readout = doc.readout();
-    line("Perceptual", readout.perceptual, ("Eq. 6 with the loaded metric, " + doc.metric_label()).c_str());
-    line("Euclidean (mean vertex distance)", readout.euclidean, "unit-box units, over the feature region");
-    line("Parametric (|w - w_ref|)", readout.parametric, "n/a when the reference is a face file");
-    ImGui::EndTable();
-  }
+    } else {
+      ImGui::TextDisabled("n/a");
+    }
+  };
+  line("Perceptual", readout.perceptual, Measure::kPerceptual, "Eq. 6 with the loaded metric, " + doc.metric_label());
+  line("Euclidean", readout.euclidean, Measure::kEuclidean,
+       "mean vertex distance in unit-box units, over the feature region");
+  line("Parametric", readout.parametric, Measure::kParametric,
+       "|w - w_ref|, in weight units; n/a when the reference is a face file");
+  if (!typical) ImGui::TextDisabled("(measuring the rig's typical target...)");
   fit_.draw(doc, ctx, overlay);
   ImGui::Separator();
   ImGui::TextUnformatted("Which slider matters: dD/dw per target");
+  const double typical_perceptual = typical ? typical->median_perceptual : 0.0;
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip("How much the perceptual distance changes per unit of each weight, shown as a full\n"
+                      "slider's worth of typical targets (1x: moving it 0 -> 1 changes the distance by\n"
+                      "as much as a typical target does).\n%s",
+                      scale_help.c_str());
+  }
   if (doc.live().busy()) {
     ImGui::SameLine();
     ImGui::TextDisabled("(updating)");
@@ -88,7 +104,12 @@ void DistancesPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& 
     ImGui::Dummy(ImVec2(bw, bh));
     ImGui::SameLine();
     if (std::isfinite(s)) {
-      ImGui::Text("%+.3f", s);
+      const std::string ratio = typical_perceptual > 0 ? format_number("%+.2gx", s / typical_perceptual) : "";
+      ImGui::TextUnformatted(ratio.empty() ? format_number("%+.3f", s).c_str() : ratio.c_str());
+      if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("dD/dw = %+.4g per unit weight%s", s,
+                          ratio.empty() ? "" : (": " + ratio + " a typical target per full slider").c_str());
+      }
     } else {
       ImGui::TextDisabled("...");
     }

@@ -1,9 +1,11 @@
 // The Inspector's Distances tab: the reference (pin the current mix, neutral, a row of the
-// expression set, a face file), the three distances from the current face to it, the fit
+// expression set, a face file), the three distances from the current face to it (each
+// with its ratio to the rig's typical single-target distance), the fit
 // section (FitPanel) and each slider's perceptual sensitivity dD/dw, largest first.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "face_view.h"
 #include "fit_panel.h"
@@ -16,12 +18,16 @@ class DistancesPanel {
  public:
   // Draws the tab's contents into the current window; the fit section may set `overlay`.
   void draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overlay);
+  // The readout lines as last drawn, "Perceptual 0.42 (0.8x a typical target)", then
+  // Euclidean and Parametric.
+  const std::vector<std::string>& shown_readout() const { return shown_readout_; }
   FitPanel& fit() { return fit_; }
   const FitPanel& fit() const { return fit_; }
 
  private:
   FitPanel fit_;
   std::string reference_file_field_;
+  std::vector<std::string> shown_readout_;
 };
 
 }  // namespace blendmetric::studio

@@ -8,6 +8,7 @@
 
 #include "file_browser.h"
 #include "imgui_helpers.h"
+#include "typical_scale.h"
 #include "widget_rects.h"
 
 namespace blendmetric::studio {
@@ -83,8 +84,9 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
     const int j = std::clamp(static_cast<int>((mp.x - grid.x) / cell), 0, m - 1);
     const int i = std::clamp(static_cast<int>((mp.y - grid.y) / cell), 0, m - 1);
     ImGui::BeginTooltip();
-    ImGui::Text("reference %s, other %s: %.5f", set.ids[static_cast<size_t>(i)].c_str(),
-                set.ids[static_cast<size_t>(j)].c_str(), D(i, j));
+    const Measure measure = kind_ == 0 ? Measure::kEuclidean : kind_ == 1 ? Measure::kParametric : Measure::kPerceptual;
+    ImGui::Text("reference %s, other %s: %s", set.ids[static_cast<size_t>(i)].c_str(),
+                set.ids[static_cast<size_t>(j)].c_str(), distance_text(D(i, j), doc.typical(), measure).c_str());
     ImGui::Image(as_texture(thumbnail(doc, i)), ImVec2(96, 96), ImVec2(0, 1), ImVec2(1, 0));
     ImGui::SameLine();
     ImGui::Image(as_texture(thumbnail(doc, j)), ImVec2(96, 96), ImVec2(0, 1), ImVec2(1, 0));
