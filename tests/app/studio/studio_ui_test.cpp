@@ -9,17 +9,13 @@
 #include "blendmetric/experiment/responses.h"
 #include "studio/headless_host.h"
 #include "support/cli_runner.h"
+#include "support/studio_fixture.h"
 
 namespace blendmetric::studio {
 namespace {
 
 using testing::TempDir;
-
-StudioOptions options_in(const TempDir& dir) {
-  StudioOptions o;
-  o.session_path = dir / "session.json";
-  return o;
-}
+constexpr auto options_in = testing::studio_options_in;
 
 // A Studio on the sample face with four expressions (n, h, s, u) loaded and their
 // matrices computed.
