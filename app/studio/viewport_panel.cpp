@@ -143,6 +143,7 @@ WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::
   if (range.flat) {
     // One colour (the map's low end, or a diverging map's zero) and what it means.
     dl->AddRectFilled(ImVec2(bx, by), ImVec2(bx + bar_w, by + bh), rgb(signed_map ? diverging(0.5) : viridis(0.0)));
+    dl->AddRect(ImVec2(bx, by), ImVec2(bx + bar_w, by + bh), IM_COL32(200, 200, 200, 255));  // seen on the face too
     dl->AddText(ImVec2(bx + bar_w + gap, by), text, labels[0].c_str());
   } else {
     for (int i = 0; i < 64; ++i) {
