@@ -19,9 +19,13 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Morph targets", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (filter_document_ != doc.id()) filter_.clear();  // a filter typed on another rig
+  filter_document_ = doc.id();
   ImGui::SetNextItemWidth(-1);
+  ImGui::PushID(static_cast<int>(doc.id()));  // a field being typed in on the old rig keeps its text: a new field
   ImGui::InputTextWithHint("##filter", "filter by name", &filter_);
-  ctx.widgets.note_last_item("filter");
+  ImGui::PopID();
+  ctx.widgets.note_last_item("field:filter");
   if (ImGui::Button("Reset all")) editor.reset_all();
   ImGui::SameLine();
   ImGui::BeginDisabled(!editor.can_undo());
@@ -106,6 +110,7 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
     }
     if (ImGui::IsItemActivated()) editor.begin_edit();
     if (changed) editor.set(k, v, mirror_, false);
+    if (ImGui::IsItemDeactivated()) editor.end_edit();  // one step, or none if nothing changed
     if (ImGui::BeginPopupContextItem("limits")) {
       ImGui::TextUnformatted(name.c_str());
       bool lock = limits.locked(k);
@@ -119,11 +124,14 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
       ImGui::EndPopup();
     }
     if (ImGui::IsItemHovered()) {
+      const double sk = sens[static_cast<size_t>(k)];
+      const auto typical = doc.typical();  // a full slider's worth, in typical targets
+      const std::string ratio = typical && typical->median_perceptual > 0
+                                    ? format_number(" (%.2gx a typical target per full slider)", sk / typical->median_perceptual)
+                                    : "";
       ImGui::SetTooltip("%s\nCtrl+click to type a value, Shift+drag for 10x finer; the x resets it.\n"
                         "Right-click: lock it or limit the fit's range.\nSensitivity dD/dw: %s",
-                        name.c_str(),
-                        std::isfinite(sens[static_cast<size_t>(k)]) ? format_number("%.4f", sens[static_cast<size_t>(k)]).c_str()
-                                                                    : "computing");
+                        name.c_str(), std::isfinite(sk) ? (format_number("%.4f", sk) + ratio).c_str() : "computing");
     }
     ImGui::SameLine();
     // Sensitivity: a small bar, full at the rig's most sensitive slider.

@@ -5,6 +5,7 @@
 // all, mirrored editing; and saving the current mix as an expression.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "panel_context.h"
@@ -15,7 +16,8 @@ namespace blendmetric::studio {
 class MorphPanel {
  public:
   // Draws the panel as a fixed window at (x, y), w x h pixels. Records "slider:<target>",
-  // "lock:<target>" and, for grouped rigs, "lock-group:<group>".
+  // "lock:<target>", for grouped rigs "lock-group:<group>", and "field:filter"; a new
+  // document starts with an empty filter.
   void draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h);
   // Mirrored editing (Mirror L/R), kept with the session.
   bool& mirror() { return mirror_; }
@@ -24,6 +26,7 @@ class MorphPanel {
  private:
   std::string filter_;
   std::string shown_filter_;  // the filter the groups were last opened for
+  std::uint64_t filter_document_ = 0;  // RigDocument::id() the filter was typed on
   bool mirror_ = false;
   std::string mix_id_ = "mix1", mix_file_;
 };

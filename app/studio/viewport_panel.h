@@ -4,6 +4,8 @@
 // a colour bar beside each view (never on the face). Until the camera moves each view is
 // framed for its own aspect. Camera presets as in Blender: 1 front, 3 side, 5 toggles
 // orthographic (toolbar buttons and the View menu too). The toolbar wraps to the panel.
+// Under the automatic range both views of one field share one range
+// (OverlaySettings::shared_range); in distance mode the reference view shows its face only.
 #pragma once
 
 #include <cstdint>
@@ -12,8 +14,18 @@
 #include "panel_context.h"
 #include "render/camera.h"
 #include "rig_document.h"
+#include "widget_rects.h"
+
+struct ImDrawList;
 
 namespace blendmetric::studio {
+
+// Draws a colour bar for `range` inside `view` (screen pixels) at its right edge, the
+// labels of render::color_bar_labels beside it (one swatch and "no difference" /
+// "constant c" for a flat range) and `title` above, all measured to fit inside the view.
+// Returns the rectangle they cover.
+WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::ScalarRange& range, bool signed_map,
+                          const char* title);
 
 class ViewportPanel {
  public:
@@ -37,7 +49,18 @@ class ViewportPanel {
 
  private:
   void draw_toolbar(RigDocument& doc, PanelContext& ctx);
-  void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, float w, float h, const char* caption, bool fast);
+  void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, const OverlaySettings& overlay, float w,
+                 float h, const char* caption, bool fast);
+  // The automatic range both views share: shared_robust_range of their values of the
+  // field, cached until either's values change.
+  const render::ScalarRange& shared_range(RigDocument& doc);
+
+  struct SharedRangeKey {
+    std::uint64_t document = 0;
+    OverlayField field = OverlayField::kNone;
+    std::uint64_t current = 0, reference = 0;  // FaceView::values_version()
+    bool operator==(const SharedRangeKey&) const = default;
+  };
 
   OverlaySettings overlay_;
   bool side_by_side_ = true;
@@ -47,6 +70,8 @@ class ViewportPanel {
   bool orthographic_ = false;
   bool camera_moving_ = false;
   std::uint64_t camera_document_ = 0;  // RigDocument::id() the camera was reset for
+  render::ScalarRange shared_range_;
+  SharedRangeKey shared_range_key_;
 };
 
 }  // namespace blendmetric::studio

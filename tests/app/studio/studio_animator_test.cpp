@@ -225,7 +225,7 @@ TEST(StudioAnimator, AFilterOpensTheGroupsItMatchesIn) {
   host.frame();
   host.frame();
   EXPECT_FALSE(host.app().widget("slider:mouthSmile"));  // four groups: they start closed
-  const auto filter = host.app().widget("filter");
+  const auto filter = host.app().widget("field:filter");
   ASSERT_TRUE(filter);
   host.click(filter->cx(), filter->cy());
   host.type_text("smile");
