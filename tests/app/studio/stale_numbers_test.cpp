@@ -18,7 +18,7 @@
 #include "render/scalar_range.h"
 #include "studio/headless_host.h"
 #include "support/cli_runner.h"
-#include "support/studio_fixture.h"
+#include "app/studio/studio_fixture.h"
 
 namespace blendmetric::studio {
 namespace {
