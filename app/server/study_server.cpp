@@ -6,7 +6,6 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -25,6 +24,7 @@
 #include "blendmetric/study/study_plan.h"
 #include "rate_limiter.h"
 #include "request_parser.h"
+#include "secret.h"
 #include "study_export.h"
 #include "study_store.h"
 
@@ -37,27 +37,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string random_hex(int bytes) {
-  static std::mutex m;
-  static std::random_device device;
-  std::lock_guard lock(m);
-  static const char* digits = "0123456789abcdef";
-  std::string s;
-  for (int i = 0; i < bytes; ++i) {
-    const unsigned v = device() & 0xffu;
-    s += digits[v >> 4];
-    s += digits[v & 15u];
-  }
-  return s;
-}
-
-bool same_secret(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  unsigned char diff = 0;
-  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return diff == 0;
-}
 
 void send_json(httplib::Response& res, int status, const json& body) {
   res.status = status;
