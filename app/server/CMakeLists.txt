@@ -1,5 +1,6 @@
-# The experiment server: request parsing, the SQLite store, the HTTP routes and the
-# export of the collected answers. Linked by the CLI (`serve`, `study export`) and the tests.
+# The experiment server: request parsing, the SQLite store, the assignment policy (no
+# HTTP), the HTTP routes over it and the export of the collected answers. Linked by the
+# CLI (`serve`, `study export`) and the tests.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(SQLite3 REQUIRED)

@@ -6,20 +6,13 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 #include <thread>
-#include <unordered_map>
-#include <unordered_set>
-#include <deque>
 
-#include "blendmetric/evaluation/metric_evaluation.h"
+#include "adaptive_composer.h"
+#include "assignment_policy.h"
 #include "blendmetric/experiment/aggregation.h"
-#include "blendmetric/features/feature_table.h"
 #include "blendmetric/io/input_error.h"
-#include "blendmetric/io/read_file.h"
-#include "blendmetric/study/adaptive_selection.h"
-#include "blendmetric/study/hit_balancer.h"
 #include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
 #include "rate_limiter.h"
@@ -79,69 +72,23 @@ ConnectionLimits connection_limits(const ServerOptions& o) {
   return c;
 }
 
-// Ids of claims withdrawn unanswered, remembered (boundedly) so that a late page is told
-// what happened instead of "unknown assignment".
-class RecentIds {
- public:
-  explicit RecentIds(size_t capacity) : capacity_(capacity) {}
-  void add(const std::string& id) {
-    if (!set_.insert(id).second) return;
-    order_.push_back(id);
-    if (order_.size() > capacity_) {
-      set_.erase(order_.front());
-      order_.pop_front();
-    }
-  }
-  bool contains(const std::string& id) const { return set_.count(id) > 0; }
-
- private:
-  size_t capacity_;
-  std::deque<std::string> order_;
-  std::unordered_set<std::string> set_;
+// The HTTP status and JSON body of a refused answer or completion.
+struct Refusal {
+  int status;
+  json body;
 };
 
 }  // namespace
 
 struct StudyServer::Impl {
-  struct Live {
-    AssignmentRow row;
-    std::map<int, std::string> hit_answers, qual_answers;  // question -> choice
-    std::string address;  // the client's, for the per-address limit; empty after a restart
-    int answers_in_flight = 0;  // being committed with the state unlocked
-    // (qualification, question) of those answers: a page that takes the HIT over meanwhile
-    // is told they are answered, so it does not ask them again.
-    std::set<std::pair<bool, int>> in_flight;
-    // The page load (tab) that holds the HIT: the last one that asked for it. Answers from
-    // any other page are refused (409 "moved") so that a stale tab is told instead of
-    // answering questions that the holder's page asks too. Not stored: after a restart the
-    // first page that answers holds it.
-    std::string holder;
-    bool unanswered() const { return hit_answers.empty() && qual_answers.empty(); }
-  };
-
   fs::path dir;
   ServerOptions opt;
   StudyConfig config;
   StudyPlan plan;
   StudyStore store;
+  AssignmentPolicy policy;
   GuardedHttpServer http;
   RateLimiter address_limit, worker_limit;
-
-  std::mutex mutex;  // guards everything below
-  std::vector<Hit> hits;
-  HitBalancer balancer;
-  std::unordered_map<std::string, Live> live;
-  std::unordered_map<std::string, std::string> active_of;  // worker -> active assignment
-  std::set<std::string> qualified, screened;
-  std::unordered_map<std::string, int> unanswered_of;  // address -> claims with no answer
-  std::unordered_map<std::string, int> completed_of;   // worker -> HITs completed
-  RecentIds withdrawn{100000};
-  // Adaptive mode.
-  Eigen::MatrixXd features;  // normalised, empty when the study has none
-  std::vector<int> votes_a, votes_c, assigned_votes;
-  std::vector<double> uncertainty;
-  long answers_since_fit = 0;
-  long judgments = 0;
   // httplib's stop() does nothing until listen has begun, so a stop() racing run() would
   // be lost and run() would block in accept() for ever. run() marks itself listening
   // unless a stop came first; stop() waits for a listening run() to be running.
@@ -154,141 +101,18 @@ struct StudyServer::Impl {
         config(read_study_config(d / "study.json")),
         plan(read_study_plan(d / "plan.json")),
         store((d / "responses.sqlite").string()),
+        policy(config, plan, store, adaptive_features(d / "features.csv", config, plan)),
         http(connection_limits(o)),
         address_limit(rate(), 5 * rate()),
-        worker_limit(rate(), 5 * rate()),
-        hits(all_hits(plan, store)),
-        balancer(hits, plan.items()) {
+        worker_limit(rate(), 5 * rate()) {
     if (!opt.clock) opt.clock = system_seconds;
     if (opt.researcher_token.empty()) opt.researcher_token = random_hex(16);
-    const size_t n = static_cast<size_t>(plan.items());
-    votes_a.assign(n, 0);
-    votes_c.assign(n, 0);
-    assigned_votes.assign(n, 0);
-    uncertainty.assign(n, 1.0);
-    if (config.adaptive.enabled && plan.type == StudyType::kTriplet &&
-        fs::exists(d / "features.csv")) {
-      const FeatureTable t = read_feature_table(d / "features.csv");
-      Eigen::MatrixXd raw(static_cast<Eigen::Index>(plan.expression_ids.size()), t.values.cols());
-      for (size_t i = 0; i < plan.expression_ids.size(); ++i) {
-        const int row = t.index_of(plan.expression_ids[i]);
-        if (row < 0)
-          throw InputError((d / "features.csv").string(), 0,
-                           "no row for '" + plan.expression_ids[i] + "'");
-        raw.row(static_cast<Eigen::Index>(i)) = t.values.row(row);
-      }
-      features = normalized_features(raw);
-    }
-    restore();
   }
 
   double rate() const {
     return opt.rate_limit_per_second > 0 ? opt.rate_limit_per_second : config.rate_limit_per_second;
   }
   double now() const { return opt.clock(); }
-
-  void count_assignment(const Hit& hit, int delta) {
-    for (const HitQuestion& q : hit.questions) {
-      if (!q.control) assigned_votes[static_cast<size_t>(q.triplet)] += delta;
-    }
-  }
-
-  void restore() {
-    for (const AssignmentRow& a : store.assignments()) {
-      Live l;
-      l.row = a;
-      balancer.assigned(a.hit, a.worker);
-      count_assignment(hits.at(static_cast<size_t>(a.hit)), 1);
-      if (a.status == AssignmentStatus::kComplete) {
-        balancer.completed(a.hit);
-        ++completed_of[a.worker];
-      }
-      if (a.status == AssignmentStatus::kAbandoned || a.status == AssignmentStatus::kScreenedOut) {
-        balancer.released(a.hit);
-        count_assignment(hits.at(static_cast<size_t>(a.hit)), -1);
-      }
-      if (a.status == AssignmentStatus::kActive) active_of[a.worker] = a.id;
-      if (a.status == AssignmentStatus::kScreenedOut) screened.insert(a.worker);
-      for (const AnswerRow& r : store.answers(a.id)) {
-        (r.qualification ? l.qual_answers : l.hit_answers)[r.question] = r.choice;
-        if (!r.qualification) note_vote(a, r.question, r.choice);
-      }
-      live[a.id] = std::move(l);
-      judge_qualification(live[a.id]);
-    }
-  }
-
-  // Canonical vote counts for the adaptive fit.
-  void note_vote(const AssignmentRow& a, int question, const std::string& choice) {
-    if (plan.type != StudyType::kTriplet) return;
-    const HitQuestion& q =
-        hits.at(static_cast<size_t>(a.hit)).questions.at(static_cast<size_t>(question - 1));
-    if (q.control) return;
-    const bool canonical_a = (choice == "a") != q.swapped;
-    ++(canonical_a ? votes_a : votes_c)[static_cast<size_t>(q.triplet)];
-    ++judgments;
-    ++answers_since_fit;
-  }
-
-  // nullopt: not all items answered yet.
-  std::optional<bool> qualification_result(const Live& l) const {
-    if (l.qual_answers.size() < plan.qualification.size()) return std::nullopt;
-    for (size_t i = 0; i < plan.qualification.size(); ++i) {
-      auto it = l.qual_answers.find(static_cast<int>(i) + 1);
-      if (it == l.qual_answers.end() || it->second != std::string(1, plan.qualification[i].answer))
-        return false;
-    }
-    return true;
-  }
-
-  void judge_qualification(const Live& l) {
-    if (plan.type != StudyType::kTriplet || plan.qualification.empty() || l.qual_answers.empty())
-      return;
-    if (const auto r = qualification_result(l); r && *r) qualified.insert(l.row.worker);
-  }
-
-  // The claim stops counting against its address (answered, released or withdrawn).
-  void settle_claim(Live& l) {
-    if (l.address.empty()) return;
-    auto it = unanswered_of.find(l.address);
-    if (it != unanswered_of.end() && --it->second <= 0) unanswered_of.erase(it);
-    l.address.clear();
-  }
-
-  void release(Live& l, AssignmentStatus status) {
-    store.set_status(l.row.id, status, now());
-    l.row.status = status;
-    balancer.released(l.row.hit);
-    count_assignment(hits.at(static_cast<size_t>(l.row.hit)), -1);
-    active_of.erase(l.row.worker);
-    settle_claim(l);
-  }
-
-  // Applies the timeouts to one assignment: a claim never answered within
-  // claim_timeout_minutes is withdrawn, deleted from the database too, so sessions that
-  // never answer (made-up worker ids) leave nothing (the entry is erased: false); a HIT
-  // whose last answer is older than hit_timeout_minutes is released (abandoned).
-  bool expire(std::unordered_map<std::string, Live>::iterator it) {
-    Live& l = it->second;
-    if (l.row.status != AssignmentStatus::kActive || l.answers_in_flight > 0) return true;
-    if (l.unanswered() && l.row.last_seen < now() - 60.0 * config.claim_timeout_minutes &&
-        store.delete_unanswered(l.row.id)) {
-      balancer.withdrawn(l.row.hit, l.row.worker);
-      count_assignment(hits.at(static_cast<size_t>(l.row.hit)), -1);
-      active_of.erase(l.row.worker);
-      settle_claim(l);
-      withdrawn.add(l.row.id);
-      live.erase(it);
-      return false;
-    }
-    if (l.row.last_seen < now() - 60.0 * config.hit_timeout_minutes)
-      release(l, AssignmentStatus::kAbandoned);
-    return true;
-  }
-
-  void expire_abandoned() {
-    for (auto it = live.begin(); it != live.end();) expire(it++);
-  }
 
   // The client's address: the peer's, or behind a trusted reverse proxy the last
   // X-Forwarded-For entry (the one the proxy itself added; earlier ones are the client's
@@ -304,63 +128,19 @@ struct StudyServer::Impl {
     return req.remote_addr;
   }
 
-  bool needs_qualification(const std::string& worker) const {
-    return plan.type == StudyType::kTriplet && !plan.qualification.empty() &&
-           !qualified.count(worker);
-  }
-
-  // Composes an adaptive HIT for `worker`; -1 when none can be made.
-  int compose_adaptive(const std::string& worker) {
-    const long budget =
-        static_cast<long>(plan.hits.votes_per_triplet) * static_cast<long>(plan.triplets.size());
-    long planned = 0;
-    for (int v : assigned_votes) planned += v;
-    if (planned >= budget) return -1;
-    if (answers_since_fit >= config.adaptive.refit_every && features.rows() > 0) {
-      MetricLearningOptions lo;
-      uncertainty = current_uncertainty(features, plan.triplets, votes_a, votes_c, lo);
-      answers_since_fit = 0;
-    }
-    const int per_hit = plan.design.questions_per_hit - plan.design.controls_per_hit;
-    std::vector<char> seen(static_cast<size_t>(plan.items()), 0);
-    if (const auto* s = balancer.seen(worker)) seen = *s;
-    const std::vector<int> picked =
-        pick_triplets(uncertainty, assigned_votes, seen, config.adaptive.initial_votes,
-                      {per_hit, config.adaptive.max_votes});
-    if (static_cast<int>(picked.size()) < per_hit) return -1;
-    char id[32];
-    const int index = static_cast<int>(hits.size());
-    std::snprintf(id, sizeof id, "a%05d", index - static_cast<int>(plan.hits.hits.size()) + 1);
-    Hit hit =
-        compose_hit(picked, plan.design, plan.design.seed + static_cast<std::uint64_t>(index));
-    hit.id = id;
-    store.insert_hit(index, hit.id, hit_questions_json(hit));
-    hits.push_back(hit);
-    balancer.add_hit(hit);
-    return index;
-  }
-
-  json session_reply(const Live& l) const {
-    json answered_hit = json::array(), answered_qual = json::array();
-    std::set<int> hit_done, qual_done;
-    for (const auto& [q, c] : l.hit_answers) hit_done.insert(q);
-    for (const auto& [q, c] : l.qual_answers) qual_done.insert(q);
-    for (const auto& [qual, q] : l.in_flight) (qual ? qual_done : hit_done).insert(q);
-    for (int q : hit_done) answered_hit.push_back(q);
-    for (int q : qual_done) answered_qual.push_back(q);
+  json session_reply(const HeldHit& h) const {
     // The timeouts travel with the HIT so that the page can warn before its place is given
     // to someone else (the claim's while nothing is answered yet).
     json reply{{"status", "assigned"},
-               {"assignment", l.row.id},
-               {"token", l.row.token},
-               {"worker", l.row.worker},
-               {"hit", json::parse(hit_json(plan, hits.at(static_cast<size_t>(l.row.hit))))},
-               {"answered", {{"hit", answered_hit}, {"qualification", answered_qual}}},
+               {"assignment", h.row.id},
+               {"token", h.row.token},
+               {"worker", h.row.worker},
+               {"hit", json::parse(hit_json(plan, h.hit))},
+               {"answered", {{"hit", h.answered_hit}, {"qualification", h.answered_qualification}}},
                {"hit_timeout_seconds", 60.0 * config.hit_timeout_minutes},
                {"claim_timeout_seconds", 60.0 * config.claim_timeout_minutes}};
-    reply["qualification"] = needs_qualification(l.row.worker)
-                                 ? json::parse(qualification_json(plan, false))
-                                 : json::array();
+    reply["qualification"] =
+        h.needs_qualification ? json::parse(qualification_json(plan, false)) : json::array();
     return reply;
   }
 
@@ -392,266 +172,126 @@ struct StudyServer::Impl {
             {"message", "this study is full: every place is taken; please return it on Prolific"}};
   }
 
-  bool finished_all(const std::string& worker) const {
-    if (config.hits_per_participant <= 0) return false;
-    const auto it = completed_of.find(worker);
-    return it != completed_of.end() && it->second >= config.hits_per_participant;
+  // The HTTP status and body of a verdict that refuses an answer or a completion.
+  Refusal refusal(Verdict v) const {
+    const auto error = [](int status, const char* message) {
+      return Refusal{status, json{{"error", message}}};
+    };
+    const auto timed_out = [](const std::string& message) {
+      return Refusal{410, json{{"error", message}, {"status", "timed_out"}}};
+    };
+    switch (v) {
+      case Verdict::kWithdrawn:
+        return timed_out("this HIT was given back after " +
+                         format_minutes(config.claim_timeout_minutes) +
+                         " without an answer; reload the page to start again");
+      case Verdict::kUnknown: return error(403, "unknown assignment or wrong token");
+      case Verdict::kRateLimited: return error(429, "too many requests; slow down");
+      case Verdict::kScreenedOut: return {403, screened_reply()};
+      case Verdict::kHitComplete: return error(410, "this HIT is already complete");
+      case Verdict::kTimedOut:
+        return timed_out("this HIT timed out after " + format_minutes(config.hit_timeout_minutes) +
+                         " without an answer and was given to someone else");
+      case Verdict::kNoSuchQualificationQuestion:
+        return error(400, "no such qualification question");
+      case Verdict::kNoSuchQuestion: return error(400, "no such question in this HIT");
+      case Verdict::kChoiceNotAOrC: return error(400, "choice must be \"a\" or \"c\"");
+      case Verdict::kChoiceNotASeed: return error(400, "choice must name one of the seed faces");
+      case Verdict::kQualificationFirst: return error(409, "the qualification test comes first");
+      case Verdict::kMoved:
+        return {409,
+                {{"error", "this HIT continues in another tab or window"}, {"status", "moved"}}};
+      case Verdict::kChanged:
+        return error(409, "this question was already answered differently; answers are final");
+      case Verdict::kIncomplete:
+        return error(409, "not every question of the HIT is answered yet");
+      case Verdict::kStored:
+      case Verdict::kDuplicate: break;
+    }
+    return error(500, "internal error");
   }
 
-  // Whether a HIT could be given to `worker` now, without claiming it (adaptive mode: while
-  // the vote budget lasts; the HIT is composed only when claimed).
-  bool has_room(const std::string& worker) const {
-    const int target =
-        config.adaptive.enabled ? config.adaptive.initial_votes : plan.hits.votes_per_triplet;
-    if (balancer.choose(worker, target)) return true;
-    if (!config.adaptive.enabled || plan.type != StudyType::kTriplet) return false;
-    long planned = 0;
-    for (int v : assigned_votes) planned += v;
-    return planned < static_cast<long>(plan.hits.votes_per_triplet) *
-                         static_cast<long>(plan.triplets.size());
+  void send_refusal(httplib::Response& res, Verdict v) const {
+    const Refusal r = refusal(v);
+    send_json(res, r.status, r.body);
   }
 
   // POST /api/status: what this participant would meet, before consent, claiming nothing:
   // "active" (a HIT to resume), "complete" (with the code), "screened_out" (with its code),
   // "timed_out" (the assignment the page held was given to someone else), "full" or "open".
   void on_status(const SessionRequest& s, httplib::Response& res) {
-    if (screened.count(s.worker)) {
-      json r = screened_reply();
-      r.erase("error");
-      return send_json(res, 200, r);
-    }
-    // The assignment the page held first: a page whose HIT was given away is told so even
-    // when the participant holds another one by now (started again in another tab).
-    if (!s.assignment.empty()) {
-      const auto it = live.find(s.assignment);
-      const bool abandoned = it != live.end() && it->second.row.worker == s.worker &&
-                             it->second.row.status == AssignmentStatus::kAbandoned;
-      if (abandoned || withdrawn.contains(s.assignment)) {
+    using Kind = StatusDecision::Kind;
+    const StatusDecision d = policy.status(s.worker, s.assignment, now());
+    switch (d.kind) {
+      case Kind::kScreenedOut: {
+        json r = screened_reply();
+        r.erase("error");
+        return send_json(res, 200, r);
+      }
+      case Kind::kTimedOut:
         return send_json(res, 200,
                          {{"status", "timed_out"},
-                          {"minutes", abandoned ? config.hit_timeout_minutes
-                                                : config.claim_timeout_minutes},
-                          {"answered", abandoned},
-                          {"can_restart", active_of.count(s.worker) || has_room(s.worker)}});
-      }
+                          {"minutes", d.answered ? config.hit_timeout_minutes
+                                                 : config.claim_timeout_minutes},
+                          {"answered", d.answered},
+                          {"can_restart", d.can_restart}});
+      case Kind::kActive: return send_json(res, 200, {{"status", "active"}});
+      case Kind::kComplete: return send_json(res, 200, completion_reply());
+      case Kind::kOpen: return send_json(res, 200, {{"status", "open"}});
+      case Kind::kFull: return send_json(res, 200, {{"status", "full"}});
     }
-    if (active_of.count(s.worker)) return send_json(res, 200, {{"status", "active"}});
-    if (finished_all(s.worker)) return send_json(res, 200, completion_reply());
-    send_json(res, 200, {{"status", has_room(s.worker) ? "open" : "full"}});
-  }
-
-  // A participant's arrival (/api/status, /api/session): the request parsed, the worker's
-  // rate limit, then `f` under the state lock with the timeouts applied.
-  template <class F>
-  void arrival(const httplib::Request& req, httplib::Response& res, F&& f) {
-    const SessionRequest s = parse_session_request(req.body);
-    if (!worker_limit.allow("w:" + s.worker, now()))
-      return send_error(res, 429, "too many requests; slow down");
-    std::lock_guard lock(mutex);
-    expire_abandoned();
-    f(s);
   }
 
   void on_session(const httplib::Request& req, const SessionRequest& s, httplib::Response& res) {
-    if (screened.count(s.worker)) return send_json(res, 403, screened_reply());
-    if (auto it = active_of.find(s.worker); it != active_of.end()) {
-      Live& l = live.at(it->second);
-      // One HIT per participant in any number of tabs and browsers: the page that asks
-      // last, with or without the token, resumes it and holds it (the others are told
-      // when they answer). The worker id is the participant's credential here: it is all
-      // that a second browser (or a page whose reply was lost) has, and a page that knows
-      // it could claim a HIT in that name anyway; the token authenticates the answers.
-      if (!s.page.empty()) l.holder = s.page;
-      l.row.last_seen = now();
-      store.touch(l.row.id, l.row.last_seen);
-      return send_json(res, 200, session_reply(l));
-    }
-    if (finished_all(s.worker)) return send_json(res, 200, completion_reply());
-    const std::string address = client_address(req);
-    if (config.max_unanswered_per_address > 0) {
-      auto it = unanswered_of.find(address);
-      if (it != unanswered_of.end() && it->second >= config.max_unanswered_per_address) {
+    using Kind = SessionDecision::Kind;
+    const SessionDecision d = policy.session(s, client_address(req), now());
+    switch (d.kind) {
+      case Kind::kAssigned:
+      case Kind::kResumed: return send_json(res, 200, session_reply(d.held));
+      case Kind::kComplete: return send_json(res, 200, completion_reply());
+      case Kind::kScreenedOut: return send_json(res, 403, screened_reply());
+      case Kind::kBusy:
         return send_json(
             res, 429,
             {{"error", "too many HITs were started from this network and not answered yet; "
                        "try again in a few minutes"},
              {"status", "busy"}});
-      }
+      case Kind::kFull: return send_json(res, 200, full_reply());
     }
-    const int target =
-        config.adaptive.enabled ? config.adaptive.initial_votes : plan.hits.votes_per_triplet;
-    std::optional<int> hit = balancer.choose(s.worker, target);
-    if (!hit && config.adaptive.enabled && plan.type == StudyType::kTriplet) {
-      const int composed = compose_adaptive(s.worker);
-      if (composed >= 0) hit = composed;
-    }
-    if (!hit) return send_json(res, 200, full_reply());
-    AssignmentRow a;
-    a.id = random_hex(8);
-    a.token = random_hex(16);
-    a.worker = s.worker;
-    a.hit = *hit;
-    a.study_id = s.study_id;
-    a.session_id = s.session_id;
-    a.created = a.last_seen = now();
-    store.insert_assignment(a);
-    balancer.assigned(a.hit, a.worker);
-    count_assignment(hits.at(static_cast<size_t>(a.hit)), 1);
-    active_of[a.worker] = a.id;
-    Live& l = live[a.id];
-    l.row = a;
-    l.address = address;
-    l.holder = s.page;
-    ++unanswered_of[address];
-    send_json(res, 200, session_reply(l));
   }
 
-  // The assignment a request names, checked against its token; null after replying.
-  Live* authorised(const std::string& id, const std::string& token, httplib::Response& res) {
-    auto it = live.find(id);
-    if (it == live.end() && withdrawn.contains(id)) {
-      send_json(res, 410,
-                {{"error", "this HIT was given back after " +
-                               format_minutes(config.claim_timeout_minutes) +
-                               " without an answer; reload the page to start again"},
-                 {"status", "timed_out"}});
-      return nullptr;
-    }
-    if (it == live.end() || !same_secret(token, it->second.row.token)) {
-      send_error(res, 403, "unknown assignment or wrong token");
-      return nullptr;
-    }
-    return &it->second;
+  // A participant's arrival (/api/status, /api/session): the request parsed and the
+  // worker's rate limit, then `f`.
+  template <class F>
+  void arrival(const httplib::Request& req, httplib::Response& res, F&& f) {
+    const SessionRequest s = parse_session_request(req.body);
+    if (!worker_limit.allow("w:" + s.worker, now()))
+      return send_error(res, 429, "too many requests; slow down");
+    f(s);
   }
 
+  // The reply is sent only after the policy returns, so only once the answer is committed.
   void on_answer(const httplib::Request& req, httplib::Response& res) {
     const AnswerRequest a = parse_answer_request(req.body);
-    std::unique_lock lock(mutex);
-    // The timeouts hold for this HIT whether or not another participant has arrived since
-    // (the sweep runs when one does): an answer after them is refused, always.
-    if (auto it = live.find(a.assignment);
-        it != live.end() && same_secret(a.token, it->second.row.token)) {
-      expire(it);
-    }
-    Live* l = authorised(a.assignment, a.token, res);
-    if (!l) return;
-    if (!worker_limit.allow("w:" + l->row.worker, now()))
-      return send_error(res, 429, "too many requests; slow down");
-    const Hit& hit = hits.at(static_cast<size_t>(l->row.hit));
-    if (a.qualification) {
-      if (plan.type != StudyType::kTriplet ||
-          a.question > static_cast<int>(plan.qualification.size())) {
-        return send_error(res, 400, "no such qualification question");
-      }
-      if (a.choice != "a" && a.choice != "c")
-        return send_error(res, 400, "choice must be \"a\" or \"c\"");
-    } else {
-      if (a.question > static_cast<int>(hit.questions.size()))
-        return send_error(res, 400, "no such question in this HIT");
-      if (plan.type == StudyType::kTriplet) {
-        if (a.choice != "a" && a.choice != "c")
-          return send_error(res, 400, "choice must be \"a\" or \"c\"");
-      } else if (std::find(plan.seed_names.begin(), plan.seed_names.end(), a.choice) ==
-                 plan.seed_names.end()) {
-        return send_error(res, 400, "choice must name one of the seed faces");
-      }
-      if (needs_qualification(l->row.worker))
-        return send_error(res, 409, "the qualification test comes first");
-    }
-    auto& answers = a.qualification ? l->qual_answers : l->hit_answers;
-    const auto stored = answers.find(a.question);
-    // Idempotent resubmission, decided from the stored answer (also after a restart).
-    if (stored != answers.end() && stored->second == a.choice)
-      return send_json(res, 200, {{"status", "duplicate"}});
-    if (!a.page.empty()) {
-      if (l->holder.empty()) l->holder = a.page;
-      if (l->holder != a.page) {
-        return send_json(res, 409,
-                         {{"error", "this HIT continues in another tab or window"},
-                          {"status", "moved"}});
-      }
-    }
-    if (stored != answers.end()) {
-      return send_error(res, 409,
-                        "this question was already answered differently; answers are final");
-    }
-    if (l->row.status != AssignmentStatus::kActive) return send_closed(*l, res);
-    AnswerRow row{l->row.id, a.qualification, a.question, a.choice, a.rt_ms, now()};
-    // Commit (and fsync) without holding the state lock, so other requests go on
-    // meanwhile; the store decides a race between two copies of one answer.
-    ++l->answers_in_flight;  // keeps the claim (and `l`) from being withdrawn meanwhile
-    const bool first_copy = l->in_flight.insert({a.qualification, a.question}).second;
-    const auto landed = [&] {
-      --l->answers_in_flight;
-      if (first_copy) l->in_flight.erase({a.qualification, a.question});
-    };
-    lock.unlock();
-    AnswerOutcome outcome;
-    try {
-      outcome = store.record_answer(row);  // committed and synced here
-    } catch (...) {
-      lock.lock();
-      landed();
-      throw;
-    }
-    lock.lock();
-    landed();
-    if (outcome == AnswerOutcome::kConflict) {
-      return send_error(res, 409,
-                        "this question was already answered differently; answers are final");
-    }
-    l->row.last_seen = std::max(l->row.last_seen, row.received);
-    if (outcome == AnswerOutcome::kDuplicate) return send_json(res, 200, {{"status", "duplicate"}});
-    answers[a.question] = a.choice;
-    settle_claim(*l);  // answered: no longer an empty claim
+    const AnswerDecision d = policy.answer(a, now(), [&](const std::string& worker) {
+      return worker_limit.allow("w:" + worker, now());
+    });
+    if (d.verdict == Verdict::kDuplicate) return send_json(res, 200, {{"status", "duplicate"}});
+    if (d.verdict != Verdict::kStored) return send_refusal(res, d.verdict);
     json reply{{"status", "stored"}};
-    if (a.qualification) {
-      if (const auto passed = qualification_result(*l)) {
-        reply["qualified"] = *passed;
-        if (*passed) {
-          qualified.insert(l->row.worker);
-        } else if (config.qualification_gate) {
-          release(*l, AssignmentStatus::kScreenedOut);
-          screened.insert(l->row.worker);
-          reply["screened_out_code"] = config.completion.screened_out_code;
-          reply["redirect_url"] = redirect_url(config.completion.screened_out_code);
-        }
-      }
-    } else {
-      note_vote(l->row, a.question, a.choice);
+    if (d.qualified) reply["qualified"] = *d.qualified;
+    if (d.screened_out) {
+      reply["screened_out_code"] = config.completion.screened_out_code;
+      reply["redirect_url"] = redirect_url(config.completion.screened_out_code);
     }
     send_json(res, 200, reply);
   }
 
-  // The reply to a request for a HIT that is no longer open.
-  void send_closed(const Live& l, httplib::Response& res) const {
-    if (l.row.status == AssignmentStatus::kScreenedOut) return send_json(res, 403, screened_reply());
-    if (l.row.status == AssignmentStatus::kComplete)
-      return send_error(res, 410, "this HIT is already complete");
-    send_json(res, 410,
-              {{"error", "this HIT timed out after " + format_minutes(config.hit_timeout_minutes) +
-                             " without an answer and was given to someone else"},
-               {"status", "timed_out"}});
-  }
-
   void on_complete(const httplib::Request& req, httplib::Response& res) {
     const CompleteRequest c = parse_complete_request(req.body);
-    std::lock_guard lock(mutex);
-    Live* l = authorised(c.assignment, c.token, res);
-    if (!l) return;
-    if (l->row.status == AssignmentStatus::kComplete) return send_json(res, 200, completion_reply());
-    if (l->row.status != AssignmentStatus::kActive) return send_closed(*l, res);
-    const Hit& hit = hits.at(static_cast<size_t>(l->row.hit));
-    if (l->hit_answers.size() != hit.questions.size()) {
-      return send_error(res, 409, "not every question of the HIT is answered yet");
-    }
-    store.set_status(l->row.id, AssignmentStatus::kComplete, now());
-    l->row.status = AssignmentStatus::kComplete;
-    l->row.completed = now();
-    balancer.completed(l->row.hit);
-    active_of.erase(l->row.worker);
-    ++completed_of[l->row.worker];
-    send_json(res, 200, completion_reply());
+    const Verdict v = policy.complete(c.assignment, c.token, now());
+    if (v == Verdict::kHitComplete) return send_json(res, 200, completion_reply());
+    send_refusal(res, v);
   }
 
   bool researcher(const httplib::Request& req, httplib::Response& res) const {
@@ -664,61 +304,41 @@ struct StudyServer::Impl {
     return true;
   }
 
-  json progress() {
-    std::lock_guard lock(mutex);
-    std::map<std::string, int> by_status;
-    std::set<std::string> workers;
-    std::vector<double> minutes;
-    std::vector<int> votes(static_cast<size_t>(plan.items()), 0);
-    for (const auto& [id, l] : live) {
-      ++by_status[to_string(l.row.status)];
-      workers.insert(l.row.worker);
-      if (l.row.status == AssignmentStatus::kComplete) {
-        minutes.push_back((l.row.completed - l.row.created) / 60.0);
-        for (const HitQuestion& q : hits.at(static_cast<size_t>(l.row.hit)).questions) {
-          if (!q.control) ++votes[static_cast<size_t>(q.triplet)];
-        }
-      }
-    }
-    std::sort(minutes.begin(), minutes.end());
+  json progress() const {
+    const StudyProgress p = policy.progress();
+    const std::vector<int>& votes = p.votes_per_item;
     std::map<int, int> histogram;
     long total = 0;
     for (int v : votes) ++histogram[v], total += v;
     json hist = json::object();
     for (const auto& [v, n] : histogram) hist[std::to_string(v)] = n;
-    json p{{"type", to_string(plan.type)},
-           {"hits_planned", plan.hits.hits.size()},
-           {"hits_composed", hits.size() - plan.hits.hits.size()},
-           {"workers_per_hit", plan.hits.votes_per_triplet},
-           {"adaptive", config.adaptive.enabled},
-           {"assignments", by_status},
-           {"workers", workers.size()},
-           {"workers_screened_out", screened.size()},
-           {"workers_qualified", qualified.size()},
-           {"answers", store.answer_count()},
-           {"items", votes.size()},
-           {"votes_per_item",
-            {{"min", votes.empty() ? 0 : *std::min_element(votes.begin(), votes.end())},
-             {"mean", votes.empty() ? 0.0 : static_cast<double>(total) / votes.size()},
-             {"max", votes.empty() ? 0 : *std::max_element(votes.begin(), votes.end())},
-             {"histogram", hist}}},
-           {"minutes_to_complete_median",
-            minutes.empty() ? json(nullptr) : json(minutes[minutes.size() / 2])}};
-    return p;
+    const std::vector<double>& minutes = p.minutes_to_complete;
+    return {{"type", to_string(plan.type)},
+            {"hits_planned", plan.hits.hits.size()},
+            {"hits_composed", p.hits_composed},
+            {"workers_per_hit", plan.hits.votes_per_triplet},
+            {"adaptive", config.adaptive.enabled},
+            {"assignments", p.assignments},
+            {"workers", p.workers},
+            {"workers_screened_out", p.workers_screened_out},
+            {"workers_qualified", p.workers_qualified},
+            {"answers", p.answers},
+            {"items", votes.size()},
+            {"votes_per_item",
+             {{"min", votes.empty() ? 0 : *std::min_element(votes.begin(), votes.end())},
+              {"mean", votes.empty() ? 0.0 : static_cast<double>(total) / votes.size()},
+              {"max", votes.empty() ? 0 : *std::max_element(votes.begin(), votes.end())},
+              {"histogram", hist}}},
+            {"minutes_to_complete_median",
+             minutes.empty() ? json(nullptr) : json(minutes[minutes.size() / 2])}};
   }
 
   // Every assignment, oldest first, with the ids a researcher checks Prolific's
   // submissions against (PROLIFIC_PID, SESSION_ID) and the code the participant was shown.
-  json participants() {
-    std::lock_guard lock(mutex);
-    std::vector<const Live*> all;
-    for (const auto& [id, l] : live) all.push_back(&l);
-    std::sort(all.begin(), all.end(), [](const Live* x, const Live* y) {
-      return std::tie(x->row.created, x->row.id) < std::tie(y->row.created, y->row.id);
-    });
+  json participants() const {
     json list = json::array();
-    for (const Live* l : all) {
-      const AssignmentRow& r = l->row;
+    for (const Participant& p : policy.participants()) {
+      const AssignmentRow& r = p.row;
       std::string code;
       if (r.status == AssignmentStatus::kComplete) code = config.completion.code;
       if (r.status == AssignmentStatus::kScreenedOut) code = config.completion.screened_out_code;
@@ -726,9 +346,9 @@ struct StudyServer::Impl {
                       {"study_id", r.study_id},
                       {"session_id", r.session_id},
                       {"status", to_string(r.status)},
-                      {"hit", hits.at(static_cast<size_t>(r.hit)).id},
-                      {"answers", l->hit_answers.size()},
-                      {"practice_answers", l->qual_answers.size()},
+                      {"hit", p.hit},
+                      {"answers", p.answers},
+                      {"practice_answers", p.practice_answers},
                       {"started", r.created},
                       {"last_seen", r.last_seen},
                       {"completed", r.status == AssignmentStatus::kComplete ? json(r.completed)

@@ -23,6 +23,8 @@
 // are bounded: requests per address and per worker (rate limits), HITs held unanswered
 // per address (study.json's max_unanswered_per_address), claims never answered withdrawn
 // after claim_timeout_minutes without a trace, and slow or too many connections cut.
+// The rules behind the participant routes are assignment_policy.h's; this layer parses
+// the requests, applies the rate limits and maps the policy's decisions to HTTP.
 #pragma once
 
 #include <filesystem>
