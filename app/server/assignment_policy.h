@@ -134,11 +134,13 @@ class AssignmentPolicy {
   // answer is committed (other calls go on meanwhile).
   AnswerDecision answer(const AnswerRequest& a, double now,
                         const std::function<bool(const std::string& worker)>& admit_worker = {});
-  // The HIT done at `now`: kHitComplete once every question is answered.
+  // The HIT done at `now`: kHitComplete once every question is answered (and again when
+  // it was completed before), else why not (kIncomplete, kUnknown, kTimedOut...).
   Verdict complete(const std::string& assignment, const std::string& token, double now);
 
+  // The researcher's views of the state now: counts, and every assignment oldest first.
   StudyProgress progress() const;
-  std::vector<Participant> participants() const;  // oldest first
+  std::vector<Participant> participants() const;
 
  private:
   struct State;
