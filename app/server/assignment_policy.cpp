@@ -108,7 +108,13 @@ struct AssignmentPolicy::State {
         if (!r.qualification) composer.note_vote(hit, r.question, r.choice);
       }
       if (gate.applies()) {
-        if (const auto passed = gate.result(l.qual_answers); passed && *passed) gate.pass(a.worker);
+        if (const auto passed = gate.result(l.qual_answers)) {
+          if (*passed) {
+            gate.pass(a.worker);
+          } else if (!config.qualification_gate) {
+            gate.let_through(a.worker);
+          }
+        }
       }
       live[a.id] = std::move(l);
     }
@@ -373,6 +379,8 @@ AnswerDecision AssignmentPolicy::answer(const AnswerRequest& a, double now,
         s.release(*l, AssignmentStatus::kScreenedOut, now);
         s.gate.screen_out(l->row.worker);
         d.screened_out = true;
+      } else {
+        s.gate.let_through(l->row.worker);  // the gate is off: their answers count, flagged later
       }
     }
   } else {

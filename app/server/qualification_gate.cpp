@@ -7,7 +7,7 @@ bool QualificationGate::applies() const {
 }
 
 bool QualificationGate::required(const std::string& worker) const {
-  return applies() && !qualified_.count(worker);
+  return applies() && !qualified_.count(worker) && !let_through_.count(worker);
 }
 
 std::optional<bool> QualificationGate::result(const std::map<int, std::string>& answers) const {

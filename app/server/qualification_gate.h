@@ -26,8 +26,11 @@ class QualificationGate {
   // is unanswered, then whether every answer is the key's.
   std::optional<bool> result(const std::map<int, std::string>& answers) const;
 
-  // Records that `worker` passed (qualified) or failed with the gate on (screened out).
+  // Records that `worker` passed (qualified), failed with the gate off (goes on to the
+  // HIT, not counted as qualified; aggregation's qualification rule decides later) or
+  // failed with the gate on (screened out).
   void pass(const std::string& worker) { qualified_.insert(worker); }
+  void let_through(const std::string& worker) { let_through_.insert(worker); }
   void screen_out(const std::string& worker) { screened_.insert(worker); }
   bool screened_out(const std::string& worker) const { return screened_.count(worker) > 0; }
   size_t qualified_count() const { return qualified_.size(); }
@@ -35,7 +38,7 @@ class QualificationGate {
 
  private:
   const StudyPlan& plan_;
-  std::set<std::string> qualified_, screened_;
+  std::set<std::string> qualified_, let_through_, screened_;
 };
 
 }  // namespace blendmetric::server

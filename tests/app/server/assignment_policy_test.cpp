@@ -216,6 +216,22 @@ TEST(AssignmentPolicy, TheQualificationGateComesFirstAndScreensOutAWrongAnswer) 
   EXPECT_FALSE(arrive(s, "careful").held.needs_qualification);
 }
 
+// With the gate off a wrong practice answer does not end the session: the HIT goes on (the
+// qualification rule of aggregation flags the worker later), also after a restart.
+TEST(AssignmentPolicy, WithTheGateOffAFailedTestStillLetsTheWorkerAnswer) {
+  Study s([](StudyConfig& c) { c.qualification_gate = false; });
+  const SessionDecision d = arrive(s, "careless");
+  const size_t last = s.plan.qualification.size() - 1;
+  for (size_t i = 0; i < last; ++i) answer(s, d.held, true, static_cast<int>(i) + 1, key(s.plan, i));
+  const AnswerDecision a = answer(s, d.held, true, static_cast<int>(last) + 1, wrong(s.plan, last));
+  EXPECT_EQ(a.qualified, std::optional<bool>(false));
+  EXPECT_FALSE(a.screened_out);
+  EXPECT_EQ(answer(s, d.held, false, 1, "a").verdict, Verdict::kStored);
+  s.reopen();
+  EXPECT_EQ(answer(s, d.held, false, 2, "a").verdict, Verdict::kStored);
+  EXPECT_EQ(s.policy->progress().workers_qualified, 0u);
+}
+
 TEST(AssignmentPolicy, TheSameWorkerResumesTheirHitInTheLastPageAndAfterARestart) {
   Study s;
   const SessionDecision first = arrive(s, "p", kStart, "198.51.100.1", "tab1");
