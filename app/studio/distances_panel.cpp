@@ -49,7 +49,7 @@ void DistancesPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& 
       }
     };
     const DistanceReadout& readout = doc.readout();
-    line("Perceptual", readout.perceptual, ("Eq. 6 with the loaded metric, " + doc.metric_label()).c_str());
+    line(readout.perceptual_pending ? "Perceptual (updating)" : "Perceptual", readout.perceptual, ("Eq. 6 with the loaded metric, " + doc.metric_label()).c_str());
     line("Euclidean (mean vertex distance)", readout.euclidean, "unit-box units, over the feature region");
     line("Parametric (|w - w_ref|)", readout.parametric, "n/a when the reference is a face file");
     ImGui::EndTable();

@@ -19,12 +19,15 @@ FeatureOptions weighed_fields(const LearnedMetric& metric, const FeatureOptions&
 
 }  // namespace
 
-LiveDistances::LiveDistances(const Rig& rig, LearnedMetric metric, const FeatureOptions& options)
+LiveDistances::LiveDistances(const Rig& rig, LearnedMetric metric, const FeatureOptions& options,
+                             PerceptualThread where)
     : rig_(rig),
       metric_(std::move(metric)),
       options_(weighed_fields(metric_, options)),
       vertex_distance_(rig),
       extractor_(rig, options_),
+      perceptual_on_worker_(where == PerceptualThread::kWorker ||
+                            (where == PerceptualThread::kAuto && rig.num_vertices() > kPerceptualOnWorkerVertices)),
       sensitivities_(static_cast<size_t>(rig.num_targets()), std::numeric_limits<double>::quiet_NaN()) {
   check_metric_matches(metric_, rig, "metric");
   set_reference(Eigen::VectorXd::Zero(rig.num_targets()));
@@ -46,6 +49,7 @@ void LiveDistances::set_reference(const Eigen::VectorXd& weights) {
   reference_has_weights_ = true;
   reference_positions_ = blend(rig_, weights);
   reference_input_ = metric_input(metric_, extractor_.compute(weights), weights, rig_, "metric");
+  ++perceptual_version_;  // a distance the worker is computing is to the old reference
 }
 
 void LiveDistances::set_reference_positions(const Positions& positions) {
@@ -54,6 +58,7 @@ void LiveDistances::set_reference_positions(const Positions& positions) {
   reference_positions_ = positions;
   reference_weights_ = Eigen::VectorXd::Zero(rig_.num_targets());
   reference_input_ = metric_input(metric_, extractor_.compute_positions(positions), reference_weights_, rig_, "metric");
+  ++perceptual_version_;
 }
 
 double LiveDistances::perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w, const Eigen::VectorXd& reference) const {
@@ -68,10 +73,25 @@ DistanceReadout LiveDistances::update(const Eigen::VectorXd& weights, bool with_
     r.euclidean = vertex_distance_.between(current_positions_, reference_positions_);
     r.parametric = reference_has_weights_ ? (weights - reference_weights_).norm()
                                           : std::numeric_limits<double>::quiet_NaN();
-    r.perceptual = perceptual(extractor_, weights, reference_input_);
+    if (perceptual_on_worker_) {
+      r.perceptual = readout_.perceptual;  // the newest finished, until the worker has these
+      r.perceptual_pending = true;
+      perceptual_request_ = weights;
+      ++perceptual_version_;
+      busy_ = true;
+    } else {
+      r.perceptual = perceptual(extractor_, weights, reference_input_);
+    }
+    readout_ = r;
   }
+  if (perceptual_on_worker_) cv_.notify_all();
   if (with_sensitivities) request_sensitivities(weights);
   return r;
+}
+
+DistanceReadout LiveDistances::readout() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return readout_;
 }
 
 void LiveDistances::request_sensitivities(const Eigen::VectorXd& weights) {
@@ -90,36 +110,57 @@ std::vector<double> LiveDistances::sensitivities() const {
 
 void LiveDistances::wait_idle() const {
   std::unique_lock<std::mutex> lock(mutex_);
-  cv_.wait(lock, [this] { return !busy_ && !request_; });
+  cv_.wait(lock, [this] { return !busy_ && !request_ && !perceptual_request_; });
 }
 
 void LiveDistances::worker_loop() {
   FeatureExtractor fx(rig_, options_);
-  constexpr double kStep = 0.02;
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
-    cv_.wait(lock, [this] { return stop_ || request_.has_value(); });
+    cv_.wait(lock, [this] { return stop_ || request_.has_value() || perceptual_request_.has_value(); });
     if (stop_) return;
-    const Eigen::VectorXd w = *request_;
-    const Eigen::VectorXd reference = reference_input_;
-    request_.reset();
-    lock.unlock();  // the main thread keeps updating while this runs
-    std::vector<double> result(static_cast<size_t>(w.size()));
-    const double d0 = perceptual(fx, w, reference);
-    bool superseded = false;
-    for (Eigen::Index k = 0; k < w.size() && !superseded; ++k) {
-      Eigen::VectorXd wk = w;
-      const double h = w[k] + kStep <= 1.0 ? kStep : -kStep;
-      wk[k] += h;
-      result[static_cast<size_t>(k)] = (perceptual(fx, wk, reference) - d0) / h;
-      std::lock_guard<std::mutex> check(mutex_);
-      superseded = request_.has_value() || stop_;
+    // The readout first: it is what a drag shows; sensitivities wait for the weights to rest.
+    if (perceptual_request_) {
+      compute_perceptual(fx, lock);
+    } else {
+      compute_sensitivities(fx, lock);
     }
-    lock.lock();
-    if (!superseded) sensitivities_ = std::move(result);
-    busy_ = request_.has_value();
+    busy_ = request_.has_value() || perceptual_request_.has_value();
     cv_.notify_all();
   }
+}
+
+void LiveDistances::compute_perceptual(FeatureExtractor& fx, std::unique_lock<std::mutex>& lock) {
+  const Eigen::VectorXd w = *perceptual_request_;
+  const Eigen::VectorXd reference = reference_input_;
+  const std::uint64_t version = perceptual_version_;
+  perceptual_request_.reset();
+  lock.unlock();  // the main thread keeps updating while this runs
+  const double d = perceptual(fx, w, reference);
+  lock.lock();
+  readout_.perceptual = d;  // the newest finished value, shown even when superseded
+  readout_.perceptual_pending = version != perceptual_version_;
+}
+
+void LiveDistances::compute_sensitivities(FeatureExtractor& fx, std::unique_lock<std::mutex>& lock) {
+  constexpr double kStep = 0.02;
+  const Eigen::VectorXd w = *request_;
+  const Eigen::VectorXd reference = reference_input_;
+  request_.reset();
+  lock.unlock();
+  std::vector<double> result(static_cast<size_t>(w.size()));
+  const double d0 = perceptual(fx, w, reference);
+  bool superseded = false;
+  for (Eigen::Index k = 0; k < w.size() && !superseded; ++k) {
+    Eigen::VectorXd wk = w;
+    const double h = w[k] + kStep <= 1.0 ? kStep : -kStep;
+    wk[k] += h;
+    result[static_cast<size_t>(k)] = (perceptual(fx, wk, reference) - d0) / h;
+    std::lock_guard<std::mutex> check(mutex_);
+    superseded = request_.has_value() || perceptual_request_.has_value() || stop_;
+  }
+  lock.lock();
+  if (!superseded) sensitivities_ = std::move(result);
 }
 
 }  // namespace blendmetric::studio

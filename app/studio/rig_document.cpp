@@ -44,6 +44,9 @@ void RigDocument::update() {
   const Eigen::VectorXd w = editor_.effective();
   if (w.size() == last_weights_.size() && w == last_weights_) {
     weights_moving_ = false;
+    const bool was_pending = readout_.perceptual_pending;
+    readout_ = live_->readout();  // the perceptual distance the worker finished since
+    readout_arrived_ = was_pending && !readout_.perceptual_pending;
     // The weights rest: now is the time for the sensitivities (not during a drag).
     if (sensitivities_pending_) live_->request_sensitivities(w);
     sensitivities_pending_ = false;
@@ -51,6 +54,7 @@ void RigDocument::update() {
   }
   last_weights_ = w;
   weights_moving_ = true;
+  readout_arrived_ = false;
   readout_ = live_->update(w, false);
   sensitivities_pending_ = true;
   current_view_.set_positions(live_->current_positions());  // blended once, by update()
@@ -61,6 +65,7 @@ void RigDocument::wait_for_work() {
   if (sensitivities_pending_) live_->request_sensitivities(last_weights_);
   sensitivities_pending_ = false;
   live_->wait_idle();
+  readout_ = live_->readout();
 }
 
 void RigDocument::adopt_reference(const Eigen::VectorXd& weights, const Positions& positions, std::string label) {

@@ -58,7 +58,13 @@ class RigDocument {
   void update();
   // Whether the last update() saw the weights change (views then draw fast).
   bool weights_moving() const { return weights_moving_; }
-  // The distances from the current face to the reference at the last update().
+  // Whether the views draw fast this frame: the weights moved, or the perceptual readout
+  // of moved weights arrived from the worker (that frame shows it at once; the next one
+  // redraws the views sharp, which on a software rasteriser takes several frames' time).
+  bool views_fast() const { return weights_moving_ || readout_arrived_; }
+  // The distances from the current face to the reference at the last update(); on a
+  // large rig the perceptual one arrives from the worker a few frames later
+  // (perceptual_pending until then).
   const DistanceReadout& readout() const { return readout_; }
   // Finishes the background job and the sensitivities of the current weights.
   void wait_for_work();
@@ -122,7 +128,7 @@ class RigDocument {
   std::string reference_label_ = "neutral", reference_file_;
   Eigen::VectorXd last_weights_;        // of the last update(); -1 forces the next one
   bool sensitivities_pending_ = false;  // weights changed since the last request
-  bool weights_moving_ = false;
+  bool weights_moving_ = false, readout_arrived_ = false;
   DistanceReadout readout_;
 
   ExpressionMatrices expressions_;

@@ -21,7 +21,7 @@ void ViewportPanel::reset_camera(const RigDocument& doc) {
 void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h) {
   if (camera_document_ != doc.id()) reset_camera(doc);  // a new rig starts at its front view
   // Fast while the weights move (this frame) or the camera did (the last one).
-  const bool fast = doc.weights_moving() || camera_moving_;
+  const bool fast = doc.views_fast() || camera_moving_;
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Viewport", nullptr,
