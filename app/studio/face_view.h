@@ -43,6 +43,8 @@ class FaceView {
             const Positions* reference, bool fast = false);
   void invalidate_overlay() { values_stale_ = drawn_stale_ = true; }
   unsigned texture() const { return drawn_fast_ ? fast_target_.texture() : target_.texture(); }
+  // Whether the texture holds a fast frame, to be redrawn sharp by a still one.
+  bool drawn_fast() const { return drawn_fast_; }
   // The range the last draw mapped its overlay onto, and whether it was signed.
   const render::ScalarRange& range() const { return range_; }
   bool signed_overlay() const { return signed_; }

@@ -60,6 +60,11 @@ void RigDocument::update() {
   current_view_.set_positions(live_->current_positions());  // blended once, by update()
 }
 
+bool RigDocument::wants_frames() const {
+  return job_.running() || live_->busy() || views_fast() || sensitivities_pending_ || current_view_.drawn_fast() ||
+         reference_view_.drawn_fast();
+}
+
 void RigDocument::wait_for_work() {
   job_.wait();
   if (sensitivities_pending_) live_->request_sensitivities(last_weights_);

@@ -62,6 +62,10 @@ class RigDocument {
   // of moved weights arrived from the worker (that frame shows it at once; the next one
   // redraws the views sharp, which on a software rasteriser takes several frames' time).
   bool views_fast() const { return weights_moving_ || readout_arrived_; }
+  // Whether the document needs more frames without input: its job or the distances'
+  // worker busy, the weights moved at the last update() or the sensitivities of resting
+  // weights not yet asked for, or a view drawn fast waiting to be redrawn sharp.
+  bool wants_frames() const;
   // The distances from the current face to the reference at the last update(); on a
   // large rig the perceptual one arrives from the worker a few frames later
   // (perceptual_pending until then).

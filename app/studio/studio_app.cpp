@@ -317,6 +317,8 @@ void StudioApp::frame() {
   }
 }
 
+bool StudioApp::wants_frames() const { return document_->wants_frames(); }
+
 void StudioApp::draw_menu_bar(RigDocument& doc) {
   if (!ImGui::BeginMainMenuBar()) return;
   WeightEditor& editor = doc.editor();

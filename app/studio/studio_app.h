@@ -96,6 +96,10 @@ class StudioApp {
   const Session& session() const { return session_; }
   std::optional<WidgetRect> widget(const std::string& name) const { return widgets_.find(name); }
   bool quit_requested() const { return quit_; }
+  // Whether the host should draw the next frame without waiting for input (the window
+  // host otherwise sleeps until an event): the document has work or a view to redraw
+  // sharp (RigDocument::wants_frames).
+  bool wants_frames() const;
   const FaceView& current_view() const { return document_->current_view(); }
   const Eigen::VectorXd& reference_weights() const { return document_->reference_weights(); }
 

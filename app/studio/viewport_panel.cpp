@@ -22,6 +22,7 @@ void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, 
   if (camera_document_ != doc.id()) reset_camera(doc);  // a new rig starts at its front view
   // Fast while the weights move (this frame) or the camera did (the last one).
   const bool fast = doc.views_fast() || camera_moving_;
+  camera_moving_ = false;  // set again below while the mouse moves the camera over a view
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Viewport", nullptr,

@@ -6,6 +6,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,10 +16,44 @@
 namespace blendmetric::studio {
 namespace {
 
-std::vector<std::string> g_dropped;  // filled by the drop callback on the main thread
+// Frames drawn after the last input event: Dear ImGui needs 2-3 to settle (hover states,
+// a click's release, windows measuring their contents).
+constexpr int kSettleFrames = 3;
+// While idle the window still draws one frame this often (the autosave's clock).
+constexpr double kIdleWaitSeconds = 1.0;
+
+// Filled by the callbacks on the main thread (GLFW calls them from glfwPollEvents and
+// glfwWaitEvents*); Dear ImGui's own callbacks are chained after these.
+std::vector<std::string> g_dropped;
+std::uint64_t g_events = 0;  // input and window events seen
 
 void on_drop(GLFWwindow*, int count, const char** paths) {
   for (int i = 0; i < count; ++i) g_dropped.emplace_back(paths[i]);
+  ++g_events;
+}
+void on_cursor(GLFWwindow*, double, double) { ++g_events; }
+void on_button(GLFWwindow*, int, int, int) { ++g_events; }
+void on_scroll(GLFWwindow*, double, double) { ++g_events; }
+void on_key(GLFWwindow*, int, int, int, int) { ++g_events; }
+void on_char(GLFWwindow*, unsigned) { ++g_events; }
+void on_enter(GLFWwindow*, int) { ++g_events; }
+void on_focus(GLFWwindow*, int) { ++g_events; }
+void on_size(GLFWwindow*, int, int) { ++g_events; }
+void on_refresh(GLFWwindow*) { ++g_events; }
+
+// Before ImGui_ImplGlfw_InitForOpenGL(window, true), which keeps these and calls them
+// from its own.
+void install_event_counters(GLFWwindow* window) {
+  glfwSetDropCallback(window, on_drop);
+  glfwSetCursorPosCallback(window, on_cursor);
+  glfwSetMouseButtonCallback(window, on_button);
+  glfwSetScrollCallback(window, on_scroll);
+  glfwSetKeyCallback(window, on_key);
+  glfwSetCharCallback(window, on_char);
+  glfwSetCursorEnterCallback(window, on_enter);
+  glfwSetWindowFocusCallback(window, on_focus);
+  glfwSetFramebufferSizeCallback(window, on_size);
+  glfwSetWindowRefreshCallback(window, on_refresh);
 }
 
 }  // namespace
@@ -29,13 +64,28 @@ int run_window(const StudioOptions& options, int width, int height, bool fit_to_
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   ImGui::StyleColorsDark();
+  install_event_counters(window.window());
   ImGui_ImplGlfw_InitForOpenGL(window.window(), true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
-  glfwSetDropCallback(window.window(), on_drop);
   {
     StudioApp app(options);
+    // Draws on events: frames run while input comes, kSettleFrames after it, and while
+    // the app has something moving or computing (wants_frames); otherwise the loop
+    // sleeps in glfwWaitEventsTimeout.
+    int settle = kSettleFrames;
+    std::uint64_t seen = g_events;
     while (!glfwWindowShouldClose(window.window()) && !app.quit_requested()) {
-      glfwPollEvents();
+      if (settle > 0 || app.wants_frames()) {
+        glfwPollEvents();
+      } else {
+        glfwWaitEventsTimeout(kIdleWaitSeconds);
+      }
+      if (g_events != seen) {
+        seen = g_events;
+        settle = kSettleFrames;
+      } else if (settle > 0) {
+        --settle;
+      }
       for (const auto& p : g_dropped) app.open(p);
       g_dropped.clear();
       ImGui_ImplOpenGL3_NewFrame();
