@@ -27,7 +27,7 @@ void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, 
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Viewport", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
   int field = static_cast<int>(overlay_.field);
   ImGui::SetNextItemWidth(130);
   if (ImGui::BeginCombo("overlay", to_string(overlay_.field))) {
