@@ -57,7 +57,7 @@ void DistancesPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& 
       ImGui::TextDisabled("n/a");
     }
   };
-  line("Perceptual", readout.perceptual, Measure::kPerceptual, "Eq. 6 with the loaded metric, " + doc.metric_label());
+  line(readout.perceptual_pending ? "Perceptual (updating)" : "Perceptual", readout.perceptual, Measure::kPerceptual, "Eq. 6 with the loaded metric, " + doc.metric_label());
   line("Euclidean", readout.euclidean, Measure::kEuclidean,
        "mean vertex distance in unit-box units, over the feature region");
   line("Parametric", readout.parametric, Measure::kParametric,

@@ -50,6 +50,8 @@ class FaceView {
   const Eigen::VectorXd& overlay_values(OverlayField field, const Positions* reference);
   std::uint64_t values_version() const { return values_version_; }
   unsigned texture() const { return drawn_fast_ ? fast_target_.texture() : target_.texture(); }
+  // Whether the texture holds a fast frame, to be redrawn sharp by a still one.
+  bool drawn_fast() const { return drawn_fast_; }
   // The range the last draw mapped its overlay onto, and whether it was signed.
   const render::ScalarRange& range() const { return range_; }
   bool signed_overlay() const { return signed_; }

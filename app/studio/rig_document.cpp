@@ -49,6 +49,9 @@ void RigDocument::update() {
   const Eigen::VectorXd w = editor_.effective();
   if (!readout_stale_ && w.size() == last_weights_.size() && w == last_weights_) {
     weights_moving_ = false;
+    const bool was_pending = readout_.perceptual_pending;
+    readout_ = live_->readout();  // the perceptual distance the worker finished since
+    readout_arrived_ = was_pending && !readout_.perceptual_pending;
     // The weights rest: now is the time for the sensitivities (not during a drag).
     if (sensitivities_pending_) live_->request_sensitivities(w);
     sensitivities_pending_ = false;
@@ -57,9 +60,15 @@ void RigDocument::update() {
   weights_moving_ = w.size() != last_weights_.size() || w != last_weights_;
   last_weights_ = w;
   readout_stale_ = false;
+  readout_arrived_ = false;
   readout_ = live_->update(w, false);
   sensitivities_pending_ = true;
   current_view_.set_positions(live_->current_positions());  // blended once, by update()
+}
+
+bool RigDocument::wants_frames() const {
+  return job_.running() || live_->busy() || views_fast() || sensitivities_pending_ || current_view_.drawn_fast() ||
+         reference_view_.drawn_fast();
 }
 
 void RigDocument::wait_for_work() {
@@ -68,6 +77,7 @@ void RigDocument::wait_for_work() {
   sensitivities_pending_ = false;
   live_->wait_idle();
   typical_->wait();
+  readout_ = live_->readout();
 }
 
 void RigDocument::measure_anew() {

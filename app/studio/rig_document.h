@@ -64,7 +64,17 @@ class RigDocument {
   void update();
   // Whether the last update() saw the weights change (views then draw fast).
   bool weights_moving() const { return weights_moving_; }
-  // The distances from the current face to the reference at the last update().
+  // Whether the views draw fast this frame: the weights moved, or the perceptual readout
+  // of moved weights arrived from the worker (that frame shows it at once; the next one
+  // redraws the views sharp, which on a software rasteriser takes several frames' time).
+  bool views_fast() const { return weights_moving_ || readout_arrived_; }
+  // Whether the document needs more frames without input: its job or the distances'
+  // worker busy, the weights moved at the last update() or the sensitivities of resting
+  // weights not yet asked for, or a view drawn fast waiting to be redrawn sharp.
+  bool wants_frames() const;
+  // The distances from the current face to the reference at the last update(); on a
+  // large rig the perceptual one arrives from the worker a few frames later
+  // (perceptual_pending until then).
   const DistanceReadout& readout() const { return readout_; }
   // The rig's typical single-target distances under the current metric (what a readout
   // is relative to); none while they are being computed, off the UI thread.
@@ -140,7 +150,7 @@ class RigDocument {
   Eigen::VectorXd last_weights_;        // of the last update()
   bool readout_stale_ = true;           // measure at the next update() even if they rest
   bool sensitivities_pending_ = false;  // weights changed since the last request
-  bool weights_moving_ = false;
+  bool weights_moving_ = false, readout_arrived_ = false;
   DistanceReadout readout_;
 
   ExpressionMatrices expressions_;

@@ -56,12 +56,13 @@ void ViewportPanel::side_camera() {
 void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h) {
   if (camera_document_ != doc.id()) reset_camera(doc);  // a new rig starts at its front view
   // Fast while the weights move (this frame) or the camera did (the last one).
-  const bool fast = doc.weights_moving() || camera_moving_;
+  const bool fast = doc.views_fast() || camera_moving_;
+  camera_moving_ = false;  // set again below while the mouse moves the camera over a view
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Viewport", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
   draw_toolbar(doc, ctx);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   if (side_by_side_) {
