@@ -246,7 +246,7 @@ TEST(StudioStaleNumbers, UndoHasNothingToUndoAtStartOrAfterANoOpEdit) {
   EXPECT_FALSE(host.app().editor().can_undo());
 }
 
-TEST(StudioStaleNumbers, BothViewsOfOneFieldShareOneScaleWithLabelsInside) {
+TEST(StudioStaleNumbers, BothViewsOfOneFieldShareOneScaleWithLabelsBesideThem) {
   TempDir dir;
   StudioOptions o = options_in(dir);
   o.weights = "0,0,0,0.8,0";
@@ -270,12 +270,15 @@ TEST(StudioStaleNumbers, BothViewsOfOneFieldShareOneScaleWithLabelsInside) {
   EXPECT_NEAR(host.app().current_view().range().max, shared.max, 1e-12);
   EXPECT_NEAR(host.app().document().reference_view().range().min, shared.min, 1e-12);
   EXPECT_NEAR(host.app().document().reference_view().range().max, shared.max, 1e-12);
-  // Each colour bar, labels and title, lies inside its view.
+  // Each colour bar, labels and title, lies in the strip beside its view: off the face,
+  // before the next view (or the window's edge), within the view's height.
+  const auto left = host.app().widget("view:current"), right = host.app().widget("view:reference: happy");
+  ASSERT_TRUE(left && right);
   for (const std::string& view : {std::string("current"), std::string("reference: happy")}) {
     const auto v = host.app().widget("view:" + view), bar = host.app().widget("colorbar:" + view);
     ASSERT_TRUE(v && bar) << view;
-    EXPECT_GE(bar->x0, v->x0) << view;
-    EXPECT_LE(bar->x1, v->x1) << view;
+    EXPECT_GE(bar->x0, v->x1) << view;
+    EXPECT_LE(bar->x1, view == "current" ? right->x0 : 1280.0f) << view;
     EXPECT_GE(bar->y0, v->y0) << view;
     EXPECT_LE(bar->y1, v->y1) << view;
   }
