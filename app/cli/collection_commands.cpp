@@ -24,10 +24,10 @@
 #include "blendmetric/study/study_simulation.h"
 #include "cli_common.h"
 #include "progress.h"
-#include "render/face_renderer.h"
-#include "study_export.h"
-#include "study_server.h"
-#include "study_store.h"
+#include "blendmetric/render/face_renderer.h"
+#include "blendmetric/server/study_export.h"
+#include "blendmetric/server/study_server.h"
+#include "blendmetric/server/study_store.h"
 
 namespace blendmetric::cli {
 namespace fs = std::filesystem;

@@ -9,8 +9,8 @@
 #include "blendmetric/rig/expression_set.h"
 #include "cli_common.h"
 #include "progress.h"
-#include "render/image_size.h"
-#include "render/stimuli.h"
+#include "blendmetric/render/image_size.h"
+#include "blendmetric/render/stimuli.h"
 
 namespace blendmetric::cli {
 namespace {

@@ -5,10 +5,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
-file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(blendmetric_server STATIC ${SERVER_SOURCES})
 add_library(blendmetric::server ALIAS blendmetric_server)
-target_include_directories(blendmetric_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(blendmetric_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(blendmetric_server
   PUBLIC blendmetric::core
   PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads nlohmann_json::nlohmann_json)

@@ -4,10 +4,10 @@
 #include <iostream>
 
 #include "blendmetric/io/input_error.h"
-#include "headless_host.h"
-#include "render/image_size.h"
-#include "render/window_context.h"
-#include "window_host.h"
+#include "blendmetric/studio/headless_host.h"
+#include "blendmetric/render/image_size.h"
+#include "blendmetric/render/window_context.h"
+#include "blendmetric/studio/window_host.h"
 
 int main(int argc, char** argv) {
   using namespace blendmetric;

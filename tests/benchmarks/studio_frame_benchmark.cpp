@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "studio/headless_host.h"
-#include "studio/live_distances.h"
+#include "blendmetric/studio/headless_host.h"
+#include "blendmetric/studio/live_distances.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"

@@ -33,7 +33,7 @@
 
 #include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
-#include "study_store.h"
+#include "blendmetric/server/study_store.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
 

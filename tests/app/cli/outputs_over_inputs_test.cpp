@@ -8,7 +8,7 @@
 
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
-#include "study_store.h"
+#include "blendmetric/server/study_store.h"
 
 namespace blendmetric {
 namespace {

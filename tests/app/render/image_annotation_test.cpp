@@ -1,4 +1,4 @@
-#include "render/image_annotation.h"
+#include "blendmetric/render/image_annotation.h"
 
 #include <gtest/gtest.h>
 

@@ -7,10 +7,10 @@
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/report/colormap.h"
 #include "blendmetric/rig/sample_face.h"
-#include "render/face_renderer.h"
-#include "render/gl_context.h"
-#include "render/mesh_renderer.h"
-#include "render/render_target.h"
+#include "blendmetric/render/face_renderer.h"
+#include "blendmetric/render/gl_context.h"
+#include "blendmetric/render/mesh_renderer.h"
+#include "blendmetric/render/render_target.h"
 #include "support/analytic_meshes.h"
 
 namespace blendmetric::render {

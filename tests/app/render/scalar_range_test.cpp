@@ -1,4 +1,4 @@
-#include "render/scalar_range.h"
+#include "blendmetric/render/scalar_range.h"
 
 #include <gtest/gtest.h>
 

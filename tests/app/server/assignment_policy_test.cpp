@@ -3,7 +3,7 @@
 // per-address bound on unanswered claims, the claim and HIT timeouts, the qualification
 // gate, resuming (across a restart too), completions per worker, adaptive composition,
 // and answers durable in the store before they are acknowledged.
-#include "assignment_policy.h"
+#include "blendmetric/server/assignment_policy.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 
 #include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
-#include "study_store.h"
+#include "blendmetric/server/study_store.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
 

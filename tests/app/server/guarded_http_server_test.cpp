@@ -1,7 +1,7 @@
 // GuardedHttpServer on loopback with raw sockets: slow clients ("slow loris") are cut at
 // the request deadline and cannot stall the server, one address cannot hold every
 // connection, and ordinary clients (keep-alive included) are served as before.
-#include "guarded_http_server.h"
+#include "blendmetric/server/guarded_http_server.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "request_parser.h"
+#include "blendmetric/server/request_parser.h"
 
 #include <gtest/gtest.h>
 

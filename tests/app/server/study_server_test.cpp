@@ -3,7 +3,7 @@
 // resume after a reload or in a second browser (one HIT per participant, a stale tab
 // told), the status before consent, the researcher token and participant list, and bad
 // requests changing nothing.
-#include "study_server.h"
+#include "blendmetric/server/study_server.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -20,8 +20,8 @@
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
-#include "study_export.h"
-#include "study_store.h"
+#include "blendmetric/server/study_export.h"
+#include "blendmetric/server/study_store.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <thread>
 
-#include "studio/headless_host.h"
+#include "blendmetric/studio/headless_host.h"
 #include "support/cli_runner.h"
 
 namespace blendmetric::studio {

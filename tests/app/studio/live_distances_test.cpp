@@ -1,7 +1,7 @@
 // LiveDistances with the perceptual distance on its worker: update() returns at once
 // with the readout marked pending, and once the worker is idle the readout equals the
 // distance computed on the calling thread.
-#include "studio/live_distances.h"
+#include "blendmetric/studio/live_distances.h"
 
 #include <gtest/gtest.h>
 

@@ -15,8 +15,8 @@
 #include "blendmetric/metric/typical_distance.h"
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"
-#include "render/scalar_range.h"
-#include "studio/headless_host.h"
+#include "blendmetric/render/scalar_range.h"
+#include "blendmetric/studio/headless_host.h"
 #include "support/cli_runner.h"
 #include "app/studio/studio_fixture.h"
 

@@ -11,8 +11,8 @@
 #include "blendmetric/io/read_file.h"
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"
-#include "studio/headless_host.h"
-#include "studio/target_limits.h"
+#include "blendmetric/studio/headless_host.h"
+#include "blendmetric/studio/target_limits.h"
 #include "support/cli_runner.h"
 #include "support/gltf_files.h"
 

@@ -1,7 +1,7 @@
 // Studio UI tests' common start: options whose session lives in a test's own folder.
 #pragma once
 
-#include "studio/studio_app.h"
+#include "blendmetric/studio/studio_app.h"
 #include "support/cli_runner.h"
 
 namespace blendmetric::testing {

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "render/image.h"
-#include "studio/headless_host.h"
+#include "blendmetric/render/image.h"
+#include "blendmetric/studio/headless_host.h"
 
 namespace fs = std::filesystem;
 

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "blendmetric/experiment/responses.h"
-#include "studio/headless_host.h"
+#include "blendmetric/studio/headless_host.h"
 #include "support/cli_runner.h"
 #include "app/studio/studio_fixture.h"
 

@@ -1,4 +1,4 @@
-#include "studio/weight_editor.h"
+#include "blendmetric/studio/weight_editor.h"
 
 #include <gtest/gtest.h>
 
