@@ -80,3 +80,8 @@ add_test(NAME layering_check_fails_on_a_crossing COMMAND ${CMAKE_COMMAND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
 set_tests_properties(layering_check_fails_on_a_crossing PROPERTIES PASS_REGULAR_EXPRESSION
   "core/src/bad.cpp: #include \"render/camera.h\" \\(core must not include render\\).*app/render/uses_cli.cpp.*app/server/uses_studio.cpp: #include \"blendmetric/studio/studio_app.h\" \\(server must not include studio\\)")
+
+# One .clang-format for the tree, as a check (skips itself without clang-format or git).
+find_program(BLENDMETRIC_CLANG_FORMAT NAMES clang-format-14 clang-format)
+add_test(NAME formatting COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -DCLANG_FORMAT=${BLENDMETRIC_CLANG_FORMAT} -P ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.cmake)

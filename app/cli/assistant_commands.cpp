@@ -7,12 +7,12 @@
 #include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
+#include "blendmetric/assistant/reference_fit.h"
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/expression_metric.h"
-#include "blendmetric/assistant/reference_fit.h"
 #include "blendmetric/rig/expression_set.h"
 #include "blendmetric/rig/gltf_export.h"
 #include "blendmetric/rig/rig_io.h"
@@ -27,7 +27,7 @@ struct FitArgs {
   RigArgs rig;
   FeatureArgs features;
   std::string reference, weights, id, reference_neutral, metric, solver = "perceptual", out,
-      write_obj, write_gltf;
+                                                                 write_obj, write_gltf;
   double alpha = 0;
   int starts = 3;
   std::vector<std::string> locks, limits;  // --lock, --limit specs (weight_limits.h)
@@ -98,9 +98,9 @@ void run_fit(const FitArgs& a) {
   const std::string metric_source = a.metric.empty() ? "default (ict-panels-v2)" : a.metric;
   check_metric_matches(stored, rig, metric_source);
   if (stored.num_features() != kNumFeatures && stored.num_features() != kNumAllFeatures) {
-    throw InputError(
-        metric_source, 0,
-        "a perceptual + parametric metric cannot fit a reference; use a metric on the features alone");
+    throw InputError(metric_source, 0,
+                     "a perceptual + parametric metric cannot fit a reference; use a metric on the "
+                     "features alone");
   }
   const FitReference ref = load_reference(a, rig, metric_feature_options(stored, opt));
   bool refit = false;
@@ -294,11 +294,13 @@ void register_assistant_commands(CLI::App& app) {
     cmd->add_option("--solver", a->solver,
                     "perceptual (default; the geometric fit is reported beside it) or geometric");
     cmd->add_option("--starts", a->starts, "Starts optimised by the perceptual solver (default 3)");
-    cmd->add_option("--lock", a->locks,
-                    "Fit part of the face: hold targets at a value, NAMES[=VALUE] (default 0); NAMES is a "
-                    "target, a glob ('brow*') or a region (brow, eye, cheek, nose, jaw, mouth). Repeatable");
-    cmd->add_option("--limit", a->limits,
-                    "Keep targets within limits, NAMES=LO:HI inside [0, 1] (e.g. jawOpen=0:0.3). Repeatable");
+    cmd->add_option(
+        "--lock", a->locks,
+        "Fit part of the face: hold targets at a value, NAMES[=VALUE] (default 0); NAMES is a "
+        "target, a glob ('brow*') or a region (brow, eye, cheek, nose, jaw, mouth). Repeatable");
+    cmd->add_option(
+        "--limit", a->limits,
+        "Keep targets within limits, NAMES=LO:HI inside [0, 1] (e.g. jawOpen=0:0.3). Repeatable");
     cmd->add_option("-o,--output", a->out, "Output fit.json")->required();
     cmd->add_option("--write-obj", a->write_obj, "Also write the fitted face as an OBJ");
     cmd->add_option("--write-gltf", a->write_gltf,

@@ -11,7 +11,8 @@
 
 namespace blendmetric::cli {
 
-void add_rig_args(CLI::App& cmd, RigArgs& args, const std::vector<std::pair<std::string*, std::string>>& files) {
+void add_rig_args(CLI::App& cmd, RigArgs& args,
+                  const std::vector<std::pair<std::string*, std::string>>& files) {
   const char* rig_help =
       "Rig folder, its rig.json, an ICT-FaceKit folder, a .gltf/.glb file, or 'sample-face' "
       "(default)";
@@ -24,7 +25,10 @@ void add_rig_args(CLI::App& cmd, RigArgs& args, const std::vector<std::pair<std:
       help += "; then " + f.second;
     }
     const int n = static_cast<int>(files.size());
-    cmd.add_option("positionals", args.positionals, help)->expected(n, n + 1)->required()->type_name(names);
+    cmd.add_option("positionals", args.positionals, help)
+        ->expected(n, n + 1)
+        ->required()
+        ->type_name(names);
     cmd.parse_complete_callback([&args, files] {
       size_t k = 0;
       if (args.positionals.size() > files.size()) args.rig = args.positionals[k++];
@@ -61,15 +65,18 @@ CLI::Validator positive_finite() {
 }
 
 void add_feature_args(CLI::App& cmd, FeatureArgs& args) {
-  cmd.add_option("--landmark-count", args.landmark_count, "Use the K most varying vertices as landmarks")
+  cmd.add_option("--landmark-count", args.landmark_count,
+                 "Use the K most varying vertices as landmarks")
       ->check(CLI::Range(1, 100000000));
   cmd.add_option("--landmark-threshold", args.landmark_threshold,
                  "Use vertices whose displacement variance (unit-box units^2) exceeds T")
       ->check(positive_finite());
-  cmd.add_option("--landmark-share", args.landmark_share,
-                 "Share of feature-region vertices used as landmarks (default 0.18, the paper's 382/2126)");
-  cmd.add_option("--landmarks", args.landmarks_file,
-                 "File with explicit landmark vertex indices (0-based, whitespace or comma separated)");
+  cmd.add_option(
+      "--landmark-share", args.landmark_share,
+      "Share of feature-region vertices used as landmarks (default 0.18, the paper's 382/2126)");
+  cmd.add_option(
+      "--landmarks", args.landmarks_file,
+      "File with explicit landmark vertex indices (0-based, whitespace or comma separated)");
   cmd.add_flag("--per-model-normalization", args.per_model,
                "Normalise each expression by its own bounding box (the paper's literal rule)");
   cmd.add_option("--curvature-radius", args.radius_factor,
@@ -97,9 +104,11 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig) {
     auto flush = [&]() {
       if (cur.empty()) return;
       double v;
-      if (!parse_finite_double(cur, v) || v < 0 || v >= rig.num_vertices() || v != static_cast<int>(v)) {
-        throw InputError(args.landmarks_file, line, "'" + cur + "' is not a vertex index below " +
-                                                        std::to_string(rig.num_vertices()));
+      if (!parse_finite_double(cur, v) || v < 0 || v >= rig.num_vertices() ||
+          v != static_cast<int>(v)) {
+        throw InputError(
+            args.landmarks_file, line,
+            "'" + cur + "' is not a vertex index below " + std::to_string(rig.num_vertices()));
       }
       ids.push_back(static_cast<int>(v));
       cur.clear();
@@ -148,22 +157,28 @@ void add_rig_input(CommandInputs& inputs, const RigArgs& rig) {
     inputs.files.push_back(p);
     return;
   }
-  inputs.folders.push_back(std::filesystem::is_directory(p) ? p : p.parent_path().empty() ? "." : p.parent_path());
+  inputs.folders.push_back(std::filesystem::is_directory(p) ? p
+                           : p.parent_path().empty()        ? "."
+                                                            : p.parent_path());
 }
 
-void refuse_outputs_over_inputs(const CommandInputs& inputs, const std::vector<std::filesystem::path>& outputs) {
+void refuse_outputs_over_inputs(const CommandInputs& inputs,
+                                const std::vector<std::filesystem::path>& outputs) {
   for (const std::filesystem::path& out : outputs) {
     if (out.empty()) continue;
     const std::filesystem::path o = resolved(out);
     for (const std::filesystem::path& in : inputs.files) {
       if (!in.empty() && resolved(in) == o) {
-        throw InputError(out.string(), 0, "is an input of this command (" + in.string() + "); choose another output");
+        throw InputError(
+            out.string(), 0,
+            "is an input of this command (" + in.string() + "); choose another output");
       }
     }
     for (const std::filesystem::path& folder : inputs.folders) {
       if (!folder.empty() && within(o, resolved(folder))) {
         throw InputError(out.string(), 0,
-                         "lies in the folder " + folder.string() + ", an input of this command; choose an output outside it");
+                         "lies in the folder " + folder.string() +
+                             ", an input of this command; choose an output outside it");
       }
     }
   }

@@ -17,7 +17,7 @@ namespace blendmetric::cli {
 struct RigArgs {
   std::string rig = "sample-face";
   std::string derive;
-  std::string mesh;  // glTF: the main mesh
+  std::string mesh;                      // glTF: the main mesh
   std::vector<std::string> positionals;  // [RIG] FILE... when files follow the rig
 };
 // Adds [RIG], --derive and --mesh. `files` are required positionals after the optional RIG
@@ -60,7 +60,8 @@ void add_rig_input(CommandInputs& inputs, const RigArgs& rig);
 // Refuses, before anything is written, an output that resolves (symlinks and ".."
 // included) to one of the inputs or into one of the input folders: InputError naming the
 // output and the input, so the input is never destroyed. Empty paths are ignored.
-void refuse_outputs_over_inputs(const CommandInputs& inputs, const std::vector<std::filesystem::path>& outputs);
+void refuse_outputs_over_inputs(const CommandInputs& inputs,
+                                const std::vector<std::filesystem::path>& outputs);
 
 // The subcommands; each registers itself on `app`.
 void register_rig_commands(CLI::App& app);         // sample-face, info, blend
@@ -74,6 +75,7 @@ void register_assistant_commands(CLI::App& app);   // fit, prune
 void register_render_commands(CLI::App& app);      // render, stimuli
 
 // Renders the experiment report's face thumbnails (ExperimentOptions::thumbnails).
-std::vector<std::string> report_thumbnails(const Rig& rig, const ExpressionSet& set, const std::filesystem::path& dir);
+std::vector<std::string> report_thumbnails(const Rig& rig, const ExpressionSet& set,
+                                           const std::filesystem::path& dir);
 
 }  // namespace blendmetric::cli

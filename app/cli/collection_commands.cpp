@@ -12,22 +12,22 @@
 
 #include "blendmetric/evaluation/metric_evaluation.h"
 #include "blendmetric/experiment/expression_grid.h"
-#include "blendmetric/judgments/labels.h"
 #include "blendmetric/experiment/simulated_observers.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
+#include "blendmetric/judgments/labels.h"
+#include "blendmetric/render/face_renderer.h"
 #include "blendmetric/report/svg_charts.h"
+#include "blendmetric/server/study_export.h"
+#include "blendmetric/server/study_server.h"
+#include "blendmetric/server/study_store.h"
 #include "blendmetric/study/response_import.h"
 #include "blendmetric/study/study_folder.h"
 #include "blendmetric/study/study_simulation.h"
 #include "cli_common.h"
 #include "progress.h"
-#include "blendmetric/render/face_renderer.h"
-#include "blendmetric/server/study_export.h"
-#include "blendmetric/server/study_server.h"
-#include "blendmetric/server/study_store.h"
 
 namespace blendmetric::cli {
 namespace fs = std::filesystem;
@@ -140,10 +140,10 @@ void register_study_create(CLI::App& study) {
     Progress bar("study create", 1000);
     const StimulusRenderer render =
         stimuli->empty() ? built_in_renderer(*size, bar) : copy_images_from(*stimuli);
-    const StudyCreateSummary s =
-        create_study(rig, e, t, ids, o, render, *out, RunControl{[&](const std::string& stage, double f) {
-                       bar.step(static_cast<long>((stage == "features" ? 0.5 * f : 0.5 + 0.5 * f) * 1000));
-                     }});
+    const StudyCreateSummary s = create_study(
+        rig, e, t, ids, o, render, *out, RunControl{[&](const std::string& stage, double f) {
+          bar.step(static_cast<long>((stage == "features" ? 0.5 * f : 0.5 + 0.5 * f) * 1000));
+        }});
     std::printf(
         "study folder %s: %d expressions with stimuli, %d %s in %d HITs, %d workers per HIT (%ld "
         "answers to "
@@ -170,7 +170,8 @@ void register_study_export(CLI::App& study) {
       ->required();
   cmd->callback([=] {
     const fs::path d = *dir;
-    refuse_outputs_over_inputs({{}, {d}}, {*out, beside(*out, ".qualification.csv"), beside(*out, ".clusters.csv")});
+    refuse_outputs_over_inputs(
+        {{}, {d}}, {*out, beside(*out, ".qualification.csv"), beside(*out, ".clusters.csv")});
     if (!fs::is_regular_file(d / "responses.sqlite")) {
       throw InputError((d / "responses.sqlite").string() +
                        ": no answers yet (has `blendmetric serve` run?)");
@@ -236,13 +237,15 @@ void register_serve(CLI::App& app) {
   cmd->add_option("study", *dir, "The study folder (from `study create`)")->required();
   cmd->add_option("--host", opt->host,
                   "Address to listen on (default 127.0.0.1; 0.0.0.0 exposes it)");
-  cmd->add_option("--port", opt->port, "Port (default 8080; 0 picks a free one)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--port", opt->port, "Port (default 8080; 0 picks a free one)")
+      ->check(CLI::Range(0, 65535));
   cmd->add_option("--token", opt->researcher_token,
                   "Researcher token (default: a random one, printed)");
-  cmd->add_option("--threads", opt->threads, "Connections served at once (default 32, at most 256)")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", opt->threads, "Connections served at once (default 32, at most 256)")
+      ->check(CLI::Range(1, 256));
   cmd->add_option(
-      "--rate-limit", opt->rate_limit_per_second,
-      "Requests per second per address and per worker, burst 5x (default: study.json's)")
+         "--rate-limit", opt->rate_limit_per_second,
+         "Requests per second per address and per worker, burst 5x (default: study.json's)")
       ->check(positive_finite());
   cmd->add_option("--request-timeout", opt->request_seconds,
                   "Seconds a request may take to arrive whole; slower connections are cut "
@@ -333,9 +336,9 @@ void register_simulate_study(CLI::App& app) {
     if (*random) strategies.push_back(AllocationStrategy::kRandom);
     if (*adaptive) strategies.push_back(AllocationStrategy::kAdaptive);
     Progress bar("simulate-study", 1000);
-    const StudySimulationResult r =
-        simulate_study(e.weights, f, model, t, strategies, *opt,
-                       RunControl{[&](const std::string&, double x) { bar.step(static_cast<long>(x * 1000)); }});
+    const StudySimulationResult r = simulate_study(
+        e.weights, f, model, t, strategies, *opt,
+        RunControl{[&](const std::string&, double x) { bar.step(static_cast<long>(x * 1000)); }});
     fs::create_directories(*out);
     std::vector<LineSeries> series;
     write_file_atomically(fs::path(*out) / "accuracy.csv", [&](std::ostream& o) {

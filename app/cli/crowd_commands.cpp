@@ -15,19 +15,25 @@ namespace blendmetric::cli {
 void register_crowd_commands(CLI::App& app) {
   {
     auto* cmd = app.add_subcommand(
-        "simulate", "SIMULATED observers answer the triplets (for tests and demos; never human data)");
+        "simulate",
+        "SIMULATED observers answer the triplets (for tests and demos; never human data)");
     auto rig_args = std::make_shared<RigArgs>();
     auto triplets = std::make_shared<std::string>();
     auto expressions = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto opt = std::make_shared<SimulationOptions>();
     add_rig_args(*cmd, *rig_args, {{triplets.get(), "triplets.csv"}});
-    cmd->add_option("--expressions", *expressions, "The expressions CSV the triplets name")->required();
+    cmd->add_option("--expressions", *expressions, "The expressions CSV the triplets name")
+        ->required();
     cmd->add_option("--votes", opt->votes_per_triplet, "Votes per triplet (default 20)");
-    cmd->add_option("--observers", opt->observers, "Pool of simulated observers (default 173, as in the paper)");
-    cmd->add_option("--careless", opt->observer.careless_share, "Share of careless observers (default 0.03)");
-    cmd->add_option("--too-fast", opt->observer.too_fast_share, "Share of too-fast observers (default 0.02)");
-    cmd->add_option("--seed", opt->seed, "Seed (default 1); the same seed gives the same responses");
+    cmd->add_option("--observers", opt->observers,
+                    "Pool of simulated observers (default 173, as in the paper)");
+    cmd->add_option("--careless", opt->observer.careless_share,
+                    "Share of careless observers (default 0.03)");
+    cmd->add_option("--too-fast", opt->observer.too_fast_share,
+                    "Share of too-fast observers (default 0.02)");
+    cmd->add_option("--seed", opt->seed,
+                    "Seed (default 1); the same seed gives the same responses");
     cmd->add_option("-o,--output", *out,
                     "Output responses.csv; the qualification key is written beside it as "
                     "<name>.qualification.csv")
@@ -45,12 +51,15 @@ void register_crowd_commands(CLI::App& app) {
       const auto key = beside(*out, ".qualification.csv");
       write_qualification(key, e, qual);
       write_responses(*out, study.responses);
-      std::printf("%zu responses of %zu simulated observers to %zu triplets written to %s (qualification key %s)\n",
-                  study.responses.size(), study.observers.size(), t.size(), out->c_str(), key.c_str());
+      std::printf(
+          "%zu responses of %zu simulated observers to %zu triplets written to %s (qualification "
+          "key %s)\n",
+          study.responses.size(), study.observers.size(), t.size(), out->c_str(), key.c_str());
     });
   }
   {
-    auto* cmd = app.add_subcommand("aggregate", "Quality control and majority (or Dawid-Skene) labels per triplet");
+    auto* cmd = app.add_subcommand(
+        "aggregate", "Quality control and majority (or Dawid-Skene) labels per triplet");
     auto responses = std::make_shared<std::string>();
     auto triplets = std::make_shared<std::string>();
     auto expressions = std::make_shared<std::string>();
@@ -61,21 +70,26 @@ void register_crowd_commands(CLI::App& app) {
     auto no_qual = std::make_shared<bool>(false), no_time = std::make_shared<bool>(false),
          no_controls = std::make_shared<bool>(false), no_drop = std::make_shared<bool>(false);
     cmd->add_option("responses", *responses, "responses.csv")->required();
-    cmd->add_option("--triplets", *triplets, "triplets.csv fixing each triplet's A/C orientation (default: first showing)");
+    cmd->add_option("--triplets", *triplets,
+                    "triplets.csv fixing each triplet's A/C orientation (default: first showing)");
     cmd->add_option("--qualification", *qualification,
                     "Qualification key (default: <responses>.qualification.csv when it exists)");
     cmd->add_option("--method", *method, "majority (default) or dawid-skene");
-    cmd->add_flag("--no-qualification-rule", *no_qual, "Do not require a fully correct qualification test");
+    cmd->add_flag("--no-qualification-rule", *no_qual,
+                  "Do not require a fully correct qualification test");
     cmd->add_flag("--no-time-rule", *no_time, "Do not reject HITs faster than the SD of HIT times");
-    cmd->add_flag("--no-control-rule", *no_controls, "Do not reject HITs with both controls inconsistent");
+    cmd->add_flag("--no-control-rule", *no_controls,
+                  "Do not reject HITs with both controls inconsistent");
     cmd->add_flag("--no-worker-drop", *no_drop, "Do not drop workers with 3 or more rejected HITs");
-    cmd->add_option("-o,--output", *out,
-                    "Output labels.csv: ref,a,c,r,votes_a,votes_c; the quality report goes beside it as "
-                    "<name>.quality.json")
+    cmd->add_option(
+           "-o,--output", *out,
+           "Output labels.csv: ref,a,c,r,votes_a,votes_c; the quality report goes beside it as "
+           "<name>.quality.json")
         ->required();
     cmd->callback([=] {
-      refuse_outputs_over_inputs({{*responses, *triplets, *qualification, beside(*responses, ".qualification.csv")}, {}},
-                                 {*out, beside(*out, ".quality.json")});
+      refuse_outputs_over_inputs(
+          {{*responses, *triplets, *qualification, beside(*responses, ".qualification.csv")}, {}},
+          {*out, beside(*out, ".quality.json")});
       AggregationOptions o = *opt;
       o.require_qualification = !*no_qual;
       o.reject_fast_hits = !*no_time;
@@ -106,7 +120,8 @@ void register_crowd_commands(CLI::App& app) {
         }
         key = read_qualification(key_path, rt.expressions);
       }
-      const AggregationResult result = aggregate_responses(rows, rt.expressions, rt.triplets, rt.triplet_ids, key, o);
+      const AggregationResult result =
+          aggregate_responses(rows, rt.expressions, rt.triplets, rt.triplet_ids, key, o);
       OutputBatch outputs;  // the labels and their quality report together or not at all
       write_labels(*out, rt.expressions, result.labels);
       write_quality_report(beside(*out, ".quality.json"), result.report);

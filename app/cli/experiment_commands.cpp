@@ -12,7 +12,8 @@ namespace blendmetric::cli {
 
 void register_experiment_commands(CLI::App& app) {
   {
-    auto* cmd = app.add_subcommand("grid", "Every weight vector on a uniform grid that satisfies the rig's constraint");
+    auto* cmd = app.add_subcommand(
+        "grid", "Every weight vector on a uniform grid that satisfies the rig's constraint");
     auto rig_args = std::make_shared<RigArgs>();
     auto step = std::make_shared<double>(0.1);
     auto out = std::make_shared<std::string>();
@@ -23,12 +24,13 @@ void register_experiment_commands(CLI::App& app) {
       const Rig rig = load_rig_args(*rig_args);
       const ExpressionSet grid = expression_grid(rig, *step);
       write_expression_set(*out, rig, grid);
-      std::cout << grid.size() << " weight vectors (" << to_string(rig.constraint) << ", step " << *step
-                << ") written to " << *out << "\n";
+      std::cout << grid.size() << " weight vectors (" << to_string(rig.constraint) << ", step "
+                << *step << ") written to " << *out << "\n";
     });
   }
   {
-    auto* cmd = app.add_subcommand("select", "Pick expressions uniformly along their Euclidean distance to the neutral");
+    auto* cmd = app.add_subcommand(
+        "select", "Pick expressions uniformly along their Euclidean distance to the neutral");
     auto rig_args = std::make_shared<RigArgs>();
     auto from = std::make_shared<std::string>();
     auto count = std::make_shared<int>(28);
@@ -43,19 +45,22 @@ void register_experiment_commands(CLI::App& app) {
       std::vector<double> d;
       const ExpressionSet chosen = select_uniform_by_distance(rig, candidates, *count, &d);
       write_expression_set(*out, rig, chosen);
-      std::printf("selected %d of %d expressions, distance to neutral %.4g .. %.4g; written to %s\n", chosen.size(),
-                  candidates.size(), d.front(), d.back(), out->c_str());
+      std::printf(
+          "selected %d of %d expressions, distance to neutral %.4g .. %.4g; written to %s\n",
+          chosen.size(), candidates.size(), d.front(), d.back(), out->c_str());
     });
   }
   {
-    auto* cmd = app.add_subcommand("triplets", "All (reference, A, C) query triplets without imperceptible pairs");
+    auto* cmd = app.add_subcommand(
+        "triplets", "All (reference, A, C) query triplets without imperceptible pairs");
     auto rig_args = std::make_shared<RigArgs>();
     auto expressions = std::make_shared<std::string>();
     auto min_distance = std::make_shared<double>(0.001);
     auto out = std::make_shared<std::string>();
     add_rig_args(*cmd, *rig_args, {{expressions.get(), "expressions.csv"}});
     cmd->add_option("--min-distance", *min_distance,
-                    "Drop triplets with a pair closer than this mean vertex distance (unit-box units; default 0.001)");
+                    "Drop triplets with a pair closer than this mean vertex distance (unit-box "
+                    "units; default 0.001)");
     cmd->add_option("-o,--output", *out, "Output CSV: triplet,ref,a,c")->required();
     cmd->callback([=] {
       if (!(*min_distance >= 0)) throw InputError("--min-distance: must be >= 0");
@@ -64,8 +69,8 @@ void register_experiment_commands(CLI::App& app) {
       const auto all = all_triplets(rig, e, 0.0);
       const auto kept = all_triplets(rig, e, *min_distance);
       write_triplets(*out, e, kept);
-      std::cout << kept.size() << " of " << all.size() << " triplets kept (min distance " << *min_distance
-                << "); written to " << *out << "\n";
+      std::cout << kept.size() << " of " << all.size() << " triplets kept (min distance "
+                << *min_distance << "); written to " << *out << "\n";
     });
   }
 }

@@ -20,7 +20,8 @@ namespace {
 
 // Features of every row, one extractor per thread (up to the cores), or one extractor
 // using the cores for a single expression's work when there are few rows.
-Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eigen::MatrixXd& weights) {
+Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt,
+                            const Eigen::MatrixXd& weights) {
   const Eigen::Index m = weights.rows();
   Eigen::MatrixXd out(m, opt.region_features ? kNumAllFeatures : kNumFeatures);
   const unsigned threads = static_cast<unsigned>(std::min<Eigen::Index>(
@@ -29,7 +30,8 @@ Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eig
   std::atomic<long> done{0};
   // Few expressions: one extractor, its work split over the cores instead.
   FeatureOptions each = opt;
-  if (threads == 1) each.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads == 1)
+    each.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto work = [&](unsigned t) {
     FeatureExtractor fx(rig, each);
     for (Eigen::Index i = t; i < m; i += threads) {
@@ -48,16 +50,18 @@ Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt, const Eig
 
 void write_table(const std::string& path, const std::vector<std::string>& header,
                  const std::vector<std::string>& ids, const Eigen::MatrixXd& values) {
-  write_feature_table(path, header[0], FeatureTable{ids, {header.begin() + 1, header.end()}, values});
+  write_feature_table(path, header[0],
+                      FeatureTable{ids, {header.begin() + 1, header.end()}, values});
 }
 
 // A short table of a few telling features, for a terminal (first 12 expressions).
 void print_summary(const std::vector<std::string>& ids, const Eigen::MatrixXd& values) {
-  const char* shown[] = {"disp_y.mean", "disp_z.var", "normal_z.mean", "k_mean.mean", "k_min.skew", "saliency.mean"};
+  const char* shown[] = {"disp_y.mean", "disp_z.var", "normal_z.mean",
+                         "k_mean.mean", "k_min.skew", "saliency.mean"};
   std::vector<int> cols;
   for (const char* name : shown) {
-    cols.push_back(static_cast<int>(std::find(feature_names().begin(), feature_names().end(), name) -
-                                    feature_names().begin()));
+    cols.push_back(static_cast<int>(
+        std::find(feature_names().begin(), feature_names().end(), name) - feature_names().begin()));
   }
   size_t width = 10;
   for (const auto& id : ids) width = std::max(width, id.size() + 2);
@@ -94,7 +98,8 @@ const SurfaceFields& analyze(const Mesh& mesh, SurfaceAnalyzer& analyzer, double
 
 void register_feature_commands(CLI::App& app) {
   {
-    auto* cmd = app.add_subcommand("features", "Compute the paper's 55 features per expression (section 3.5)");
+    auto* cmd = app.add_subcommand("features",
+                                   "Compute the paper's 55 features per expression (section 3.5)");
     auto rig_args = std::make_shared<RigArgs>();
     auto feat = std::make_shared<FeatureArgs>();
     auto weights = std::make_shared<std::string>();
@@ -106,12 +111,15 @@ void register_feature_commands(CLI::App& app) {
     add_rig_args(*cmd, *rig_args);
     add_feature_args(*cmd, *feat);
     auto* w = cmd->add_option("--weights", *weights, "One expression: comma-separated weights");
-    auto* e = cmd->add_option("--expressions", *expressions, "Expression set CSV: id,<target names>");
+    auto* e =
+        cmd->add_option("--expressions", *expressions, "Expression set CSV: id,<target names>");
     w->excludes(e);
-    cmd->add_flag("--normalize", *normalize, "Min-max normalise each feature to [0,1] over the expressions");
+    cmd->add_flag("--normalize", *normalize,
+                  "Min-max normalise each feature to [0,1] over the expressions");
     cmd->add_option("--ranges-out", *ranges_out, "With --normalize: save the ranges as JSON");
-    cmd->add_option("--feature-set", *feature_set,
-                    "paper (the 55 of section 3.5, the default) or regions (those and the region features)")
+    cmd->add_option(
+           "--feature-set", *feature_set,
+           "paper (the 55 of section 3.5, the default) or regions (those and the region features)")
         ->check(CLI::IsMember({"paper", "regions"}));
     cmd->add_option("-o,--output", *out, "Output CSV: id,<feature names>")->required();
     cmd->callback([=] {
@@ -141,17 +149,21 @@ void register_feature_commands(CLI::App& app) {
       header.insert(header.end(), names.begin(), names.end());
       write_table(*out, header, set.ids, values);
       print_summary(set.ids, values);
-      std::cout << "wrote " << *out << ": " << set.size() << " expressions x " << names.size() << " features\n";
+      std::cout << "wrote " << *out << ": " << set.size() << " expressions x " << names.size()
+                << " features\n";
     });
   }
   {
-    auto* cmd = app.add_subcommand("curvature", "Per-vertex normal-cycle principal curvatures of a mesh (Eq. 2)");
+    auto* cmd = app.add_subcommand(
+        "curvature", "Per-vertex normal-cycle principal curvatures of a mesh (Eq. 2)");
     auto mesh_path = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto radius = std::make_shared<double>(CurvatureOptions{}.radius_factor);
-    cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")->required();
+    cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")
+        ->required();
     cmd->add_option("--radius", *radius, "Ball radius in mean edge lengths (default 2.3)");
-    cmd->add_option("-o,--output", *out, "Output CSV: vertex,k_min,k_max,mean,gaussian")->required();
+    cmd->add_option("-o,--output", *out, "Output CSV: vertex,k_min,k_max,mean,gaussian")
+        ->required();
     cmd->callback([=] {
       if (!(*radius > 0)) throw InputError("--radius: must be positive");
       const Mesh mesh = read_mesh(*mesh_path);
@@ -168,8 +180,10 @@ void register_feature_commands(CLI::App& app) {
     auto mesh_path = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto radius = std::make_shared<double>(CurvatureOptions{}.radius_factor);
-    cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")->required();
-    cmd->add_option("--curvature-radius", *radius, "Curvature ball radius in mean edge lengths (default 2.3)");
+    cmd->add_option("mesh", *mesh_path, "Mesh file (OBJ; PLY/OFF/STL through OpenMesh)")
+        ->required();
+    cmd->add_option("--curvature-radius", *radius,
+                    "Curvature ball radius in mean edge lengths (default 2.3)");
     cmd->add_option("-o,--output", *out, "Output CSV: vertex,saliency")->required();
     cmd->callback([=] {
       if (!(*radius > 0)) throw InputError("--curvature-radius: must be positive");

@@ -5,12 +5,12 @@
 #include <memory>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
-#include "blendmetric/judgments/labels.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/feature_table.h"
 #include "blendmetric/features/rig_span.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/metric/metric_learning.h"
 #include "blendmetric/metric/vertex_distance.h"
@@ -32,7 +32,8 @@ ExpressionSet ids_of(const FeatureTable& t) {
 
 void register_metric_commands(CLI::App& app) {
   {
-    auto* cmd = app.add_subcommand("learn", "Learn the perceptual metric (Eq. 4-6) from labels and features");
+    auto* cmd = app.add_subcommand(
+        "learn", "Learn the perceptual metric (Eq. 4-6) from labels and features");
     auto labels = std::make_shared<std::string>();
     auto features = std::make_shared<std::string>();
     auto parametric = std::make_shared<std::string>();
@@ -44,22 +45,27 @@ void register_metric_commands(CLI::App& app) {
     auto scaling = std::make_shared<std::string>("min-max");
     auto weigh = std::make_shared<std::string>("all");
     cmd->add_option("--labels", *labels, "labels.csv: ref,a,c,r,votes_a,votes_c")->required();
-    cmd->add_option("--features", *features,
-                    "features.csv: id,<55 features> or id,<55 + region features> (raw; normalised here)")
+    cmd->add_option(
+           "--features", *features,
+           "features.csv: id,<55 features> or id,<55 + region features> (raw; normalised here)")
         ->required();
     cmd->add_option("--scaling", *scaling,
-                    "min-max (over the rows of the features file, the paper's) or rig-span (by the rig's own "
+                    "min-max (over the rows of the features file, the paper's) or rig-span (by the "
+                    "rig's own "
                     "span set; needs --rig)")
         ->check(CLI::IsMember({"min-max", "rig-span"}));
-    cmd->add_option("--weigh", *weigh,
-                    "Which features may get weight: all (default), paper (the 55) or regions (the region "
-                    "features); the others get weight 0")
+    cmd->add_option(
+           "--weigh", *weigh,
+           "Which features may get weight: all (default), paper (the 55) or regions (the region "
+           "features); the others get weight 0")
         ->check(CLI::IsMember({"all", "paper", "regions"}));
     cmd->add_option("--lambda", *lambda, "L1 weight of Eq. 4 (default 0.1)");
     cmd->add_option("--seed", *seed, "Seed of the random initial weights (default 1)");
     cmd->add_option("--parametric", *parametric,
-                    "Expressions CSV whose weight columns are appended to the features (perceptual + parametric)");
-    cmd->add_option("--rig", *rig_path, "The rig the features came from, fingerprinted into metric.json");
+                    "Expressions CSV whose weight columns are appended to the features (perceptual "
+                    "+ parametric)");
+    cmd->add_option("--rig", *rig_path,
+                    "The rig the features came from, fingerprinted into metric.json");
     cmd->add_option("--observers", *observers,
                     "Who made the labels, stored as provenance (e.g. 'simulated observers')");
     cmd->add_option("-o,--output", *out, "Output metric.json")->required();
@@ -69,27 +75,34 @@ void register_metric_commands(CLI::App& app) {
       refuse_outputs_over_inputs(in, {*out});
       if (!(*lambda >= 0)) throw InputError("--lambda: must be >= 0");
       FeatureTable f = read_feature_table(*features);
-      const bool regions = f.names.size() >= all_feature_names().size() &&
-                           std::equal(all_feature_names().begin(), all_feature_names().end(), f.names.begin());
+      const bool regions =
+          f.names.size() >= all_feature_names().size() &&
+          std::equal(all_feature_names().begin(), all_feature_names().end(), f.names.begin());
       const std::vector<std::string>& base = regions ? all_feature_names() : feature_names();
       for (size_t j = 0; j < base.size(); ++j) {
         if (j >= f.names.size() || f.names[j] != base[j]) {
-          throw InputError(*features, 1, "missing column '" + base[j] + "' (the 55 feature names come first, then optionally the region features)");
+          throw InputError(
+              *features, 1,
+              "missing column '" + base[j] +
+                  "' (the 55 feature names come first, then optionally the region features)");
         }
       }
       f.names.resize(base.size());
       f.values.conservativeResize(Eigen::NoChange, static_cast<Eigen::Index>(base.size()));
       const bool span = *scaling == "rig-span";
-      if (span && rig_path->empty()) throw InputError("--scaling rig-span: give --rig, the rig the features came from");
+      if (span && rig_path->empty())
+        throw InputError("--scaling rig-span: give --rig, the rig the features came from");
       std::unique_ptr<Rig> rig;
-      if (!rig_path->empty()) rig = std::make_unique<Rig>(load_rig_args(RigArgs{*rig_path, "", "", {}}));
+      if (!rig_path->empty())
+        rig = std::make_unique<Rig>(load_rig_args(RigArgs{*rig_path, "", "", {}}));
       if (!parametric->empty()) {
         const FeatureTable p = read_feature_table(*parametric);
         Eigen::MatrixXd joined(f.values.rows(), f.values.cols() + p.values.cols());
         for (size_t i = 0; i < f.ids.size(); ++i) {
           const int row = p.index_of(f.ids[i]);
           if (row < 0) throw InputError(*parametric, 0, "no row for expression '" + f.ids[i] + "'");
-          joined.row(static_cast<Eigen::Index>(i)) << f.values.row(static_cast<Eigen::Index>(i)), p.values.row(row);
+          joined.row(static_cast<Eigen::Index>(i)) << f.values.row(static_cast<Eigen::Index>(i)),
+              p.values.row(row);
         }
         f.values = joined;
         f.names.insert(f.names.end(), p.names.begin(), p.names.end());
@@ -121,9 +134,11 @@ void register_metric_commands(CLI::App& app) {
       metric.observers = *observers;
       if (rig) metric.rig_fingerprint = rig_fingerprint(*rig);
       save_metric(metric, *out);
-      std::printf("objective %.6g after %d iterations in %.3f s; %d of %zu weights non-zero; %zu tuples%s\n",
-                  summary.objective, summary.iterations, summary.seconds, summary.nonzero, f.names.size(), l.size(),
-                  summary.converged ? "" : " (not converged)");
+      std::printf(
+          "objective %.6g after %d iterations in %.3f s; %d of %zu weights non-zero; %zu "
+          "tuples%s\n",
+          summary.objective, summary.iterations, summary.seconds, summary.nonzero, f.names.size(),
+          l.size(), summary.converged ? "" : " (not converged)");
       std::printf("wrote %s\n", out->c_str());
     });
   }
@@ -136,9 +151,10 @@ void register_metric_commands(CLI::App& app) {
     auto b = std::make_shared<std::string>();
     add_rig_args(*cmd, *rig_args);
     add_feature_args(*cmd, *feat);
-    cmd->add_option("--metric", *metric,
-                    "metric.json of a learned perceptual metric (default: the shipped metric learned from an "
-                    "AI-observer panel on ICT-FaceKit)");
+    cmd->add_option(
+        "--metric", *metric,
+        "metric.json of a learned perceptual metric (default: the shipped metric learned from an "
+        "AI-observer panel on ICT-FaceKit)");
     cmd->add_option("--a", *a, "Weights of the first expression")->required();
     cmd->add_option("--b", *b, "Weights of the second expression")->required();
     cmd->callback([=] {
@@ -153,12 +169,14 @@ void register_metric_commands(CLI::App& app) {
       const Eigen::VectorXd fb = metric_input(m, fx.compute(wb), wb, rig, *metric);
       std::printf("perceptual  %.6g   (%s%s)\n", m.distance(fa, fb), metric_provenance(m).c_str(),
                   refit ? "; feature ranges refit on this rig" : "");
-      std::printf("euclidean   %.6g   (mean vertex distance, unit-box units)\n", VertexDistance(rig)(wa, wb));
+      std::printf("euclidean   %.6g   (mean vertex distance, unit-box units)\n",
+                  VertexDistance(rig)(wa, wb));
       std::printf("parametric  %.6g   (distance between weight vectors)\n", (wa - wb).norm());
     });
   }
   {
-    auto* cmd = app.add_subcommand("matrix", "Distance matrix of an expression set (CSV and an SVG heat map)");
+    auto* cmd = app.add_subcommand(
+        "matrix", "Distance matrix of an expression set (CSV and an SVG heat map)");
     auto rig_args = std::make_shared<RigArgs>();
     auto feat = std::make_shared<FeatureArgs>();
     auto expressions = std::make_shared<std::string>();
@@ -166,10 +184,12 @@ void register_metric_commands(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     add_rig_args(*cmd, *rig_args, {{expressions.get(), "expressions.csv"}});
     add_feature_args(*cmd, *feat);
-    cmd->add_option("--metric", *metric,
-                    "metric.json, default (the shipped AI-observer-panel metric; the default), euclidean, "
-                    "parametric, dominant or uniform");
-    cmd->add_option("-o,--output", *out, "Output CSV (an .svg heat map is written beside it)")->required();
+    cmd->add_option(
+        "--metric", *metric,
+        "metric.json, default (the shipped AI-observer-panel metric; the default), euclidean, "
+        "parametric, dominant or uniform");
+    cmd->add_option("-o,--output", *out, "Output CSV (an .svg heat map is written beside it)")
+        ->required();
     cmd->callback([=] {
       std::filesystem::path svg = *out;
       svg.replace_extension(".svg");
@@ -185,8 +205,8 @@ void register_metric_commands(CLI::App& app) {
       write_feature_table(*out, "id", FeatureTable{e.ids, e.ids, d});
       write_file_atomically(svg, [&](std::ostream& o) { o << svg_heatmap(label, d, e.ids); });
       outputs.commit();
-      std::printf("%s: %d x %d written to %s and %s\n", label.c_str(), e.size(), e.size(), out->c_str(),
-                  svg.c_str());
+      std::printf("%s: %d x %d written to %s and %s\n", label.c_str(), e.size(), e.size(),
+                  out->c_str(), svg.c_str());
     });
   }
 }

@@ -9,7 +9,7 @@ namespace blendmetric::cli {
 class Progress {
  public:
   Progress(std::string label, long total);
-  ~Progress();  // finishes the line
+  ~Progress();           // finishes the line
   void step(long done);  // redraws at most ~20 times a second
 
  private:

@@ -6,11 +6,11 @@
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/atomic_folder.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/render/image_size.h"
+#include "blendmetric/render/stimuli.h"
 #include "blendmetric/rig/expression_set.h"
 #include "cli_common.h"
 #include "progress.h"
-#include "blendmetric/render/image_size.h"
-#include "blendmetric/render/stimuli.h"
 
 namespace blendmetric::cli {
 namespace {
@@ -54,18 +54,23 @@ void register_render_commands(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     add_rig_args(*cmd, *rig_args);
     add_image_args(*cmd, *img);
-    auto* w = cmd->add_option("--weights", *weights, "Comma-separated weights, one per target (default: neutral)");
-    auto* e = cmd->add_option("--expressions", *expressions, "Expression set CSV to take --id from");
+    auto* w = cmd->add_option("--weights", *weights,
+                              "Comma-separated weights, one per target (default: neutral)");
+    auto* e =
+        cmd->add_option("--expressions", *expressions, "Expression set CSV to take --id from");
     w->excludes(e);
     cmd->add_option("--id", *id, "Expression id in --expressions");
     cmd->add_option("--overlay", *overlay,
-                    "Per-vertex overlay: none, saliency, k_mean, k_gauss, k_min, k_max, displacement, distance");
+                    "Per-vertex overlay: none, saliency, k_mean, k_gauss, k_min, k_max, "
+                    "displacement, distance");
     cmd->add_option("--range", *range, "Overlay range MIN,MAX (default: 2nd-98th percentile)");
-    cmd->add_option("--isolines", *isolines, "Isoline intervals across the overlay range (default 0: none)");
+    cmd->add_option("--isolines", *isolines,
+                    "Isoline intervals across the overlay range (default 0: none)");
     cmd->add_flag("--wireframe", *wireframe, "Draw the mesh's polygon edges");
     cmd->add_flag("--landmarks", *landmarks, "Draw the feature landmarks as points");
     cmd->add_flag("--no-color-bar", *no_bar, "Leave out the overlay's colour bar");
-    cmd->add_option("--reference", *reference, "Reference face OBJ (same topology) for --overlay distance");
+    cmd->add_option("--reference", *reference,
+                    "Reference face OBJ (same topology) for --overlay distance");
     cmd->add_option("-o,--output", *out, "Output PNG")->required();
     cmd->callback([=] {
       const Rig rig = load_rig_args(*rig_args);
@@ -120,7 +125,8 @@ void register_render_commands(CLI::App& app) {
     });
   }
   {
-    auto* cmd = app.add_subcommand("stimuli", "Render one PNG per expression, framed identically, as a study shows them");
+    auto* cmd = app.add_subcommand(
+        "stimuli", "Render one PNG per expression, framed identically, as a study shows them");
     auto rig_args = std::make_shared<RigArgs>();
     auto img = std::make_shared<ImageArgs>();
     auto expressions = std::make_shared<std::string>();
@@ -142,7 +148,8 @@ void register_render_commands(CLI::App& app) {
 }
 
 // Thumbnails for the experiment report: face_0000.png... (ids need not be file names).
-std::vector<std::string> report_thumbnails(const Rig& rig, const ExpressionSet& set, const std::filesystem::path& dir) {
+std::vector<std::string> report_thumbnails(const Rig& rig, const ExpressionSet& set,
+                                           const std::filesystem::path& dir) {
   render::FaceRenderOptions o;
   o.width = o.height = 192;
   render::FaceRenderer renderer(rig, o);

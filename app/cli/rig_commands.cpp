@@ -18,9 +18,11 @@ namespace blendmetric::cli {
 
 void register_rig_commands(CLI::App& app) {
   {
-    auto* cmd = app.add_subcommand("sample-face", "Write the built-in procedural sample face as a rig folder");
+    auto* cmd = app.add_subcommand("sample-face",
+                                   "Write the built-in procedural sample face as a rig folder");
     auto out = std::make_shared<std::string>();
-    cmd->add_option("-o,--output", *out, "Output rig folder (must not exist or be empty)")->required();
+    cmd->add_option("-o,--output", *out, "Output rig folder (must not exist or be empty)")
+        ->required();
     cmd->callback([out] {
       const Rig rig = make_sample_face();
       save_rig(rig, *out);
@@ -29,7 +31,8 @@ void register_rig_commands(CLI::App& app) {
     });
   }
   {
-    auto* cmd = app.add_subcommand("info", "Describe a rig: vertices, faces, targets, constraint, landmarks");
+    auto* cmd = app.add_subcommand(
+        "info", "Describe a rig: vertices, faces, targets, constraint, landmarks");
     auto rig_args = std::make_shared<RigArgs>();
     auto feat = std::make_shared<FeatureArgs>();
     add_rig_args(*cmd, *rig_args);
@@ -41,20 +44,23 @@ void register_rig_commands(CLI::App& app) {
       const auto landmarks = select_landmarks(rig, t, rig.feature_region, opt.landmarks);
       std::cout << "rig            " << rig.name << "\n"
                 << "vertices       " << rig.num_vertices() << "\n"
-                << "faces          " << rig.neutral.num_polygons() << " (" << rig.neutral.num_triangles()
-                << " triangles)\n"
+                << "faces          " << rig.neutral.num_polygons() << " ("
+                << rig.neutral.num_triangles() << " triangles)\n"
                 << "targets        " << rig.num_targets() << "\n"
                 << "constraint     " << to_string(rig.constraint) << "\n"
                 << "feature region "
-                << (rig.feature_region.empty() ? rig.num_vertices() : static_cast<int>(rig.feature_region.size()))
+                << (rig.feature_region.empty() ? rig.num_vertices()
+                                               : static_cast<int>(rig.feature_region.size()))
                 << " vertices\n"
                 << "landmarks      " << landmarks.size() << "\n"
                 << "seams          " << welded_count(rig.surface_vertex) << " vertices welded\n";
       if (!rig.gltf_file.empty()) {
         std::cout << "glTF meshes   ";
         for (const auto& c : gltf_mesh_candidates(rig.gltf_file))
-          std::cout << ' ' << c.name << " (" << c.targets << " targets, " << c.vertices << " vertices"
-                    << (c.instances > 1 ? ", " + std::to_string(c.instances) + " instances" : "") << ")";
+          std::cout << ' ' << c.name << " (" << c.targets << " targets, " << c.vertices
+                    << " vertices"
+                    << (c.instances > 1 ? ", " + std::to_string(c.instances) + " instances" : "")
+                    << ")";
         std::cout << "\n";
       }
       std::cout << "target names  ";
@@ -64,13 +70,15 @@ void register_rig_commands(CLI::App& app) {
       const MeshDefects defects =
           find_mesh_defects(rig.neutral.vertices, surface_triangles(rig));  // what features see
       if (defects.non_manifold_edges > 0)
-        std::cout << "warning        " << defects.non_manifold_edges
-                  << " non-manifold edges (three or more triangles): curvature there is meaningless\n";
+        std::cout
+            << "warning        " << defects.non_manifold_edges
+            << " non-manifold edges (three or more triangles): curvature there is meaningless\n";
       if (defects.folded_triangles > 0)
         std::cout << "warning        " << defects.folded_triangles
                   << " folded triangles (facing a neighbour): check the export\n";
       if (defects.degenerate_triangles > 0)
-        std::cout << "warning        " << defects.degenerate_triangles << " triangles of zero area\n";
+        std::cout << "warning        " << defects.degenerate_triangles
+                  << " triangles of zero area\n";
     });
   }
   {
@@ -87,7 +95,8 @@ void register_rig_commands(CLI::App& app) {
                     "Write the rig posed with the weights as .glb/.gltf (a glTF rig: its own file "
                     "with those default weights, so it opens posed in Blender or three.js)");
     cmd->callback([rig_args, weights, out, gltf] {
-      if (out->empty() && gltf->empty()) throw InputError("blend: give -o FACE.obj or --write-gltf FACE.glb");
+      if (out->empty() && gltf->empty())
+        throw InputError("blend: give -o FACE.obj or --write-gltf FACE.glb");
       CommandInputs in;
       add_rig_input(in, *rig_args);
       refuse_outputs_over_inputs(in, {*out, *gltf});
@@ -103,7 +112,8 @@ void register_rig_commands(CLI::App& app) {
   }
   {
     auto* cmd = app.add_subcommand(
-        "animate", "Write an expression set (or a capture take) as a glTF animation, one keyframe per row");
+        "animate",
+        "Write an expression set (or a capture take) as a glTF animation, one keyframe per row");
     auto rig_args = std::make_shared<RigArgs>();
     auto expressions = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();

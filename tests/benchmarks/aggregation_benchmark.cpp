@@ -21,9 +21,10 @@ const std::vector<Response>& responses(const ExpressionSet& e, const testing::Tr
       for (size_t p = 0; p < h.questions.size(); ++p) {
         const HitQuestion& q = h.questions[p];
         const Triplet& t = l.triplets[q.triplet];
-        out.push_back({"worker" + std::to_string(x.worker), h.id, static_cast<int>(p) + 1, l.ids[q.triplet],
-                       e.ids[t.ref], e.ids[q.swapped ? t.c : t.a], e.ids[q.swapped ? t.a : t.c],
-                       gen() % 2 ? 'a' : 'c', 5000.0 + gen() % 20000, q.control, false});
+        out.push_back({"worker" + std::to_string(x.worker), h.id, static_cast<int>(p) + 1,
+                       l.ids[q.triplet], e.ids[t.ref], e.ids[q.swapped ? t.c : t.a],
+                       e.ids[q.swapped ? t.a : t.c], gen() % 2 ? 'a' : 'c', 5000.0 + gen() % 20000,
+                       q.control, false});
       }
     }
     return out;
@@ -37,7 +38,8 @@ void BM_Aggregate(benchmark::State& state) {
   const auto& rs = responses(e, l);
   AggregationOptions o;
   o.method = state.range(0) == 0 ? LabelMethod::kMajority : LabelMethod::kDawidSkene;
-  for (auto _ : state) benchmark::DoNotOptimize(aggregate_responses(rs, e, l.triplets, l.ids, {}, o));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(aggregate_responses(rs, e, l.triplets, l.ids, {}, o));
   state.counters["responses"] = static_cast<double>(rs.size());
 }
 BENCHMARK(BM_Aggregate)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -13,7 +13,8 @@ namespace {
 
 void BM_ExperimentSampleFace(benchmark::State& state) {
   const Rig rig = make_sample_face();
-  const auto dir = std::filesystem::temp_directory_path() / ("bm-experiment-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("bm-experiment-" + std::to_string(::getpid()));
   for (auto _ : state) {
     const ExperimentSummary s = run_experiment(rig, ExperimentOptions{}, dir);
     benchmark::DoNotOptimize(s.labels);

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <vector>
 #include <filesystem>
+#include <vector>
 
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/rig/rig_io.h"
@@ -44,7 +44,12 @@ void BM_FeaturesSampleFace(benchmark::State& state) {
   run(state, rig, static_cast<int>(state.range(0)));
 }
 // Arg: threads per expression; the target is for one.
-BENCHMARK(BM_FeaturesSampleFace)->Arg(1)->Arg(2)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeaturesSampleFace)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FeaturesGrid(benchmark::State& state) {
   const Rig rig = testing::grid_rig(static_cast<int>(state.range(0)));
@@ -52,14 +57,22 @@ void BM_FeaturesGrid(benchmark::State& state) {
 }
 // ~10k and ~100k vertices, the same ten expressions each (every target twice, at two
 // weights): the targets cost differently, so a growth figure must compare like with like.
-BENCHMARK(BM_FeaturesGrid)->Arg(100)->Arg(316)->Iterations(10)->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeaturesGrid)
+    ->Arg(100)
+    ->Arg(316)
+    ->Iterations(10)
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FeaturesSampleFaceWithRegions(benchmark::State& state) {
   static const Rig rig = make_sample_face();
   run(state, rig, 1, true);
 }
 // The paper's 55 and the 120 region features (FeatureOptions::region_features).
-BENCHMARK(BM_FeaturesSampleFaceWithRegions)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeaturesSampleFaceWithRegions)
+    ->UseRealTime()
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond);
 
 const Rig* ict_rig(benchmark::State& state) {
   const std::filesystem::path p = testing::ict_facekit_path();
@@ -75,12 +88,20 @@ void BM_FeaturesIctFace(benchmark::State& state) {
   if (const Rig* rig = ict_rig(state)) run(state, *rig, static_cast<int>(state.range(0)));
 }
 // Arg: threads per expression (FeatureOptions::threads); the wall time is what counts.
-BENCHMARK(BM_FeaturesIctFace)->Arg(1)->Arg(2)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeaturesIctFace)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FeaturesIctFaceWithRegions(benchmark::State& state) {
   if (const Rig* rig = ict_rig(state)) run(state, *rig, 1, true);
 }
-BENCHMARK(BM_FeaturesIctFaceWithRegions)->UseRealTime()->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FeaturesIctFaceWithRegions)
+    ->UseRealTime()
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace blendmetric

@@ -6,8 +6,8 @@
 // feature evaluations, as the CLI and the Studio do once per rig and metric).
 #include <benchmark/benchmark.h>
 
-#include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/expression_pruning.h"
+#include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/rig_io.h"
@@ -23,14 +23,16 @@ LearnedMetric all_features() {
   LearnedMetric m;
   m.feature_names = all_feature_names();
   m.weights = Eigen::VectorXd::Ones(kNumAllFeatures);
-  m.ranges = {all_feature_names(), Eigen::VectorXd::Zero(kNumAllFeatures), Eigen::VectorXd::Ones(kNumAllFeatures),
-              FeatureScaling::kRigSpan};
+  m.ranges = {all_feature_names(), Eigen::VectorXd::Zero(kNumAllFeatures),
+              Eigen::VectorXd::Ones(kNumAllFeatures), FeatureScaling::kRigSpan};
   return m;
 }
 
-void run(benchmark::State& state, const Rig& rig, const Eigen::VectorXd& truth, const LearnedMetric& stored) {
+void run(benchmark::State& state, const Rig& rig, const Eigen::VectorXd& truth,
+         const LearnedMetric& stored) {
   const LearnedMetric metric = adapt_metric(stored, rig, {});
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "reference");
+  const FitReference ref = reference_from_positions(
+      rig, blend(rig, truth), metric_feature_options(metric, {}), "reference");
   PerceptualFitSummary fit;
   for (auto _ : state) {
     PerceptualFitOptions o;
@@ -103,7 +105,8 @@ namespace {
 void BM_PruneSampleFaceLibrary(benchmark::State& state) {
   static const Rig rig = make_sample_face();
   const int m = static_cast<int>(state.range(0));
-  Eigen::MatrixXd w = (Eigen::MatrixXd::Random(m, rig.num_targets()).array() + 1.0) / (2.0 * rig.num_targets());
+  Eigen::MatrixXd w =
+      (Eigen::MatrixXd::Random(m, rig.num_targets()).array() + 1.0) / (2.0 * rig.num_targets());
   size_t kept = 0;
   for (auto _ : state) {
     const Eigen::MatrixXd d = distance_matrix(rig, w, "default", {});
@@ -111,7 +114,11 @@ void BM_PruneSampleFaceLibrary(benchmark::State& state) {
   }
   state.counters["kept"] = static_cast<double>(kept);
 }
-BENCHMARK(BM_PruneSampleFaceLibrary)->Arg(1000)->Arg(10000)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_PruneSampleFaceLibrary)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace blendmetric

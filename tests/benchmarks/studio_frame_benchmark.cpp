@@ -12,11 +12,11 @@
 #include <memory>
 #include <string>
 
-#include "blendmetric/studio/headless_host.h"
-#include "blendmetric/studio/live_distances.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"
+#include "blendmetric/studio/headless_host.h"
+#include "blendmetric/studio/live_distances.h"
 #include "support/test_rigs.h"
 
 namespace {
@@ -50,7 +50,8 @@ BENCHMARK(BM_StudioFrameIdle)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_StudioDistancesWhileDragging(benchmark::State& state) {
   const blendmetric::Rig rig = blendmetric::make_sample_face();
   blendmetric::studio::LiveDistances live(
-      rig, blendmetric::adapt_metric(blendmetric::default_metric(), rig, blendmetric::FeatureOptions{}));
+      rig,
+      blendmetric::adapt_metric(blendmetric::default_metric(), rig, blendmetric::FeatureOptions{}));
   Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
   int i = 0;
   for (auto _ : state) {
@@ -65,7 +66,8 @@ BENCHMARK(BM_StudioDistancesWhileDragging)->Unit(benchmark::kMillisecond)->UseRe
 std::unique_ptr<HeadlessHost> ict_host(benchmark::State& state) {
   const std::filesystem::path path = blendmetric::testing::ict_facekit_path();
   if (path.empty()) {
-    state.SkipWithError("ICT-FaceKit not found (../shared/ict-facekit or $BLENDMETRIC_ICT_FACEKIT)");
+    state.SkipWithError(
+        "ICT-FaceKit not found (../shared/ict-facekit or $BLENDMETRIC_ICT_FACEKIT)");
     return nullptr;
   }
   StudioOptions options;
@@ -154,7 +156,8 @@ void BM_StudioDistancesWhileDraggingIct(benchmark::State& state) {
   }
   const blendmetric::Rig rig = blendmetric::load_rig(path.string());
   blendmetric::studio::LiveDistances live(
-      rig, blendmetric::adapt_metric(blendmetric::default_metric(), rig, blendmetric::FeatureOptions{}));
+      rig,
+      blendmetric::adapt_metric(blendmetric::default_metric(), rig, blendmetric::FeatureOptions{}));
   Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
   const int k = ict_slider(rig);
   int i = 0;

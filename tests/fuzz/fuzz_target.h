@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <string>
 
-#define BLENDMETRIC_FUZZ_TARGET(body)                                                   \
+#define BLENDMETRIC_FUZZ_TARGET(body)                                                 \
   extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
-    const std::string text(reinterpret_cast<const char*>(data), size);               \
-    body;                                                                            \
-    return 0;                                                                        \
+    const std::string text(reinterpret_cast<const char*>(data), size);                \
+    body;                                                                             \
+    return 0;                                                                         \
   }

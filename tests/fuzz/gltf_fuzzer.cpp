@@ -4,4 +4,6 @@
 #include "blendmetric/rig/gltf_rig.h"
 #include "fuzz_target.h"
 
-BLENDMETRIC_FUZZ_TARGET(try { blendmetric::parse_gltf_rig(text, "fuzz.glb"); } catch (const blendmetric::InputError&) {})
+BLENDMETRIC_FUZZ_TARGET(try {
+  blendmetric::parse_gltf_rig(text, "fuzz.glb");
+} catch (const blendmetric::InputError&){})

@@ -3,4 +3,6 @@
 #include "blendmetric/io/input_error.h"
 #include "fuzz_target.h"
 
-BLENDMETRIC_FUZZ_TARGET(try { blendmetric::parse_obj(text, "fuzz.obj"); } catch (const blendmetric::InputError&) {})
+BLENDMETRIC_FUZZ_TARGET(try {
+  blendmetric::parse_obj(text, "fuzz.obj");
+} catch (const blendmetric::InputError&){})

@@ -1,6 +1,6 @@
 // The experiment server's JSON request bodies.
-#include "fuzz_target.h"
 #include "blendmetric/server/request_parser.h"
+#include "fuzz_target.h"
 
 BLENDMETRIC_FUZZ_TARGET({
   using namespace blendmetric::server;

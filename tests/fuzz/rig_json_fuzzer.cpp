@@ -13,7 +13,8 @@ namespace {
 
 const std::filesystem::path& folder() {
   static const std::filesystem::path dir = [] {
-    const auto d = std::filesystem::temp_directory_path() / ("blendmetric-fuzz-rig-" + std::to_string(::getpid()));
+    const auto d = std::filesystem::temp_directory_path() /
+                   ("blendmetric-fuzz-rig-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     const char* tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
     std::ofstream(d / "neutral.obj") << tri;

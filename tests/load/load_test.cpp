@@ -11,9 +11,9 @@
 // that often on average (2000: a brisk human pace): people do not answer in step, so
 // each starts at a random moment within the first interval and each interval is drawn
 // from 0.8-1.2 x the pace (seeded per participant); with --lockstep they all start at
-// once and keep exactly the pace, the worst case of every answer arriving in one burst. With --kill-at F the server is killed
-// with SIGKILL once a share F of the answers is in, and restarted; participants retry
-// what was not acknowledged. Every 10th answer is sent twice. At the end every
+// once and keep exactly the pace, the worst case of every answer arriving in one burst. With
+// --kill-at F the server is killed with SIGKILL once a share F of the answers is in, and restarted;
+// participants retry what was not acknowledged. Every 10th answer is sent twice. At the end every
 // acknowledged answer must be in the database with its choice, nothing else or twice,
 // and PRAGMA integrity_check must pass. Bounded: it stops by itself.
 #include <signal.h>
@@ -27,13 +27,13 @@
 #include <cstring>
 #include <map>
 #include <mutex>
-#include <random>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <thread>
 
+#include "blendmetric/server/study_store.h"
 #include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
-#include "blendmetric/server/study_store.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
 
@@ -174,8 +174,8 @@ int main(int argc, char** argv) {
             }
           }
           if (pace_ms > 0) {
-            next_answer += std::chrono::duration_cast<Clock::duration>(
-                lockstep ? pace : pace * interval(rng));
+            next_answer +=
+                std::chrono::duration_cast<Clock::duration>(lockstep ? pace : pace * interval(rng));
           }
         };
         if (!qualified) {

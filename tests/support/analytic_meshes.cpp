@@ -8,7 +8,8 @@
 namespace blendmetric::testing {
 namespace {
 
-Mesh from_lists(const std::vector<Eigen::RowVector3d>& v, const std::vector<std::array<int, 3>>& f) {
+Mesh from_lists(const std::vector<Eigen::RowVector3d>& v,
+                const std::vector<std::array<int, 3>>& f) {
   Mesh m;
   m.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
   for (size_t i = 0; i < v.size(); ++i) m.vertices.row(static_cast<Eigen::Index>(i)) = v[i];
@@ -58,7 +59,8 @@ Mesh icosphere(double radius, int levels) {
     };
     std::vector<std::array<int, 3>> g;
     for (const auto& tri : f) {
-      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+                c = midpoint(tri[2], tri[0]);
       g.push_back({tri[0], a, c});
       g.push_back({tri[1], b, a});
       g.push_back({tri[2], c, b});

@@ -16,7 +16,8 @@ namespace blendmetric::testing {
 CliResult run_cli(const std::string& args) {
   TempDir capture;
   const auto out = capture / "stdout", err = capture / "stderr";
-  const std::string cmd = std::string(BLENDMETRIC_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string cmd = std::string(BLENDMETRIC_CLI) + " " + args + " >" + out.string() + " 2>" +
+                          err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -49,7 +50,8 @@ std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
-void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output) {
+void expect_bad_input(const std::string& args, const std::string& needle,
+                      const std::filesystem::path& output) {
   const auto r = run_cli(args);
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

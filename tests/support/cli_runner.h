@@ -31,7 +31,8 @@ class TempDir {
 void write_text(const std::filesystem::path& path, const std::string& text);
 // Expects `blendmetric <args>` to fail the way bad input must: exit code 2, one line on
 // stderr containing `needle`, no `output` and no temporary file left beside it.
-void expect_bad_input(const std::string& args, const std::string& needle, const std::filesystem::path& output);
+void expect_bad_input(const std::string& args, const std::string& needle,
+                      const std::filesystem::path& output);
 std::string read_text(const std::filesystem::path& path);
 
 }  // namespace blendmetric::testing

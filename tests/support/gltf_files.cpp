@@ -28,7 +28,8 @@ int add_view(tinygltf::Model& m, const std::vector<T>& v) {
   return static_cast<int>(m.bufferViews.size()) - 1;
 }
 
-int add_accessor(tinygltf::Model& m, int view, int component, int type, size_t count, bool normalized = false) {
+int add_accessor(tinygltf::Model& m, int view, int component, int type, size_t count,
+                 bool normalized = false) {
   tinygltf::Accessor a;
   a.bufferView = view;
   a.componentType = component;
@@ -77,8 +78,8 @@ void add_mesh(tinygltf::Model& m, const Rig& rig, const GltfLayout& layout, Gltf
     }
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] =
-        add_accessor(m, add_view(m, pos), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, order.size());
+    prim.attributes["POSITION"] = add_accessor(m, add_view(m, pos), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                               TINYGLTF_TYPE_VEC3, order.size());
     prim.indices = add_accessor(m, add_view(m, indices), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                                 TINYGLTF_TYPE_SCALAR, indices.size());
     for (int k = 0; k < rig.num_targets(); ++k) {
@@ -105,13 +106,16 @@ void add_mesh(tinygltf::Model& m, const Rig& rig, const GltfLayout& layout, Gltf
       } else if (k == 1 && layout.normalized_second_target) {
         std::vector<int16_t> q;
         for (const auto& x : d)
-          for (int c = 0; c < 3; ++c) q.push_back(static_cast<int16_t>(std::lround(x[c] * 32767.0)));
-        acc = add_accessor(m, add_view(m, q), TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, d.size(), true);
+          for (int c = 0; c < 3; ++c)
+            q.push_back(static_cast<int16_t>(std::lround(x[c] * 32767.0)));
+        acc = add_accessor(m, add_view(m, q), TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3,
+                           d.size(), true);
       } else {
         std::vector<float> f;
         for (const auto& x : d)
           for (int c = 0; c < 3; ++c) f.push_back(static_cast<float>(x[c]));
-        acc = add_accessor(m, add_view(m, f), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, d.size());
+        acc = add_accessor(m, add_view(m, f), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                           d.size());
       }
       prim.targets.push_back({{"POSITION", acc}});
     }

@@ -22,7 +22,7 @@ struct GltfLayout {
   // radians) and uniform scale; the loader must apply them.
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   double rotation_z = 0, scale = 1;
-  bool sparse_first_target = false;      // target 0 as a sparse accessor (non-zero rows only)
+  bool sparse_first_target = false;       // target 0 as a sparse accessor (non-zero rows only)
   bool normalized_second_target = false;  // target 1 as normalised shorts (|delta| <= 1)
   bool names = true;                      // extras.targetNames
   bool skinned = false;  // the node has a skin: glTF draws it in bind pose, ignoring the node's TRS

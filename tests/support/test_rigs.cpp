@@ -99,7 +99,8 @@ Rig subdivided_rig(const Rig& rig) {
     Positions out(nv + static_cast<Eigen::Index>(ends.size()), 3);
     out.topRows(nv) = p;
     for (size_t i = 0; i < ends.size(); ++i) {
-      out.row(nv + static_cast<Eigen::Index>(i)) = 0.5 * (p.row(ends[i].first) + p.row(ends[i].second));
+      out.row(nv + static_cast<Eigen::Index>(i)) =
+          0.5 * (p.row(ends[i].first) + p.row(ends[i].second));
     }
     return out;
   };
@@ -109,7 +110,8 @@ Rig subdivided_rig(const Rig& rig) {
   r.neutral.vertices = subdivide(m.vertices);
   r.neutral.polygon_indices = polys;
   r.neutral.polygon_offsets.clear();
-  for (size_t i = 0; i <= polys.size(); i += 3) r.neutral.polygon_offsets.push_back(static_cast<int>(i));
+  for (size_t i = 0; i <= polys.size(); i += 3)
+    r.neutral.polygon_offsets.push_back(static_cast<int>(i));
   triangulate_polygons(r.neutral);
   for (int k = 0; k < rig.num_targets(); ++k) {
     Positions target = m.vertices;

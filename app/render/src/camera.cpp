@@ -7,7 +7,8 @@
 namespace blendmetric::render {
 
 glm::vec3 Camera::eye() const {
-  const glm::vec3 dir(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw));
+  const glm::vec3 dir(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
+                      std::cos(pitch) * std::cos(yaw));
   return target + distance * dir;
 }
 
@@ -101,7 +102,8 @@ void pan(Camera& camera, float fx, float fy) {
 }
 
 void zoom(Camera& camera, float factor) {
-  camera.distance = std::clamp(camera.distance * factor, 1e-3f * camera.scene_radius, 50.0f * camera.scene_radius);
+  camera.distance = std::clamp(camera.distance * factor, 1e-3f * camera.scene_radius,
+                               50.0f * camera.scene_radius);
 }
 
 }  // namespace blendmetric::render

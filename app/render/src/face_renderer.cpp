@@ -12,7 +12,8 @@ std::array<float, 4> parse_background(const std::string& name, const std::string
   if (name == "grey" || name == "gray") return {0.86f, 0.86f, 0.87f, 1.0f};
   if (name == "dark") return {0.13f, 0.13f, 0.15f, 1.0f};
   if (name == "transparent") return {0.0f, 0.0f, 0.0f, 0.0f};
-  throw InputError(field + ": unknown background '" + name + "' (white, grey, dark or transparent)");
+  throw InputError(field + ": unknown background '" + name +
+                   "' (white, grey, dark or transparent)");
 }
 
 std::vector<int> default_landmarks(const Rig& rig) {
@@ -35,8 +36,8 @@ FaceRenderer::FaceRenderer(const Rig& rig, const FaceRenderOptions& options, GlC
   mesh_->set_mesh(rig.neutral);
   if (options.landmarks) mesh_->set_landmarks(default_landmarks(rig));
   if (options.overlay != OverlayField::kNone) {
-    analyzer_ = std::make_unique<SurfaceAnalyzer>(weld_triangles(rig.neutral.triangles, rig.surface_vertex),
-                                                  rig.num_vertices());
+    analyzer_ = std::make_unique<SurfaceAnalyzer>(
+        weld_triangles(rig.neutral.triangles, rig.surface_vertex), rig.num_vertices());
   }
   camera_ = front_view(rig, static_cast<float>(options.width) / static_cast<float>(options.height));
 }
@@ -58,9 +59,10 @@ Image FaceRenderer::render(const Eigen::VectorXd& weights, const Positions* refe
                        rig_.surface_vertex);
     mesh_->set_scalars(values);
     const bool symmetric = overlay_is_signed(options_.overlay);
-    last_range_ = options_.range ? *options_.range
-                                 : robust_range(values, symmetric, 0.02,
-                                                overlay_resolution(options_.overlay, rig_.neutral.vertices));
+    last_range_ = options_.range
+                      ? *options_.range
+                      : robust_range(values, symmetric, 0.02,
+                                     overlay_resolution(options_.overlay, rig_.neutral.vertices));
     style.overlay = true;
     style.range = last_range_;
     style.colormap = symmetric ? ColorMapKind::kDiverging : ColorMapKind::kViridis;

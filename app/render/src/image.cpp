@@ -11,7 +11,8 @@ namespace blendmetric::render {
 std::string encode_png(const Image& image) {
   std::string bytes;
   auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                               static_cast<size_t>(size));
   };
   if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 4, image.rgba.data(),
                               image.width * 4)) {
@@ -22,7 +23,9 @@ std::string encode_png(const Image& image) {
 
 void write_png(const std::string& path, const Image& image) {
   const std::string bytes = encode_png(image);
-  write_file_atomically(path, [&](std::ostream& o) { o.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+  write_file_atomically(path, [&](std::ostream& o) {
+    o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  });
 }
 
 }  // namespace blendmetric::render

@@ -49,11 +49,14 @@ MaterialLook material_look(const Mesh& mesh) {
   }
   const int skin = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
   const auto& skin_color = mesh.materials[static_cast<size_t>(skin)].color;
-  auto drawn = [&](int m) { return !valid(m) || mesh.materials[static_cast<size_t>(m)].opacity >= 0.5; };
+  auto drawn = [&](int m) {
+    return !valid(m) || mesh.materials[static_cast<size_t>(m)].opacity >= 0.5;
+  };
   look.triangle_drawn.resize(nt);
   for (size_t t = 0; t < nt; ++t) look.triangle_drawn[t] = drawn(mesh.triangle_material[t]) ? 1 : 0;
   look.polygon_drawn.resize(mesh.polygon_material.size());
-  for (size_t f = 0; f < mesh.polygon_material.size(); ++f) look.polygon_drawn[f] = drawn(mesh.polygon_material[f]) ? 1 : 0;
+  for (size_t f = 0; f < mesh.polygon_material.size(); ++f)
+    look.polygon_drawn[f] = drawn(mesh.polygon_material[f]) ? 1 : 0;
   look.vertex_color.assign(3 * static_cast<size_t>(mesh.num_vertices()), -1.0f);
   for (size_t t = 0; t < nt; ++t) {
     const int m = mesh.triangle_material[t];
@@ -62,7 +65,9 @@ MaterialLook material_look(const Mesh& mesh) {
     if (!c || c == skin_color) continue;
     for (int k = 0; k < 3; ++k) {
       const size_t v = static_cast<size_t>(mesh.triangles(static_cast<Eigen::Index>(t), k));
-      for (int ch = 0; ch < 3; ++ch) look.vertex_color[3 * v + static_cast<size_t>(ch)] = static_cast<float>((*c)[static_cast<size_t>(ch)]);
+      for (int ch = 0; ch < 3; ++ch)
+        look.vertex_color[3 * v + static_cast<size_t>(ch)] =
+            static_cast<float>((*c)[static_cast<size_t>(ch)]);
     }
   }
   return look;
@@ -106,7 +111,8 @@ MeshRenderer::MeshRenderer()
 }
 
 MeshRenderer::~MeshRenderer() {
-  const unsigned buffers[] = {position_vbo_, normal_vbo_, scalar_vbo_, color_vbo_, triangle_ibo_, edge_ibo_, landmark_ibo_};
+  const unsigned buffers[] = {position_vbo_, normal_vbo_, scalar_vbo_,  color_vbo_,
+                              triangle_ibo_, edge_ibo_,   landmark_ibo_};
   glDeleteBuffers(7, buffers);
   glDeleteTextures(2, colormap_textures_);
   glDeleteVertexArrays(1, &vao_);
@@ -139,17 +145,20 @@ void MeshRenderer::set_mesh(const Mesh& mesh) {
   std::vector<std::pair<unsigned, unsigned>> edges;
   for (int f = 0; f < mesh.num_polygons(); ++f) {
     if (!look.polygon_drawn.empty() && !look.polygon_drawn[static_cast<size_t>(f)]) continue;
-    const int a = mesh.polygon_offsets[static_cast<size_t>(f)], b = mesh.polygon_offsets[static_cast<size_t>(f) + 1];
+    const int a = mesh.polygon_offsets[static_cast<size_t>(f)],
+              b = mesh.polygon_offsets[static_cast<size_t>(f) + 1];
     for (int i = a; i < b; ++i) {
       unsigned u = static_cast<unsigned>(mesh.polygon_indices[static_cast<size_t>(i)]);
-      unsigned v = static_cast<unsigned>(mesh.polygon_indices[static_cast<size_t>(i + 1 < b ? i + 1 : a)]);
+      unsigned v =
+          static_cast<unsigned>(mesh.polygon_indices[static_cast<size_t>(i + 1 < b ? i + 1 : a)]);
       edges.emplace_back(std::min(u, v), std::max(u, v));
     }
   }
   if (mesh.num_polygons() == 0) {
     for (Eigen::Index t = 0; t < triangles_.rows(); ++t) {
       for (int c = 0; c < 3; ++c) {
-        unsigned u = static_cast<unsigned>(triangles_(t, c)), v = static_cast<unsigned>(triangles_(t, (c + 1) % 3));
+        unsigned u = static_cast<unsigned>(triangles_(t, c)),
+                 v = static_cast<unsigned>(triangles_(t, (c + 1) % 3));
         edges.emplace_back(std::min(u, v), std::max(u, v));
       }
     }
@@ -168,13 +177,15 @@ void MeshRenderer::set_mesh(const Mesh& mesh) {
 
   std::vector<float> zeros(static_cast<size_t>(num_vertices_), 0.0f);
   glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(zeros.size() * sizeof(float)), zeros.data(), GL_DYNAMIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(zeros.size() * sizeof(float)), zeros.data(),
+               GL_DYNAMIC_DRAW);
   num_landmarks_ = 0;
   set_positions(mesh.vertices);
 }
 
 void MeshRenderer::set_positions(const Positions& positions) {
-  if (positions.rows() != num_vertices_) throw std::invalid_argument("set_positions: vertex count differs from the mesh");
+  if (positions.rows() != num_vertices_)
+    throw std::invalid_argument("set_positions: vertex count differs from the mesh");
   vertex_normals(positions, triangles_, topology_, normals_);
   staging_.resize(static_cast<size_t>(num_vertices_) * 3);
   const GLsizeiptr bytes = static_cast<GLsizeiptr>(staging_.size() * sizeof(float));
@@ -189,11 +200,14 @@ void MeshRenderer::set_positions(const Positions& positions) {
 }
 
 void MeshRenderer::set_scalars(const Eigen::VectorXd& values) {
-  if (values.size() != num_vertices_) throw std::invalid_argument("set_scalars: one value per vertex expected");
+  if (values.size() != num_vertices_)
+    throw std::invalid_argument("set_scalars: one value per vertex expected");
   staging_.resize(static_cast<size_t>(num_vertices_));
-  for (int i = 0; i < num_vertices_; ++i) staging_[static_cast<size_t>(i)] = static_cast<float>(values[i]);
+  for (int i = 0; i < num_vertices_; ++i)
+    staging_[static_cast<size_t>(i)] = static_cast<float>(values[i]);
   glBindBuffer(GL_ARRAY_BUFFER, scalar_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(num_vertices_ * sizeof(float)), staging_.data(), GL_DYNAMIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(num_vertices_ * sizeof(float)),
+               staging_.data(), GL_DYNAMIC_DRAW);
 }
 
 void MeshRenderer::set_landmarks(const std::vector<int>& vertices) {
@@ -220,7 +234,8 @@ void MeshRenderer::draw(const Camera& camera, float aspect, const DrawStyle& sty
   glUniform1f(mesh_program_.uniform("u_isolines"), static_cast<float>(std::max(0, style.isolines)));
   glUniform1i(mesh_program_.uniform("u_lit"), style.lit ? 1 : 0);
   glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, colormap_textures_[style.colormap == ColorMapKind::kViridis ? 0 : 1]);
+  glBindTexture(GL_TEXTURE_2D,
+                colormap_textures_[style.colormap == ColorMapKind::kViridis ? 0 : 1]);
   glUniform1i(mesh_program_.uniform("u_colormap"), 0);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, triangle_ibo_);
   glDrawElements(GL_TRIANGLES, num_triangle_indices_, GL_UNSIGNED_INT, nullptr);
@@ -233,8 +248,8 @@ void MeshRenderer::draw(const Camera& camera, float aspect, const DrawStyle& sty
     if (style.wireframe) {
       glUniform1f(line_program_.uniform("u_depth_bias"), 2e-4f);
       glUniform1i(line_program_.uniform("u_round_points"), 0);
-      glUniform4f(line_program_.uniform("u_color"), style.wire_color[0], style.wire_color[1], style.wire_color[2],
-                  style.wire_color[3]);
+      glUniform4f(line_program_.uniform("u_color"), style.wire_color[0], style.wire_color[1],
+                  style.wire_color[2], style.wire_color[3]);
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, edge_ibo_);
       glDrawElements(GL_LINES, num_edge_indices_, GL_UNSIGNED_INT, nullptr);
     }
@@ -243,8 +258,8 @@ void MeshRenderer::draw(const Camera& camera, float aspect, const DrawStyle& sty
       glUniform1f(line_program_.uniform("u_depth_bias"), 1e-3f);
       glUniform1f(line_program_.uniform("u_point_size"), style.landmark_size);
       glUniform1i(line_program_.uniform("u_round_points"), 1);
-      glUniform4f(line_program_.uniform("u_color"), style.landmark_color[0], style.landmark_color[1],
-                  style.landmark_color[2], style.landmark_color[3]);
+      glUniform4f(line_program_.uniform("u_color"), style.landmark_color[0],
+                  style.landmark_color[1], style.landmark_color[2], style.landmark_color[3]);
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, landmark_ibo_);
       glDrawElements(GL_POINTS, num_landmarks_, GL_UNSIGNED_INT, nullptr);
       glDisable(GL_PROGRAM_POINT_SIZE);

@@ -14,13 +14,23 @@ namespace {
 class OffscreenContext final : public GlContext {
  public:
   OffscreenContext() {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE,
-                           OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                           OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
+                           0};
     context_ = OSMesaCreateContextAttribs(attribs, nullptr);
-    if (context_ == nullptr) throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core context");
+    if (context_ == nullptr)
+      throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core context");
     make_current();
-    load_gl_functions([](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); });
+    load_gl_functions(
+        [](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); });
   }
   ~OffscreenContext() override { OSMesaDestroyContext(context_); }
   OffscreenContext(const OffscreenContext&) = delete;
@@ -31,9 +41,7 @@ class OffscreenContext final : public GlContext {
       throw std::runtime_error("OSMesa could not make its context current");
     }
   }
-  std::string description() const override {
-    return std::string("OSMesa: ") + gl_renderer();
-  }
+  std::string description() const override { return std::string("OSMesa: ") + gl_renderer(); }
 
  private:
   OSMesaContext context_ = nullptr;
@@ -42,6 +50,8 @@ class OffscreenContext final : public GlContext {
 
 }  // namespace
 
-std::unique_ptr<GlContext> create_offscreen_context() { return std::make_unique<OffscreenContext>(); }
+std::unique_ptr<GlContext> create_offscreen_context() {
+  return std::make_unique<OffscreenContext>();
+}
 
 }  // namespace blendmetric::render

@@ -46,7 +46,8 @@ void RenderTarget::allocate(int width, int height) {
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_RGBA8, width, height);
     glGenRenderbuffers(1, &depth_rb_);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_rb_);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, width, height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples_, GL_DEPTH_COMPONENT24, width,
+                                     height);
     glGenFramebuffers(1, &draw_fbo_);
     glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
@@ -56,7 +57,8 @@ void RenderTarget::allocate(int width, int height) {
     glGenRenderbuffers(1, &resolve_depth_rb_);
     glBindRenderbuffer(GL_RENDERBUFFER, resolve_depth_rb_);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_DEPTH_COMPONENT24, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, resolve_depth_rb_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                              resolve_depth_rb_);
   }
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw std::runtime_error("OpenGL framebuffer incomplete");
@@ -76,7 +78,8 @@ void RenderTarget::resolve() {
   if (samples_ > 1) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
@@ -93,7 +96,8 @@ Image RenderTarget::read_pixels() const {
   // OpenGL's rows start at the bottom.
   const size_t row = static_cast<size_t>(width_) * 4;
   for (int y = 0; y < height_ / 2; ++y) {
-    std::swap_ranges(img.rgba.begin() + static_cast<long>(y * row), img.rgba.begin() + static_cast<long>((y + 1) * row),
+    std::swap_ranges(img.rgba.begin() + static_cast<long>(y * row),
+                     img.rgba.begin() + static_cast<long>((y + 1) * row),
                      img.rgba.begin() + static_cast<long>((height_ - 1 - y) * row));
   }
   return img;

@@ -1,8 +1,8 @@
 #include "blendmetric/render/scalar_range.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "blendmetric/report/colormap.h"
@@ -22,12 +22,13 @@ double quantile(std::vector<double>& v, double q) {
 
 }  // namespace
 
-ScalarRange robust_range(const Eigen::VectorXd& values, bool symmetric, double clip, double resolution) {
+ScalarRange robust_range(const Eigen::VectorXd& values, bool symmetric, double clip,
+                         double resolution) {
   return shared_robust_range({&values}, symmetric, clip, resolution);
 }
 
-ScalarRange shared_robust_range(const std::vector<const Eigen::VectorXd*>& fields, bool symmetric, double clip,
-                                double resolution) {
+ScalarRange shared_robust_range(const std::vector<const Eigen::VectorXd*>& fields, bool symmetric,
+                                double clip, double resolution) {
   std::vector<double> v;
   for (const Eigen::VectorXd* f : fields) {
     for (double x : *f) {
@@ -79,7 +80,8 @@ std::string colormap_texels(ColorMapKind map) {
   for (int i = 0; i < 256; ++i) {
     const double t = i / 255.0;
     const Rgb c = map == ColorMapKind::kViridis ? viridis(t) : diverging(t);
-    for (int k = 0; k < 3; ++k) texels[static_cast<size_t>(3 * i + k)] = static_cast<char>(c[static_cast<size_t>(k)]);
+    for (int k = 0; k < 3; ++k)
+      texels[static_cast<size_t>(3 * i + k)] = static_cast<char>(c[static_cast<size_t>(k)]);
   }
   return texels;
 }

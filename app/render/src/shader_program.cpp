@@ -11,7 +11,8 @@ namespace {
 
 // Throws with the object's info log unless its `status` query says it succeeded.
 template <typename GetIv, typename GetLog>
-void check_status(unsigned object, GLenum status, GetIv get_iv, GetLog get_log, const std::string& what) {
+void check_status(unsigned object, GLenum status, GetIv get_iv, GetLog get_log,
+                  const std::string& what) {
   GLint ok = 0;
   get_iv(object, status, &ok);
   if (ok) return;
@@ -67,7 +68,8 @@ ShaderProgram::~ShaderProgram() {
   if (program_ != 0) glDeleteProgram(program_);
 }
 
-ShaderProgram::ShaderProgram(ShaderProgram&& other) noexcept : program_(std::exchange(other.program_, 0)) {}
+ShaderProgram::ShaderProgram(ShaderProgram&& other) noexcept
+    : program_(std::exchange(other.program_, 0)) {}
 
 ShaderProgram& ShaderProgram::operator=(ShaderProgram&& other) noexcept {
   std::swap(program_, other.program_);

@@ -14,7 +14,8 @@ WindowContext::WindowContext(int width, int height, const std::string& title, bo
   if (!glfwInit()) throw std::runtime_error("GLFW could not initialise (is a display available?)");
   if (fit_to_screen) {
     int x = 0, y = 0, w = 0, h = 0;
-    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor())
+      glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
     // Leave room for the window's decorations.
     if (w > 0 && h > 0) {
       width = std::min(width, w - 16);
@@ -32,7 +33,8 @@ WindowContext::WindowContext(int width, int height, const std::string& title, bo
   }
   make_current();
   glfwSwapInterval(1);
-  load_gl_functions([](const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); });
+  load_gl_functions(
+      [](const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); });
 }
 
 WindowContext::~WindowContext() {
@@ -42,9 +44,7 @@ WindowContext::~WindowContext() {
 
 void WindowContext::make_current() { glfwMakeContextCurrent(window_); }
 
-std::string WindowContext::description() const {
-  return std::string("GLFW: ") + gl_renderer();
-}
+std::string WindowContext::description() const { return std::string("GLFW: ") + gl_renderer(); }
 
 bool display_available() {
   if (!glfwInit()) return false;

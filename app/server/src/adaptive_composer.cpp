@@ -42,8 +42,8 @@ bool AdaptiveComposer::enabled() const {
 bool AdaptiveComposer::budget_left() const {
   long planned = 0;
   for (int v : assigned_votes_) planned += v;
-  return planned < static_cast<long>(plan_.hits.votes_per_triplet) *
-                       static_cast<long>(plan_.triplets.size());
+  return planned <
+         static_cast<long>(plan_.hits.votes_per_triplet) * static_cast<long>(plan_.triplets.size());
 }
 
 void AdaptiveComposer::count_assignment(const Hit& hit, int delta) {

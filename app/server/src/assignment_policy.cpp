@@ -9,10 +9,10 @@
 #include <unordered_set>
 
 #include "blendmetric/server/adaptive_composer.h"
-#include "blendmetric/study/hit_balancer.h"
 #include "blendmetric/server/qualification_gate.h"
 #include "blendmetric/server/secret.h"
 #include "blendmetric/server/study_export.h"
+#include "blendmetric/study/hit_balancer.h"
 
 namespace blendmetric::server {
 namespace {
@@ -42,7 +42,7 @@ class RecentIds {
 struct Live {
   AssignmentRow row;
   std::map<int, std::string> hit_answers, qual_answers;  // question -> choice
-  std::string address;  // the client's, for the per-address limit; empty after a restart
+  std::string address;        // the client's, for the per-address limit; empty after a restart
   int answers_in_flight = 0;  // being committed with the state unlocked
   // (qualification, question) of those answers: a page that takes the HIT over meanwhile
   // is told they are answered, so it does not ask them again.

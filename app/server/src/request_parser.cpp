@@ -56,8 +56,8 @@ bool is_safe_id(std::string_view s) {
 }
 
 SessionRequest parse_session_request(std::string_view body) {
-  const json j = parse_object(
-      body, {"worker", "study_id", "session_id", "token", "assignment", "page"});
+  const json j =
+      parse_object(body, {"worker", "study_id", "session_id", "token", "assignment", "page"});
   SessionRequest r;
   r.worker = id_field(j, "worker", true);
   r.study_id = id_field(j, "study_id", false);

@@ -9,17 +9,17 @@
 #include <sstream>
 #include <thread>
 
-#include "blendmetric/server/adaptive_composer.h"
-#include "blendmetric/server/assignment_policy.h"
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/io/input_error.h"
-#include "blendmetric/study/study_config.h"
-#include "blendmetric/study/study_plan.h"
+#include "blendmetric/server/adaptive_composer.h"
+#include "blendmetric/server/assignment_policy.h"
 #include "blendmetric/server/rate_limiter.h"
 #include "blendmetric/server/request_parser.h"
 #include "blendmetric/server/secret.h"
 #include "blendmetric/server/study_export.h"
 #include "blendmetric/server/study_store.h"
+#include "blendmetric/study/study_config.h"
+#include "blendmetric/study/study_plan.h"
 
 // After Eigen: <resolv.h>, pulled in by httplib, defines a macro `_res` that Eigen uses
 // as a parameter name.
@@ -185,19 +185,27 @@ struct StudyServer::Impl {
         return timed_out("this HIT was given back after " +
                          format_minutes(config.claim_timeout_minutes) +
                          " without an answer; reload the page to start again");
-      case Verdict::kUnknown: return error(403, "unknown assignment or wrong token");
-      case Verdict::kRateLimited: return error(429, "too many requests; slow down");
-      case Verdict::kScreenedOut: return {403, screened_reply()};
-      case Verdict::kHitComplete: return error(410, "this HIT is already complete");
+      case Verdict::kUnknown:
+        return error(403, "unknown assignment or wrong token");
+      case Verdict::kRateLimited:
+        return error(429, "too many requests; slow down");
+      case Verdict::kScreenedOut:
+        return {403, screened_reply()};
+      case Verdict::kHitComplete:
+        return error(410, "this HIT is already complete");
       case Verdict::kTimedOut:
         return timed_out("this HIT timed out after " + format_minutes(config.hit_timeout_minutes) +
                          " without an answer and was given to someone else");
       case Verdict::kNoSuchQualificationQuestion:
         return error(400, "no such qualification question");
-      case Verdict::kNoSuchQuestion: return error(400, "no such question in this HIT");
-      case Verdict::kChoiceNotAOrC: return error(400, "choice must be \"a\" or \"c\"");
-      case Verdict::kChoiceNotASeed: return error(400, "choice must name one of the seed faces");
-      case Verdict::kQualificationFirst: return error(409, "the qualification test comes first");
+      case Verdict::kNoSuchQuestion:
+        return error(400, "no such question in this HIT");
+      case Verdict::kChoiceNotAOrC:
+        return error(400, "choice must be \"a\" or \"c\"");
+      case Verdict::kChoiceNotASeed:
+        return error(400, "choice must name one of the seed faces");
+      case Verdict::kQualificationFirst:
+        return error(409, "the qualification test comes first");
       case Verdict::kMoved:
         return {409,
                 {{"error", "this HIT continues in another tab or window"}, {"status", "moved"}}};
@@ -206,7 +214,8 @@ struct StudyServer::Impl {
       case Verdict::kIncomplete:
         return error(409, "not every question of the HIT is answered yet");
       case Verdict::kStored:
-      case Verdict::kDuplicate: break;
+      case Verdict::kDuplicate:
+        break;
     }
     return error(500, "internal error");
   }
@@ -229,16 +238,20 @@ struct StudyServer::Impl {
         return send_json(res, 200, r);
       }
       case Kind::kTimedOut:
-        return send_json(res, 200,
-                         {{"status", "timed_out"},
-                          {"minutes", d.answered ? config.hit_timeout_minutes
-                                                 : config.claim_timeout_minutes},
-                          {"answered", d.answered},
-                          {"can_restart", d.can_restart}});
-      case Kind::kActive: return send_json(res, 200, {{"status", "active"}});
-      case Kind::kComplete: return send_json(res, 200, completion_reply());
-      case Kind::kOpen: return send_json(res, 200, {{"status", "open"}});
-      case Kind::kFull: return send_json(res, 200, {{"status", "full"}});
+        return send_json(
+            res, 200,
+            {{"status", "timed_out"},
+             {"minutes", d.answered ? config.hit_timeout_minutes : config.claim_timeout_minutes},
+             {"answered", d.answered},
+             {"can_restart", d.can_restart}});
+      case Kind::kActive:
+        return send_json(res, 200, {{"status", "active"}});
+      case Kind::kComplete:
+        return send_json(res, 200, completion_reply());
+      case Kind::kOpen:
+        return send_json(res, 200, {{"status", "open"}});
+      case Kind::kFull:
+        return send_json(res, 200, {{"status", "full"}});
     }
   }
 
@@ -247,16 +260,20 @@ struct StudyServer::Impl {
     const SessionDecision d = policy.session(s, client_address(req), now());
     switch (d.kind) {
       case Kind::kAssigned:
-      case Kind::kResumed: return send_json(res, 200, session_reply(d.held));
-      case Kind::kComplete: return send_json(res, 200, completion_reply());
-      case Kind::kScreenedOut: return send_json(res, 403, screened_reply());
+      case Kind::kResumed:
+        return send_json(res, 200, session_reply(d.held));
+      case Kind::kComplete:
+        return send_json(res, 200, completion_reply());
+      case Kind::kScreenedOut:
+        return send_json(res, 403, screened_reply());
       case Kind::kBusy:
-        return send_json(
-            res, 429,
-            {{"error", "too many HITs were started from this network and not answered yet; "
-                       "try again in a few minutes"},
-             {"status", "busy"}});
-      case Kind::kFull: return send_json(res, 200, full_reply());
+        return send_json(res, 429,
+                         {{"error",
+                           "too many HITs were started from this network and not answered yet; "
+                           "try again in a few minutes"},
+                          {"status", "busy"}});
+      case Kind::kFull:
+        return send_json(res, 200, full_reply());
     }
   }
 
@@ -351,8 +368,8 @@ struct StudyServer::Impl {
                       {"practice_answers", p.practice_answers},
                       {"started", r.created},
                       {"last_seen", r.last_seen},
-                      {"completed", r.status == AssignmentStatus::kComplete ? json(r.completed)
-                                                                             : json(nullptr)},
+                      {"completed",
+                       r.status == AssignmentStatus::kComplete ? json(r.completed) : json(nullptr)},
                       {"code", code}});
     }
     return json{{"participants", list}};
@@ -436,22 +453,21 @@ struct StudyServer::Impl {
     });
     http.Get("/api/study", [this](const httplib::Request& req, httplib::Response& res) {
       guarded(req, res, [&] {
-        send_json(res, 200,
-                  {{"type", to_string(config.type)},
-                   {"title", config.title},
-                   {"consent", config.consent},
-                   {"instructions", config.instructions},
-                   {"payment_note", config.payment_note},
-                   // The practice intro says whether a wrong practice answer ends the study.
-                   {"practice_decides", config.qualification_gate &&
-                                            plan.type == StudyType::kTriplet &&
-                                            !plan.qualification.empty()}});
+        send_json(
+            res, 200,
+            {{"type", to_string(config.type)},
+             {"title", config.title},
+             {"consent", config.consent},
+             {"instructions", config.instructions},
+             {"payment_note", config.payment_note},
+             // The practice intro says whether a wrong practice answer ends the study.
+             {"practice_decides", config.qualification_gate && plan.type == StudyType::kTriplet &&
+                                      !plan.qualification.empty()}});
       });
     });
     http.Post("/api/status", [this](const httplib::Request& req, httplib::Response& res) {
-      guarded(req, res, [&] {
-        arrival(req, res, [&](const SessionRequest& s) { on_status(s, res); });
-      });
+      guarded(req, res,
+              [&] { arrival(req, res, [&](const SessionRequest& s) { on_status(s, res); }); });
     });
     http.Post("/api/session", [this](const httplib::Request& req, httplib::Response& res) {
       guarded(req, res, [&] {

@@ -117,7 +117,8 @@ StudyStore::StudyStore(const std::string& path) : path_(path) {
   } catch (const std::runtime_error&) {
     sqlite3_close(db_);
     db_ = nullptr;
-    throw InputError(path, 0, std::string("not a responses database (") + sqlite3_errstr(SQLITE_NOTADB) + ")");
+    throw InputError(
+        path, 0, std::string("not a responses database (") + sqlite3_errstr(SQLITE_NOTADB) + ")");
   }
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA synchronous=FULL");

@@ -9,8 +9,9 @@
 
 namespace blendmetric::studio {
 
-void compute_expression_matrices(const Rig& rig, const LearnedMetric& metric, const FeatureOptions& features,
-                                 int clusters_k, ExpressionMatrices& m, JobControl& control) {
+void compute_expression_matrices(const Rig& rig, const LearnedMetric& metric,
+                                 const FeatureOptions& features, int clusters_k,
+                                 ExpressionMatrices& m, JobControl& control) {
   const Eigen::MatrixXd& W = m.set.weights;
   const Eigen::Index n = W.rows();
   FeatureExtractor fx(rig, features);
@@ -25,7 +26,8 @@ void compute_expression_matrices(const Rig& rig, const LearnedMetric& metric, co
   m.perceptual = Eigen::MatrixXd::Zero(n, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = i + 1; j < n; ++j) {
-      m.perceptual(i, j) = m.perceptual(j, i) = metric.distance(x[static_cast<size_t>(i)], x[static_cast<size_t>(j)]);
+      m.perceptual(i, j) = m.perceptual(j, i) =
+          metric.distance(x[static_cast<size_t>(i)], x[static_cast<size_t>(j)]);
     }
   }
   if (control.cancel) return;

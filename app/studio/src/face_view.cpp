@@ -5,7 +5,11 @@
 namespace blendmetric::studio {
 
 FaceView::FaceView(const Rig& rig)
-    : rig_(rig), target_(4), fast_target_(1), analyzer_(weld_triangles(rig.neutral.triangles, rig.surface_vertex), rig.num_vertices()), positions_(rig.neutral.vertices) {
+    : rig_(rig),
+      target_(4),
+      fast_target_(1),
+      analyzer_(weld_triangles(rig.neutral.triangles, rig.surface_vertex), rig.num_vertices()),
+      positions_(rig.neutral.vertices) {
   mesh_.set_mesh(rig.neutral);
 }
 
@@ -17,8 +21,8 @@ void FaceView::set_positions(const Positions& positions) {
 
 const Eigen::VectorXd& FaceView::overlay_values(OverlayField field, const Positions* reference) {
   if (values_stale_ || values_field_ != field || values_reference_ != reference) {
-    values_ = blendmetric::overlay_values(analyzer_, field, positions_, rig_.neutral.vertices, reference,
-                                          rig_.surface_vertex);
+    values_ = blendmetric::overlay_values(analyzer_, field, positions_, rig_.neutral.vertices,
+                                          reference, rig_.surface_vertex);
     mesh_.set_scalars(values_);
     ++values_version_;
     values_stale_ = false;
@@ -28,10 +32,11 @@ const Eigen::VectorXd& FaceView::overlay_values(OverlayField field, const Positi
   return values_;
 }
 
-void FaceView::draw(int width, int height, const render::Camera& camera, const OverlaySettings& overlay,
-                    const Positions* reference, bool fast) {
-  if (!drawn_stale_ && fast == drawn_fast_ && width == drawn_w_ && height == drawn_h_ && camera == drawn_camera_ &&
-      overlay == drawn_overlay_ && (overlay.field != OverlayField::kDistance || values_reference_ == reference)) {
+void FaceView::draw(int width, int height, const render::Camera& camera,
+                    const OverlaySettings& overlay, const Positions* reference, bool fast) {
+  if (!drawn_stale_ && fast == drawn_fast_ && width == drawn_w_ && height == drawn_h_ &&
+      camera == drawn_camera_ && overlay == drawn_overlay_ &&
+      (overlay.field != OverlayField::kDistance || values_reference_ == reference)) {
     return;  // the texture already shows this
   }
   drawn_stale_ = false;
@@ -49,7 +54,8 @@ void FaceView::draw(int width, int height, const render::Camera& camera, const O
     overlay_values(overlay.field, reference);
     signed_ = overlay_is_signed(overlay.field);
     range_ = overlay.automatic_range
-                 ? render::robust_range(values_, signed_, 0.02, overlay_resolution(overlay.field, rig_.neutral.vertices))
+                 ? render::robust_range(values_, signed_, 0.02,
+                                        overlay_resolution(overlay.field, rig_.neutral.vertices))
                  : overlay.range;
     style.overlay = true;
     style.range = range_;

@@ -60,16 +60,20 @@ void FileBrowser::draw(StudioCommands& app) {
   if (chosen_) {
     ImGui::TextDisabled("The file to write (type its name after the folder)");
   } else {
-    ImGui::TextDisabled("A rig folder, an ICT-FaceKit folder, a .gltf/.glb, an OBJ, expressions.csv or metric.json");
+    ImGui::TextDisabled(
+        "A rig folder, an ICT-FaceKit folder, a .gltf/.glb, an OBJ, expressions.csv or "
+        "metric.json");
   }
   ImGui::SetNextItemWidth(-1);
   ImGui::InputText("##browser", &path_);
   ImGui::BeginChild("entries", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() - 4), true);
   std::error_code ec;
-  const fs::path dir = fs::is_directory(path_, ec) ? fs::path(path_) : fs::path(path_).parent_path();
+  const fs::path dir =
+      fs::is_directory(path_, ec) ? fs::path(path_) : fs::path(path_).parent_path();
   if (ImGui::Selectable("..")) path_ = fs::absolute(dir).parent_path().string();
   std::vector<fs::directory_entry> entries;
-  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator();
+       it.increment(ec)) {
     entries.push_back(*it);
   }
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
@@ -78,7 +82,8 @@ void FileBrowser::draw(StudioCommands& app) {
   });
   for (const auto& e : entries) {
     const std::string label = e.path().filename().string() + (e.is_directory() ? "/" : "");
-    if (ImGui::Selectable(label.c_str(), false, ImGuiSelectableFlags_AllowDoubleClick)) path_ = e.path().string();
+    if (ImGui::Selectable(label.c_str(), false, ImGuiSelectableFlags_AllowDoubleClick))
+      path_ = e.path().string();
   }
   ImGui::EndChild();
   if (ImGui::Button(action_.c_str(), ImVec2(120, 0))) {

@@ -93,13 +93,15 @@ void FitPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overla
   ctx.widgets.note_last_item("button:fit");
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
-    ImGui::SetTooltip("Find the weights whose face is perceptually closest to the reference (Eq. 8),\n"
-                      "starting from the current sliders; the result is one undoable step.");
+    ImGui::SetTooltip(
+        "Find the weights whose face is perceptually closest to the reference (Eq. 8),\n"
+        "starting from the current sliders; the result is one undoable step.");
   }
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90);
   float alpha = static_cast<float>(alpha_);
-  if (ImGui::DragFloat("L1 alpha", &alpha, 0.001f, 0.0f, 10.0f, "%.3f")) alpha_ = std::max(0.0f, alpha);
+  if (ImGui::DragFloat("L1 alpha", &alpha, 0.001f, 0.0f, 10.0f, "%.3f"))
+    alpha_ = std::max(0.0f, alpha);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("alpha > 0 prefers fewer targets (sparse weights)");
   const std::optional<FitResult>& fit = result(doc);
   if (!fit) return;
@@ -119,32 +121,38 @@ void FitPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overla
       ImGui::Text(fmt, b);
     };
     row("perceptual distance", f.perceptual.distance, f.geometric_perceptual_distance, "%.5f");
-    if (const std::optional<TypicalDistances> typical = doc.typical(); typical && typical->median_perceptual > 0) {
+    if (const std::optional<TypicalDistances> typical = doc.typical();
+        typical && typical->median_perceptual > 0) {
       // What the distances mean: in typical single-target distances of the rig.
       row("x a typical target", f.perceptual.distance / typical->median_perceptual,
           f.geometric_perceptual_distance / typical->median_perceptual, "%.2gx");
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", typical_ratio_help(doc.rig().num_targets()).c_str());
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", typical_ratio_help(doc.rig().num_targets()).c_str());
     }
     row("vertex RMS", f.perceptual.vertex_rms, f.geometric.vertex_rms, "%.5f");
     row("non-zero weights", f.perceptual.nonzero, f.geometric.nonzero, "%.0f");
     row("seconds", f.perceptual.seconds, f.geometric.seconds, "%.3f");
     ImGui::EndTable();
   }
-  ImGui::TextDisabled("before: %.5f; %d iterations, %s", f.perceptual.distance_before, f.perceptual.iterations,
+  ImGui::TextDisabled("before: %.5f; %d iterations, %s", f.perceptual.distance_before,
+                      f.perceptual.iterations,
                       f.perceptual.converged ? "converged" : f.perceptual.message.c_str());
   if (f.locked.empty() && f.limited == 0) {
     ImGui::TextDisabled("no locks: every target was fitted");
   } else {
     std::string held;
     for (const std::string& name : f.locked) held += (held.empty() ? "" : ", ") + name;
-    ImGui::TextWrapped("locked (kept as they were): %s%s", f.locked.empty() ? "none" : held.c_str(),
-                       f.limited > 0 ? ("; " + std::to_string(f.limited) + " more within their ranges").c_str() : "");
+    ImGui::TextWrapped(
+        "locked (kept as they were): %s%s", f.locked.empty() ? "none" : held.c_str(),
+        f.limited > 0 ? ("; " + std::to_string(f.limited) + " more within their ranges").c_str()
+                      : "");
   }
   bool geometric = showing_geometric_;
   if (ImGui::Checkbox("show the geometric fit", &geometric)) show_geometric(doc, geometric);
   ImGui::SameLine();
   if (ImGui::Button("difference overlay")) overlay.field = OverlayField::kDistance;
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("per-vertex distance between the current face and the reference");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("per-vertex distance between the current face and the reference");
 }
 
 }  // namespace blendmetric::studio

@@ -6,10 +6,15 @@
 namespace blendmetric::studio {
 
 JudgeSession::JudgeSession(const ExpressionSet& set, const std::vector<Triplet>& triplets,
-                           const std::vector<std::string>& ids, const std::filesystem::path& responses,
-                           std::string worker, std::string hit, unsigned seed)
-    : set_(&set), log_(std::make_unique<ResponseLog>(responses)), worker_(std::move(worker)), hit_(std::move(hit)) {
-  if (ids.size() != triplets.size()) throw std::invalid_argument("JudgeSession: one id per triplet");
+                           const std::vector<std::string>& ids,
+                           const std::filesystem::path& responses, std::string worker,
+                           std::string hit, unsigned seed)
+    : set_(&set),
+      log_(std::make_unique<ResponseLog>(responses)),
+      worker_(std::move(worker)),
+      hit_(std::move(hit)) {
+  if (ids.size() != triplets.size())
+    throw std::invalid_argument("JudgeSession: one id per triplet");
   std::mt19937 rng(seed);
   for (size_t i = 0; i < triplets.size(); ++i) {
     JudgeTrial t{ids[i], triplets[i].ref, triplets[i].a, triplets[i].c};
@@ -26,7 +31,8 @@ const JudgeTrial* JudgeSession::current() const {
 void JudgeSession::answer(char choice, double rt_ms) {
   const JudgeTrial* t = current();
   if (t == nullptr) return;
-  if (choice != 'a' && choice != 'c') throw std::invalid_argument("JudgeSession: choice is 'a' or 'c'");
+  if (choice != 'a' && choice != 'c')
+    throw std::invalid_argument("JudgeSession: choice is 'a' or 'c'");
   Response r;
   r.worker = worker_;
   r.hit = hit_;

@@ -26,9 +26,11 @@ LiveDistances::LiveDistances(const Rig& rig, LearnedMetric metric, const Feature
       options_(weighed_fields(metric_, options)),
       vertex_distance_(rig),
       extractor_(rig, options_),
-      perceptual_on_worker_(where == PerceptualThread::kWorker ||
-                            (where == PerceptualThread::kAuto && rig.num_vertices() > kPerceptualOnWorkerVertices)),
-      sensitivities_(static_cast<size_t>(rig.num_targets()), std::numeric_limits<double>::quiet_NaN()) {
+      perceptual_on_worker_(
+          where == PerceptualThread::kWorker ||
+          (where == PerceptualThread::kAuto && rig.num_vertices() > kPerceptualOnWorkerVertices)),
+      sensitivities_(static_cast<size_t>(rig.num_targets()),
+                     std::numeric_limits<double>::quiet_NaN()) {
   check_metric_matches(metric_, rig, "metric");
   set_reference(Eigen::VectorXd::Zero(rig.num_targets()));
   worker_ = std::thread([this] { worker_loop(); });
@@ -57,7 +59,8 @@ void LiveDistances::set_reference_positions(const Positions& positions) {
   reference_has_weights_ = false;
   reference_positions_ = positions;
   reference_weights_ = Eigen::VectorXd::Zero(rig_.num_targets());
-  reference_input_ = metric_input(metric_, extractor_.compute_positions(positions), reference_weights_, rig_, "metric");
+  reference_input_ = metric_input(metric_, extractor_.compute_positions(positions),
+                                  reference_weights_, rig_, "metric");
   forget_sensitivities();
 }
 
@@ -67,7 +70,8 @@ void LiveDistances::forget_sensitivities() {
   ++perceptual_version_;  // and so is a distance it is computing
 }
 
-double LiveDistances::perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w, const Eigen::VectorXd& reference) const {
+double LiveDistances::perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w,
+                                 const Eigen::VectorXd& reference) const {
   return metric_.distance(metric_input(metric_, fx.compute(w), w, rig_, "metric"), reference);
 }
 
@@ -123,7 +127,8 @@ void LiveDistances::worker_loop() {
   FeatureExtractor fx(rig_, options_);
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
-    cv_.wait(lock, [this] { return stop_ || request_.has_value() || perceptual_request_.has_value(); });
+    cv_.wait(lock,
+             [this] { return stop_ || request_.has_value() || perceptual_request_.has_value(); });
     if (stop_) return;
     // The readout first: it is what a drag shows; sensitivities wait for the weights to rest.
     if (perceptual_request_) {
@@ -148,7 +153,8 @@ void LiveDistances::compute_perceptual(FeatureExtractor& fx, std::unique_lock<st
   readout_.perceptual_pending = version != perceptual_version_;
 }
 
-void LiveDistances::compute_sensitivities(FeatureExtractor& fx, std::unique_lock<std::mutex>& lock) {
+void LiveDistances::compute_sensitivities(FeatureExtractor& fx,
+                                          std::unique_lock<std::mutex>& lock) {
   constexpr double kStep = 0.02;
   const Eigen::VectorXd w = *request_;
   const Eigen::VectorXd reference = reference_input_;

@@ -26,7 +26,8 @@ unsigned MatrixPanel::thumbnail(const RigDocument& doc, int row) {
   auto& t = thumbnails_[row];
   if (!t) {
     t = std::make_unique<render::RenderTarget>(4);
-    thumbnail_mesh_->set_positions(blend(doc.rig(), doc.expressions().set.weights.row(row).transpose()));
+    thumbnail_mesh_->set_positions(
+        blend(doc.rig(), doc.expressions().set.weights.row(row).transpose()));
     t->begin(96, 96, {0.16f, 0.16f, 0.18f, 1.0f});
     thumbnail_mesh_->draw(doc.front_camera(), 1.0f, render::DrawStyle{});
     t->resolve();
@@ -35,21 +36,26 @@ unsigned MatrixPanel::thumbnail(const RigDocument& doc, int row) {
 }
 
 void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
-  if (ctx.browser.path_field("Load", expressions_field_)) ctx.app.load_expressions(expressions_field_);
+  if (ctx.browser.path_field("Load", expressions_field_))
+    ctx.app.load_expressions(expressions_field_);
   const ExpressionMatrices& matrices = doc.expressions();
   const ExpressionSet& set = matrices.set;
   if (set.size() == 0) {
-    ImGui::TextWrapped("Load an expression set (id,<target weights> CSV, e.g. from `blendmetric select` or "
-                       "an experiment report's expressions.csv) to see its distance matrices.");
+    ImGui::TextWrapped(
+        "Load an expression set (id,<target weights> CSV, e.g. from `blendmetric select` or "
+        "an experiment report's expressions.csv) to see its distance matrices.");
     return;
   }
-  ImGui::Text("%s: %d expressions", std::filesystem::path(matrices.path).filename().c_str(), set.size());
+  ImGui::Text("%s: %d expressions", std::filesystem::path(matrices.path).filename().c_str(),
+              set.size());
   ImGui::RadioButton("Euclidean", &kind_, 0);
   ImGui::SameLine();
   ImGui::RadioButton("Parametric", &kind_, 1);
   ImGui::SameLine();
   ImGui::RadioButton("Perceptual", &kind_, 2);
-  const Eigen::MatrixXd& D = kind_ == 0 ? matrices.euclidean : kind_ == 1 ? matrices.parametric : matrices.perceptual;
+  const Eigen::MatrixXd& D = kind_ == 0   ? matrices.euclidean
+                             : kind_ == 1 ? matrices.parametric
+                                          : matrices.perceptual;
   if (D.rows() != set.size()) {
     ImGui::TextDisabled(doc.job().running() ? "computing..." : "not computed");
     if (!doc.job().running() && ImGui::Button("Compute")) doc.compute_matrices(clusters_k_);
@@ -65,7 +71,8 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
   float id_w = 0;
   for (const std::string& id : set.ids) id_w = std::max(id_w, ImGui::CalcTextSize(id.c_str()).x);
   auto row_label = [&](int i) {
-    return ids_fit_columns ? set.ids[static_cast<size_t>(i)] : std::to_string(i + 1) + " " + set.ids[static_cast<size_t>(i)];
+    return ids_fit_columns ? set.ids[static_cast<size_t>(i)]
+                           : std::to_string(i + 1) + " " + set.ids[static_cast<size_t>(i)];
   };
   const float label_h = ImGui::GetTextLineHeight() + 2;
   float label_w = std::min(id_w, 0.25f * avail) + 6;
@@ -96,9 +103,11 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
     }
     const float ry = grid.y + i * cell, cx = grid.x + i * cell;
     dl->PushClipRect(ImVec2(origin.x, ry), ImVec2(origin.x + label_w - 2, ry + cell), true);
-    dl->AddText(ImVec2(origin.x, ry + 0.5f * (cell - ImGui::GetTextLineHeight())), text_colour, row_label(i).c_str());
+    dl->AddText(ImVec2(origin.x, ry + 0.5f * (cell - ImGui::GetTextLineHeight())), text_colour,
+                row_label(i).c_str());
     dl->PopClipRect();
-    const std::string column = ids_fit_columns ? set.ids[static_cast<size_t>(i)] : std::to_string(i + 1);
+    const std::string column =
+        ids_fit_columns ? set.ids[static_cast<size_t>(i)] : std::to_string(i + 1);
     dl->PushClipRect(ImVec2(cx, origin.y), ImVec2(cx + cell, origin.y + label_h), true);
     dl->AddText(ImVec2(cx + 1, origin.y), text_colour, column.c_str());
     dl->PopClipRect();
@@ -121,9 +130,12 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
     const int j = std::clamp(static_cast<int>((mp.x - grid.x) / cell), 0, m - 1);
     const int i = std::clamp(static_cast<int>((mp.y - grid.y) / cell), 0, m - 1);
     ImGui::BeginTooltip();
-    const Measure measure = kind_ == 0 ? Measure::kEuclidean : kind_ == 1 ? Measure::kParametric : Measure::kPerceptual;
+    const Measure measure = kind_ == 0   ? Measure::kEuclidean
+                            : kind_ == 1 ? Measure::kParametric
+                                         : Measure::kPerceptual;
     ImGui::Text("reference %s, other %s: %s", set.ids[static_cast<size_t>(i)].c_str(),
-                set.ids[static_cast<size_t>(j)].c_str(), distance_text(D(i, j), doc.typical(), measure).c_str());
+                set.ids[static_cast<size_t>(j)].c_str(),
+                distance_text(D(i, j), doc.typical(), measure).c_str());
     ImGui::Image(as_texture(thumbnail(doc, i)), ImVec2(96, 96), ImVec2(0, 1), ImVec2(1, 0));
     ImGui::SameLine();
     ImGui::Image(as_texture(thumbnail(doc, j)), ImVec2(96, 96), ImVec2(0, 1), ImVec2(1, 0));
@@ -136,10 +148,13 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
   // Perceptual pruning (paper 5.1): which expressions a threshold would keep.
   ImGui::SetNextItemWidth(120);
   float t = static_cast<float>(prune_threshold_);
-  if (ImGui::DragFloat("prune threshold", &t, 0.001f * static_cast<float>(dmax), 0.0f, static_cast<float>(dmax), "%.4g")) {
+  if (ImGui::DragFloat("prune threshold", &t, 0.001f * static_cast<float>(dmax), 0.0f,
+                       static_cast<float>(dmax), "%.4g")) {
     prune_threshold_ = std::max(0.0f, t);
   }
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("keep a small subset so every removed face is within T of a kept one (perceptual matrix)");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "keep a small subset so every removed face is within T of a kept one (perceptual matrix)");
   prune_.reset();
   if (prune_threshold_ > 0 && matrices.perceptual.rows() == m) {
     const Eigen::MatrixXd sym = 0.5 * (matrices.perceptual + matrices.perceptual.transpose());
@@ -154,8 +169,10 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
     for (int i = 0; i < m; ++i) {
       if (p.representative[static_cast<size_t>(i)] == i) continue;
       const ImVec2 a(grid.x + i * cell, grid.y + i * cell);
-      dl->AddLine(ImVec2(grid.x, a.y + cell / 2), ImVec2(grid.x + side, a.y + cell / 2), IM_COL32(230, 60, 50, 150), 1.5f);
-      dl->AddLine(ImVec2(a.x + cell / 2, grid.y), ImVec2(a.x + cell / 2, grid.y + side), IM_COL32(230, 60, 50, 150), 1.5f);
+      dl->AddLine(ImVec2(grid.x, a.y + cell / 2), ImVec2(grid.x + side, a.y + cell / 2),
+                  IM_COL32(230, 60, 50, 150), 1.5f);
+      dl->AddLine(ImVec2(a.x + cell / 2, grid.y), ImVec2(a.x + cell / 2, grid.y + side),
+                  IM_COL32(230, 60, 50, 150), 1.5f);
     }
     if (ImGui::IsItemHovered()) {
       std::string removed;
@@ -175,19 +192,24 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(80);
     if (ImGui::SliderInt("k", &clusters_k_, 2, 8)) doc.recluster(clusters_k_);
-    const float sw = ImGui::GetContentRegionAvail().x, sh = std::min(220.0f, ImGui::GetContentRegionAvail().y - 4);
+    const float sw = ImGui::GetContentRegionAvail().x,
+                sh = std::min(220.0f, ImGui::GetContentRegionAvail().y - 4);
     if (sh > 40) {
       const ImVec2 s0 = ImGui::GetCursorScreenPos();
       dl->AddRectFilled(s0, ImVec2(s0.x + sw, s0.y + sh), IM_COL32(30, 30, 34, 255));
-      const Eigen::Vector2d lo = matrices.mds.colwise().minCoeff(), hi = matrices.mds.colwise().maxCoeff();
+      const Eigen::Vector2d lo = matrices.mds.colwise().minCoeff(),
+                            hi = matrices.mds.colwise().maxCoeff();
       const Eigen::Vector2d span = (hi - lo).cwiseMax(1e-12);
-      static const ImU32 palette[] = {IM_COL32(230, 159, 0, 255),  IM_COL32(86, 180, 233, 255), IM_COL32(0, 158, 115, 255),
-                                      IM_COL32(240, 228, 66, 255), IM_COL32(0, 114, 178, 255),  IM_COL32(213, 94, 0, 255),
+      static const ImU32 palette[] = {IM_COL32(230, 159, 0, 255),   IM_COL32(86, 180, 233, 255),
+                                      IM_COL32(0, 158, 115, 255),   IM_COL32(240, 228, 66, 255),
+                                      IM_COL32(0, 114, 178, 255),   IM_COL32(213, 94, 0, 255),
                                       IM_COL32(204, 121, 167, 255), IM_COL32(200, 200, 200, 255)};
       int hovered = -1;
       for (int i = 0; i < m; ++i) {
-        const float px = s0.x + 10 + static_cast<float>((matrices.mds(i, 0) - lo[0]) / span[0]) * (sw - 20);
-        const float py = s0.y + 10 + static_cast<float>((matrices.mds(i, 1) - lo[1]) / span[1]) * (sh - 20);
+        const float px =
+            s0.x + 10 + static_cast<float>((matrices.mds(i, 0) - lo[0]) / span[0]) * (sw - 20);
+        const float py =
+            s0.y + 10 + static_cast<float>((matrices.mds(i, 1) - lo[1]) / span[1]) * (sh - 20);
         const int c = matrices.clusters.empty() ? 7 : matrices.clusters[static_cast<size_t>(i)] % 8;
         dl->AddCircleFilled(ImVec2(px, py), 4, palette[c]);
         const ImVec2 mp = ImGui::GetIO().MousePos;
@@ -196,9 +218,11 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
       ImGui::InvisibleButton("mds", ImVec2(sw, sh));
       if (hovered >= 0 && ImGui::IsItemHovered()) {
         ImGui::BeginTooltip();
-        ImGui::Text("%s (cluster %d)", set.ids[static_cast<size_t>(hovered)].c_str(),
-                    matrices.clusters.empty() ? 0 : matrices.clusters[static_cast<size_t>(hovered)] + 1);
-        ImGui::Image(as_texture(thumbnail(doc, hovered)), ImVec2(96, 96), ImVec2(0, 1), ImVec2(1, 0));
+        ImGui::Text(
+            "%s (cluster %d)", set.ids[static_cast<size_t>(hovered)].c_str(),
+            matrices.clusters.empty() ? 0 : matrices.clusters[static_cast<size_t>(hovered)] + 1);
+        ImGui::Image(as_texture(thumbnail(doc, hovered)), ImVec2(96, 96), ImVec2(0, 1),
+                     ImVec2(1, 0));
         ImGui::EndTooltip();
         if (ImGui::IsItemClicked()) doc.editor().set_all(set.weights.row(hovered).transpose());
       }

@@ -21,7 +21,9 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
   const LearnedMetric& m = doc.metric();
   const std::string& metric_path = doc.metric_path();
   ImGui::TextWrapped("%s", doc.metric_label().c_str());
-  ImGui::TextDisabled("%s", metric_path.empty() ? "shipped default (assets/metrics/ict-panels-v2.json)" : metric_path.c_str());
+  ImGui::TextDisabled("%s", metric_path.empty()
+                                ? "shipped default (assets/metrics/ict-panels-v2.json)"
+                                : metric_path.c_str());
   if (ImGui::BeginTable("prov", 2, ImGuiTableFlags_BordersInnerH)) {
     auto kv = [](const char* k, const std::string& v) {
       ImGui::TableNextRow();
@@ -57,15 +59,18 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
     ImGui::TextUnformatted(m.feature_names[static_cast<size_t>(j)].c_str());
     ImGui::SameLine(150);
     const ImVec2 p = ImGui::GetCursorScreenPos();
-    const float bw = (ImGui::GetContentRegionAvail().x - 60) * static_cast<float>(m.weights[j] / wmax);
-    dl->AddRectFilled(p, ImVec2(p.x + bw, p.y + ImGui::GetTextLineHeight()), rgb(viridis(m.weights[j] / wmax)));
+    const float bw =
+        (ImGui::GetContentRegionAvail().x - 60) * static_cast<float>(m.weights[j] / wmax);
+    dl->AddRectFilled(p, ImVec2(p.x + bw, p.y + ImGui::GetTextLineHeight()),
+                      rgb(viridis(m.weights[j] / wmax)));
     ImGui::Dummy(ImVec2(std::max(bw, 1.0f), ImGui::GetTextLineHeight()));
     ImGui::SameLine();
     ImGui::Text("%.3g", m.weights[j]);
   }
   ImGui::Separator();
   ImGui::TextUnformatted("Quality report of its training labels");
-  const fs::path quality = metric_path.empty() ? fs::path() : fs::path(metric_path).parent_path() / "quality.json";
+  const fs::path quality =
+      metric_path.empty() ? fs::path() : fs::path(metric_path).parent_path() / "quality.json";
   const std::string* text = nullptr;
   if (!quality.empty() && fs::exists(quality)) {
     if (quality_path_ != quality.string()) {
@@ -83,13 +88,15 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
   if (text) {
     // At least 12 lines high (the tab scrolls to it), long lines wrapped to the panel.
     const float lines = 12 * ImGui::GetTextLineHeightWithSpacing();
-    ImGui::BeginChild("quality", ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, lines)), true);
+    ImGui::BeginChild("quality", ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, lines)),
+                      true);
     ImGui::PushTextWrapPos(0);
     ImGui::TextUnformatted(text->c_str());
     ImGui::PopTextWrapPos();
     ImGui::EndChild();
   } else {
-    ImGui::TextDisabled("none beside the metric (an experiment report keeps quality.json next to metric.json)");
+    ImGui::TextDisabled(
+        "none beside the metric (an experiment report keeps quality.json next to metric.json)");
   }
 }
 

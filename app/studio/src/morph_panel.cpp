@@ -18,11 +18,13 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   WeightEditor& editor = doc.editor();
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
-  ImGui::Begin("Morph targets", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("Morph targets", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   if (filter_document_ != doc.id()) filter_.clear();  // a filter typed on another rig
   filter_document_ = doc.id();
   ImGui::SetNextItemWidth(-1);
-  ImGui::PushID(static_cast<int>(doc.id()));  // a field being typed in on the old rig keeps its text: a new field
+  ImGui::PushID(static_cast<int>(
+      doc.id()));  // a field being typed in on the old rig keeps its text: a new field
   ImGui::InputTextWithHint("##filter", "filter by name", &filter_);
   ImGui::PopID();
   ctx.widgets.note_last_item("field:filter");
@@ -66,7 +68,8 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
     if (!groups.count(g)) order.push_back(g);
     groups[g].push_back(k);
   }
-  const bool flat = std::all_of(groups.begin(), groups.end(), [](const auto& g) { return g.second.size() == 1; });
+  const bool flat =
+      std::all_of(groups.begin(), groups.end(), [](const auto& g) { return g.second.size() == 1; });
 
   ImGui::BeginChild("sliders");
   const ImGuiIO& io = ImGui::GetIO();
@@ -76,29 +79,35 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
     const std::string& name = rig.target_names[static_cast<size_t>(k)];
     ImGui::PushID(k);
     bool muted = editor.muted(k), solo = editor.solo(k);
-    ImGui::PushStyleColor(ImGuiCol_Button, muted ? ImVec4(0.7f, 0.3f, 0.2f, 1) : ImGui::GetStyle().Colors[ImGuiCol_Button]);
+    ImGui::PushStyleColor(ImGuiCol_Button, muted ? ImVec4(0.7f, 0.3f, 0.2f, 1)
+                                                 : ImGui::GetStyle().Colors[ImGuiCol_Button]);
     if (ImGui::SmallButton("M")) editor.set_muted(k, !muted);
     ImGui::PopStyleColor();
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("mute");
     ImGui::SameLine();
-    ImGui::PushStyleColor(ImGuiCol_Button, solo ? ImVec4(0.8f, 0.65f, 0.1f, 1) : ImGui::GetStyle().Colors[ImGuiCol_Button]);
+    ImGui::PushStyleColor(ImGuiCol_Button, solo ? ImVec4(0.8f, 0.65f, 0.1f, 1)
+                                                : ImGui::GetStyle().Colors[ImGuiCol_Button]);
     if (ImGui::SmallButton("S")) editor.set_solo(k, !solo);
     ImGui::PopStyleColor();
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("solo");
     ImGui::SameLine();
     const bool locked = limits.locked(k);
-    ImGui::PushStyleColor(ImGuiCol_Button, locked ? lock_colour : ImGui::GetStyle().Colors[ImGuiCol_Button]);
+    ImGui::PushStyleColor(ImGuiCol_Button,
+                          locked ? lock_colour : ImGui::GetStyle().Colors[ImGuiCol_Button]);
     if (ImGui::SmallButton("L")) limits.set_locked(k, !locked);
     ImGui::PopStyleColor();
     ctx.widgets.note_last_item("lock:" + name);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip(locked ? "locked: the fit keeps this value (click to unlock)" : "lock: the fit keeps this value");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(locked ? "locked: the fit keeps this value (click to unlock)"
+                               : "lock: the fit keeps this value");
     ImGui::SameLine();
     const float before = static_cast<float>(values[k]);
     float v = before;
     const float slider_w = ImGui::GetContentRegionAvail().x - 62;
     ImGui::SetNextItemWidth(slider_w);
     std::string format = name + " %.3f";
-    if (limits.limited(k)) format += format_number(" [%.2f", limits.min(k)) + format_number("-%.2f]", limits.max(k));
+    if (limits.limited(k))
+      format += format_number(" [%.2f", limits.min(k)) + format_number("-%.2f]", limits.max(k));
     ImGui::BeginDisabled(locked);
     bool changed = ImGui::SliderFloat("##w", &v, 0.0f, 1.0f, format.c_str());
     ImGui::EndDisabled();
@@ -117,7 +126,8 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
       if (ImGui::Checkbox("lock (the fit keeps this value)", &lock)) limits.set_locked(k, lock);
       float r[2] = {static_cast<float>(limits.min(k)), static_cast<float>(limits.max(k))};
       ImGui::SetNextItemWidth(200);
-      if (ImGui::DragFloatRange2("fit range", &r[0], &r[1], 0.005f, 0.0f, 1.0f, "min %.2f", "max %.2f")) {
+      if (ImGui::DragFloatRange2("fit range", &r[0], &r[1], 0.005f, 0.0f, 1.0f, "min %.2f",
+                                 "max %.2f")) {
         limits.set_range(k, r[0], r[1]);
       }
       if (ImGui::Button("full range")) limits.set_range(k, 0, 1);
@@ -127,11 +137,14 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
       const double sk = sens[static_cast<size_t>(k)];
       const auto typical = doc.typical();  // a full slider's worth, in typical targets
       const std::string ratio = typical && typical->median_perceptual > 0
-                                    ? format_number(" (%.2gx a typical target per full slider)", sk / typical->median_perceptual)
+                                    ? format_number(" (%.2gx a typical target per full slider)",
+                                                    sk / typical->median_perceptual)
                                     : "";
-      ImGui::SetTooltip("%s\nCtrl+click to type a value, Shift+drag for 10x finer; the x resets it.\n"
-                        "Right-click: lock it or limit the fit's range.\nSensitivity dD/dw: %s",
-                        name.c_str(), std::isfinite(sk) ? (format_number("%.4f", sk) + ratio).c_str() : "computing");
+      ImGui::SetTooltip(
+          "%s\nCtrl+click to type a value, Shift+drag for 10x finer; the x resets it.\n"
+          "Right-click: lock it or limit the fit's range.\nSensitivity dD/dw: %s",
+          name.c_str(),
+          std::isfinite(sk) ? (format_number("%.4f", sk) + ratio).c_str() : "computing");
     }
     ImGui::SameLine();
     // Sensitivity: a small bar, full at the rig's most sensitive slider.
@@ -142,7 +155,8 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
     dl->AddRectFilled(p, ImVec2(p.x + bar_w, p.y + bar_h), IM_COL32(50, 50, 56, 255));
     if (std::isfinite(s) && max_sens > 0) {
       const float f = static_cast<float>(std::abs(s) / max_sens);
-      dl->AddRectFilled(ImVec2(p.x, p.y + bar_h * (1 - f)), ImVec2(p.x + bar_w, p.y + bar_h), rgb(viridis(f)));
+      dl->AddRectFilled(ImVec2(p.x, p.y + bar_h * (1 - f)), ImVec2(p.x + bar_w, p.y + bar_h),
+                        rgb(viridis(f)));
     }
     ImGui::Dummy(ImVec2(bar_w, bar_h));
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("perceptual sensitivity of %s", name.c_str());
@@ -163,21 +177,25 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
       } else {
         ImGui::SetNextItemOpen(order.size() <= 3, ImGuiCond_Appearing);
       }
-      const int n_locked = static_cast<int>(std::count_if(members.begin(), members.end(), [&](int k) { return limits.locked(k); }));
+      const int n_locked = static_cast<int>(
+          std::count_if(members.begin(), members.end(), [&](int k) { return limits.locked(k); }));
       std::string header = g + " (" + std::to_string(members.size()) + ")";
       if (n_locked > 0) header += ", " + std::to_string(n_locked) + " locked";
-      const bool open = ImGui::CollapsingHeader((header + "###" + g).c_str(), ImGuiTreeNodeFlags_AllowItemOverlap);
+      const bool open = ImGui::CollapsingHeader((header + "###" + g).c_str(),
+                                                ImGuiTreeNodeFlags_AllowItemOverlap);
       // The group's lock: holds every target of it (or frees them when all are held).
       ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - 56);
       ImGui::PushID(g.c_str());
       const bool all = n_locked == static_cast<int>(members.size());
-      ImGui::PushStyleColor(ImGuiCol_Button, all ? lock_colour : ImGui::GetStyle().Colors[ImGuiCol_Button]);
+      ImGui::PushStyleColor(ImGuiCol_Button,
+                            all ? lock_colour : ImGui::GetStyle().Colors[ImGuiCol_Button]);
       if (ImGui::SmallButton(all ? "unlock" : "lock")) {
         for (int k : members) limits.set_locked(k, !all);
       }
       ImGui::PopStyleColor();
       ctx.widgets.note_last_item("lock-group:" + g);
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("lock every %s target: the fit keeps them as they are", g.c_str());
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("lock every %s target: the fit keeps them as they are", g.c_str());
       ImGui::PopID();
       if (open) {
         for (int k : members) row(k);
@@ -190,7 +208,8 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
   ImGui::InputText("id", &mix_id_);
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##mixfile", "expressions.csv", &mix_file_);
-  if (ImGui::Button("Save mix")) ctx.app.save_mix_as_expression(mix_id_, mix_file_.empty() ? "expressions.csv" : mix_file_);
+  if (ImGui::Button("Save mix"))
+    ctx.app.save_mix_as_expression(mix_id_, mix_file_.empty() ? "expressions.csv" : mix_file_);
   ImGui::EndChild();
   ImGui::End();
 }

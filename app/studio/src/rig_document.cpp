@@ -17,7 +17,8 @@ std::uint64_t next_stamp() {
 
 }  // namespace
 
-RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metric, std::string metric_path)
+RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metric,
+                         std::string metric_path)
     : id_(next_stamp()),
       rig_(std::move(rig)),
       source_(std::move(source)),
@@ -36,14 +37,18 @@ RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metri
   const std::vector<int> landmarks = render::default_landmarks(rig_);
   current_view_.set_landmarks(landmarks);
   reference_view_.set_landmarks(landmarks);
-  render::expression_bounds(rig_, front_lo_, front_hi_);  // walks every delta: once per rig
+  render::expression_bounds(rig_, front_lo_, front_hi_);      // walks every delta: once per rig
   render::widen_to_head(rig_.neutral, front_lo_, front_hi_);  // the ears in frame too
   front_camera_ = render::front_view(front_lo_, front_hi_, 1.0f);
   typical_->compute(live_->metric(), live_->feature_options());
 }
 
-render::Camera RigDocument::front_view(float aspect) const { return render::front_view(front_lo_, front_hi_, aspect); }
-render::Camera RigDocument::side_view(float aspect) const { return render::side_view(front_lo_, front_hi_, aspect); }
+render::Camera RigDocument::front_view(float aspect) const {
+  return render::front_view(front_lo_, front_hi_, aspect);
+}
+render::Camera RigDocument::side_view(float aspect) const {
+  return render::side_view(front_lo_, front_hi_, aspect);
+}
 
 void RigDocument::update() {
   const Eigen::VectorXd w = editor_.effective();
@@ -67,8 +72,8 @@ void RigDocument::update() {
 }
 
 bool RigDocument::wants_frames() const {
-  return job_.running() || live_->busy() || views_fast() || sensitivities_pending_ || current_view_.drawn_fast() ||
-         reference_view_.drawn_fast();
+  return job_.running() || live_->busy() || views_fast() || sensitivities_pending_ ||
+         current_view_.drawn_fast() || reference_view_.drawn_fast();
 }
 
 void RigDocument::wait_for_work() {
@@ -86,7 +91,8 @@ void RigDocument::measure_anew() {
   generation_ = next_stamp();
 }
 
-void RigDocument::adopt_reference(const Eigen::VectorXd& weights, const Positions& positions, std::string label) {
+void RigDocument::adopt_reference(const Eigen::VectorXd& weights, const Positions& positions,
+                                  std::string label) {
   reference_weights_ = weights;
   live_->set_reference(reference_weights_);
   reference_view_.set_positions(positions);
@@ -107,10 +113,12 @@ void RigDocument::pin_current() { set_reference(editor_.effective(), "pinned mix
 
 void RigDocument::set_reference_expression(int row) {
   if (row < 0 || row >= expressions_.set.size()) return;
-  set_reference(expressions_.set.weights.row(row).transpose(), expressions_.set.ids[static_cast<size_t>(row)]);
+  set_reference(expressions_.set.weights.row(row).transpose(),
+                expressions_.set.ids[static_cast<size_t>(row)]);
 }
 
-void RigDocument::set_reference_face(const Positions& positions, std::string label, std::string file) {
+void RigDocument::set_reference_face(const Positions& positions, std::string label,
+                                     std::string file) {
   live_->set_reference_positions(positions);
   reference_view_.set_positions(positions);
   reference_weights_.resize(0);

@@ -28,17 +28,23 @@ fs::path default_session_path() {
 
 const char* to_string(RecentKind kind) {
   switch (kind) {
-    case RecentKind::kByPath: return "";
-    case RecentKind::kRig: return "rig";
-    case RecentKind::kReferenceFace: return "reference face";
-    case RecentKind::kExpressions: return "expressions";
-    case RecentKind::kMetric: return "metric";
+    case RecentKind::kByPath:
+      return "";
+    case RecentKind::kRig:
+      return "rig";
+    case RecentKind::kReferenceFace:
+      return "reference face";
+    case RecentKind::kExpressions:
+      return "expressions";
+    case RecentKind::kMetric:
+      return "metric";
   }
   return "";
 }
 
 RecentKind parse_recent_kind(const std::string& name) {
-  for (RecentKind k : {RecentKind::kRig, RecentKind::kReferenceFace, RecentKind::kExpressions, RecentKind::kMetric}) {
+  for (RecentKind k : {RecentKind::kRig, RecentKind::kReferenceFace, RecentKind::kExpressions,
+                       RecentKind::kMetric}) {
     if (name == to_string(k)) return k;
   }
   return RecentKind::kByPath;
@@ -63,7 +69,8 @@ std::string session_json(const Session& s) {
   j["locked"] = s.locked;
   j["ranges"] = s.ranges;
   json recent = json::array();
-  for (const RecentFile& r : s.recent) recent.push_back(json{{"path", r.path}, {"kind", to_string(r.kind)}});
+  for (const RecentFile& r : s.recent)
+    recent.push_back(json{{"path", r.path}, {"kind", to_string(r.kind)}});
   j["recent"] = recent;
   return j.dump(2) + "\n";
 }
@@ -103,7 +110,8 @@ Session load_session(const fs::path& path) {
   field("locked", s.locked);
   field("ranges", s.ranges);
   for (const auto& [name, range] : s.ranges) {
-    if (range.size() != 2) throw InputError(path.string() + ": field 'ranges' of '" + name + "' is not [min, max]");
+    if (range.size() != 2)
+      throw InputError(path.string() + ": field 'ranges' of '" + name + "' is not [min, max]");
   }
   // Each entry {"path", "kind"}; a bare path (sessions before kinds) is opened by path.
   if (j.contains("recent")) {
@@ -113,9 +121,13 @@ Session load_session(const fs::path& path) {
       if (r.is_string()) {
         s.recent.push_back({r.get<std::string>(), RecentKind::kByPath});
       } else if (r.is_object() && r.contains("path") && r.at("path").is_string()) {
-        s.recent.push_back({r.at("path").get<std::string>(), parse_recent_kind(r.contains("kind") && r.at("kind").is_string() ? r.at("kind").get<std::string>() : "")});
+        s.recent.push_back({r.at("path").get<std::string>(),
+                            parse_recent_kind(r.contains("kind") && r.at("kind").is_string()
+                                                  ? r.at("kind").get<std::string>()
+                                                  : "")});
       } else {
-        throw InputError(path.string() + ": field 'recent' has an entry that is neither a path nor {path, kind}");
+        throw InputError(path.string() +
+                         ": field 'recent' has an entry that is neither a path nor {path, kind}");
       }
     }
   }

@@ -67,11 +67,21 @@ void restore_limits(const Rig& rig, const Session& session, TargetLimits& limits
 class StudioApp::PanelRequests final : public StudioCommands {
  public:
   explicit PanelRequests(StudioApp& app) : app_(app) {}
-  void open(const std::string& path) override { later([this, path] { app_.open(path); }); }
-  void open_rig(const std::string& path) { later([this, path] { app_.open_rig(path); }); }
-  void open_recent(const RecentFile& file) { later([this, file] { app_.open_recent(file); }); }
-  void load_expressions(const std::string& path) override { later([this, path] { app_.load_expressions(path); }); }
-  void load_metric(const std::string& path) override { later([this, path] { app_.load_metric(path); }); }
+  void open(const std::string& path) override {
+    later([this, path] { app_.open(path); });
+  }
+  void open_rig(const std::string& path) {
+    later([this, path] { app_.open_rig(path); });
+  }
+  void open_recent(const RecentFile& file) {
+    later([this, file] { app_.open_recent(file); });
+  }
+  void load_expressions(const std::string& path) override {
+    later([this, path] { app_.load_expressions(path); });
+  }
+  void load_metric(const std::string& path) override {
+    later([this, path] { app_.load_metric(path); });
+  }
   void save_mix_as_expression(const std::string& id, const std::string& file) override {
     later([this, id, file] { app_.save_mix_as_expression(id, file); });
   }
@@ -99,7 +109,8 @@ StudioApp::StudioApp(const StudioOptions& options)
     } catch (const std::exception& e) {
       // Keep the unreadable file (its recent files) beside the one this run will write.
       const fs::path kept = keep_unreadable_session(session_path_);
-      session_error = std::string("session not restored: ") + e.what() + (kept.empty() ? "" : "; kept as " + kept.string());
+      session_error = std::string("session not restored: ") + e.what() +
+                      (kept.empty() ? "" : "; kept as " + kept.string());
     }
   }
   const std::string rig = !options.rig.empty() ? options.rig : session_.rig;
@@ -112,19 +123,23 @@ StudioApp::StudioApp(const StudioOptions& options)
     if (!session_.reference_file.empty()) {
       load_reference_face(session_.reference_file);
     } else if (!session_.reference_weights.empty()) {
-      document_->set_reference(weights_from_map(document_->rig(), session_.reference_weights), "restored reference");
+      document_->set_reference(weights_from_map(document_->rig(), session_.reference_weights),
+                               "restored reference");
     }
   }
-  if (!options.weights.empty()) document_->editor().set_all(parse_weights(options.weights, document_->rig(), "--weights"));
+  if (!options.weights.empty())
+    document_->editor().set_all(parse_weights(options.weights, document_->rig(), "--weights"));
   document_->editor().clear_history();  // the weights it starts from are no edit to undo
   OverlaySettings& overlay = viewport_.overlay();
-  overlay.field = parse_overlay(!options.overlay.empty() ? options.overlay : session_.overlay, "--overlay");
+  overlay.field =
+      parse_overlay(!options.overlay.empty() ? options.overlay : session_.overlay, "--overlay");
   overlay.wireframe = session_.wireframe;
   overlay.landmarks = session_.landmarks;
   overlay.isolines = session_.isolines;
   viewport_.side_by_side() = session_.side_by_side;
   morph_.mirror() = session_.mirror;
-  const std::string expressions = !options.expressions.empty() ? options.expressions : session_.expressions;
+  const std::string expressions =
+      !options.expressions.empty() ? options.expressions : session_.expressions;
   if (!expressions.empty()) load_expressions(expressions);
   last_saved_session_ = session_json(snapshot());
   last_autosave_ = std::chrono::steady_clock::now();
@@ -138,7 +153,9 @@ StudioApp::~StudioApp() {
 
 void StudioApp::set_status(const std::string& text, bool error) { status_.set(text, error); }
 
-void StudioApp::remember(const std::string& path, RecentKind kind) { add_recent(session_, path, kind); }
+void StudioApp::remember(const std::string& path, RecentKind kind) {
+  add_recent(session_, path, kind);
+}
 
 void StudioApp::install_rig(Rig rig, const std::string& source) {
   std::string metric_path = document_ ? document_->metric_path() : initial_metric_path_;
@@ -174,8 +191,9 @@ void StudioApp::open_rig(const std::string& path) {
     session_.rig = path;
     remember(path, RecentKind::kRig);
     const Rig& rig = document_->rig();
-    set_status("opened " + path + (rig.num_targets() == 0 ? " as a rig without targets" : "") + ": " +
-                   std::to_string(rig.num_targets()) + " targets, " + std::to_string(rig.num_vertices()) + " vertices",
+    set_status("opened " + path + (rig.num_targets() == 0 ? " as a rig without targets" : "") +
+                   ": " + std::to_string(rig.num_targets()) + " targets, " +
+                   std::to_string(rig.num_vertices()) + " vertices",
                false);
   } catch (const std::exception& e) {
     set_status(e.what(), true);
@@ -187,8 +205,9 @@ void StudioApp::load_reference_face(const std::string& path) {
     const Mesh mesh = read_mesh(path);
     const Rig& rig = document_->rig();
     if (mesh.num_vertices() != rig.num_vertices()) {
-      throw InputError(path + ": " + std::to_string(mesh.num_vertices()) + " vertices, but the rig has " +
-                       std::to_string(rig.num_vertices()) + ": not a face of this rig (open it as a rig with File > Open)");
+      throw InputError(path + ": " + std::to_string(mesh.num_vertices()) +
+                       " vertices, but the rig has " + std::to_string(rig.num_vertices()) +
+                       ": not a face of this rig (open it as a rig with File > Open)");
     }
     document_->set_reference_face(mesh.vertices, fs::path(path).filename().string(), path);
     session_.reference_file = path;
@@ -206,7 +225,8 @@ void StudioApp::open(const std::string& path) {
       load_expressions(path);
     } else if (is_metric(path)) {
       load_metric(path);
-    } else if (is_obj(path) && document_ && read_mesh(path).num_vertices() == document_->rig().num_vertices()) {
+    } else if (is_obj(path) && document_ &&
+               read_mesh(path).num_vertices() == document_->rig().num_vertices()) {
       load_reference_face(path);
     } else {
       open_rig(path);  // a rig folder, rig.json, ICT folder, or an OBJ of another topology
@@ -218,11 +238,21 @@ void StudioApp::open(const std::string& path) {
 
 void StudioApp::open_recent(const RecentFile& file) {
   switch (file.kind) {
-    case RecentKind::kByPath: open(file.path); break;
-    case RecentKind::kRig: open_rig(file.path); break;
-    case RecentKind::kReferenceFace: load_reference_face(file.path); break;
-    case RecentKind::kExpressions: load_expressions(file.path); break;
-    case RecentKind::kMetric: load_metric(file.path); break;
+    case RecentKind::kByPath:
+      open(file.path);
+      break;
+    case RecentKind::kRig:
+      open_rig(file.path);
+      break;
+    case RecentKind::kReferenceFace:
+      load_reference_face(file.path);
+      break;
+    case RecentKind::kExpressions:
+      load_expressions(file.path);
+      break;
+    case RecentKind::kMetric:
+      load_metric(file.path);
+      break;
   }
 }
 
@@ -243,7 +273,8 @@ void StudioApp::load_expressions(const std::string& path) {
     document_->set_expressions(std::move(set), path);
     session_.expressions = path;
     remember(path, RecentKind::kExpressions);
-    set_status("expressions " + path + ": " + std::to_string(document_->expressions().set.size()), false);
+    set_status("expressions " + path + ": " + std::to_string(document_->expressions().set.size()),
+               false);
     compute_matrices();
   } catch (const std::exception& e) {
     set_status(e.what(), true);
@@ -256,9 +287,12 @@ void StudioApp::pin_reference() { document_->pin_current(); }
 
 void StudioApp::set_reference_expression(int row) { document_->set_reference_expression(row); }
 
-void StudioApp::load_pair(int reference_row, int other_row) { document_->load_pair(reference_row, other_row); }
+void StudioApp::load_pair(int reference_row, int other_row) {
+  document_->load_pair(reference_row, other_row);
+}
 
-void StudioApp::start_judging(const std::string& triplets_file, const std::string& responses_file, int random_count) {
+void StudioApp::start_judging(const std::string& triplets_file, const std::string& responses_file,
+                              int random_count) {
   judge_.start(*document_, triplets_file, responses_file, random_count, *requests_);
 }
 
@@ -266,7 +300,9 @@ void StudioApp::judge(char choice) { judge_.answer(*document_, choice, *requests
 
 void StudioApp::fit_to_reference() { distances_.fit().start(*document_, *requests_); }
 
-void StudioApp::show_geometric_fit(bool geometric) { distances_.fit().show_geometric(*document_, geometric); }
+void StudioApp::show_geometric_fit(bool geometric) {
+  distances_.fit().show_geometric(*document_, geometric);
+}
 
 void StudioApp::save_mix_as_expression(const std::string& id, const std::string& file) {
   try {
@@ -285,8 +321,9 @@ Session StudioApp::snapshot() const {
   Session s = session_;
   s.rig = doc.source();
   s.weights = weights_to_map(doc.rig(), doc.editor().values());
-  s.reference_weights = doc.reference_weights().size() > 0 ? weights_to_map(doc.rig(), doc.reference_weights())
-                                                           : std::map<std::string, double>{};
+  s.reference_weights = doc.reference_weights().size() > 0
+                            ? weights_to_map(doc.rig(), doc.reference_weights())
+                            : std::map<std::string, double>{};
   s.reference_file = doc.reference_file();
   s.metric = doc.metric_path();
   const OverlaySettings& overlay = viewport_.overlay();
@@ -361,7 +398,8 @@ void StudioApp::frame() {
   if (!io.WantTextInput) {
     WeightEditor& editor = document_->editor();
     const bool ctrl = io.KeyCtrl;
-    if (ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Z), false)) io.KeyShift ? editor.redo() : editor.undo();
+    if (ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Z), false))
+      io.KeyShift ? editor.redo() : editor.undo();
     if (ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Y), false)) editor.redo();
   }
 
@@ -389,7 +427,8 @@ void StudioApp::draw_menu_bar(RigDocument& doc) {
       ImGui::EndMenu();
     }
     auto export_as = [this](const char* name) {
-      browser_.browse_to_save("Export", name, [this](const std::string& path) { export_mix(path); });
+      browser_.browse_to_save("Export", name,
+                              [this](const std::string& path) { export_mix(path); });
     };
     if (ImGui::MenuItem("Export mix as OBJ...")) export_as("mix.obj");
     if (ImGui::MenuItem("Export mix as glTF...")) export_as("mix.glb");
@@ -419,10 +458,12 @@ void StudioApp::draw_menu_bar(RigDocument& doc) {
   ImGui::EndMainMenuBar();
 }
 
-void StudioApp::draw_inspector(RigDocument& doc, PanelContext& ctx, float x, float y, float w, float h) {
+void StudioApp::draw_inspector(RigDocument& doc, PanelContext& ctx, float x, float y, float w,
+                               float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
-  ImGui::Begin("Inspector", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("Inspector", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   BackgroundJob& job = doc.job();
   if (job.running()) {
     ImGui::ProgressBar(static_cast<float>(job.progress()), ImVec2(-70, 0), job.label().c_str());
@@ -445,7 +486,8 @@ void StudioApp::draw_inspector(RigDocument& doc, PanelContext& ctx, float x, flo
     ImVec2 at = tab_row;
     for (const Tab& t : tabs) {
       const float tw = ImGui::CalcTextSize(t.name).x + 2 * style.FramePadding.x;
-      widgets_.set(std::string("tab:") + t.name, {at.x, at.y, at.x + tw, at.y + ImGui::GetFrameHeight()});
+      widgets_.set(std::string("tab:") + t.name,
+                   {at.x, at.y, at.x + tw, at.y + ImGui::GetFrameHeight()});
       at.x += tw + style.ItemInnerSpacing.x;
     }
     for (const Tab& t : tabs) {

@@ -9,7 +9,9 @@ TargetLimits::TargetLimits(int num_targets)
       lower_(Eigen::VectorXd::Zero(num_targets)),
       upper_(Eigen::VectorXd::Ones(num_targets)) {}
 
-int TargetLimits::num_locked() const { return static_cast<int>(std::count(locked_.begin(), locked_.end(), true)); }
+int TargetLimits::num_locked() const {
+  return static_cast<int>(std::count(locked_.begin(), locked_.end(), true));
+}
 
 bool TargetLimits::any() const {
   for (size_t k = 0; k < locked_.size(); ++k) {

@@ -8,9 +8,12 @@ namespace blendmetric::studio {
 
 double typical_median(const TypicalDistances& typical, Measure measure) {
   switch (measure) {
-    case Measure::kEuclidean: return typical.median_euclidean;
-    case Measure::kParametric: return typical.median_parametric;
-    case Measure::kPerceptual: return typical.median_perceptual;
+    case Measure::kEuclidean:
+      return typical.median_euclidean;
+    case Measure::kParametric:
+      return typical.median_parametric;
+    case Measure::kPerceptual:
+      return typical.median_perceptual;
   }
   return 0.0;
 }
@@ -22,11 +25,13 @@ std::string typical_ratio_text(double value, double typical) {
   return buf;
 }
 
-std::string distance_text(double value, const std::optional<TypicalDistances>& typical, Measure measure) {
+std::string distance_text(double value, const std::optional<TypicalDistances>& typical,
+                          Measure measure) {
   if (!std::isfinite(value)) return "n/a";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.4g", value);
-  const std::string ratio = typical ? typical_ratio_text(value, typical_median(*typical, measure)) : "";
+  const std::string ratio =
+      typical ? typical_ratio_text(value, typical_median(*typical, measure)) : "";
   return ratio.empty() ? buf : std::string(buf) + " (" + ratio + ")";
 }
 
@@ -75,7 +80,7 @@ void TypicalScale::worker_loop() {
     const Request r = std::move(*request_);
     request_.reset();
     working_ = true;
-    lock.unlock();  // the UI reads distances() (none yet) meanwhile
+    lock.unlock();       // the UI reads distances() (none yet) meanwhile
     TypicalDistances d;  // medians 0 (no ratio shown) when the rig cannot say
     try {
       d = typical_distances(rig_, r.metric, r.options);

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "blendmetric/studio/imgui_helpers.h"
 #include "blendmetric/render/scalar_range.h"
+#include "blendmetric/studio/imgui_helpers.h"
 #include "blendmetric/studio/widget_rects.h"
 
 namespace blendmetric::studio {
@@ -19,13 +19,16 @@ namespace {
 // range's, or the widest a %.3g number can be, so the strip keeps its width as values change).
 float colour_bar_strip(const render::ScalarRange& range, const char* title) {
   float label_w = ImGui::CalcTextSize("-8.88e-88").x;
-  for (const std::string& l : render::color_bar_labels(range)) label_w = std::max(label_w, ImGui::CalcTextSize(l.c_str()).x);
+  for (const std::string& l : render::color_bar_labels(range))
+    label_w = std::max(label_w, ImGui::CalcTextSize(l.c_str()).x);
   return std::max(8 + 12 + 4 + label_w + 8, 8 + ImGui::CalcTextSize(title).x + 8);
 }
 // Keys as GLFW (and ImGui's legacy key indices) number them: the digits, the keypad's.
 constexpr int kKey1 = '1', kKey3 = '3', kKey5 = '5', kKeypad1 = 321, kKeypad3 = 323, kKeypad5 = 325;
 
-bool key_pressed(int key, int keypad_key) { return ImGui::IsKeyPressed(key, false) || ImGui::IsKeyPressed(keypad_key, false); }
+bool key_pressed(int key, int keypad_key) {
+  return ImGui::IsKeyPressed(key, false) || ImGui::IsKeyPressed(keypad_key, false);
+}
 
 // Toolbar layout: the next item goes on the current line when its `width` fits the
 // window, else it starts the next line.
@@ -37,7 +40,9 @@ float labelled_width(float field, const char* label) {
   return field + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
 }
 float checkbox_width(const char* label) { return labelled_width(ImGui::GetFrameHeight(), label); }
-float button_width(const char* label) { return ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().FramePadding.x; }
+float button_width(const char* label) {
+  return ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().FramePadding.x;
+}
 
 }  // namespace
 
@@ -62,7 +67,8 @@ void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, 
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Viewport", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
+                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse |
+                   ImGuiWindowFlags_NoBackground);
   draw_toolbar(doc, ctx);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   if (side_by_side_) {
@@ -70,14 +76,16 @@ void ViewportPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, 
     OverlaySettings current = overlay_, reference = overlay_;
     if (overlay_.field == OverlayField::kDistance) {
       reference.field = OverlayField::kNone;  // its distance to itself: zero everywhere
-    } else if (overlay_.field != OverlayField::kNone && overlay_.automatic_range && overlay_.shared_range) {
-      current.automatic_range = reference.automatic_range = false;  // one scale: one colour, one value
+    } else if (overlay_.field != OverlayField::kNone && overlay_.automatic_range &&
+               overlay_.shared_range) {
+      current.automatic_range = reference.automatic_range =
+          false;  // one scale: one colour, one value
       current.range = reference.range = shared_range(doc);
     }
     draw_face(doc, ctx, doc.current_view(), current, half, avail.y, "current", fast);
     ImGui::SameLine();
-    draw_face(doc, ctx, doc.reference_view(), reference, half, avail.y, ("reference: " + doc.reference_label()).c_str(),
-              fast);
+    draw_face(doc, ctx, doc.reference_view(), reference, half, avail.y,
+              ("reference: " + doc.reference_label()).c_str(), fast);
   } else {
     draw_face(doc, ctx, doc.current_view(), overlay_, avail.x, avail.y, "current", fast);
   }
@@ -115,8 +123,9 @@ void ViewportPanel::draw_toolbar(RigDocument& doc, PanelContext& ctx) {
   ImGui::SetNextItemWidth(80);
   ImGui::SliderInt("isolines", &overlay_.isolines, 0, 20);
   ctx.widgets.note_last_item("toolbar:isolines");
-  for (auto [label, value] : {std::pair{"wire", &overlay_.wireframe}, std::pair{"landmarks", &overlay_.landmarks},
-                              std::pair{"reference", &side_by_side_}}) {
+  for (auto [label, value] :
+       {std::pair{"wire", &overlay_.wireframe}, std::pair{"landmarks", &overlay_.landmarks},
+        std::pair{"reference", &side_by_side_}}) {
     same_line_if_fits(checkbox_width(label));
     ImGui::Checkbox(label, value);
     ctx.widgets.note_last_item(std::string("toolbar:") + label);
@@ -148,17 +157,20 @@ const render::ScalarRange& ViewportPanel::shared_range(RigDocument& doc) {
   const SharedRangeKey key{doc.id(), overlay_.field, doc.current_view().values_version(),
                            doc.reference_view().values_version()};
   if (!(key == shared_range_key_)) {  // the robust range sorts every value: only when they change
-    shared_range_ = render::shared_robust_range({&a, &b}, overlay_is_signed(overlay_.field), 0.02,
-                                                overlay_resolution(overlay_.field, doc.rig().neutral.vertices));
+    shared_range_ =
+        render::shared_robust_range({&a, &b}, overlay_is_signed(overlay_.field), 0.02,
+                                    overlay_resolution(overlay_.field, doc.rig().neutral.vertices));
     shared_range_key_ = key;
   }
   return shared_range_;
 }
 
-void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, const OverlaySettings& overlay,
-                              float w, float h, const char* caption, bool fast) {
+void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view,
+                              const OverlaySettings& overlay, float w, float h, const char* caption,
+                              bool fast) {
   const float full_w = w;
-  if (overlay.field != OverlayField::kNone) w = std::max(16.0f, w - colour_bar_strip(view.range(), to_string(overlay.field)));
+  if (overlay.field != OverlayField::kNone)
+    w = std::max(16.0f, w - colour_bar_strip(view.range(), to_string(overlay.field)));
   const int pw = std::max(16, static_cast<int>(w)), ph = std::max(16, static_cast<int>(h));
   const Positions* reference = &doc.live().reference_positions();
   const float aspect = static_cast<float>(pw) / static_cast<float>(ph);
@@ -172,13 +184,15 @@ void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& vie
   dl->AddText(ImVec2(p.x + 8, p.y + 6), IM_COL32(230, 230, 230, 255), caption);
   if (ImGui::IsItemHovered()) {
     const ImGuiIO& io = ImGui::GetIO();
-    camera_moving_ = ImGui::IsMouseDragging(ImGuiMouseButton_Left) || ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
+    camera_moving_ = ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
+                     ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
                      ImGui::IsMouseDragging(ImGuiMouseButton_Middle) || io.MouseWheel != 0;
     if (camera_moving_) camera_framed_ = false;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
       render::orbit(camera_, io.MouseDelta.x * 0.01f, io.MouseDelta.y * 0.01f);
     }
-    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
+        ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
       render::pan(camera_, io.MouseDelta.x / h, io.MouseDelta.y / h);
     }
     if (io.MouseWheel != 0) render::zoom(camera_, std::pow(0.9f, io.MouseWheel));
@@ -186,19 +200,19 @@ void ViewportPanel::draw_face(RigDocument& doc, PanelContext& ctx, FaceView& vie
   }
   if (overlay.field != OverlayField::kNone) {
     // The colour bar in the strip right of the face, never on it.
-    const WidgetRect bar = draw_color_bar(dl, {p.x + w, p.y, p.x + full_w, p.y + h}, view.range(), view.signed_overlay(),
-                                          to_string(overlay.field));
+    const WidgetRect bar = draw_color_bar(dl, {p.x + w, p.y, p.x + full_w, p.y + h}, view.range(),
+                                          view.signed_overlay(), to_string(overlay.field));
     ctx.widgets.set(std::string("colorbar:") + caption, bar);
   } else if (overlay_.field == OverlayField::kDistance) {
-    dl->AddText(ImVec2(p.x + 8, p.y + 6 + ImGui::GetTextLineHeightWithSpacing()), IM_COL32(190, 190, 190, 255),
-                "(distances are measured to this face)");
+    dl->AddText(ImVec2(p.x + 8, p.y + 6 + ImGui::GetTextLineHeightWithSpacing()),
+                IM_COL32(190, 190, 190, 255), "(distances are measured to this face)");
   }
   ImGui::SameLine(0, 0);
   ImGui::Dummy(ImVec2(full_w - w, h));  // the strip, so the next view starts after it
 }
 
-WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::ScalarRange& range, bool signed_map,
-                          const char* title) {
+WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::ScalarRange& range,
+                          bool signed_map, const char* title) {
   // Laid out from the measured text, so no label runs past the view's right edge.
   const std::vector<std::string> labels = render::color_bar_labels(range);
   float label_w = 0;
@@ -210,14 +224,17 @@ WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::
   const ImU32 text = IM_COL32(235, 235, 235, 255);
   if (range.flat) {
     // One colour (the map's low end, or a diverging map's zero) and what it means.
-    dl->AddRectFilled(ImVec2(bx, by), ImVec2(bx + bar_w, by + bh), rgb(signed_map ? diverging(0.5) : viridis(0.0)));
-    dl->AddRect(ImVec2(bx, by), ImVec2(bx + bar_w, by + bh), IM_COL32(200, 200, 200, 255));  // seen on the face too
+    dl->AddRectFilled(ImVec2(bx, by), ImVec2(bx + bar_w, by + bh),
+                      rgb(signed_map ? diverging(0.5) : viridis(0.0)));
+    dl->AddRect(ImVec2(bx, by), ImVec2(bx + bar_w, by + bh),
+                IM_COL32(200, 200, 200, 255));  // seen on the face too
     dl->AddText(ImVec2(bx + bar_w + gap, by), text, labels[0].c_str());
   } else {
     for (int i = 0; i < 64; ++i) {
       const double t = 1.0 - i / 63.0;
       const Rgb c = signed_map ? diverging(t) : viridis(t);
-      dl->AddRectFilled(ImVec2(bx, by + bh * i / 64.0f), ImVec2(bx + bar_w, by + bh * (i + 1) / 64.0f), rgb(c));
+      dl->AddRectFilled(ImVec2(bx, by + bh * i / 64.0f),
+                        ImVec2(bx + bar_w, by + bh * (i + 1) / 64.0f), rgb(c));
     }
     for (size_t i = 0; i < labels.size(); ++i) {  // max, middle, min
       const float y = by + bh * 0.5f * static_cast<float>(i) - 0.5f * line_h;

@@ -14,7 +14,8 @@ constexpr size_t kMaxUndo = 500;
 // Side markers, as (left, right) spellings at the end or start of a name.
 const std::pair<const char*, const char*> kSuffixes[] = {
     {"Left", "Right"}, {"_L", "_R"}, {"_l", "_r"}, {".L", ".R"}, {"_left", "_right"}, {"Lf", "Rt"}};
-const std::pair<const char*, const char*> kPrefixes[] = {{"L_", "R_"}, {"l_", "r_"}, {"left", "right"}};
+const std::pair<const char*, const char*> kPrefixes[] = {
+    {"L_", "R_"}, {"l_", "r_"}, {"left", "right"}};
 
 bool ends_with(const std::string& s, const std::string& t) {
   return s.size() > t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
@@ -115,7 +116,8 @@ void WeightEditor::apply(int k, double v, bool mirror) {
   if (rig_->constraint == WeightConstraint::kSimplex) {
     double fixed = v;
     if (partner >= 0) {
-      if (2 * v > 1.0) values_[k] = values_[partner] = v = 0.5;  // a mirrored pair shares the budget
+      if (2 * v > 1.0)
+        values_[k] = values_[partner] = v = 0.5;  // a mirrored pair shares the budget
       fixed = 2 * v;
     }
     Eigen::VectorXd others = values_;

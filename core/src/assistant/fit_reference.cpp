@@ -32,7 +32,8 @@ FitReference reference_from_mesh(const Rig& rig, const Mesh& mesh, const Mesh* o
   if (own_neutral && !same_topology(mesh, *own_neutral)) {
     throw InputError(file, 0,
                      "its topology (" + std::to_string(mesh.num_vertices()) + " vertices, " +
-                         std::to_string(mesh.num_triangles()) + " triangles) differs from that of the neutral given with it (" +
+                         std::to_string(mesh.num_triangles()) +
+                         " triangles) differs from that of the neutral given with it (" +
                          std::to_string(own_neutral->num_vertices()) + " vertices, " +
                          std::to_string(own_neutral->num_triangles()) + " triangles)");
   }

@@ -55,7 +55,8 @@ class Parametrization {
     Eigen::VectorXd p(size());
     if (simplex_) {
       Eigen::VectorXd share(m);
-      for (int i = 0; i < m; ++i) share[i] = std::max(0.0, w[free_[i]] - lower_[free_[i]]) / budget_;
+      for (int i = 0; i < m; ++i)
+        share[i] = std::max(0.0, w[free_[i]] - lower_[free_[i]]) / budget_;
       const Eigen::VectorXd inner = (1 - kInset) * share.array() + kInset / (m + 1);
       for (int i = 0; i < m; ++i) p[i] = std::sqrt(inner[i]);
       p[m] = std::sqrt(std::max(kInset / (m + 1), 1 - inner.sum()));
@@ -266,7 +267,8 @@ void PerceptualObjective::residuals(const Eigen::VectorXd& weights, Eigen::Vecto
   const Eigen::VectorXd& f = extractor_.compute(weights);
   r.resize(num_residuals());
   for (size_t i = 0; i < active_.size(); ++i) {
-    r[static_cast<Eigen::Index>(i)] = root_weights_[i] * (normalized(i, f[active_[i]]) - reference_[static_cast<Eigen::Index>(i)]);
+    r[static_cast<Eigen::Index>(i)] = root_weights_[i] * (normalized(i, f[active_[i]]) -
+                                                          reference_[static_cast<Eigen::Index>(i)]);
   }
   if (!dr) return;
   const Eigen::MatrixXd& J = jacobian_.compute(weights, attributes_, fd_step_);
@@ -346,17 +348,21 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(forced), order.end(),
                    [&](size_t a, size_t b) { return starts[a].objective < starts[b].objective; });
-  const size_t runs =
-      n == limits.num_locked() ? 0 : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
+  const size_t runs = n == limits.num_locked()
+                          ? 0
+                          : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
 
   // Where the metric is flat, equally good answers are told apart by their distance from
   // the anchor: the geometric answer, else the caller's weights, else the neutral.
   // (Snapped: rounding-level weights of the anchor are not part of the face it means.)
-  const Eigen::VectorXd anchor = feasible(snapped(options.geometric_start   ? *options.geometric_start
-                                                  : options.initial_weights ? *options.initial_weights
-                                                                            : Eigen::VectorXd::Zero(n)));
-  const double tie = kPerceptualTie * std::max(out.distance_before, objective.distance(Eigen::VectorXd::Zero(n)));
-  auto better = [&](double f, const Eigen::VectorXd& w, double f_best, const Eigen::VectorXd& w_best) {
+  const Eigen::VectorXd anchor =
+      feasible(snapped(options.geometric_start   ? *options.geometric_start
+                       : options.initial_weights ? *options.initial_weights
+                                                 : Eigen::VectorXd::Zero(n)));
+  const double tie =
+      kPerceptualTie * std::max(out.distance_before, objective.distance(Eigen::VectorXd::Zero(n)));
+  auto better = [&](double f, const Eigen::VectorXd& w, double f_best,
+                    const Eigen::VectorXd& w_best) {
     if (w_best.size() != w.size() || f < f_best - tie) return true;
     return f <= f_best + tie && (w - anchor).squaredNorm() < (w_best - anchor).squaredNorm();
   };

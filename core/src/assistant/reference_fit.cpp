@@ -17,17 +17,20 @@ std::string ReferenceFitOptions::invalid() const {
 std::string ReferenceFitSummary::brief_report() const {
   char line[512];
   auto locks = [&] {
-    return locked > 0 ? "; " + std::to_string(locked) + (locked == 1 ? " target" : " targets") + " locked" : std::string();
+    return locked > 0
+               ? "; " + std::to_string(locked) + (locked == 1 ? " target" : " targets") + " locked"
+               : std::string();
   };
   if (perceptual) {
     const PerceptualFitSummary& p = *perceptual;
     char rms[64] = "n/a (other topology)";
     if (p.vertex_rms >= 0) std::snprintf(rms, sizeof rms, "%.6g", p.vertex_rms);
-    std::snprintf(line, sizeof line,
-                  "perceptual fit: distance %.6g (before %.6g), vertex RMS %s, %d non-zero weights, "
-                  "%d iterations, %d evaluations, %.3f s, %s",
-                  p.distance, p.distance_before, rms, nonzero, p.iterations, p.evaluations, seconds,
-                  to_string(termination));
+    std::snprintf(
+        line, sizeof line,
+        "perceptual fit: distance %.6g (before %.6g), vertex RMS %s, %d non-zero weights, "
+        "%d iterations, %d evaluations, %.3f s, %s",
+        p.distance, p.distance_before, rms, nonzero, p.iterations, p.evaluations, seconds,
+        to_string(termination));
     std::string out = line;
     if (geometric) {
       std::snprintf(line, sizeof line, "; geometric answer: distance %.6g, vertex RMS %.6g",
@@ -42,8 +45,8 @@ std::string ReferenceFitSummary::brief_report() const {
     std::snprintf(line, sizeof line,
                   "geometric fit: vertex RMS %.6g, distance %.6g, %d non-zero weights, %d "
                   "iterations, %.3f s, %s",
-                  geometric->vertex_rms, geometric_perceptual_distance, nonzero, geometric->iterations,
-                  seconds, to_string(termination));
+                  geometric->vertex_rms, geometric_perceptual_distance, nonzero,
+                  geometric->iterations, seconds, to_string(termination));
     return line + locks();
   }
   return "no fit";
@@ -68,7 +71,8 @@ ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& referen
     s.geometric_perceptual_distance = measure.distance(s.geometric->weights);
   } else if (options.solver == FitSolver::kGeometric) {
     throw InputError(
-        "--solver geometric: the reference has another topology than the rig, so vertex positions cannot be "
+        "--solver geometric: the reference has another topology than the rig, so vertex positions "
+        "cannot be "
         "compared; use the perceptual solver");
   }
   const bool perceptual = options.solver == FitSolver::kPerceptual;
@@ -92,8 +96,10 @@ ReferenceFitSummary fit_to_reference(const Rig& rig, const FitReference& referen
   } else {
     s.weights = s.geometric->weights;
     s.distance = s.geometric_perceptual_distance;
-    s.termination = s.geometric->converged ? FitTermination::kConverged : FitTermination::kIterationLimit;
-    s.message = s.geometric->converged ? "projected-gradient tolerance reached" : "iteration limit reached";
+    s.termination =
+        s.geometric->converged ? FitTermination::kConverged : FitTermination::kIterationLimit;
+    s.message =
+        s.geometric->converged ? "projected-gradient tolerance reached" : "iteration limit reached";
   }
   s.nonzero = static_cast<int>((s.weights.array() > 0).count());
   s.locked = options.limits ? options.limits->num_locked() : 0;

@@ -18,7 +18,8 @@ Eigen::VectorXd average_ranks(const Eigen::VectorXd& x) {
   const Eigen::Index n = x.size();
   std::vector<Eigen::Index> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return x[a] < x[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Eigen::Index a, Eigen::Index b) { return x[a] < x[b]; });
   Eigen::VectorXd ranks(n);
   for (Eigen::Index i = 0; i < n;) {
     Eigen::Index j = i;

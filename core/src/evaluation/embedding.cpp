@@ -7,7 +7,8 @@ namespace blendmetric {
 Eigen::MatrixXd classical_mds(const Eigen::MatrixXd& D, int dims) {
   const Eigen::Index m = D.rows();
   const Eigen::MatrixXd D2 = D.array().square();
-  const Eigen::MatrixXd J = Eigen::MatrixXd::Identity(m, m) - Eigen::MatrixXd::Constant(m, m, 1.0 / static_cast<double>(m));
+  const Eigen::MatrixXd J = Eigen::MatrixXd::Identity(m, m) -
+                            Eigen::MatrixXd::Constant(m, m, 1.0 / static_cast<double>(m));
   const Eigen::MatrixXd B = -0.5 * J * D2 * J;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (B + B.transpose()));
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(m, dims);

@@ -37,7 +37,8 @@ void prepare_output(const fs::path& out) {
 // The stages in order, each stage's data files written into `tmp` as it ends, then the
 // report (report/experiment_report.h).
 ExperimentSummary run_stages(const Rig& rig, const ExperimentOptions& o, const fs::path& tmp,
-                             const RunControl& control, std::chrono::steady_clock::time_point start) {
+                             const RunControl& control,
+                             std::chrono::steady_clock::time_point start) {
   // Each stage begins by reporting itself; a cancel between stages abandons the folder.
   auto stage = [&](const std::string& s, double f) {
     if (control.cancelled()) throw Cancelled("experiment");
@@ -106,13 +107,14 @@ ExperimentSummary run_stages(const Rig& rig, const ExperimentOptions& o, const f
 
 std::string ExperimentSummary::brief_report() const {
   char line[320];
-  std::snprintf(line, sizeof line, "%d expressions, %d triplets, %d responses, %d labels; %.1f s, %s", expressions,
+  std::snprintf(line, sizeof line,
+                "%d expressions, %d triplets, %d responses, %d labels; %.1f s, %s", expressions,
                 triplets, responses, labels, seconds, to_string(termination));
   return line;
 }
 
-ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o, const fs::path& out_dir,
-                                 const RunControl& control) {
+ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& o,
+                                 const fs::path& out_dir, const RunControl& control) {
   const auto start = std::chrono::steady_clock::now();
   prepare_output(out_dir);
   ExperimentSummary summary;

@@ -158,13 +158,14 @@ ExperimentEvaluation experiment_evaluation(const StudyData& data, const Experime
   ExperimentEvaluation out;
   out.triplet_options = o.evaluation;
   out.triplet_options.seed = o.seed;
-  out.triplet_splits = evaluate_metrics(data, out.triplet_options, control.part(0.2, 0.65, "evaluation"));
+  out.triplet_splits =
+      evaluate_metrics(data, out.triplet_options, control.part(0.2, 0.65, "evaluation"));
   if (control.cancelled()) throw Cancelled("experiment");
   out.expression_options = out.triplet_options;
   out.expression_options.unit = SplitUnit::kExpressions;
   out.expression_options.repeats = o.expression_repeats;
-  out.expression_splits =
-      evaluate_metrics(data, out.expression_options, control.part(0.65, 0.9, "evaluation (held-out expressions)"));
+  out.expression_splits = evaluate_metrics(
+      data, out.expression_options, control.part(0.65, 0.9, "evaluation (held-out expressions)"));
   if (control.cancelled()) throw Cancelled("experiment");
   return out;
 }

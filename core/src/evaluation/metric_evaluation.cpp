@@ -14,7 +14,8 @@
 namespace blendmetric {
 namespace {
 
-std::vector<LabeledTriplet> pick(const std::vector<LabeledTriplet>& labels, const std::vector<int>& idx) {
+std::vector<LabeledTriplet> pick(const std::vector<LabeledTriplet>& labels,
+                                 const std::vector<int>& idx) {
   std::vector<LabeledTriplet> out;
   out.reserve(idx.size());
   for (int i : idx) out.push_back(labels[static_cast<size_t>(i)]);
@@ -22,11 +23,13 @@ std::vector<LabeledTriplet> pick(const std::vector<LabeledTriplet>& labels, cons
 }
 
 // The labels whose three expressions are all in `in` (a mask over expressions).
-std::vector<int> labels_within(const std::vector<LabeledTriplet>& labels, const std::vector<char>& in) {
+std::vector<int> labels_within(const std::vector<LabeledTriplet>& labels,
+                               const std::vector<char>& in) {
   std::vector<int> out;
   for (size_t i = 0; i < labels.size(); ++i) {
     const LabeledTriplet& l = labels[i];
-    if (in[static_cast<size_t>(l.ref)] && in[static_cast<size_t>(l.a)] && in[static_cast<size_t>(l.c)]) {
+    if (in[static_cast<size_t>(l.ref)] && in[static_cast<size_t>(l.a)] &&
+        in[static_cast<size_t>(l.c)]) {
       out.push_back(static_cast<int>(i));
     }
   }
@@ -36,7 +39,8 @@ std::vector<int> labels_within(const std::vector<LabeledTriplet>& labels, const 
 // Split `rep` of the evaluation: of the labels, or of the expressions (then the train
 // and test labels are those wholly inside each part; the seed moves on until the test
 // part has a label and the training part enough for the folds).
-Split split_of(const StudyData& d, const EvaluationOptions& o, int rep, std::vector<int>* train_expressions) {
+Split split_of(const StudyData& d, const EvaluationOptions& o, int rep,
+               std::vector<int>* train_expressions) {
   const int n = static_cast<int>(d.labels.size());
   if (o.unit == SplitUnit::kTriplets) {
     return random_split(n, o.train_share, o.seed + static_cast<unsigned long>(rep));
@@ -54,8 +58,9 @@ Split split_of(const StudyData& d, const EvaluationOptions& o, int rep, std::vec
       return s;
     }
   }
-  throw InputError("labels: no split of the " + std::to_string(m) +
-                   " expressions leaves labels wholly inside both parts; too few expressions or labels");
+  throw InputError(
+      "labels: no split of the " + std::to_string(m) +
+      " expressions leaves labels wholly inside both parts; too few expressions or labels");
 }
 
 // The folds that choose lambda on a training part: k folds of its labels, or, when the
@@ -73,11 +78,14 @@ std::vector<Split> lambda_folds(const StudyData& d, const EvaluationOptions& o, 
     const Split half = random_split(count, 0.5, seed + static_cast<unsigned long>(f));
     std::vector<char> in(m, 0), out_of(m, 0);
     for (int i : half.train) in[static_cast<size_t>(train_expressions[static_cast<size_t>(i)])] = 1;
-    for (int i : half.test) out_of[static_cast<size_t>(train_expressions[static_cast<size_t>(i)])] = 1;
+    for (int i : half.test)
+      out_of[static_cast<size_t>(train_expressions[static_cast<size_t>(i)])] = 1;
     Split s{labels_within(d.labels, in), labels_within(d.labels, out_of)};
     if (!s.train.empty() && !s.test.empty()) out.push_back(std::move(s));
   }
-  if (out.empty()) throw InputError("labels: too few expressions to cross-validate lambda on held-out expressions");
+  if (out.empty())
+    throw InputError(
+        "labels: too few expressions to cross-validate lambda on held-out expressions");
   return out;
 }
 
@@ -90,8 +98,10 @@ std::vector<int> with_params(std::vector<int> groups, int params) {
 }
 
 // Distances under a metric learned on `train` with `lambda`.
-Eigen::MatrixXd learned_distances(const Eigen::MatrixXd& f, const std::vector<LabeledTriplet>& labels,
-                                  const std::vector<int>& train, double lambda, const MetricLearningOptions& base) {
+Eigen::MatrixXd learned_distances(const Eigen::MatrixXd& f,
+                                  const std::vector<LabeledTriplet>& labels,
+                                  const std::vector<int>& train, double lambda,
+                                  const MetricLearningOptions& base) {
   MetricLearningOptions o = base;
   o.lambda = lambda;
   const LearnedMetric m = learn_metric(f, pick(labels, train), o);
@@ -109,30 +119,37 @@ double learned_accuracy(const Eigen::MatrixXd& f, const std::vector<LabeledTripl
 
 const char* to_string(LearnedFeatures f) {
   switch (f) {
-    case LearnedFeatures::kPaper: return "paper";
-    case LearnedFeatures::kRegions: return "regions";
-    case LearnedFeatures::kAll: return "all";
+    case LearnedFeatures::kPaper:
+      return "paper";
+    case LearnedFeatures::kRegions:
+      return "regions";
+    case LearnedFeatures::kAll:
+      return "all";
   }
   return "paper";
 }
 
 LearnedFeatures parse_learned_features(const std::string& text, const std::string& field) {
-  for (LearnedFeatures f : {LearnedFeatures::kPaper, LearnedFeatures::kRegions, LearnedFeatures::kAll}) {
+  for (LearnedFeatures f :
+       {LearnedFeatures::kPaper, LearnedFeatures::kRegions, LearnedFeatures::kAll}) {
     if (text == to_string(f)) return f;
   }
   throw InputError(field + ": must be paper, regions or all, not '" + text + "'");
 }
 
-void zero_unweighed_columns(Eigen::MatrixXd& normalized, const std::vector<std::string>& names, LearnedFeatures which) {
+void zero_unweighed_columns(Eigen::MatrixXd& normalized, const std::vector<std::string>& names,
+                            LearnedFeatures which) {
   for (size_t j = 0; j < names.size() && static_cast<Eigen::Index>(j) < normalized.cols(); ++j) {
     const bool region = is_region_feature(names[j]);
-    if ((which == LearnedFeatures::kPaper && region) || (which == LearnedFeatures::kRegions && !region)) {
+    if ((which == LearnedFeatures::kPaper && region) ||
+        (which == LearnedFeatures::kRegions && !region)) {
       normalized.col(static_cast<Eigen::Index>(j)).setZero();
     }
   }
 }
 
-Split evaluation_split(const StudyData& d, const EvaluationOptions& o, int rep, std::vector<int>* train_expressions) {
+Split evaluation_split(const StudyData& d, const EvaluationOptions& o, int rep,
+                       std::vector<int>* train_expressions) {
   return split_of(d, o, rep, train_expressions);
 }
 
@@ -153,9 +170,10 @@ Eigen::MatrixXd normalized_features(const Eigen::MatrixXd& raw) {
   return f;
 }
 
-double cross_validated_accuracy(const Eigen::MatrixXd& f, const std::vector<LabeledTriplet>& labels, int folds,
-                                unsigned long seed, const MetricLearningOptions& learning, const Eigen::MatrixXd* baseline,
-                                double* baseline_accuracy) {
+double cross_validated_accuracy(const Eigen::MatrixXd& f, const std::vector<LabeledTriplet>& labels,
+                                int folds, unsigned long seed,
+                                const MetricLearningOptions& learning,
+                                const Eigen::MatrixXd* baseline, double* baseline_accuracy) {
   std::vector<int> all(labels.size());
   std::iota(all.begin(), all.end(), 0);
   double acc = 0, base = 0;
@@ -170,15 +188,17 @@ double cross_validated_accuracy(const Eigen::MatrixXd& f, const std::vector<Labe
 
 std::string EvaluationResult::brief_report() const {
   char line[256];
-  std::snprintf(line, sizeof line, "Table 1 over %d split%s of the %s (%d train, %d test): %s", repeats,
-                repeats == 1 ? "" : "s", unit == SplitUnit::kExpressions ? "expressions" : "triplets", train_tuples,
+  std::snprintf(line, sizeof line, "Table 1 over %d split%s of the %s (%d train, %d test): %s",
+                repeats, repeats == 1 ? "" : "s",
+                unit == SplitUnit::kExpressions ? "expressions" : "triplets", train_tuples,
                 test_tuples, to_string(termination));
   std::string out = line;
   if (!message.empty()) out += " (" + message + ")";
   return out;
 }
 
-EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o, const RunControl& control) {
+EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o,
+                                  const RunControl& control) {
   const int n = static_cast<int>(d.labels.size());
   if (n < 2 * o.folds) {
     throw InputError("labels: " + std::to_string(n) + " labelled triplets are too few for " +
@@ -197,14 +217,15 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
   const Eigen::MatrixXd& D_euclid = d.euclidean;
   const Eigen::MatrixXd D_param = parametric_distance_matrix(d.params);
   const Eigen::MatrixXd D_dom = dominant_target_distance_matrix(d.params);
-  const Eigen::MatrixXd D_uniform = weighted_feature_distance_matrix(f, Eigen::VectorXd::Ones(f.cols()));
+  const Eigen::MatrixXd D_uniform =
+      weighted_feature_distance_matrix(f, Eigen::VectorXd::Ones(f.cols()));
 
   EvaluationResult r;
   r.repeats = o.repeats;
   r.unit = o.unit;
   double train_sum = 0, test_sum = 0;
-  const char* names[] = {"Euclidean", "Parametric", "Dominant target", "Uniform weight", "Perceptual",
-                         "Perceptual + parametric"};
+  const char* names[] = {"Euclidean",      "Parametric", "Dominant target",
+                         "Uniform weight", "Perceptual", "Perceptual + parametric"};
   std::vector<std::vector<double>> test(6), cv(6);
   // Per source of the labels (a panel): test accuracies of each metric.
   const size_t num_sources = d.sources.size();
@@ -212,7 +233,8 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
     throw InputError("labels: " + std::to_string(d.label_source.size()) + " sources for " +
                      std::to_string(d.labels.size()) + " labels");
   }
-  std::vector<std::vector<std::vector<double>>> source_test(num_sources, std::vector<std::vector<double>>(6));
+  std::vector<std::vector<std::vector<double>>> source_test(num_sources,
+                                                            std::vector<std::vector<double>>(6));
   std::vector<std::vector<double>> lambda_cv(o.lambdas.size());
   const int total = o.repeats * (static_cast<int>(o.lambdas.size()) * o.folds * 2 + 2);
   int done = 0;
@@ -232,8 +254,8 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
     test_sum += static_cast<double>(split.test.size());
     r.train_tuples = static_cast<int>(split.train.size());
     r.test_tuples = static_cast<int>(split.test.size());
-    const auto folds =
-        lambda_folds(d, o, split, train_expressions, o.seed * 7919 + static_cast<unsigned long>(rep));
+    const auto folds = lambda_folds(d, o, split, train_expressions,
+                                    o.seed * 7919 + static_cast<unsigned long>(rep));
     // Cross-validate each lambda for both learned metrics; keep the best mean.
     double best[2] = {-1, -1}, best_lambda[2] = {o.lambdas[0], o.lambdas[0]};
     for (size_t li = 0; li < o.lambdas.size(); ++li) {
@@ -241,7 +263,8 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
         const Eigen::MatrixXd& feats = which == 0 ? f : fp;
         double acc = 0;
         for (const Split& fold : folds) {
-          acc += learned_accuracy(feats, d.labels, fold.train, fold.test, o.lambdas[li], learning[which]);
+          acc += learned_accuracy(feats, d.labels, fold.train, fold.test, o.lambdas[li],
+                                  learning[which]);
           tick();
         }
         acc /= static_cast<double>(folds.size());
@@ -254,11 +277,14 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
     }
     cv[4].push_back(best[0]);
     cv[5].push_back(best[1]);
-    const Eigen::MatrixXd D_perc = learned_distances(f, d.labels, split.train, best_lambda[0], learning[0]);
+    const Eigen::MatrixXd D_perc =
+        learned_distances(f, d.labels, split.train, best_lambda[0], learning[0]);
     tick();
-    const Eigen::MatrixXd D_perc_param = learned_distances(fp, d.labels, split.train, best_lambda[1], learning[1]);
+    const Eigen::MatrixXd D_perc_param =
+        learned_distances(fp, d.labels, split.train, best_lambda[1], learning[1]);
     tick();
-    const Eigen::MatrixXd* matrices[] = {&D_euclid, &D_param, &D_dom, &D_uniform, &D_perc, &D_perc_param};
+    const Eigen::MatrixXd* matrices[] = {&D_euclid,  &D_param, &D_dom,
+                                         &D_uniform, &D_perc,  &D_perc_param};
     for (int m = 0; m < 6; ++m) {
       test[m].push_back(prediction_accuracy(*matrices[m], d.labels, split.test));
       if (m < 4) cv[m].push_back(prediction_accuracy(*matrices[m], d.labels, split.train));
@@ -269,13 +295,16 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
         if (d.label_source[static_cast<size_t>(i)] == static_cast<int>(src)) part.push_back(i);
       }
       if (part.empty()) continue;
-      for (int m = 0; m < 6; ++m) source_test[src][static_cast<size_t>(m)].push_back(prediction_accuracy(*matrices[m], d.labels, part));
+      for (int m = 0; m < 6; ++m)
+        source_test[src][static_cast<size_t>(m)].push_back(
+            prediction_accuracy(*matrices[m], d.labels, part));
     }
   }
   r.repeats = completed;
   r.termination = completed == o.repeats ? Termination::kCompleted : Termination::kCancelled;
   if (completed < o.repeats) {
-    r.message = "cancelled after " + std::to_string(completed) + " of " + std::to_string(o.repeats) + " splits";
+    r.message = "cancelled after " + std::to_string(completed) + " of " +
+                std::to_string(o.repeats) + " splits";
   }
   if (o.unit == SplitUnit::kExpressions && completed > 0) {
     r.train_tuples = static_cast<int>(std::lround(train_sum / completed));

@@ -46,7 +46,8 @@ std::vector<Split> k_folds(const std::vector<int>& items, int k, unsigned long s
   std::vector<Split> folds(static_cast<size_t>(k));
   for (size_t i = 0; i < idx.size(); ++i) {
     for (int f = 0; f < k; ++f) {
-      (static_cast<int>(i % static_cast<size_t>(k)) == f ? folds[f].test : folds[f].train).push_back(idx[i]);
+      (static_cast<int>(i % static_cast<size_t>(k)) == f ? folds[f].test : folds[f].train)
+          .push_back(idx[i]);
     }
   }
   return folds;

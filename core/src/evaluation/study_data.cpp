@@ -5,7 +5,8 @@
 
 namespace blendmetric {
 
-StudyData study_data(const Rig& rig, const ExpressionSet& e, const FeatureOptions& options, LearnedFeatures learned) {
+StudyData study_data(const Rig& rig, const ExpressionSet& e, const FeatureOptions& options,
+                     LearnedFeatures learned) {
   StudyData d;
   d.ids = e.ids;
   d.learned = learned;
@@ -14,12 +15,14 @@ StudyData study_data(const Rig& rig, const ExpressionSet& e, const FeatureOption
   fo.region_features = learned != LearnedFeatures::kPaper;
   FeatureExtractor fx(rig, fo);
   d.features.resize(e.size(), fx.num_features());
-  for (int i = 0; i < e.size(); ++i) d.features.row(i) = fx.compute(e.weights.row(i).transpose()).transpose();
+  for (int i = 0; i < e.size(); ++i)
+    d.features.row(i) = fx.compute(e.weights.row(i).transpose()).transpose();
   d.feature_names = feature_names(fo);
   // The span set is larger than most studies: for region features alone only they are
   // computed there (the paper's then get empty ranges and stay unweighed).
   if (learned != LearnedFeatures::kPaper) {
-    d.ranges = rig_span_ranges(rig, learned == LearnedFeatures::kRegions ? options_for(fo, AttributeMask{}) : fo);
+    d.ranges = rig_span_ranges(
+        rig, learned == LearnedFeatures::kRegions ? options_for(fo, AttributeMask{}) : fo);
   }
   return d;
 }

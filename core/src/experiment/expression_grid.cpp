@@ -40,8 +40,9 @@ ExpressionSet expression_grid(const Rig& rig, double step, double max_size) {
   const double size = grid_size(n, step, rig.constraint);
   if (size > max_size) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "--step: the grid would have %.3g vectors (limit %.3g); use a coarser step",
-                  size, max_size);
+    std::snprintf(buf, sizeof buf,
+                  "--step: the grid would have %.3g vectors (limit %.3g); use a coarser step", size,
+                  max_size);
     throw InputError(buf);
   }
   const bool simplex = rig.constraint == WeightConstraint::kSimplex;

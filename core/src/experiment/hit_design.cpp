@@ -136,8 +136,8 @@ Hit compose_hit(const std::vector<int>& originals, const HitDesignOptions& o, st
   const int per_hit = o.questions_per_hit - o.controls_per_hit;
   check_design(std::max(per_hit, 1), o);
   if (static_cast<int>(originals.size()) != per_hit) {
-    throw InputError("HIT design: a HIT needs " + std::to_string(per_hit) + " original questions, " +
-                     std::to_string(originals.size()) + " given");
+    throw InputError("HIT design: a HIT needs " + std::to_string(per_hit) +
+                     " original questions, " + std::to_string(originals.size()) + " given");
   }
   SeededRandom rng(seed);
   return make_hit(originals, o, rng);

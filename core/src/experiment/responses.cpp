@@ -39,7 +39,8 @@ constexpr int kNumColumns = 11;
 
 void write_responses(std::ostream& out, const std::vector<Response>& responses) {
   for (const Response& r : responses) {
-    if (r.choice != 'a' && r.choice != 'c') throw InputError("responses: cannot write a choice other than 'a' or 'c'");
+    if (r.choice != 'a' && r.choice != 'c')
+      throw InputError("responses: cannot write a choice other than 'a' or 'c'");
   }
   out << kResponsesHeader << '\n';
   for (const Response& r : responses) out << format_response_row(r) << '\n';
@@ -59,8 +60,9 @@ std::string format_response_row(const Response& r) {
   // Shortest text that reads back as the same double; empty when unknown.
   const auto end = std::isfinite(r.rt_ms) ? std::to_chars(rt, rt + sizeof rt, r.rt_ms).ptr : rt;
   std::ostringstream out;
-  out << csv_escape(r.worker) << ',' << csv_escape(r.hit) << ',' << r.question << ',' << csv_escape(r.triplet) << ','
-      << csv_escape(r.ref) << ',' << csv_escape(r.a) << ',' << csv_escape(r.c) << ',' << r.choice << ','
+  out << csv_escape(r.worker) << ',' << csv_escape(r.hit) << ',' << r.question << ','
+      << csv_escape(r.triplet) << ',' << csv_escape(r.ref) << ',' << csv_escape(r.a) << ','
+      << csv_escape(r.c) << ',' << r.choice << ','
       << std::string_view(rt, static_cast<size_t>(end - rt)) << ',' << (r.control ? 1 : 0) << ','
       << (r.qualification ? 1 : 0);
   return out.str();

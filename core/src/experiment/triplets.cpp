@@ -41,8 +41,8 @@ void write_triplets(const std::filesystem::path& path, const ExpressionSet& e,
     char id[64];
     for (size_t t = 0; t < triplets.size(); ++t) {
       std::snprintf(id, sizeof id, "q%0*zu", std::min(digits, 20), t + 1);
-      out << id << ',' << csv_escape(e.ids[triplets[t].ref]) << ',' << csv_escape(e.ids[triplets[t].a]) << ','
-          << csv_escape(e.ids[triplets[t].c]) << '\n';
+      out << id << ',' << csv_escape(e.ids[triplets[t].ref]) << ','
+          << csv_escape(e.ids[triplets[t].a]) << ',' << csv_escape(e.ids[triplets[t].c]) << '\n';
     }
   });
 }
@@ -50,15 +50,16 @@ void write_triplets(const std::filesystem::path& path, const ExpressionSet& e,
 std::vector<Triplet> read_triplets(const std::filesystem::path& path, const ExpressionSet& e,
                                    std::vector<std::string>* triplet_ids) {
   const CsvTable t = read_csv(path);
-  const int ct = t.require_column("triplet"), cr = t.require_column("ref"), ca = t.require_column("a"),
-            cc = t.require_column("c");
+  const int ct = t.require_column("triplet"), cr = t.require_column("ref"),
+            ca = t.require_column("a"), cc = t.require_column("c");
   std::vector<Triplet> out;
   std::set<std::string> seen;
   auto lookup = [&](size_t row, int col) {
     const int i = e.index_of(t.rows[row][col]);
     if (i < 0) {
-      throw InputError(t.file, t.row_lines[row],
-                       "column '" + t.header[col] + "': unknown expression id '" + t.rows[row][col] + "'");
+      throw InputError(
+          t.file, t.row_lines[row],
+          "column '" + t.header[col] + "': unknown expression id '" + t.rows[row][col] + "'");
     }
     return i;
   };

@@ -13,9 +13,8 @@
 namespace blendmetric {
 namespace {
 
-const char* const kAttributes[] = {"disp_x",   "disp_y",   "disp_z", "normal_x",
-                                   "normal_y", "normal_z", "k_min",  "k_max",
-                                   "k_mean",   "k_gauss",  "saliency"};
+const char* const kAttributes[] = {"disp_x", "disp_y", "disp_z", "normal_x", "normal_y", "normal_z",
+                                   "k_min",  "k_max",  "k_mean", "k_gauss",  "saliency"};
 const char* const kStatistics[] = {"mean", "var", "skew", "kurt", "median"};
 
 Positions gather_rows(const Positions& p, const std::vector<int>& rows) {
@@ -60,7 +59,8 @@ AttributeMask attributes_used(const Eigen::VectorXd& w) {
 
 FeatureOptions options_for(const FeatureOptions& options, const AttributeMask& a) {
   FeatureOptions o = options;
-  o.compute_curvature = options.compute_curvature && (a[kKMin] || a[kKMax] || a[kKMean] || a[kKGauss]);
+  o.compute_curvature =
+      options.compute_curvature && (a[kKMin] || a[kKMax] || a[kKMean] || a[kKGauss]);
   o.compute_saliency = options.compute_saliency && a[kSaliency];
   return o;
 }
@@ -114,14 +114,16 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   surface_options_.saliency = options.saliency;
   // The k_* features need the tensor at the landmarks only (paper 3.5).
   std::sort(landmark_local_.begin(), landmark_local_.end());
-  landmark_local_.erase(std::unique(landmark_local_.begin(), landmark_local_.end()), landmark_local_.end());
+  landmark_local_.erase(std::unique(landmark_local_.begin(), landmark_local_.end()),
+                        landmark_local_.end());
   surface_options_.curvature.vertices = &landmark_local_;
   if (surface_options_.saliency.epsilon <= 0) {
     const Eigen::RowVector3d extent =
         neutral_normalized_.colwise().maxCoeff() - neutral_normalized_.colwise().minCoeff();
     surface_options_.saliency.epsilon = 0.003 * extent.norm();
   }
-  if (runner_.threads() > 1) surface_options_.curvature.runner = surface_options_.saliency.runner = &runner_;
+  if (runner_.threads() > 1)
+    surface_options_.curvature.runner = surface_options_.saliency.runner = &runner_;
   surface_options_.compute_curvature = options.compute_curvature;
   surface_options_.compute_saliency = options.compute_saliency;
   attributes_.resize(static_cast<Eigen::Index>(landmark_local_.size()), kNumAttributes);
@@ -189,8 +191,10 @@ Eigen::VectorXd FeatureExtractor::features_from_region(const Positions& region_p
   }
   Eigen::VectorXd out(num_features());
   for (int a = 0; a < kNumAttributes; ++a) {
-    const DescriptiveStatistics s = describe(attributes_.col(a).data(), static_cast<size_t>(nl), &median_scratch_);
-    out.segment<kNumStatistics>(kNumStatistics * a) << s.mean, s.variance, s.skewness, s.kurtosis, s.median;
+    const DescriptiveStatistics s =
+        describe(attributes_.col(a).data(), static_cast<size_t>(nl), &median_scratch_);
+    out.segment<kNumStatistics>(kNumStatistics * a) << s.mean, s.variance, s.skewness, s.kurtosis,
+        s.median;
   }
   if (region_features_) {
     displacement_ = scratch_normalized_ - *neutral;

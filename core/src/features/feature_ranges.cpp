@@ -13,7 +13,8 @@ double soft_clamp_derivative(double x) {
 }
 
 bool is_soft_clamped(const FeatureRanges& ranges, size_t j) {
-  return ranges.scaling == FeatureScaling::kRigSpan && !(j < ranges.names.size() && is_region_feature(ranges.names[j]));
+  return ranges.scaling == FeatureScaling::kRigSpan &&
+         !(j < ranges.names.size() && is_region_feature(ranges.names[j]));
 }
 
 FeatureRanges fit_ranges(const Eigen::MatrixXd& rows, const std::vector<std::string>& names) {

@@ -16,7 +16,8 @@ int FeatureTable::index_of(const std::string& id) const {
   return -1;
 }
 
-FeatureTable read_feature_table(const std::filesystem::path& path, const std::vector<std::string>& required) {
+FeatureTable read_feature_table(const std::filesystem::path& path,
+                                const std::vector<std::string>& required) {
   const CsvTable t = read_csv(path);
   const int id_col = t.require_column("id");
   std::vector<int> cols;
@@ -32,11 +33,13 @@ FeatureTable read_feature_table(const std::filesystem::path& path, const std::ve
     out.names = required;
   }
   if (t.rows.empty()) throw InputError(t.file, 0, "no rows");
-  out.values.resize(static_cast<Eigen::Index>(t.rows.size()), static_cast<Eigen::Index>(cols.size()));
+  out.values.resize(static_cast<Eigen::Index>(t.rows.size()),
+                    static_cast<Eigen::Index>(cols.size()));
   std::set<std::string> seen;
   for (size_t r = 0; r < t.rows.size(); ++r) {
     const std::string& id = t.rows[r][id_col];
-    if (!seen.insert(id).second) throw InputError(t.file, t.row_lines[r], "duplicate id '" + id + "'");
+    if (!seen.insert(id).second)
+      throw InputError(t.file, t.row_lines[r], "duplicate id '" + id + "'");
     out.ids.push_back(id);
     for (size_t c = 0; c < cols.size(); ++c) {
       out.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = t.number(r, cols[c]);
@@ -45,7 +48,8 @@ FeatureTable read_feature_table(const std::filesystem::path& path, const std::ve
   return out;
 }
 
-void write_feature_table(const std::filesystem::path& path, const std::string& id_header, const FeatureTable& t) {
+void write_feature_table(const std::filesystem::path& path, const std::string& id_header,
+                         const FeatureTable& t) {
   write_file_atomically(path, [&](std::ostream& out) {
     out << id_header;
     for (const auto& n : t.names) out << ',' << csv_escape(n);

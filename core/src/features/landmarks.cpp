@@ -31,7 +31,8 @@ Eigen::VectorXd displacement_variance(const Rig& rig, const UnitBoxTransform& tr
 }
 
 std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transform,
-                                  const std::vector<int>& candidates, const LandmarkOptions& options) {
+                                  const std::vector<int>& candidates,
+                                  const LandmarkOptions& options) {
   if (!rig.landmarks.empty()) return rig.landmarks;
   const Eigen::VectorXd var = displacement_variance(rig, transform);
   std::vector<int> pool = candidates;
@@ -51,8 +52,10 @@ std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transf
     // No landmark would make every feature 0.
     if (out.empty()) {
       char what[160];
-      std::snprintf(what, sizeof what, "--landmark-threshold: %g selects no vertex (the largest displacement variance is %g)",
-                    options.threshold, largest);
+      std::snprintf(
+          what, sizeof what,
+          "--landmark-threshold: %g selects no vertex (the largest displacement variance is %g)",
+          options.threshold, largest);
       throw InputError(what);
     }
     return out;
@@ -65,9 +68,10 @@ std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transf
   } else {
     for (int v : candidates) surface += surface_vertex_of(rig, v) == v;
   }
-  size_t keep = options.count > 0
-                    ? static_cast<size_t>(options.count)
-                    : static_cast<size_t>(std::lround(options.share * static_cast<double>(surface)));
+  size_t keep =
+      options.count > 0
+          ? static_cast<size_t>(options.count)
+          : static_cast<size_t>(std::lround(options.share * static_cast<double>(surface)));
   keep = std::min(keep, pool.size());
   // Ties broken by vertex index so the selection is deterministic.
   std::partial_sort(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(keep), pool.end(),

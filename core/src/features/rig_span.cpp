@@ -59,7 +59,8 @@ FeatureRanges rig_span_ranges(const Rig& rig, const FeatureOptions& options) {
   FeatureExtractor fx(rig, options);
   const Eigen::MatrixXd w = rig_span_expressions(rig);
   Eigen::MatrixXd f(w.rows(), fx.num_features());
-  for (Eigen::Index i = 0; i < w.rows(); ++i) f.row(i) = fx.compute(w.row(i).transpose()).transpose();
+  for (Eigen::Index i = 0; i < w.rows(); ++i)
+    f.row(i) = fx.compute(w.row(i).transpose()).transpose();
   return fit_rig_span(f, feature_names(options));
 }
 

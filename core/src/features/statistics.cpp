@@ -37,13 +37,15 @@ DescriptiveStatistics describe(const double* values, size_t n, std::vector<doubl
   std::nth_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(mid), buf.end());
   s.median = buf[mid];
   if (n % 2 == 0) {
-    const double lower = *std::max_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(mid));
+    const double lower =
+        *std::max_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(mid));
     s.median = 0.5 * (s.median + lower);
   }
   return s;
 }
 
-void describe_gradient(const double* values, size_t n, StatisticsGradient& g, std::vector<int>* index_scratch) {
+void describe_gradient(const double* values, size_t n, StatisticsGradient& g,
+                       std::vector<int>* index_scratch) {
   for (auto* v : {&g.mean, &g.variance, &g.skewness, &g.kurtosis, &g.median}) v->assign(n, 0.0);
   if (n == 0) return;
   const double nn = static_cast<double>(n);
@@ -86,7 +88,8 @@ void describe_gradient(const double* values, size_t n, StatisticsGradient& g, st
   if (n % 2 == 1) {
     g.median[static_cast<size_t>(idx[mid])] = 1.0;
   } else {
-    const int lower = *std::max_element(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(mid), less);
+    const int lower =
+        *std::max_element(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(mid), less);
     g.median[static_cast<size_t>(idx[mid])] += 0.5;
     g.median[static_cast<size_t>(lower)] += 0.5;
   }

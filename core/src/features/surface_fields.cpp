@@ -30,14 +30,16 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
   vertex_normals(positions, triangles_, topology_, fields_.normals);
   const bool cotan = options.compute_saliency && options.cotan_saliency_curvature;
   if (cotan) {
-    cotan_mean_curvature(positions, triangles_, topology_, fields_.normals, fields_.saliency_curvature, &boundary_);
+    cotan_mean_curvature(positions, triangles_, topology_, fields_.normals,
+                         fields_.saliency_curvature, &boundary_);
   }
   CurvatureOptions curvature = options.curvature;
   curvature.normals = &fields_.normals;  // the same vertex_normals(), computed once
   static const std::vector<int> kNone;
   if (!options.compute_curvature) curvature.vertices = &kNone;
   const TaskRunner* runner = options.curvature.runner;
-  if (cotan && curvature.vertices && !curvature.vertices->empty() && runner && runner->threads() > 1) {
+  if (cotan && curvature.vertices && !curvature.vertices->empty() && runner &&
+      runner->threads() > 1) {
     // Saliency needs the tensor on the boundary only: one task computes that and then
     // saliency (whose own tasks the runner spreads), the other the tensor at the other
     // requested vertices meanwhile (in chunks the runner spreads), so the threads stay
@@ -53,10 +55,11 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
       if (task == 0) {
         tensor(positions, at_boundary, fields_.curvature, curvature_workspace_);
         for (int b : boundary_) {
-          fields_.saliency_curvature[b] = 0.5 * (fields_.curvature.k_min[b] + fields_.curvature.k_max[b]);
+          fields_.saliency_curvature[b] =
+              0.5 * (fields_.curvature.k_min[b] + fields_.curvature.k_max[b]);
         }
-        mesh_saliency(positions, topology_, fields_.saliency_curvature, options.saliency, fields_.saliency,
-                      &saliency_workspace_);
+        mesh_saliency(positions, topology_, fields_.saliency_curvature, options.saliency,
+                      fields_.saliency, &saliency_workspace_);
       } else {
         tensor(positions, elsewhere, elsewhere_curvature_, elsewhere_workspace_);
       }
@@ -78,8 +81,8 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
     // Saliency needs the tensor's mean curvature wherever the cotangent one is missing.
     tensor_vertices_.clear();
     if (cotan) {
-      std::set_union(curvature.vertices->begin(), curvature.vertices->end(), boundary_.begin(), boundary_.end(),
-                     std::back_inserter(tensor_vertices_));
+      std::set_union(curvature.vertices->begin(), curvature.vertices->end(), boundary_.begin(),
+                     boundary_.end(), std::back_inserter(tensor_vertices_));
       curvature.vertices = &tensor_vertices_;
     } else {
       curvature.vertices = nullptr;
@@ -94,8 +97,8 @@ const SurfaceFields& SurfaceAnalyzer::compute(const Positions& positions,
     } else {
       fields_.saliency_curvature = fields_.k_mean;
     }
-    mesh_saliency(positions, topology_, fields_.saliency_curvature, options.saliency, fields_.saliency,
-                  &saliency_workspace_);
+    mesh_saliency(positions, topology_, fields_.saliency_curvature, options.saliency,
+                  fields_.saliency, &saliency_workspace_);
   }
   return fields_;
 }

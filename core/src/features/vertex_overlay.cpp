@@ -7,8 +7,8 @@
 namespace blendmetric {
 
 const std::vector<std::string>& overlay_names() {
-  static const std::vector<std::string> names = {"none",    "saliency", "k_mean",       "k_gauss",
-                                                 "k_min",   "k_max",    "displacement", "distance"};
+  static const std::vector<std::string> names = {"none",  "saliency", "k_mean",       "k_gauss",
+                                                 "k_min", "k_max",    "displacement", "distance"};
   return names;
 }
 
@@ -29,9 +29,9 @@ bool overlay_is_signed(OverlayField f) {
          f == OverlayField::kMinCurvature || f == OverlayField::kMaxCurvature;
 }
 
-Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, const Positions& positions,
-                               const Positions& neutral, const Positions* reference,
-                               const std::vector<int>& surface_vertex) {
+Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field,
+                               const Positions& positions, const Positions& neutral,
+                               const Positions* reference, const std::vector<int>& surface_vertex) {
   switch (field) {
     case OverlayField::kNone:
       return {};
@@ -39,7 +39,8 @@ Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, co
       return (positions - neutral).rowwise().norm();
     case OverlayField::kDistance:
       if (reference == nullptr || reference->rows() != positions.rows()) {
-        throw std::invalid_argument("overlay 'distance' needs a reference face of the same vertex count");
+        throw std::invalid_argument(
+            "overlay 'distance' needs a reference face of the same vertex count");
       }
       return (positions - *reference).rowwise().norm();
     default:
@@ -73,7 +74,8 @@ Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, co
 
 double overlay_resolution(OverlayField field, const Positions& neutral) {
   double side = 0;
-  if (neutral.rows() > 0) side = (neutral.colwise().maxCoeff() - neutral.colwise().minCoeff()).maxCoeff();
+  if (neutral.rows() > 0)
+    side = (neutral.colwise().maxCoeff() - neutral.colwise().minCoeff()).maxCoeff();
   if (!(side > 0)) side = 1;
   constexpr double kRelative = 1e-6;
   switch (field) {

@@ -348,7 +348,8 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
   const int count = options.vertices ? static_cast<int>(options.vertices->size()) : nv;
   for (int i = 0; i < count && options.vertices; ++i) {
     const int v = (*options.vertices)[i];
-    if (v < 0 || v >= nv) throw std::invalid_argument("normal_cycle_curvature: vertex index out of range");
+    if (v < 0 || v >= nv)
+      throw std::invalid_argument("normal_cycle_curvature: vertex index out of range");
   }
   // One part per thread, each with its own workspace. The list is cut into one range
   // per part, which it takes in chunks from the front; a part done with its own range
@@ -358,8 +359,10 @@ void normal_cycle_curvature(const Positions& V, const Triangles& F, const MeshTo
   // whichever part computes them, so the results do not depend on the schedule.
   constexpr int kChunk = 32;
   int parts = 1;
-  if (options.runner) parts = std::max(1, std::min(options.runner->threads(), count / (2 * kChunk)));
-  if (parts > 1 && ws.parts.size() < static_cast<size_t>(parts)) ws.parts.resize(static_cast<size_t>(parts));
+  if (options.runner)
+    parts = std::max(1, std::min(options.runner->threads(), count / (2 * kChunk)));
+  if (parts > 1 && ws.parts.size() < static_cast<size_t>(parts))
+    ws.parts.resize(static_cast<size_t>(parts));
   auto range_end = [&](int p) {
     return static_cast<int>(static_cast<std::int64_t>(count) * (p + 1) / parts);
   };

@@ -5,8 +5,8 @@
 
 namespace blendmetric {
 
-void cotan_mean_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo, const Positions& N,
-                          Eigen::VectorXd& H, std::vector<int>* boundary) {
+void cotan_mean_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                          const Positions& N, Eigen::VectorXd& H, std::vector<int>* boundary) {
   const Eigen::Index nv = V.rows();
   Positions lap = Positions::Zero(nv, 3);
   Eigen::VectorXd area = Eigen::VectorXd::Zero(nv);
@@ -28,7 +28,8 @@ void cotan_mean_curvature(const Positions& V, const Triangles& F, const MeshTopo
   }
   std::vector<char> on_boundary(static_cast<size_t>(nv), 0);
   for (size_t e = 0; e < topo.edges.size(); ++e) {
-    if (topo.edge_triangles[e][1] < 0) on_boundary[topo.edges[e][0]] = on_boundary[topo.edges[e][1]] = 1;
+    if (topo.edge_triangles[e][1] < 0)
+      on_boundary[topo.edges[e][0]] = on_boundary[topo.edges[e][1]] = 1;
   }
   H.resize(nv);
   if (boundary) boundary->clear();

@@ -17,7 +17,8 @@ void triangulate_polygons(Mesh& mesh) {
     for (int i = begin + 1; i + 1 < end; ++i) {
       mesh.triangles.row(t++) << mesh.polygon_indices[begin], mesh.polygon_indices[i],
           mesh.polygon_indices[i + 1];
-      if (materials) mesh.triangle_material.push_back(mesh.polygon_material[static_cast<size_t>(f)]);
+      if (materials)
+        mesh.triangle_material.push_back(mesh.polygon_material[static_cast<size_t>(f)]);
     }
   }
 }

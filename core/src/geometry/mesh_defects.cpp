@@ -15,7 +15,8 @@ MeshDefects find_mesh_defects(const Positions& v, const Triangles& t) {
   std::vector<Eigen::RowVector3d> normal(static_cast<size_t>(nt));
   std::vector<char> degenerate(static_cast<size_t>(nt), 0);
   for (Eigen::Index i = 0; i < nt; ++i) {
-    const Eigen::RowVector3d n = (v.row(t(i, 1)) - v.row(t(i, 0))).cross(v.row(t(i, 2)) - v.row(t(i, 0)));
+    const Eigen::RowVector3d n =
+        (v.row(t(i, 1)) - v.row(t(i, 0))).cross(v.row(t(i, 2)) - v.row(t(i, 0)));
     const double twice_area = n.norm();
     if (!(twice_area > 2e-12 * diag * diag)) {
       degenerate[static_cast<size_t>(i)] = 1;

@@ -151,7 +151,9 @@ void read_mtl_colors(const std::string& text, std::vector<MeshMaterial>& materia
   MeshMaterial* current = nullptr;
   const char* p = text.data();
   const char* end = p + text.size();
-  auto value = [&](size_t i, double& v) { return i < tok.items.size() && to_double(tok.items[i], v) && std::isfinite(v); };
+  auto value = [&](size_t i, double& v) {
+    return i < tok.items.size() && to_double(tok.items[i], v) && std::isfinite(v);
+  };
   while (p < end) {
     const char* eol = static_cast<const char*>(memchr(p, '\n', static_cast<size_t>(end - p)));
     if (!eol) eol = end;
@@ -214,7 +216,8 @@ void check_header_counts(const std::filesystem::path& path, const std::string& e
   }
   if (!(vertices >= 0) || !(faces >= 0) || 6 * vertices + 2 * faces > bytes + 16) {
     char what[160];
-    std::snprintf(what, sizeof what, "the header claims %.0f vertices and %.0f faces, more than its %.0f bytes hold",
+    std::snprintf(what, sizeof what,
+                  "the header claims %.0f vertices and %.0f faces, more than its %.0f bytes hold",
                   vertices, faces, bytes);
     throw InputError(path.string(), 0, what);
   }
@@ -247,7 +250,9 @@ void read_material_library(const std::string& obj_text, const std::filesystem::p
   }
   const std::filesystem::path file = obj_path.parent_path() / rel;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec) || std::filesystem::file_size(file, ec) > (4u << 20) || ec) return;
+  if (!std::filesystem::is_regular_file(file, ec) ||
+      std::filesystem::file_size(file, ec) > (4u << 20) || ec)
+    return;
   try {
     read_mtl_colors(read_file(file), materials);
   } catch (const InputError&) {
@@ -291,7 +296,8 @@ Mesh read_mesh(const std::filesystem::path& path) {
     const auto& q = om.point(v);
     for (int k = 0; k < 3; ++k) {
       if (!std::isfinite(q[k])) {
-        throw InputError(path.string(), 0, "non-finite coordinate at vertex " + std::to_string(v.idx()));
+        throw InputError(path.string(), 0,
+                         "non-finite coordinate at vertex " + std::to_string(v.idx()));
       }
       mesh.vertices(v.idx(), k) = q[k];
     }

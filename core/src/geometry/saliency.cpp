@@ -161,7 +161,8 @@ void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, Salie
   std::int64_t* shell = ws.nb_shell.data();
   if (K <= 8) {
     double t[7];
-    for (int k = 0; k < 7; ++k) t[k] = k + 1 < K ? ws.r2[k] : std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 7; ++k)
+      t[k] = k + 1 < K ? ws.r2[k] : std::numeric_limits<double>::infinity();
     for (int p = 0; p < count; ++p) {
       const double d2 = pd2[p];
       std::int64_t s = 0;
@@ -525,8 +526,8 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double s
     const int first = ws.tile_start[tile], last = ws.tile_start[tile + 1];
     Eigen::RowVector3d centre;
     const double rho = bounding_ball(ws.cell_point.middleRows(first, last - first), centre);
-    const int m = ws.source_grid.compact_within(centre, (outer + rho) * (1 + 1e-12),
-                                                [](int) { return true; }, cj);
+    const int m = ws.source_grid.compact_within(
+        centre, (outer + rho) * (1 + 1e-12), [](int) { return true; }, cj);
     for (int q = 0; q < m; ++q) {
       const int j = cj[q];
       px[q] = S[3 * j];

@@ -66,7 +66,8 @@ void TaskRunner::run(int count, const std::function<void(int)>& task) const {
   }
   Batch batch{&task, count, 0, 0, nullptr};
   std::unique_lock lock(mutex_);
-  while (static_cast<int>(helpers_.size()) < threads_ - 1) helpers_.emplace_back([this] { help(); });
+  while (static_cast<int>(helpers_.size()) < threads_ - 1)
+    helpers_.emplace_back([this] { help(); });
   batches_.push_back(&batch);
   changed_.notify_all();
   while (batch.finished < batch.count) {

@@ -85,7 +85,8 @@ Triangles weld_triangles(const Triangles& triangles, const std::vector<int>& sur
 
 int welded_count(const std::vector<int>& surface_vertex) {
   int count = 0;
-  for (size_t i = 0; i < surface_vertex.size(); ++i) count += surface_vertex[i] != static_cast<int>(i);
+  for (size_t i = 0; i < surface_vertex.size(); ++i)
+    count += surface_vertex[i] != static_cast<int>(i);
   return count;
 }
 

@@ -57,8 +57,8 @@ void AtomicFile::commit() {
   std::filesystem::rename(temp_, target_, ec);
   if (ec) throw InputError(target_.string(), 0, "cannot rename into place: " + ec.message());
   committed_ = true;
-  const auto dir = target_.parent_path().empty() ? std::filesystem::path(".")
-                                                 : target_.parent_path();
+  const auto dir =
+      target_.parent_path().empty() ? std::filesystem::path(".") : target_.parent_path();
   fsync_path(dir, O_RDONLY | O_DIRECTORY);
 }
 

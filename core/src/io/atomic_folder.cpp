@@ -10,7 +10,8 @@ namespace fs = std::filesystem;
 
 namespace blendmetric {
 
-void write_folder_atomically(const fs::path& folder, const std::function<void(const fs::path&)>& write,
+void write_folder_atomically(const fs::path& folder,
+                             const std::function<void(const fs::path&)>& write,
                              const std::function<bool(const fs::path&)>& may_replace) {
   const bool occupied = fs::exists(folder) && (!fs::is_directory(folder) || !fs::is_empty(folder));
   if (occupied && !(may_replace && fs::is_directory(folder) && may_replace(folder))) {
@@ -18,7 +19,8 @@ void write_folder_atomically(const fs::path& folder, const std::function<void(co
   }
   const fs::path parent = folder.parent_path().empty() ? fs::path(".") : folder.parent_path();
   fs::create_directories(parent);
-  const fs::path temp = parent / (folder.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const fs::path temp =
+      parent / (folder.filename().string() + ".tmp-" + std::to_string(::getpid()));
   fs::remove_all(temp);
   fs::create_directories(temp);
   try {

@@ -31,9 +31,9 @@ int CsvTable::require_column(const std::string& name) const {
 double CsvTable::number(size_t row, int col) const {
   double v = 0;
   if (!parse_finite_double(rows[row][col], v)) {
-    throw InputError(file, row_lines[row],
-                     "column '" + header[col] + "': '" + rows[row][col] +
-                         "' is not a finite number");
+    throw InputError(
+        file, row_lines[row],
+        "column '" + header[col] + "': '" + rows[row][col] + "' is not a finite number");
   }
   return v;
 }

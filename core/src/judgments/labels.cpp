@@ -11,8 +11,8 @@ void write_labels(const std::filesystem::path& path, const ExpressionSet& e,
   write_file_atomically(path, [&](std::ostream& out) {
     out << "ref,a,c,r,votes_a,votes_c\n";
     for (const auto& l : labels) {
-      out << csv_escape(e.ids[l.ref]) << ',' << csv_escape(e.ids[l.a]) << ',' << csv_escape(e.ids[l.c]) << ','
-          << l.r << ',' << l.votes_a << ',' << l.votes_c << '\n';
+      out << csv_escape(e.ids[l.ref]) << ',' << csv_escape(e.ids[l.a]) << ','
+          << csv_escape(e.ids[l.c]) << ',' << l.r << ',' << l.votes_a << ',' << l.votes_c << '\n';
     }
   });
 }
@@ -27,8 +27,9 @@ std::vector<LabeledTriplet> read_labels(const std::filesystem::path& path, const
     auto id = [&](int col) {
       const int i = e.index_of(t.rows[row][col]);
       if (i < 0) {
-        throw InputError(t.file, t.row_lines[row],
-                         "column '" + t.header[col] + "': unknown expression id '" + t.rows[row][col] + "'");
+        throw InputError(
+            t.file, t.row_lines[row],
+            "column '" + t.header[col] + "': unknown expression id '" + t.rows[row][col] + "'");
       }
       return i;
     };
@@ -41,7 +42,8 @@ std::vector<LabeledTriplet> read_labels(const std::filesystem::path& path, const
     l.r = static_cast<int>(r);
     if (cva >= 0) l.votes_a = static_cast<int>(t.integer(row, cva));
     if (cvc >= 0) l.votes_c = static_cast<int>(t.integer(row, cvc));
-    if (l.votes_a < 0 || l.votes_c < 0) throw InputError(t.file, t.row_lines[row], "votes must be non-negative");
+    if (l.votes_a < 0 || l.votes_c < 0)
+      throw InputError(t.file, t.row_lines[row], "votes must be non-negative");
     out.push_back(l);
   }
   if (out.empty()) throw InputError(t.file, 0, "no labels");
@@ -62,7 +64,8 @@ ExpressionSet label_expressions(const std::filesystem::path& path) {
   return e;
 }
 
-void write_cblearn_triplets(const std::filesystem::path& path, const std::vector<LabeledTriplet>& labels) {
+void write_cblearn_triplets(const std::filesystem::path& path,
+                            const std::vector<LabeledTriplet>& labels) {
   write_file_atomically(path, [&](std::ostream& out) {
     out << "anchor,near,far\n";
     for (const auto& l : labels) {

@@ -31,7 +31,8 @@ Eigen::MatrixXd dominant_target_distance_matrix(const Eigen::MatrixXd& p) {
   return d;
 }
 
-Eigen::MatrixXd weighted_feature_distance_matrix(const Eigen::MatrixXd& f, const Eigen::VectorXd& w) {
+Eigen::MatrixXd weighted_feature_distance_matrix(const Eigen::MatrixXd& f,
+                                                 const Eigen::VectorXd& w) {
   const Eigen::Index m = f.rows();
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, m);
   for (Eigen::Index i = 0; i < m; ++i) {

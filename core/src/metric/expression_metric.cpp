@@ -4,8 +4,8 @@
 
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/rig_span.h"
-#include "blendmetric/io/input_error.h"
 #include "blendmetric/io/embedded_assets.h"
+#include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/baseline_distances.h"
 #include "blendmetric/rig/rig_fingerprint.h"
 
@@ -30,14 +30,15 @@ void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::str
     ok = m.feature_names[j] == (j < nf ? names[j] : rig.target_names[j - nf]);
   }
   if (!ok) {
-    throw InputError(source, 0,
-                     "the metric was learned on another feature set (" + std::to_string(m.feature_names.size()) +
-                         " features; this rig gives the 55 paper features or the " +
-                         std::to_string(kNumAllFeatures) + " paper and region features" +
-                         (rig.num_targets() ? ", optionally followed by its " + std::to_string(rig.num_targets()) +
-                                                  " target weights"
-                                            : std::string()) +
-                         ")");
+    throw InputError(
+        source, 0,
+        "the metric was learned on another feature set (" + std::to_string(m.feature_names.size()) +
+            " features; this rig gives the 55 paper features or the " +
+            std::to_string(kNumAllFeatures) + " paper and region features" +
+            (rig.num_targets() ? ", optionally followed by its " +
+                                     std::to_string(rig.num_targets()) + " target weights"
+                               : std::string()) +
+            ")");
   }
 }
 
@@ -49,16 +50,19 @@ LearnedMetric default_metric() {
 
 std::string metric_provenance(const LearnedMetric& m) {
   if (m.observers.empty()) return "learned from unknown observers";
-  if (m.observers.find("AI vision-model") != std::string::npos || m.observers.find("AI-observer") != std::string::npos) {
+  if (m.observers.find("AI vision-model") != std::string::npos ||
+      m.observers.find("AI-observer") != std::string::npos) {
     return "learned from an AI-observer panel";
   }
   return "learned from " + m.observers;
 }
 
-LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const FeatureOptions& options, bool* refit) {
+LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig,
+                           const FeatureOptions& options, bool* refit) {
   check_metric_matches(metric, rig, "metric");
   if (refit) *refit = false;
-  if (!metric.rig_fingerprint.empty() && metric.rig_fingerprint == rig_fingerprint(rig)) return metric;
+  if (!metric.rig_fingerprint.empty() && metric.rig_fingerprint == rig_fingerprint(rig))
+    return metric;
   LearnedMetric m = metric;
   // Only the fields the metric weighs are computed; the others keep their stored ranges.
   const AttributeMask used = attributes_used(metric.weights);
@@ -100,8 +104,9 @@ LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const Fe
   return m;
 }
 
-Eigen::VectorXd metric_input(const LearnedMetric& m, const Eigen::VectorXd& features, const Eigen::VectorXd& weights,
-                             const Rig& rig, const std::string& source) {
+Eigen::VectorXd metric_input(const LearnedMetric& m, const Eigen::VectorXd& features,
+                             const Eigen::VectorXd& weights, const Rig& rig,
+                             const std::string& source) {
   check_metric_matches(m, rig, source);
   if (m.num_features() == static_cast<int>(features.size())) return features;
   Eigen::VectorXd x(features.size() + weights.size());
@@ -109,8 +114,9 @@ Eigen::VectorXd metric_input(const LearnedMetric& m, const Eigen::VectorXd& feat
   return x;
 }
 
-Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, const std::string& metric,
-                                const FeatureOptions& options, std::string* label) {
+Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights,
+                                const std::string& metric, const FeatureOptions& options,
+                                std::string* label) {
   auto named = [&](const char* l) {
     if (label) *label = l;
   };
@@ -135,7 +141,8 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
   }
   FeatureExtractor fx(rig, uniform ? options : metric_feature_options(m, options));
   Eigen::MatrixXd f(weights.rows(), fx.num_features());
-  for (Eigen::Index i = 0; i < weights.rows(); ++i) f.row(i) = fx.compute(weights.row(i).transpose()).transpose();
+  for (Eigen::Index i = 0; i < weights.rows(); ++i)
+    f.row(i) = fx.compute(weights.row(i).transpose()).transpose();
   if (uniform) {
     named("Uniform weight (normalised features)");
     Eigen::MatrixXd n = f;
@@ -152,7 +159,8 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
   }
   Eigen::MatrixXd y(static_cast<Eigen::Index>(active.size()), m_rows);  // one column per expression
   for (Eigen::Index i = 0; i < m_rows; ++i) {
-    Eigen::VectorXd x = metric_input(m, f.row(i).transpose(), weights.row(i).transpose(), rig, metric);
+    Eigen::VectorXd x =
+        metric_input(m, f.row(i).transpose(), weights.row(i).transpose(), rig, metric);
     apply_ranges(m.ranges, x);
     for (size_t k = 0; k < active.size(); ++k) {
       y(static_cast<Eigen::Index>(k), i) = std::sqrt(m.weights[active[k]]) * x[active[k]];
@@ -164,7 +172,8 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, 
   }
   // Finite weights can still overflow a distance (weights of 1e300).
   if (!d.allFinite()) {
-    throw InputError(metric, 0, "field 'weights': a distance overflows (weights too large to be a metric)");
+    throw InputError(metric, 0,
+                     "field 'weights': a distance overflows (weights too large to be a metric)");
   }
   return d;
 }

@@ -6,10 +6,10 @@
 #include <set>
 #include <sstream>
 
+#include "../io/json_fields.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
-#include "../io/json_fields.h"
 
 namespace blendmetric {
 namespace {
@@ -20,7 +20,9 @@ constexpr const char* kFormat = "blendmetric-metric";
 
 // The consistency rules shared by saving and loading.
 void validate(const LearnedMetric& m, const std::string& source) {
-  auto fail = [&](const std::string& field, const std::string& what) { detail::fail_field(source, field, what); };
+  auto fail = [&](const std::string& field, const std::string& what) {
+    detail::fail_field(source, field, what);
+  };
   const auto f = static_cast<Eigen::Index>(m.feature_names.size());
   if (f == 0) fail("feature_names", "must not be empty");
   std::set<std::string> seen;
@@ -123,7 +125,8 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
   m.feature_names = in.texts(in.require("feature_names"), "feature_names");
   if (m.feature_names.empty()) in.fail("feature_names", "must not be empty");
   const size_t f = m.feature_names.size();
-  if (!in.require("ranges").is_object()) in.fail("ranges", "must be an object with 'min' and 'max'");
+  if (!in.require("ranges").is_object())
+    in.fail("ranges", "must be an object with 'min' and 'max'");
   detail::JsonFields ranges = in.object("ranges");
   m.ranges.names = m.feature_names;
   m.ranges.min = in.numbers(ranges.require("min"), f, "ranges.min", "feature_names");

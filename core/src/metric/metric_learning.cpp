@@ -115,8 +115,8 @@ namespace {
 int check_groups(const std::vector<int>& groups, Eigen::Index features) {
   if (groups.empty()) return static_cast<int>(features);
   if (static_cast<Eigen::Index>(groups.size()) != features) {
-    throw InputError("groups: " + std::to_string(groups.size()) + " entries for " + std::to_string(features) +
-                     " features");
+    throw InputError("groups: " + std::to_string(groups.size()) + " entries for " +
+                     std::to_string(features) + " features");
   }
   const int g = *std::max_element(groups.begin(), groups.end()) + 1;
   std::vector<char> used(static_cast<size_t>(std::max(g, 0)), 0);
@@ -124,7 +124,8 @@ int check_groups(const std::vector<int>& groups, Eigen::Index features) {
     if (x < 0) throw InputError("groups: negative group index");
     used[static_cast<size_t>(x)] = 1;
   }
-  if (std::find(used.begin(), used.end(), 0) != used.end()) throw InputError("groups: an empty group");
+  if (std::find(used.begin(), used.end(), 0) != used.end())
+    throw InputError("groups: an empty group");
   return g;
 }
 
@@ -156,7 +157,8 @@ MetricObjective::MetricObjective(const Eigen::MatrixXd& features,
     if (groups.empty()) {
       pair_diffs_.row(static_cast<Eigen::Index>(p)) = d;
     } else {
-      for (Eigen::Index f = 0; f < d.size(); ++f) pair_diffs_(static_cast<Eigen::Index>(p), groups[static_cast<size_t>(f)]) += d[f];
+      for (Eigen::Index f = 0; f < d.size(); ++f)
+        pair_diffs_(static_cast<Eigen::Index>(p), groups[static_cast<size_t>(f)]) += d[f];
     }
   }
   auto index = [&](int i, int j) {
@@ -256,7 +258,8 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
     metric.weights = w;
   } else {
     metric.weights.resize(features.cols());
-    for (Eigen::Index j = 0; j < features.cols(); ++j) metric.weights[j] = w[options.groups[static_cast<size_t>(j)]];
+    for (Eigen::Index j = 0; j < features.cols(); ++j)
+      metric.weights[j] = w[options.groups[static_cast<size_t>(j)]];
   }
   metric.lambda = options.lambda;
   metric.software = std::string("blendmetric ") + BLENDMETRIC_VERSION;

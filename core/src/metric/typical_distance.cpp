@@ -10,7 +10,8 @@ namespace {
 double median_of(const std::vector<double>& v) { return describe(v.data(), v.size()).median; }
 }  // namespace
 
-TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric, const FeatureOptions& options) {
+TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric,
+                                   const FeatureOptions& options) {
   TypicalDistances out;
   const int n = rig.num_targets();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
@@ -21,7 +22,8 @@ TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric, 
     const Eigen::VectorXd w = Eigen::VectorXd::Unit(n, k);
     out.euclidean.push_back(euclidean(zero, w));
     out.parametric.push_back(1.0);  // |e_k - 0|
-    out.perceptual.push_back(metric.distance(metric_input(metric, fx.compute(w), w, rig, "metric"), neutral));
+    out.perceptual.push_back(
+        metric.distance(metric_input(metric, fx.compute(w), w, rig, "metric"), neutral));
   }
   out.median_euclidean = median_of(out.euclidean);
   out.median_parametric = median_of(out.parametric);

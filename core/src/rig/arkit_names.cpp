@@ -9,10 +9,9 @@ namespace {
 // The shapes whose Apple names end in Left/Right, by base name.
 const std::vector<std::string>& sided_bases() {
   static const std::vector<std::string> b = {
-      "eyeBlink",     "eyeLookDown",    "eyeLookIn",    "eyeLookOut",    "eyeLookUp",
-      "eyeSquint",    "eyeWide",        "mouthSmile",   "mouthFrown",    "mouthDimple",
-      "mouthStretch", "mouthPress",     "mouthLowerDown", "mouthUpperUp", "browDown",
-      "browOuterUp",  "cheekSquint",    "noseSneer"};
+      "eyeBlink",       "eyeLookDown",  "eyeLookIn",  "eyeLookOut",  "eyeLookUp",    "eyeSquint",
+      "eyeWide",        "mouthSmile",   "mouthFrown", "mouthDimple", "mouthStretch", "mouthPress",
+      "mouthLowerDown", "mouthUpperUp", "browDown",   "browOuterUp", "cheekSquint",  "noseSneer"};
   return b;
 }
 
@@ -24,10 +23,10 @@ const std::vector<std::string>& split_bases() {
 
 const std::vector<std::string>& unsided_bases() {
   static const std::vector<std::string> b = {
-      "jawForward",      "jawLeft",         "jawRight",   "jawOpen",    "mouthClose",
-      "mouthFunnel",     "mouthPucker",     "mouthLeft",  "mouthRight", "mouthRollLower",
-      "mouthRollUpper",  "mouthShrugLower", "mouthShrugUpper", "browInnerUp", "cheekPuff",
-      "tongueOut"};
+      "jawForward",      "jawLeft",        "jawRight",       "jawOpen",
+      "mouthClose",      "mouthFunnel",    "mouthPucker",    "mouthLeft",
+      "mouthRight",      "mouthRollLower", "mouthRollUpper", "mouthShrugLower",
+      "mouthShrugUpper", "browInnerUp",    "cheekPuff",      "tongueOut"};
   return b;
 }
 

@@ -7,13 +7,14 @@
 #include "../io/json_fields.h"
 #include "blendmetric/io/embedded_assets.h"
 #include "blendmetric/io/input_error.h"
-#include "blendmetric/rig/arkit_names.h"
 #include "blendmetric/io/read_file.h"
+#include "blendmetric/rig/arkit_names.h"
 
 namespace blendmetric {
 using nlohmann::json;
 
-static DerivedTargetPreset parse_preset_unchecked(const std::string& text, const std::string& source) {
+static DerivedTargetPreset parse_preset_unchecked(const std::string& text,
+                                                  const std::string& source) {
   const json j = detail::parse_json(text, source);
   if (!j.is_object() || j.value("format", "") != "blendmetric-derived-targets") {
     detail::fail_field(source, "format", "must be \"blendmetric-derived-targets\"");
@@ -22,7 +23,8 @@ static DerivedTargetPreset parse_preset_unchecked(const std::string& text, const
   p.name = j.value("name", source);
   if (j.contains("constraint")) {
     if (!j["constraint"].is_string()) detail::fail_field(source, "constraint", "must be a string");
-    p.constraint = parse_constraint(j["constraint"].get<std::string>(), source + ": field 'constraint'");
+    p.constraint =
+        parse_constraint(j["constraint"].get<std::string>(), source + ": field 'constraint'");
   }
   if (!j.contains("targets") || !j["targets"].is_array() || j["targets"].empty()) {
     detail::fail_field(source, "targets", "must be a non-empty array");
@@ -66,16 +68,17 @@ DerivedTargetPreset load_derived_preset(const std::string& name_or_path) {
 }
 
 Rig derive_targets(const Rig& base, const DerivedTargetPreset& preset) {
-  Eigen::MatrixXd mix = Eigen::MatrixXd::Zero(base.num_targets(),
-                                              static_cast<Eigen::Index>(preset.target_names.size()));
+  Eigen::MatrixXd mix = Eigen::MatrixXd::Zero(
+      base.num_targets(), static_cast<Eigen::Index>(preset.target_names.size()));
   std::vector<char> used(static_cast<size_t>(base.num_targets()), 0);
   for (size_t k = 0; k < preset.mix.size(); ++k) {
     for (const auto& [name, c] : preset.mix[k]) {
       // By name, or by ARKit shape under the rig's own spelling (arkit_names.h).
       const auto targets = resolve_arkit_target(base, name);
       if (targets.empty()) {
-        throw InputError(preset.name, 0, "target '" + preset.target_names[k] + "' mixes '" + name +
-                                             "', which rig '" + base.name + "' does not have");
+        throw InputError(preset.name, 0,
+                         "target '" + preset.target_names[k] + "' mixes '" + name +
+                             "', which rig '" + base.name + "' does not have");
       }
       for (const auto& [i, share] : targets) {
         mix(i, static_cast<Eigen::Index>(k)) += share * c;

@@ -75,17 +75,20 @@ ExpressionSet read_capture_take(const CsvTable& table, const Rig& rig) {
     // The timecode names the frame; frames sharing one (a dropped timecode) get a number.
     std::string id = table.rows[r][static_cast<size_t>(time_col)];
     if (id.empty() || seen.count(id)) id = "frame_" + std::to_string(r + 1);
-    if (!seen.insert(id).second) throw InputError(file, table.row_lines[r], "duplicate frame id '" + id + "'");
+    if (!seen.insert(id).second)
+      throw InputError(file, table.row_lines[r], "duplicate frame id '" + id + "'");
     set.ids.push_back(id);
     for (size_t c = 0; c < maps.size(); ++c) {
       if (maps[c].empty()) continue;
       const double v = table.number(r, static_cast<int>(c));
-      for (const auto& [k, share] : maps[c]) set.weights(static_cast<Eigen::Index>(r), k) += share * v;
+      for (const auto& [k, share] : maps[c])
+        set.weights(static_cast<Eigen::Index>(r), k) += share * v;
     }
     for (size_t e = 0; e < extra_cols.size(); ++e) {
       double v;
       set.extra(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(e)) =
-          parse_finite_double(table.rows[r][static_cast<size_t>(extra_cols[e])], v) ? v : std::nan("");
+          parse_finite_double(table.rows[r][static_cast<size_t>(extra_cols[e])], v) ? v
+                                                                                    : std::nan("");
     }
     // Capture values are in [0, 1]; a sum of two halves or rounding may pass 1 slightly.
     Eigen::VectorXd w = set.weights.row(static_cast<Eigen::Index>(r)).transpose();
@@ -94,16 +97,19 @@ ExpressionSet read_capture_take(const CsvTable& table, const Rig& rig) {
   }
   int used = 0;
   for (char c : mapped) used += c;
-  set.notes.push_back(file + ": capture take, " + std::to_string(m) + " frames; " + std::to_string(used) +
-                      " of the rig's " + std::to_string(rig.num_targets()) + " targets driven");
-  if (!unmapped.empty()) set.notes.push_back(file + ": columns matching no target (kept as data): " + unmapped);
+  set.notes.push_back(file + ": capture take, " + std::to_string(m) + " frames; " +
+                      std::to_string(used) + " of the rig's " + std::to_string(rig.num_targets()) +
+                      " targets driven");
+  if (!unmapped.empty())
+    set.notes.push_back(file + ": columns matching no target (kept as data): " + unmapped);
   return set;
 }
 
 }  // namespace
 
 bool is_capture_take(const CsvTable& table) {
-  return table.column("id") < 0 && table.column("Timecode") >= 0 && table.column("BlendShapeCount") >= 0;
+  return table.column("id") < 0 && table.column("Timecode") >= 0 &&
+         table.column("BlendShapeCount") >= 0;
 }
 
 namespace {
@@ -133,7 +139,8 @@ int misspelt_target(const Rig& rig, const std::string& name, const std::vector<c
   for (int k = 0; k < rig.num_targets(); ++k) {
     const std::string& t = rig.target_names[static_cast<size_t>(k)];
     if (lower(t) == lower(name)) return k;
-    if (!has_column[static_cast<size_t>(k)] && name.size() >= 5 && edits_up_to_one(t, name) == 1) return k;
+    if (!has_column[static_cast<size_t>(k)] && name.size() >= 5 && edits_up_to_one(t, name) == 1)
+      return k;
   }
   return -1;
 }
@@ -180,7 +187,8 @@ ExtraColumns extra_columns(const ExpressionSet& set, const std::vector<std::stri
     throw InputError("no numeric column of the expressions matches " + list);
   }
   out.values.resize(set.size(), static_cast<Eigen::Index>(cols.size()));
-  for (size_t j = 0; j < cols.size(); ++j) out.values.col(static_cast<Eigen::Index>(j)) = set.extra.col(cols[j]);
+  for (size_t j = 0; j < cols.size(); ++j)
+    out.values.col(static_cast<Eigen::Index>(j)) = set.extra.col(cols[j]);
   return out;
 }
 
@@ -196,7 +204,8 @@ ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& 
     const std::string& name = table.header[c];
     const int k = rig.target_index(name);
     if (k < 0) continue;
-    if (has_column[static_cast<size_t>(k)]) throw InputError(file, 1, "column '" + name + "' appears twice");
+    if (has_column[static_cast<size_t>(k)])
+      throw InputError(file, 1, "column '" + name + "' appears twice");
     target_of[c] = k;
     has_column[static_cast<size_t>(k)] = 1;
   }
@@ -208,8 +217,10 @@ ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& 
     const std::string& name = table.header[c];
     const int meant = misspelt_target(rig, name, has_column);
     if (meant >= 0) {
-      throw InputError(file, 1, "column '" + name + "' is not a target of rig '" + rig.name + "'; did you mean '" +
-                                    rig.target_names[static_cast<size_t>(meant)] + "'?");
+      throw InputError(file, 1,
+                       "column '" + name + "' is not a target of rig '" + rig.name +
+                           "'; did you mean '" + rig.target_names[static_cast<size_t>(meant)] +
+                           "'?");
     }
     bool numeric = true;
     for (const auto& row : table.rows) {
@@ -228,16 +239,21 @@ ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& 
   for (size_t r = 0; r < table.rows.size(); ++r) {
     const std::string& id = table.rows[r][id_col];
     if (id.empty()) throw InputError(file, table.row_lines[r], "empty id");
-    if (!seen.insert(id).second) throw InputError(file, table.row_lines[r], "duplicate id '" + id + "'");
+    if (!seen.insert(id).second)
+      throw InputError(file, table.row_lines[r], "duplicate id '" + id + "'");
     set.ids.push_back(id);
     for (size_t c = 0; c < table.header.size(); ++c) {
-      if (target_of[c] >= 0) set.weights(static_cast<Eigen::Index>(r), target_of[c]) = table.number(r, static_cast<int>(c));
+      if (target_of[c] >= 0)
+        set.weights(static_cast<Eigen::Index>(r), target_of[c]) =
+            table.number(r, static_cast<int>(c));
     }
     // An empty extra cell is unknown (NaN): an expression appended without that column's
     // value (append_expression) keeps the file readable.
     for (size_t e = 0; e < extra_cols.size(); ++e) {
       set.extra(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(e)) =
-          table.rows[r][static_cast<size_t>(extra_cols[e])].empty() ? std::nan("") : table.number(r, extra_cols[e]);
+          table.rows[r][static_cast<size_t>(extra_cols[e])].empty()
+              ? std::nan("")
+              : table.number(r, extra_cols[e]);
     }
     if (!text_cols.empty()) {
       std::vector<std::string> cells;
@@ -245,7 +261,8 @@ ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& 
       set.text.push_back(std::move(cells));
     }
     try {
-      check_weights(rig, set.weights.row(static_cast<Eigen::Index>(r)).transpose(), "weights of '" + id + "'");
+      check_weights(rig, set.weights.row(static_cast<Eigen::Index>(r)).transpose(),
+                    "weights of '" + id + "'");
     } catch (const InputError& e) {
       throw InputError(file, table.row_lines[r], e.what());
     }
@@ -255,13 +272,15 @@ ExpressionSet read_expression_set(const std::filesystem::path& path, const Rig& 
   if (!data.empty()) {
     std::string list;
     for (const auto& d : data) list += (list.empty() ? "" : ", ") + d;
-    set.notes.push_back(file + ": " + std::to_string(data.size()) + " column" + (data.size() == 1 ? "" : "s") +
-                        " not targets of rig '" + rig.name + "', kept as data: " + list);
+    set.notes.push_back(file + ": " + std::to_string(data.size()) + " column" +
+                        (data.size() == 1 ? "" : "s") + " not targets of rig '" + rig.name +
+                        "', kept as data: " + list);
   }
   return set;
 }
 
-void write_expression_set(const std::filesystem::path& path, const Rig& rig, const ExpressionSet& set) {
+void write_expression_set(const std::filesystem::path& path, const Rig& rig,
+                          const ExpressionSet& set) {
   write_file_atomically(path, [&](std::ostream& out) {
     out << "id";
     for (const auto& n : rig.target_names) out << ',' << csv_escape(n);
@@ -282,7 +301,8 @@ void write_expression_set(const std::filesystem::path& path, const Rig& rig, con
           out << buf;
         }
       }
-      for (size_t t = 0; t < set.text_names.size(); ++t) out << ',' << csv_escape(set.text[static_cast<size_t>(i)][t]);
+      for (size_t t = 0; t < set.text_names.size(); ++t)
+        out << ',' << csv_escape(set.text[static_cast<size_t>(i)][t]);
       out << '\n';
     }
   });
@@ -301,7 +321,8 @@ void append_expression(const std::filesystem::path& path, const Rig& rig, const 
   }
   const std::string text = read_file(path);
   const CsvTable t = parse_csv(text, path.string());
-  if (t.header.empty() || t.header[0] != "id") throw InputError(path.string(), 1, "the first column must be 'id'");
+  if (t.header.empty() || t.header[0] != "id")
+    throw InputError(path.string(), 1, "the first column must be 'id'");
   for (const auto& row : t.rows) {
     if (row[0] == id) throw InputError(path.string(), 0, "already has an expression '" + id + "'");
   }
@@ -312,12 +333,15 @@ void append_expression(const std::filesystem::path& path, const Rig& rig, const 
     any = any || target_of[c] >= 0;
   }
   if (!any) {
-    throw InputError(path.string(), 1, "no column is a target of rig '" + rig.name + "': an expression set of another rig");
+    throw InputError(
+        path.string(), 1,
+        "no column is a target of rig '" + rig.name + "': an expression set of another rig");
   }
   for (int k = 0; k < rig.num_targets(); ++k) {
     if (weights[k] != 0 && std::find(target_of.begin(), target_of.end(), k) == target_of.end()) {
-      throw InputError(path.string(), 1, "has no column for target '" + rig.target_names[static_cast<size_t>(k)] +
-                                             "', which this expression uses");
+      throw InputError(path.string(), 1,
+                       "has no column for target '" + rig.target_names[static_cast<size_t>(k)] +
+                           "', which this expression uses");
     }
   }
   write_file_atomically(path, [&](std::ostream& out) {

@@ -6,7 +6,8 @@
 namespace blendmetric {
 
 const std::array<std::string, kNumRegionGroups>& region_group_names() {
-  static const std::array<std::string, kNumRegionGroups> names = {"brow", "eye", "cheek", "nose", "jaw", "mouth"};
+  static const std::array<std::string, kNumRegionGroups> names = {"brow", "eye", "cheek",
+                                                                  "nose", "jaw", "mouth"};
   return names;
 }
 
@@ -42,7 +43,8 @@ std::vector<int> regions_from_motion(const std::vector<std::vector<Eigen::Vector
     }
   }
   std::vector<double> sorted = best;
-  const size_t q = std::min(nv - 1, static_cast<size_t>(std::floor(0.99 * static_cast<double>(nv - 1))));
+  const size_t q =
+      std::min(nv - 1, static_cast<size_t>(std::floor(0.99 * static_cast<double>(nv - 1))));
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(q), sorted.end());
   const double threshold = kRegionMotionShare * sorted[q];
   for (size_t i = 0; i < nv; ++i) {
@@ -82,7 +84,8 @@ FaceRegions face_regions(const Rig& rig) {
   for (int v : region) in[static_cast<size_t>(v)] = 1;
   for (int v = 0; v < n; ++v) {
     const int s = surface_vertex_of(rig, v);
-    r.group[static_cast<size_t>(v)] = in[static_cast<size_t>(s)] ? r.group[static_cast<size_t>(s)] : -1;
+    r.group[static_cast<size_t>(v)] =
+        in[static_cast<size_t>(s)] ? r.group[static_cast<size_t>(s)] : -1;
   }
   double lo = 0, hi = 0;
   for (size_t i = 0; i < region.size(); ++i) {
@@ -92,7 +95,8 @@ FaceRegions face_regions(const Rig& rig) {
   }
   const double mid = 0.5 * (lo + hi);
   r.side.resize(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v) r.side[static_cast<size_t>(v)] = rig.neutral.vertices(v, 0) > mid ? 1 : 0;
+  for (int v = 0; v < n; ++v)
+    r.side[static_cast<size_t>(v)] = rig.neutral.vertices(v, 0) > mid ? 1 : 0;
   return r;
 }
 

@@ -55,10 +55,12 @@ tg::Model model_of(const Rig& rig) {
   m.asset.generator = "blendmetric";
   std::vector<float> pos(static_cast<size_t>(3 * rig.num_vertices()));
   for (int v = 0; v < rig.num_vertices(); ++v)
-    for (int c = 0; c < 3; ++c) pos[static_cast<size_t>(3 * v + c)] = static_cast<float>(rig.neutral.vertices(v, c));
+    for (int c = 0; c < 3; ++c)
+      pos[static_cast<size_t>(3 * v + c)] = static_cast<float>(rig.neutral.vertices(v, c));
   tg::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
-  p.attributes["POSITION"] = add_float_accessor(m, pos, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER);
+  p.attributes["POSITION"] =
+      add_float_accessor(m, pos, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER);
   {
     std::vector<unsigned char>& data = m.buffers[0].data;
     tg::BufferView view;
@@ -70,7 +72,9 @@ tg::Model model_of(const Rig& rig) {
     for (int t = 0; t < rig.neutral.num_triangles(); ++t) {
       for (int k = 0; k < 3; ++k) {
         const uint32_t i = static_cast<uint32_t>(rig.neutral.triangles(t, k));
-        std::memcpy(data.data() + view.byteOffset + sizeof(uint32_t) * static_cast<size_t>(3 * t + k), &i, sizeof i);
+        std::memcpy(
+            data.data() + view.byteOffset + sizeof(uint32_t) * static_cast<size_t>(3 * t + k), &i,
+            sizeof i);
       }
     }
     m.bufferViews.push_back(view);
@@ -87,8 +91,10 @@ tg::Model model_of(const Rig& rig) {
   std::vector<tg::Value> names;
   for (int k = 0; k < rig.num_targets(); ++k) {
     std::vector<float> d(pos.size());
-    for (size_t i = 0; i < d.size(); ++i) d[i] = static_cast<float>(rig.deltas(static_cast<Eigen::Index>(i), k));
-    p.targets.push_back({{"POSITION", add_float_accessor(m, d, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER)}});
+    for (size_t i = 0; i < d.size(); ++i)
+      d[i] = static_cast<float>(rig.deltas(static_cast<Eigen::Index>(i), k));
+    p.targets.push_back({{"POSITION", add_float_accessor(m, d, TINYGLTF_TYPE_VEC3, 3,
+                                                         TINYGLTF_TARGET_ARRAY_BUFFER)}});
     names.emplace_back(rig.target_names[static_cast<size_t>(k)]);
   }
   mesh.primitives.push_back(p);
@@ -133,8 +139,9 @@ Target target_of(const Rig& rig) {
     std::vector<int> cols(static_cast<size_t>(count), -1);
     for (int k = 0; k < count; ++k) {
       // The main mesh may have had no names (target_<k>): by position then.
-      cols[static_cast<size_t>(k)] = names.empty() ? (i == 0 && k < rig.num_targets() ? k : -1)
-                                                   : rig.target_index(names[static_cast<size_t>(k)]);
+      cols[static_cast<size_t>(k)] = names.empty()
+                                         ? (i == 0 && k < rig.num_targets() ? k : -1)
+                                         : rig.target_index(names[static_cast<size_t>(k)]);
     }
     t.meshes.emplace_back(mi, cols);
   }
@@ -150,8 +157,10 @@ std::vector<double> mesh_weights(const std::vector<int>& cols, const Eigen::Vect
 
 void save(const tg::Model& model, const fs::path& out) {
   std::string ext = out.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext != ".glb" && ext != ".gltf") throw InputError(out.string(), 0, "a glTF output ends in .glb or .gltf");
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".glb" && ext != ".gltf")
+    throw InputError(out.string(), 0, "a glTF output ends in .glb or .gltf");
   std::ostringstream buffer;
   tg::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&model, buffer, ext == ".gltf", ext == ".glb"))
@@ -165,25 +174,30 @@ void save(const tg::Model& model, const fs::path& out) {
 void write_gltf_pose(const Rig& rig, const Eigen::VectorXd& weights, const fs::path& out) {
   check_weights(rig, weights, "weights");
   Target t = target_of(rig);
-  for (const auto& [mi, cols] : t.meshes) t.model.meshes[static_cast<size_t>(mi)].weights = mesh_weights(cols, weights);
+  for (const auto& [mi, cols] : t.meshes)
+    t.model.meshes[static_cast<size_t>(mi)].weights = mesh_weights(cols, weights);
   save(t.model, out);
 }
 
-void write_gltf_animation(const Rig& rig, const ExpressionSet& set, double seconds_per_row, const fs::path& out) {
+void write_gltf_animation(const Rig& rig, const ExpressionSet& set, double seconds_per_row,
+                          const fs::path& out) {
   if (set.size() == 0) throw InputError(out.string(), 0, "no expressions to animate");
   if (!(seconds_per_row > 0)) throw InputError("--seconds-per-row must be > 0");
   Target t = target_of(rig);
   std::vector<float> times(static_cast<size_t>(set.size()));
-  for (int r = 0; r < set.size(); ++r) times[static_cast<size_t>(r)] = static_cast<float>(r * seconds_per_row);
+  for (int r = 0; r < set.size(); ++r)
+    times[static_cast<size_t>(r)] = static_cast<float>(r * seconds_per_row);
   const int input = add_float_accessor(t.model, times, TINYGLTF_TYPE_SCALAR, 1);
   tg::Animation anim;
   anim.name = "expressions";
   for (const auto& [mi, cols] : t.meshes) {
-    t.model.meshes[static_cast<size_t>(mi)].weights = mesh_weights(cols, set.weights.row(0).transpose());
+    t.model.meshes[static_cast<size_t>(mi)].weights =
+        mesh_weights(cols, set.weights.row(0).transpose());
     std::vector<float> values;
     values.reserve(static_cast<size_t>(set.size()) * cols.size());
     for (int r = 0; r < set.size(); ++r) {
-      for (double w : mesh_weights(cols, set.weights.row(r).transpose())) values.push_back(static_cast<float>(w));
+      for (double w : mesh_weights(cols, set.weights.row(r).transpose()))
+        values.push_back(static_cast<float>(w));
     }
     const int output = add_float_accessor(t.model, values, TINYGLTF_TYPE_SCALAR, 1);
     tg::AnimationSampler sampler;

@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -19,9 +19,9 @@ namespace tg = tinygltf;
 namespace {
 
 // Bounds on what a file may make us allocate (a hostile count must not exhaust memory).
-constexpr size_t kMaxElements = size_t{1} << 26;       // per accessor
-constexpr size_t kMaxVertices = size_t{1} << 24;       // per rig
-constexpr size_t kMaxDeltaEntries = size_t{3} << 27;   // 3N x n doubles (3 GiB)
+constexpr size_t kMaxElements = size_t{1} << 26;      // per accessor
+constexpr size_t kMaxVertices = size_t{1} << 24;      // per rig
+constexpr size_t kMaxDeltaEntries = size_t{3} << 27;  // 3N x n doubles (3 GiB)
 
 class Reader {
  public:
@@ -34,18 +34,21 @@ class Reader {
   std::vector<double> floats(int index, int comps, const std::string& what) const {
     const tg::Accessor& a = accessor(index, what);
     if (tg::GetNumComponentsInType(static_cast<uint32_t>(a.type)) != comps)
-      fail(what + ": accessor " + std::to_string(index) + " must have " + std::to_string(comps) + " components");
+      fail(what + ": accessor " + std::to_string(index) + " must have " + std::to_string(comps) +
+           " components");
     const size_t count = a.count;
     std::vector<double> out(count * static_cast<size_t>(comps), 0.0);
     if (a.bufferView >= 0)
-      read_view(a.bufferView, a.byteOffset, a.componentType, a.normalized, comps, count, out.data(), what);
+      read_view(a.bufferView, a.byteOffset, a.componentType, a.normalized, comps, count, out.data(),
+                what);
     if (a.sparse.isSparse) {
       if (a.sparse.count < 0 || static_cast<size_t>(a.sparse.count) > count)
         fail(what + ": sparse count " + std::to_string(a.sparse.count) + " out of range");
       const size_t n = static_cast<size_t>(a.sparse.count);
       std::vector<double> idx(n), values(n * static_cast<size_t>(comps));
       read_view(a.sparse.indices.bufferView, a.sparse.indices.byteOffset,
-                a.sparse.indices.componentType, false, 1, n, idx.data(), what + " (sparse indices)");
+                a.sparse.indices.componentType, false, 1, n, idx.data(),
+                what + " (sparse indices)");
       read_view(a.sparse.values.bufferView, a.sparse.values.byteOffset, a.componentType,
                 a.normalized, comps, n, values.data(), what + " (sparse values)");
       for (size_t i = 0; i < n; ++i) {
@@ -53,11 +56,13 @@ class Reader {
           fail(what + ": sparse index " + std::to_string(idx[i]) + " out of range");
         const size_t at = static_cast<size_t>(idx[i]);
         for (int c = 0; c < comps; ++c)
-          out[at * static_cast<size_t>(comps) + static_cast<size_t>(c)] = values[i * static_cast<size_t>(comps) + static_cast<size_t>(c)];
+          out[at * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
+              values[i * static_cast<size_t>(comps) + static_cast<size_t>(c)];
       }
     }
     for (double v : out) {
-      if (!std::isfinite(v)) fail(what + ": accessor " + std::to_string(index) + " holds a value that is not finite");
+      if (!std::isfinite(v))
+        fail(what + ": accessor " + std::to_string(index) + " holds a value that is not finite");
     }
     return out;
   }
@@ -73,8 +78,8 @@ class Reader {
     std::vector<int> out(raw.size());
     for (size_t i = 0; i < raw.size(); ++i) {
       if (!(raw[i] >= 0 && raw[i] < static_cast<double>(num_vertices)))
-        fail(what + ": index " + std::to_string(static_cast<long long>(raw[i])) + " out of range (" +
-             std::to_string(num_vertices) + " vertices)");
+        fail(what + ": index " + std::to_string(static_cast<long long>(raw[i])) +
+             " out of range (" + std::to_string(num_vertices) + " vertices)");
       out[i] = static_cast<int>(raw[i]);
     }
     return out;
@@ -85,7 +90,8 @@ class Reader {
       fail(what + ": accessor " + std::to_string(index) + " does not exist");
     const tg::Accessor& a = m_.accessors[static_cast<size_t>(index)];
     if (a.count > kMaxElements)
-      fail(what + ": accessor " + std::to_string(index) + " count " + std::to_string(a.count) + " is too large");
+      fail(what + ": accessor " + std::to_string(index) + " count " + std::to_string(a.count) +
+           " is too large");
     return a;
   }
 
@@ -99,16 +105,24 @@ class Reader {
       fail(what + ": buffer " + std::to_string(v.buffer) + " does not exist");
     const std::vector<unsigned char>& data = m_.buffers[static_cast<size_t>(v.buffer)].data;
     if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset)
-      fail(what + ": buffer view " + std::to_string(view_index) + " runs past the end of its buffer");
+      fail(what + ": buffer view " + std::to_string(view_index) +
+           " runs past the end of its buffer");
     size_t size = 0;
     switch (type) {
       case TINYGLTF_COMPONENT_TYPE_BYTE:
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        size = 1;
+        break;
       case TINYGLTF_COMPONENT_TYPE_SHORT:
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        size = 2;
+        break;
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: size = 4; break;
-      default: fail(what + ": unsupported component type " + std::to_string(type));
+      case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        size = 4;
+        break;
+      default:
+        fail(what + ": unsupported component type " + std::to_string(type));
     }
     const size_t element = size * static_cast<size_t>(comps);
     const size_t stride = v.byteStride > 0 ? v.byteStride : element;
@@ -121,8 +135,9 @@ class Reader {
     const unsigned char* base = data.data() + v.byteOffset + offset;
     for (size_t i = 0; i < count; ++i) {
       const unsigned char* e = base + i * stride;
-      for (int c = 0; c < comps; ++c) out[i * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
-          component(e + static_cast<size_t>(c) * size, type, normalized);
+      for (int c = 0; c < comps; ++c)
+        out[i * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
+            component(e + static_cast<size_t>(c) * size, type, normalized);
     }
   }
 
@@ -163,7 +178,8 @@ Eigen::Matrix4d local_matrix(const tg::Node& n) {
     return m;
   }
   Eigen::Affine3d t = Eigen::Affine3d::Identity();
-  if (n.translation.size() == 3) t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.translation.size() == 3)
+    t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
   if (n.rotation.size() == 4) {
     Eigen::Quaterniond q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
     if (q.norm() > 0) t.rotate(q.normalized());
@@ -195,24 +211,29 @@ std::vector<Instance> mesh_instances(const tg::Model& m, const Reader& r) {
   std::vector<Instance> out;
   std::vector<char> seen(m.nodes.size(), 0);
   std::vector<std::pair<int, Eigen::Matrix4d>> stack;
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, Eigen::Matrix4d::Identity());
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+    stack.emplace_back(*it, Eigen::Matrix4d::Identity());
   while (!stack.empty()) {
     auto [index, parent] = stack.back();
     stack.pop_back();
     if (index < 0 || static_cast<size_t>(index) >= m.nodes.size())
       r.fail("node " + std::to_string(index) + " does not exist");
-    if (seen[static_cast<size_t>(index)]) r.fail("node " + std::to_string(index) + " appears twice in the scene (a cycle)");
+    if (seen[static_cast<size_t>(index)])
+      r.fail("node " + std::to_string(index) + " appears twice in the scene (a cycle)");
     seen[static_cast<size_t>(index)] = 1;
     const tg::Node& n = m.nodes[static_cast<size_t>(index)];
     const Eigen::Matrix4d world = parent * local_matrix(n);
     if (n.mesh >= 0) {
-      if (static_cast<size_t>(n.mesh) >= m.meshes.size()) r.fail("node " + std::to_string(index) + ": mesh " + std::to_string(n.mesh) + " does not exist");
+      if (static_cast<size_t>(n.mesh) >= m.meshes.size())
+        r.fail("node " + std::to_string(index) + ": mesh " + std::to_string(n.mesh) +
+               " does not exist");
       out.push_back({n.mesh, n.skin >= 0 ? Eigen::Matrix4d::Identity() : world});
     }
     for (auto c = n.children.rbegin(); c != n.children.rend(); ++c) stack.emplace_back(*c, world);
   }
   if (out.empty()) {  // no scene shows a mesh: take the meshes as they are
-    for (size_t i = 0; i < m.meshes.size(); ++i) out.push_back({static_cast<int>(i), Eigen::Matrix4d::Identity()});
+    for (size_t i = 0; i < m.meshes.size(); ++i)
+      out.push_back({static_cast<int>(i), Eigen::Matrix4d::Identity()});
   }
   return out;
 }
@@ -232,7 +253,8 @@ int primitive_vertices(const tg::Primitive& p, const Reader& r) {
 
 bool is_gltf_file(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".gltf" || ext == ".glb";
 }
 
@@ -289,7 +311,8 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
         main = static_cast<int>(i);
     }
   }
-  if (main < 0 || cands[static_cast<size_t>(main)].vertices == 0) r.fail("no mesh has triangles with positions");
+  if (main < 0 || cands[static_cast<size_t>(main)].vertices == 0)
+    r.fail("no mesh has triangles with positions");
 
   Rig rig;
   rig.name = file.stem().string();
@@ -307,7 +330,8 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
     std::map<std::string, int> seen;
     for (auto& name : rig.target_names) {
       if (const int n = seen[name]++; n > 0) {
-        rig.notes.push_back("target name '" + name + "' appears twice: the second is '" + name + "_" + std::to_string(n + 1) + "'");
+        rig.notes.push_back("target name '" + name + "' appears twice: the second is '" + name +
+                            "_" + std::to_string(n + 1) + "'");
         name += "_" + std::to_string(n + 1);
       }
     }
@@ -318,7 +342,8 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
   for (int k = 0; k < n_targets; ++k) column_of[static_cast<size_t>(main)].push_back(k);
   for (size_t i = 0; i < m.meshes.size(); ++i) {
     if (static_cast<int>(i) == main || cands[i].targets == 0 || cands[i].vertices == 0) continue;
-    const std::vector<std::string> names = gltf_detail::declared_target_names(m.meshes[i], cands[i].targets);
+    const std::vector<std::string> names =
+        gltf_detail::declared_target_names(m.meshes[i], cands[i].targets);
     if (names.empty()) continue;
     std::vector<int> cols;
     for (const auto& n : names) cols.push_back(rig.target_index(n));
@@ -337,10 +362,12 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
     if (instances.size() == before) instances.push_back({mesh, Eigen::Matrix4d::Identity()});
   }
   size_t total = 0;
-  for (const Instance& in : instances) total += static_cast<size_t>(cands[static_cast<size_t>(in.mesh)].vertices);
+  for (const Instance& in : instances)
+    total += static_cast<size_t>(cands[static_cast<size_t>(in.mesh)].vertices);
   if (total > kMaxVertices) r.fail(std::to_string(total) + " vertices is too many for a rig");
   if (3 * total * static_cast<size_t>(std::max(1, n_targets)) > kMaxDeltaEntries)
-    r.fail(std::to_string(total) + " vertices x " + std::to_string(n_targets) + " targets is too large");
+    r.fail(std::to_string(total) + " vertices x " + std::to_string(n_targets) +
+           " targets is too large");
 
   rig.neutral.vertices.resize(static_cast<Eigen::Index>(total), 3);
   rig.deltas = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(total), n_targets);
@@ -356,17 +383,22 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
       const tg::Primitive& p = mesh.primitives[pi];
       const int nv = primitive_vertices(p, r);
       if (nv == 0) continue;
-      const std::string what = "mesh '" + cands[static_cast<size_t>(in.mesh)].name + "' primitive " + std::to_string(pi);
+      const std::string what =
+          "mesh '" + cands[static_cast<size_t>(in.mesh)].name + "' primitive " + std::to_string(pi);
       const std::vector<double> pos = r.floats(p.attributes.at("POSITION"), 3, what + " POSITION");
       for (int v = 0; v < nv; ++v) {
-        const Eigen::Vector3d x = linear * Eigen::Vector3d(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]) + shift;
+        const Eigen::Vector3d x =
+            linear * Eigen::Vector3d(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]) + shift;
         rig.neutral.vertices.row(static_cast<Eigen::Index>(base) + v) = x.transpose();
       }
-      for (size_t t = 0; t < p.targets.size() && t < column_of[static_cast<size_t>(in.mesh)].size(); ++t) {
+      for (size_t t = 0; t < p.targets.size() && t < column_of[static_cast<size_t>(in.mesh)].size();
+           ++t) {
         const auto it = p.targets[t].find("POSITION");
         if (it == p.targets[t].end()) continue;
-        const std::vector<double> d = r.floats(it->second, 3, what + " target " + std::to_string(t));
-        if (d.size() != pos.size()) r.fail(what + " target " + std::to_string(t) + ": count differs from POSITION's");
+        const std::vector<double> d =
+            r.floats(it->second, 3, what + " target " + std::to_string(t));
+        if (d.size() != pos.size())
+          r.fail(what + " target " + std::to_string(t) + ": count differs from POSITION's");
         const Eigen::Index col = column_of[static_cast<size_t>(in.mesh)][t];
         for (int v = 0; v < nv; ++v) {
           const Eigen::Vector3d x = linear * Eigen::Vector3d(d[3 * v], d[3 * v + 1], d[3 * v + 2]);
@@ -384,7 +416,8 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
       const bool flip = linear.determinant() < 0;
       auto add = [&](int a, int b, int c) {
         if (flip) std::swap(b, c);
-        triangles.push_back({a + static_cast<int>(base), b + static_cast<int>(base), c + static_cast<int>(base)});
+        triangles.push_back(
+            {a + static_cast<int>(base), b + static_cast<int>(base), c + static_cast<int>(base)});
       };
       if (p.mode == TINYGLTF_MODE_TRIANGLES) {
         for (size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
@@ -398,7 +431,8 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
     }
     if (in.mesh == main) {
       main_vertices = base;
-    } else if (std::find(joined.begin(), joined.end(), cands[static_cast<size_t>(in.mesh)].name) == joined.end()) {
+    } else if (std::find(joined.begin(), joined.end(), cands[static_cast<size_t>(in.mesh)].name) ==
+               joined.end()) {
       joined.push_back(cands[static_cast<size_t>(in.mesh)].name);
     }
   }
@@ -426,7 +460,8 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
   int other = 0;
   for (const auto& c : cands) other += c.targets > 0 && c.vertices > 0;
   if (other > 1 && options.mesh.empty())
-    rig.notes.push_back("main mesh '" + cands[static_cast<size_t>(main)].name + "' (the most targets; --mesh NAME picks another)");
+    rig.notes.push_back("main mesh '" + cands[static_cast<size_t>(main)].name +
+                        "' (the most targets; --mesh NAME picks another)");
   return rig;
 }
 
@@ -438,7 +473,8 @@ Rig load_gltf_rig(const fs::path& file, const GltfRigOptions& options) {
   return rig;
 }
 
-Rig parse_gltf_rig(const std::string& bytes, const std::string& source, const GltfRigOptions& options) {
+Rig parse_gltf_rig(const std::string& bytes, const std::string& source,
+                   const GltfRigOptions& options) {
   return rig_from_model(gltf_detail::load_model_from_memory(bytes, {}, source), source, options);
 }
 

@@ -48,7 +48,8 @@ Triangles surface_triangles(const Rig& rig) {
   Triangles kept(t.rows(), 3);
   Eigen::Index m = 0;
   for (Eigen::Index i = 0; i < t.rows(); ++i) {
-    if (in[static_cast<size_t>(t(i, 0))] && in[static_cast<size_t>(t(i, 1))] && in[static_cast<size_t>(t(i, 2))])
+    if (in[static_cast<size_t>(t(i, 0))] && in[static_cast<size_t>(t(i, 1))] &&
+        in[static_cast<size_t>(t(i, 2))])
       kept.row(m++) = t.row(i);
   }
   kept.conservativeResize(m, 3);
@@ -65,7 +66,8 @@ std::vector<int> feature_vertices(const Rig& rig) {
 Eigen::MatrixXd deltas_of(const Rig& rig, const std::vector<int>& vertices) {
   Eigen::MatrixXd d(3 * static_cast<Eigen::Index>(vertices.size()), rig.num_targets());
   for (size_t i = 0; i < vertices.size(); ++i) {
-    d.middleRows(3 * static_cast<Eigen::Index>(i), 3) = rig.deltas.middleRows(3 * static_cast<Eigen::Index>(vertices[i]), 3);
+    d.middleRows(3 * static_cast<Eigen::Index>(i), 3) =
+        rig.deltas.middleRows(3 * static_cast<Eigen::Index>(vertices[i]), 3);
   }
   return d;
 }
@@ -83,8 +85,8 @@ void add_target(Rig& rig, const std::string& name, const Positions& target_posit
 void blend(const Rig& rig, const Eigen::VectorXd& weights, Positions& out) {
   out.resize(rig.num_vertices(), 3);
   Eigen::Map<Eigen::VectorXd> flat(out.data(), out.size());
-  flat = Eigen::Map<const Eigen::VectorXd>(rig.neutral.vertices.data(),
-                                           rig.neutral.vertices.size());
+  flat =
+      Eigen::Map<const Eigen::VectorXd>(rig.neutral.vertices.data(), rig.neutral.vertices.size());
   if (rig.num_targets() > 0) flat.noalias() += rig.deltas * weights;
 }
 
@@ -96,12 +98,13 @@ Positions blend(const Rig& rig, const Eigen::VectorXd& weights) {
 
 void check_weights(const Rig& rig, const Eigen::VectorXd& w, const std::string& field) {
   if (w.size() != rig.num_targets()) {
-    throw InputError(field + ": expected " + std::to_string(rig.num_targets()) +
-                     " weights, got " + std::to_string(w.size()));
+    throw InputError(field + ": expected " + std::to_string(rig.num_targets()) + " weights, got " +
+                     std::to_string(w.size()));
   }
   constexpr double tol = 1e-9;
   for (Eigen::Index k = 0; k < w.size(); ++k) {
-    if (!std::isfinite(w[k])) throw InputError(field + ": weight " + std::to_string(k + 1) + " is not finite");
+    if (!std::isfinite(w[k]))
+      throw InputError(field + ": weight " + std::to_string(k + 1) + " is not finite");
     if (w[k] < -tol || w[k] > 1 + tol) {
       throw InputError(field + ": weight '" + rig.target_names[k] + "' = " + std::to_string(w[k]) +
                        " outside [0,1]");
@@ -115,7 +118,9 @@ void check_weights(const Rig& rig, const Eigen::VectorXd& w, const std::string& 
 
 Eigen::VectorXd project_bounded_simplex(const Eigen::VectorXd& w, const Eigen::VectorXd& lower,
                                         const Eigen::VectorXd& upper, double budget) {
-  auto clamp = [&](double tau) { return (w.array() - tau).cwiseMax(lower.array()).cwiseMin(upper.array()).matrix().eval(); };
+  auto clamp = [&](double tau) {
+    return (w.array() - tau).cwiseMax(lower.array()).cwiseMin(upper.array()).matrix().eval();
+  };
   const Eigen::VectorXd x = clamp(0.0);
   if (x.sum() <= budget) return x;
   if (lower.sum() >= budget) return lower;
@@ -131,7 +136,8 @@ Eigen::VectorXd project_bounded_simplex(const Eigen::VectorXd& w, const Eigen::V
 
 Eigen::VectorXd project_capped_simplex(const Eigen::VectorXd& w, double budget) {
   if (budget <= 0.0) return Eigen::VectorXd::Zero(w.size());
-  return project_bounded_simplex(w, Eigen::VectorXd::Zero(w.size()), Eigen::VectorXd::Ones(w.size()), budget);
+  return project_bounded_simplex(w, Eigen::VectorXd::Zero(w.size()),
+                                 Eigen::VectorXd::Ones(w.size()), budget);
 }
 
 Eigen::VectorXd project_weights(const Rig& rig, const Eigen::VectorXd& w) {

@@ -2,7 +2,6 @@
 
 #include "blendmetric/io/atomic_folder.h"
 
-
 #include <algorithm>
 #include <atomic>
 #include <fstream>
@@ -111,13 +110,15 @@ Rig load_rig_json_unchecked(const fs::path& file) {
   const json j = parse_json_file(file);
   const std::string f = file.string();
   detail::JsonFields top(j, f);  // the top level must be an object
-  if (j.value("format", "") != "blendmetric-rig") detail::fail_field(f, "format", "must be \"blendmetric-rig\"");
+  if (j.value("format", "") != "blendmetric-rig")
+    detail::fail_field(f, "format", "must be \"blendmetric-rig\"");
   const fs::path dir = file.parent_path();
   Rig rig;
   if (j.contains("base")) {
     rig = load_rig(dir / get_string(j, "base", f));
   } else if (j.contains("gltf")) {
-    rig = load_gltf_rig(dir / get_string(j, "gltf", f), {j.contains("mesh") ? get_string(j, "mesh", f) : ""});
+    rig = load_gltf_rig(dir / get_string(j, "gltf", f),
+                        {j.contains("mesh") ? get_string(j, "mesh", f) : ""});
   } else {
     std::vector<std::pair<std::string, fs::path>> targets;
     if (!j.contains("targets") || !j["targets"].is_array()) {
@@ -126,8 +127,8 @@ Rig load_rig_json_unchecked(const fs::path& file) {
     for (size_t k = 0; k < j["targets"].size(); ++k) {
       const json& t = j["targets"][k];
       const std::string field = "targets[" + std::to_string(k) + "]";
-      if (!t.is_object() || !t.contains("name") || !t["name"].is_string() ||
-          !t.contains("file") || !t["file"].is_string()) {
+      if (!t.is_object() || !t.contains("name") || !t["name"].is_string() || !t.contains("file") ||
+          !t["file"].is_string()) {
         detail::fail_field(f, field, "must be {\"name\": ..., \"file\": ...}");
       }
       targets.emplace_back(t["name"].get<std::string>(), dir / t["file"].get<std::string>());
@@ -146,23 +147,26 @@ Rig load_rig_json_unchecked(const fs::path& file) {
   }
   try {
     if (j.contains("feature_region")) {
-      rig.feature_region = vertex_set_from_json(j["feature_region"], rig.num_vertices(),
-                                                "field 'feature_region'");
+      rig.feature_region =
+          vertex_set_from_json(j["feature_region"], rig.num_vertices(), "field 'feature_region'");
     }
     if (j.contains("landmarks")) {
       rig.landmarks = vertex_set_from_json(j["landmarks"], rig.num_vertices(), "field 'landmarks'");
     }
     if (j.contains("regions")) {
       // {"brow": [[first, last], ...], "mouth": ...}: the rig's own face regions.
-      if (!j["regions"].is_object()) throw InputError("field 'regions': must be an object of region: vertices");
+      if (!j["regions"].is_object())
+        throw InputError("field 'regions': must be an object of region: vertices");
       rig.regions.assign(static_cast<size_t>(rig.num_vertices()), -1);
       const auto& names = region_group_names();
       for (const auto& [name, vertices] : j["regions"].items()) {
         const auto it = std::find(names.begin(), names.end(), name);
         if (it == names.end()) {
-          throw InputError("field 'regions': unknown region '" + name + "' (brow, eye, cheek, nose, jaw, mouth)");
+          throw InputError("field 'regions': unknown region '" + name +
+                           "' (brow, eye, cheek, nose, jaw, mouth)");
         }
-        for (int v : vertex_set_from_json(vertices, rig.num_vertices(), "field 'regions." + name + "'")) {
+        for (int v :
+             vertex_set_from_json(vertices, rig.num_vertices(), "field 'regions." + name + "'")) {
           rig.regions[static_cast<size_t>(v)] = static_cast<int>(it - names.begin());
         }
       }
@@ -173,7 +177,8 @@ Rig load_rig_json_unchecked(const fs::path& file) {
   std::vector<std::string> names = rig.target_names;
   std::sort(names.begin(), names.end());
   for (size_t i = 1; i < names.size(); ++i) {
-    if (names[i] == names[i - 1]) throw InputError(f, 0, "duplicate target name '" + names[i] + "'");
+    if (names[i] == names[i - 1])
+      throw InputError(f, 0, "duplicate target name '" + names[i] + "'");
   }
   return rig;
 }
@@ -204,7 +209,8 @@ Rig load_rig_json(const fs::path& file) {
                      "field 'base': the rig's bases form a cycle back to " + file.string());
   }
   if (loading_chain.size() >= kMaxBaseDepth) {
-    throw InputError(file.string(), 0, "field 'base': bases nested deeper than " + std::to_string(kMaxBaseDepth));
+    throw InputError(file.string(), 0,
+                     "field 'base': bases nested deeper than " + std::to_string(kMaxBaseDepth));
   }
   loading_chain.push_back(key);
   struct Pop {
@@ -271,11 +277,14 @@ Rig load_ict_facekit(const fs::path& folder) {
   // black they ring the eyes like heavy paint, so they are left out too.
   // Its MTL gives the sclera the skin's grey; the eyes read as eyes with their own colours.
   for (MeshMaterial& m : rig.neutral.materials) {
-    if (m.name == "M_LacrimalFluid" || m.name == "M_EyeBlend" || m.name == "M_EyeOcclusion" || m.name == "M_EyeLashes") {
+    if (m.name == "M_LacrimalFluid" || m.name == "M_EyeBlend" || m.name == "M_EyeOcclusion" ||
+        m.name == "M_EyeLashes") {
       m.opacity = 0;
     }
-    if (m.name == "M_ScleraLeft" || m.name == "M_ScleraRight") m.color = std::array<double, 3>{0.93, 0.91, 0.88};
-    if (m.name == "M_IrisLeft" || m.name == "M_IrisRight") m.color = std::array<double, 3>{0.28, 0.20, 0.14};
+    if (m.name == "M_ScleraLeft" || m.name == "M_ScleraRight")
+      m.color = std::array<double, 3>{0.93, 0.91, 0.88};
+    if (m.name == "M_IrisLeft" || m.name == "M_IrisRight")
+      m.color = std::array<double, 3>{0.28, 0.20, 0.14};
   }
   const int last = std::min(kIctFaceLast, rig.num_vertices() - 1);
   rig.feature_region.resize(static_cast<size_t>(last) + 1);
@@ -333,7 +342,8 @@ void save_rig(const Rig& rig, const fs::path& folder) {
         for (int v = 0; v < rig.num_vertices(); ++v) {
           if (rig.regions[static_cast<size_t>(v)] == g) members.push_back(v);
         }
-        if (!members.empty()) regions[region_group_names()[static_cast<size_t>(g)]] = as_ranges(members);
+        if (!members.empty())
+          regions[region_group_names()[static_cast<size_t>(g)]] = as_ranges(members);
       }
       j["regions"] = regions;
     }

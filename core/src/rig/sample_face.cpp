@@ -595,7 +595,8 @@ Rig make_sample_face() {
     set(e);
     const Positions p = face.evaluate(e);
     Eigen::VectorXd d(3 * p.rows());
-    for (Eigen::Index i = 0; i < p.rows(); ++i) d.segment<3>(3 * i) = (p.row(i) - rig.neutral.vertices.row(i)).transpose();
+    for (Eigen::Index i = 0; i < p.rows(); ++i)
+      d.segment<3>(3 * i) = (p.row(i) - rig.neutral.vertices.row(i)).transpose();
     return d;
   };
   std::vector<std::vector<Eigen::VectorXd>> fields(kNumRegionGroups);

@@ -18,7 +18,8 @@ namespace blendmetric::gltf_detail {
 tinygltf::Model load_model(const std::filesystem::path& file);
 // The same from bytes; external buffers are read only from regular files inside `folder`
 // (empty `folder`: none at all).
-tinygltf::Model load_model_from_memory(const std::string& bytes, const std::filesystem::path& folder,
+tinygltf::Model load_model_from_memory(const std::string& bytes,
+                                       const std::filesystem::path& folder,
                                        const std::string& source);
 
 // Morph targets of a mesh (the most of any primitive).

@@ -52,7 +52,8 @@ bool sandbox_exists(const std::string& path, void* user) {
 
 std::string sandbox_expand(const std::string& path, void*) { return path; }
 
-bool sandbox_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+bool sandbox_read(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                  void* user) {
   std::filesystem::path p;
   if (!inside(*static_cast<Sandbox*>(user), path, &p)) {
     if (err) *err += "external file '" + path + "' is not a file in the glTF's folder. ";
@@ -76,11 +77,12 @@ bool sandbox_write(std::string* err, const std::string&, const std::vector<unsig
 }  // namespace
 
 tinygltf::Model load_model(const std::filesystem::path& file) {
-  return load_model_from_memory(read_file(file), file.parent_path().empty() ? "." : file.parent_path(),
-                                file.string());
+  return load_model_from_memory(
+      read_file(file), file.parent_path().empty() ? "." : file.parent_path(), file.string());
 }
 
-tinygltf::Model load_model_from_memory(const std::string& bytes, const std::filesystem::path& folder,
+tinygltf::Model load_model_from_memory(const std::string& bytes,
+                                       const std::filesystem::path& folder,
                                        const std::string& source) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_image, nullptr);
@@ -119,7 +121,8 @@ int morph_target_count(const tinygltf::Mesh& mesh) {
 
 // extras.targetNames of the mesh (or of its first primitive), when it names every target.
 std::vector<std::string> declared_target_names(const tinygltf::Mesh& mesh, int count) {
-  for (const tinygltf::Value* extras : {&mesh.extras, mesh.primitives.empty() ? nullptr : &mesh.primitives[0].extras}) {
+  for (const tinygltf::Value* extras :
+       {&mesh.extras, mesh.primitives.empty() ? nullptr : &mesh.primitives[0].extras}) {
     if (!extras || !extras->IsObject() || !extras->Has("targetNames")) continue;
     const tinygltf::Value& names = extras->Get("targetNames");
     if (!names.IsArray() || static_cast<int>(names.ArrayLen()) != count) continue;
@@ -134,8 +137,8 @@ std::vector<std::string> declared_target_names(const tinygltf::Mesh& mesh, int c
 }
 
 void refuse_compression(const tinygltf::Model& model, const std::string& file) {
-  for (const char* ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
-                          "KHR_meshopt_compression"}) {
+  for (const char* ext :
+       {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"}) {
     bool used = false;
     for (const auto& e : model.extensionsRequired) used = used || e == ext;
     for (const auto& e : model.extensionsUsed) used = used || e == ext;

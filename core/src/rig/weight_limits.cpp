@@ -27,24 +27,31 @@ int WeightLimits::num_locked() const {
 std::string WeightLimits::invalid(const Rig& rig) const {
   const Eigen::Index n = rig.num_targets();
   if (lower.size() != n || upper.size() != n) {
-    return "limits: expected " + std::to_string(n) + " targets, got " + std::to_string(lower.size());
+    return "limits: expected " + std::to_string(n) + " targets, got " +
+           std::to_string(lower.size());
   }
   double locked_sum = 0;
   for (Eigen::Index k = 0; k < n; ++k) {
     const std::string& name = rig.target_names[static_cast<size_t>(k)];
-    if (!std::isfinite(lower[k]) || !std::isfinite(upper[k])) return "limits: target '" + name + "' is not finite";
-    if (lower[k] < 0 || upper[k] > 1) return "limits: target '" + name + "' outside the rig's [0, 1]";
-    if (lower[k] > upper[k]) return "limits: target '" + name + "' has its lower limit above its upper";
+    if (!std::isfinite(lower[k]) || !std::isfinite(upper[k]))
+      return "limits: target '" + name + "' is not finite";
+    if (lower[k] < 0 || upper[k] > 1)
+      return "limits: target '" + name + "' outside the rig's [0, 1]";
+    if (lower[k] > upper[k])
+      return "limits: target '" + name + "' has its lower limit above its upper";
     locked_sum += lower[k];
   }
   if (rig.constraint == WeightConstraint::kSimplex && locked_sum > 1 + 1e-9) {
-    return "limits: the lower limits sum to " + std::to_string(locked_sum) + ", above the simplex rig's 1";
+    return "limits: the lower limits sum to " + std::to_string(locked_sum) +
+           ", above the simplex rig's 1";
   }
   return {};
 }
 
-Eigen::VectorXd project_weights(const Rig& rig, const WeightLimits& limits, const Eigen::VectorXd& w) {
-  if (rig.constraint == WeightConstraint::kBox) return w.cwiseMax(limits.lower).cwiseMin(limits.upper);
+Eigen::VectorXd project_weights(const Rig& rig, const WeightLimits& limits,
+                                const Eigen::VectorXd& w) {
+  if (rig.constraint == WeightConstraint::kBox)
+    return w.cwiseMax(limits.lower).cwiseMin(limits.upper);
   return project_bounded_simplex(w, limits.lower, limits.upper, 1.0);
 }
 
@@ -52,7 +59,8 @@ bool within_limits(const Rig& rig, const WeightLimits& limits, const Eigen::Vect
   constexpr double kTolerance = 1e-9;
   if (w.size() != limits.lower.size()) return false;
   for (Eigen::Index k = 0; k < w.size(); ++k) {
-    if (!(w[k] >= limits.lower[k] - kTolerance && w[k] <= limits.upper[k] + kTolerance)) return false;
+    if (!(w[k] >= limits.lower[k] - kTolerance && w[k] <= limits.upper[k] + kTolerance))
+      return false;
   }
   return rig.constraint == WeightConstraint::kBox || w.sum() <= 1 + kTolerance;
 }
@@ -66,8 +74,9 @@ std::vector<int> targets_named(const Rig& rig, const std::string& spec, const st
     if (glob_match(spec, name) || arkit_region(name) == spec) out.push_back(k);
   }
   if (out.empty()) {
-    throw InputError(field + ": '" + spec + "' matches no target of rig '" + rig.name +
-                     "' (a name, a glob such as 'mouth*', or a region: brow, eye, cheek, nose, jaw, mouth)");
+    throw InputError(
+        field + ": '" + spec + "' matches no target of rig '" + rig.name +
+        "' (a name, a glob such as 'mouth*', or a region: brow, eye, cheek, nose, jaw, mouth)");
   }
   return out;
 }
@@ -76,14 +85,17 @@ void apply_limit_specs(const Rig& rig, WeightLimits& limits, const std::vector<s
                        const std::vector<std::string>& ranges, const Eigen::VectorXd* current) {
   auto number = [](const std::string& text, const std::string& field, const std::string& spec) {
     double v;
-    if (!parse_finite_double(text, v)) throw InputError(field + ": '" + spec + "': '" + text + "' is not a number");
+    if (!parse_finite_double(text, v))
+      throw InputError(field + ": '" + spec + "': '" + text + "' is not a number");
     return v;
   };
   for (const std::string& spec : locks) {
     const size_t eq = spec.find('=');
     const std::vector<int> ks = targets_named(rig, spec.substr(0, eq), "--lock");
     for (int k : ks) {
-      const double v = eq != std::string::npos ? number(spec.substr(eq + 1), "--lock", spec) : current ? (*current)[k] : 0.0;
+      const double v = eq != std::string::npos ? number(spec.substr(eq + 1), "--lock", spec)
+                       : current               ? (*current)[k]
+                                               : 0.0;
       limits.lock(k, v);
     }
   }

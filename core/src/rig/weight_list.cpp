@@ -11,15 +11,18 @@ namespace blendmetric {
 Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& field) {
   std::vector<double> values;
   if (text.empty()) throw InputError(field + ": no weights given");
-  if (text.back() == ',') throw InputError(field + ": '" + text + "' ends with a comma (an empty weight)");
+  if (text.back() == ',')
+    throw InputError(field + ": '" + text + "' ends with a comma (an empty weight)");
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
     double v;
-    if (!parse_finite_double(item, v)) throw InputError(field + ": '" + item + "' is not a finite number");
+    if (!parse_finite_double(item, v))
+      throw InputError(field + ": '" + item + "' is not a finite number");
     values.push_back(v);
   }
-  Eigen::VectorXd w = Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  Eigen::VectorXd w =
+      Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   check_weights(rig, w, field);
   return w;
 }

@@ -45,8 +45,7 @@ StudyCreateSummary create_study(const Rig& rig, const ExpressionSet& e,
                                 const std::vector<Triplet>& triplets,
                                 const std::vector<std::string>& triplet_ids,
                                 const StudyCreateOptions& o, const StimulusRenderer& render,
-                                const fs::path& out,
-                                const RunControl& control) {
+                                const fs::path& out, const RunControl& control) {
   // A cancel between stages or stimuli abandons the folder (write_folder_atomically).
   auto report = [&](const std::string& stage, double f) {
     if (control.cancelled()) throw Cancelled("study create");
@@ -86,7 +85,9 @@ StudyCreateSummary create_study(const Rig& rig, const ExpressionSet& e,
     }
     if (shown.extra.cols() > 0) shown.extra.conservativeResize(shown.size(), Eigen::NoChange);
     if (shown.extra.cols() > 0) shown.extra.bottomRows(seeds.rows()).setZero();
-    if (!shown.text_names.empty()) shown.text.resize(static_cast<size_t>(shown.size()), std::vector<std::string>(shown.text_names.size()));
+    if (!shown.text_names.empty())
+      shown.text.resize(static_cast<size_t>(shown.size()),
+                        std::vector<std::string>(shown.text_names.size()));
     HitDesignOptions d = o.design;
     d.questions_per_hit = o.faces_per_hit;
     plan = make_categorisation_plan(shown.ids, faces, seed_rows, o.seeds, d);

@@ -4,10 +4,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "../io/json_fields.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
-#include "../io/json_fields.h"
 
 namespace blendmetric {
 namespace {
@@ -113,7 +113,9 @@ void write_study_plan(const std::filesystem::path& path, const StudyPlan& p) {
 }
 
 StudyPlan parse_study_plan(const std::string& text, const std::string& source) {
-  auto bad = [&](const std::string& field, const std::string& what) { detail::fail_field(source, field, what); };
+  auto bad = [&](const std::string& field, const std::string& what) {
+    detail::fail_field(source, field, what);
+  };
   const json j = detail::parse_json(text, source);
   StudyPlan p;
   try {

@@ -59,7 +59,8 @@ TEST(AssistantCli, FitAnObjReferenceReportsBothSolversAndWritesTheFace) {
 TEST(AssistantCli, FitWithLockedAndLimitedTargets) {
   Face f;  // the reference is happy 0.3, angry 0.1, surprised 0.25, bored 0.05
   const auto r = run_cli("fit " + f.rig + " --reference " + (f.dir / "ref.obj").string() +
-                         " --lock angry=0.2 --lock sad --limit happy=0:0.2 -o " + (f.dir / "fit.json").string());
+                         " --lock angry=0.2 --lock sad --limit happy=0:0.2 -o " +
+                         (f.dir / "fit.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("2 targets locked"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(testing::read_text(f.dir / "fit.json"));

@@ -16,10 +16,14 @@ TEST(BadValues, AreRefusedWithOneLine) {
   expect_bad_input("render sample-face --size -5x10" + o, "--size", out);
   expect_bad_input("render sample-face --size 10x10x" + o, "--size", out);
   expect_bad_input("blend --weights 0.1,0,0,0,0," + o, "ends with a comma", out);
-  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-count -1" + o, "--landmark-count", out);
-  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-count 1000000000" + o, "--landmark-count", out);
-  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-threshold 1e300" + o, "selects no vertex", out);
-  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-threshold nan" + o, "--landmark-threshold", out);
+  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-count -1" + o, "--landmark-count",
+                   out);
+  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-count 1000000000" + o,
+                   "--landmark-count", out);
+  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-threshold 1e300" + o,
+                   "selects no vertex", out);
+  expect_bad_input("features --weights 0.1,0,0,0,0 --landmark-threshold nan" + o,
+                   "--landmark-threshold", out);
   expect_bad_input("simulate-study --budget -5" + o, "--budget", out);
   expect_bad_input("serve " + dir.path().string() + " --port 70000", "--port", out);
   expect_bad_input("serve " + dir.path().string() + " --threads 1000000000", "--threads", out);
@@ -39,30 +43,37 @@ namespace {
 TEST(BadFiles, HugeHeadersGarbageDatabasesAndMismatchedNeutralsAreOneLine) {
   testing::TempDir dir;
   auto p = [&](const std::string& name) { return (dir / name).string(); };
-  testing::write_text(dir / "big.ply",
-                      "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
-                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n");
-  expect_bad_input("curvature " + p("big.ply") + " -o " + p("c.csv"), "the header claims 2000000000 vertices",
-                   dir / "c.csv");
+  testing::write_text(
+      dir / "big.ply",
+      "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 "
+      "0\n");
+  expect_bad_input("curvature " + p("big.ply") + " -o " + p("c.csv"),
+                   "the header claims 2000000000 vertices", dir / "c.csv");
   testing::write_text(dir / "big.off", "OFF\n2000000000 1 0\n0 0 0\n");
-  expect_bad_input("curvature " + p("big.off") + " -o " + p("c.csv"), "the header claims 2000000000 vertices",
-                   dir / "c.csv");
+  expect_bad_input("curvature " + p("big.off") + " -o " + p("c.csv"),
+                   "the header claims 2000000000 vertices", dir / "c.csv");
   // A reference whose own neutral has another vertex count.
   ASSERT_EQ(testing::run_cli("blend --weights 0.5,0,0,0,0 -o " + p("f.obj")).exit_code, 0);
   testing::write_text(dir / "tiny.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  expect_bad_input("fit --reference " + p("f.obj") + " --reference-neutral " + p("tiny.obj") + " -o " + p("fit.json"),
+  expect_bad_input("fit --reference " + p("f.obj") + " --reference-neutral " + p("tiny.obj") +
+                       " -o " + p("fit.json"),
                    "differs from that of the neutral given with it", dir / "fit.json");
   // A study whose responses.sqlite is not a database.
   ASSERT_EQ(testing::run_cli("grid -o " + p("grid.csv")).exit_code, 0);
-  ASSERT_EQ(testing::run_cli("select --from " + p("grid.csv") + " --count 6 -o " + p("e.csv")).exit_code, 0);
+  ASSERT_EQ(
+      testing::run_cli("select --from " + p("grid.csv") + " --count 6 -o " + p("e.csv")).exit_code,
+      0);
   ASSERT_EQ(testing::run_cli("triplets " + p("e.csv") + " -o " + p("t.csv")).exit_code, 0);
   std::filesystem::create_directories(dir / "web");
   testing::write_text(dir / "web" / "index.html", "<!doctype html>");
   setenv("BLENDMETRIC_WEB_DIR", p("web").c_str(), 1);
-  const auto made = testing::run_cli("study create " + p("e.csv") + " " + p("t.csv") + " --image-size 64 -o " + p("st"));
+  const auto made = testing::run_cli("study create " + p("e.csv") + " " + p("t.csv") +
+                                     " --image-size 64 -o " + p("st"));
   ASSERT_EQ(made.exit_code, 0) << made.err;
   testing::write_text(dir / "st" / "responses.sqlite", std::string(4096, 'x'));
-  expect_bad_input("study export " + p("st") + " -o " + p("r.csv"), "not a responses database", dir / "r.csv");
+  expect_bad_input("study export " + p("st") + " -o " + p("r.csv"), "not a responses database",
+                   dir / "r.csv");
 }
 
 }  // namespace
@@ -91,15 +102,18 @@ TEST(BadFiles, AMetricWhoseDistancesOverflowIsRefused) {
   size_t start = 0;
   while (start < header.size()) {
     const size_t comma = header.find(',', start);
-    const std::string n = header.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string n =
+        header.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     names += (names.empty() ? "\"" : ", \"") + n + "\"";
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  testing::write_text(dir / "m.json", "{\"format\": \"blendmetric-metric\", \"version\": 1, \"feature_names\": [" + names +
-                                          "], \"ranges\": {\"min\": [" + mins + "], \"max\": [" + maxs +
-                                          "]}, \"weights\": [" + weights + "], \"lambda\": 0.1}");
-  expect_bad_input("matrix " + p("e.csv") + " --metric " + p("m.json") + " -o " + p("d.csv"), "overflows", dir / "d.csv");
+  testing::write_text(dir / "m.json",
+                      "{\"format\": \"blendmetric-metric\", \"version\": 1, \"feature_names\": [" +
+                          names + "], \"ranges\": {\"min\": [" + mins + "], \"max\": [" + maxs +
+                          "]}, \"weights\": [" + weights + "], \"lambda\": 0.1}");
+  expect_bad_input("matrix " + p("e.csv") + " --metric " + p("m.json") + " -o " + p("d.csv"),
+                   "overflows", dir / "d.csv");
 }
 
 }  // namespace

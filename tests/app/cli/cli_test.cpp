@@ -12,10 +12,9 @@
 namespace blendmetric {
 namespace {
 
+using testing::expect_bad_input;
 using testing::run_cli;
 using testing::TempDir;
-using testing::expect_bad_input;
-
 
 TEST(Cli, VersionAndHelp) {
   const auto v = run_cli("--version");
@@ -49,9 +48,10 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
   EXPECT_EQ(mix.polygon_indices, rig.neutral.polygon_indices);
 
   // features of an expressions file: header, ids, and the values the library computes.
-  testing::write_text(dir / "e.csv", "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nx,0.5,0,0,0.25,0\n");
-  const auto f = run_cli("features " + (dir / "face").string() + " --expressions " + (dir / "e.csv").string() +
-                         " -o " + (dir / "f.csv").string());
+  testing::write_text(dir / "e.csv",
+                      "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nx,0.5,0,0,0.25,0\n");
+  const auto f = run_cli("features " + (dir / "face").string() + " --expressions " +
+                         (dir / "e.csv").string() + " -o " + (dir / "f.csv").string());
   ASSERT_EQ(f.exit_code, 0) << f.err;
   const CsvTable t = read_csv(dir / "f.csv");
   ASSERT_EQ(t.header.size(), 56u);
@@ -63,14 +63,16 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
   FeatureExtractor fx(rig);
   const Eigen::VectorXd expected = fx.compute(w);
   for (int j = 0; j < kNumFeatures; ++j) {
-    EXPECT_NEAR(t.number(1, j + 1), expected[j], 1e-9 * (1 + std::abs(expected[j]))) << t.header[j + 1];
+    EXPECT_NEAR(t.number(1, j + 1), expected[j], 1e-9 * (1 + std::abs(expected[j])))
+        << t.header[j + 1];
   }
   // The neutral has zero displacement.
   EXPECT_EQ(t.number(0, 1), 0.0);
 
   // --normalize maps each feature to [0, 1] over the rows and saves the ranges.
-  const auto fn = run_cli("features " + (dir / "face").string() + " --expressions " + (dir / "e.csv").string() +
-                          " --normalize --ranges-out " + (dir / "r.json").string() + " -o " + (dir / "fn.csv").string());
+  const auto fn = run_cli("features " + (dir / "face").string() + " --expressions " +
+                          (dir / "e.csv").string() + " --normalize --ranges-out " +
+                          (dir / "r.json").string() + " -o " + (dir / "fn.csv").string());
   ASSERT_EQ(fn.exit_code, 0) << fn.err;
   const CsvTable tn = read_csv(dir / "fn.csv");
   for (int j = 1; j <= kNumFeatures; ++j) {
@@ -84,11 +86,15 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
   EXPECT_NEAR(saved.min[0], min0, 1e-12 * (1 + std::abs(min0)));
 
   // curvature and saliency of the blended OBJ, one row per vertex.
-  ASSERT_EQ(run_cli("curvature " + (dir / "mix.obj").string() + " -o " + (dir / "k.csv").string()).exit_code, 0);
+  ASSERT_EQ(run_cli("curvature " + (dir / "mix.obj").string() + " -o " + (dir / "k.csv").string())
+                .exit_code,
+            0);
   const CsvTable k = read_csv(dir / "k.csv");
   EXPECT_EQ(k.header, (std::vector<std::string>{"vertex", "k_min", "k_max", "mean", "gaussian"}));
   EXPECT_EQ(static_cast<int>(k.rows.size()), rig.num_vertices());
-  ASSERT_EQ(run_cli("saliency " + (dir / "mix.obj").string() + " -o " + (dir / "s.csv").string()).exit_code, 0);
+  ASSERT_EQ(run_cli("saliency " + (dir / "mix.obj").string() + " -o " + (dir / "s.csv").string())
+                .exit_code,
+            0);
   EXPECT_EQ(static_cast<int>(read_csv(dir / "s.csv").rows.size()), rig.num_vertices());
 }
 
@@ -103,33 +109,42 @@ TEST(Cli, BadInputGivesOneLineExitTwoAndNoOutput) {
   const std::string o = " -o " + out.string();
 
   testing::write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 x\nf 1 2 3\n");
-  expect_bad_input("curvature " + (dir / "bad.obj").string() + o, "bad.obj:3: bad vertex coordinate 'x'", out);
+  expect_bad_input("curvature " + (dir / "bad.obj").string() + o,
+                   "bad.obj:3: bad vertex coordinate 'x'", out);
   testing::write_text(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-  expect_bad_input("curvature " + (dir / "range.obj").string() + o, "range.obj:4: face index 9 out of range", out);
+  expect_bad_input("curvature " + (dir / "range.obj").string() + o,
+                   "range.obj:4: face index 9 out of range", out);
   testing::write_text(dir / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
   expect_bad_input("saliency " + (dir / "nan.obj").string() + o, "nan.obj:2: non-finite", out);
   testing::write_text(dir / "empty.obj", "# nothing\n");
-  expect_bad_input("curvature " + (dir / "empty.obj").string() + o, "empty.obj: mesh has no vertices", out);
-  expect_bad_input("curvature " + (dir / "missing.obj").string() + o, "missing.obj: cannot open file", out);
+  expect_bad_input("curvature " + (dir / "empty.obj").string() + o,
+                   "empty.obj: mesh has no vertices", out);
+  expect_bad_input("curvature " + (dir / "missing.obj").string() + o,
+                   "missing.obj: cannot open file", out);
 
-  expect_bad_input("features " + face + " --weights 0.5,0.5" + o, "--weights: expected 5 weights, got 2", out);
-  expect_bad_input("features " + face + " --weights 0.5,0.5,0.5,0,0" + o, "above 1 (the rig's constraint is simplex)", out);
+  expect_bad_input("features " + face + " --weights 0.5,0.5" + o,
+                   "--weights: expected 5 weights, got 2", out);
+  expect_bad_input("features " + face + " --weights 0.5,0.5,0.5,0,0" + o,
+                   "above 1 (the rig's constraint is simplex)", out);
   expect_bad_input("features " + face + " --weights 0.5,-1,0,0,0" + o, "outside [0,1]", out);
-  expect_bad_input("blend " + face + " --weights 0.5,x,0,0,0 -o " + (dir / "out" / "f.obj").string(),
-                   "'x' is not a finite number", dir / "out" / "f.obj");
+  expect_bad_input(
+      "blend " + face + " --weights 0.5,x,0,0,0 -o " + (dir / "out" / "f.obj").string(),
+      "'x' is not a finite number", dir / "out" / "f.obj");
 
   // A misspelt target is refused (its weights would read as 0); other columns are data.
   testing::write_text(dir / "e.csv", "id,Happy,smirk\na,0.1,0.2\n");
   expect_bad_input("features " + face + " --expressions " + (dir / "e.csv").string() + o,
                    "e.csv:1: column 'Happy' is not a target of rig", out);
   testing::write_text(dir / "e2.csv", "id,happy\na,0.1\nb,1.5\n");
-  expect_bad_input("features " + face + " --expressions " + (dir / "e2.csv").string() + o, "e2.csv:3:", out);
+  expect_bad_input("features " + face + " --expressions " + (dir / "e2.csv").string() + o,
+                   "e2.csv:3:", out);
 
   // A target whose vertex count differs from the neutral's.
   std::filesystem::copy(face, dir / "face2", std::filesystem::copy_options::recursive);
   testing::write_text(dir / "face2" / "sad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   expect_bad_input("info " + (dir / "face2").string(), "sad.obj: target 'sad' has 3 vertices", out);
-  expect_bad_input("features " + (dir / "nowhere").string() + " --weights 0" + o, "no such rig folder", out);
+  expect_bad_input("features " + (dir / "nowhere").string() + " --weights 0" + o,
+                   "no such rig folder", out);
 }
 
 TEST(Cli, DegenerateTrianglesAndIsolatedVerticesGiveFiniteFields) {
@@ -138,8 +153,12 @@ TEST(Cli, DegenerateTrianglesAndIsolatedVerticesGiveFiniteFields) {
   testing::write_text(dir / "d.obj",
                       "v 0 0 0\nv 1 0 0\nv 1 1 0.2\nv 0 1 0\nv 1 1 0.2\nv 5 5 5\n"
                       "f 1 2 3\nf 1 3 4\nf 2 3 5\nf 1 2 2\n");
-  ASSERT_EQ(run_cli("curvature " + (dir / "d.obj").string() + " -o " + (dir / "k.csv").string()).exit_code, 0);
-  ASSERT_EQ(run_cli("saliency " + (dir / "d.obj").string() + " -o " + (dir / "s.csv").string()).exit_code, 0);
+  ASSERT_EQ(run_cli("curvature " + (dir / "d.obj").string() + " -o " + (dir / "k.csv").string())
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      run_cli("saliency " + (dir / "d.obj").string() + " -o " + (dir / "s.csv").string()).exit_code,
+      0);
   const CsvTable k = read_csv(dir / "k.csv");  // read_csv's number() rejects NaN/inf
   for (size_t r = 0; r < k.rows.size(); ++r) {
     for (int c = 1; c < 5; ++c) EXPECT_NO_THROW(k.number(r, c));

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "blendmetric/server/study_store.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
-#include "blendmetric/server/study_store.h"
 
 namespace blendmetric {
 namespace {
@@ -29,31 +29,42 @@ TEST(OutputsOverInputs, AreRefusedAndTheInputIsKept) {
   auto p = [&](const char* name) { return (dir / name).string(); };
   ASSERT_EQ(run_cli("sample-face -o " + p("rig")).exit_code, 0);
   ASSERT_EQ(run_cli("grid " + p("rig") + " --step 0.5 -o " + p("e.csv")).exit_code, 0);
-  ASSERT_EQ(run_cli("features " + p("rig") + " --expressions " + p("e.csv") + " -o " + p("f.csv")).exit_code, 0);
+  ASSERT_EQ(run_cli("features " + p("rig") + " --expressions " + p("e.csv") + " -o " + p("f.csv"))
+                .exit_code,
+            0);
   // blend into the rig's own neutral, directly and through ".." and a symlink.
-  expect_refused("blend " + p("rig") + " --weights 0.1,0,0,0,0 -o " + p("rig") + "/neutral.obj", dir / "rig" / "neutral.obj");
-  expect_refused("blend " + p("rig") + " --weights 0.1,0,0,0,0 -o " + p("rig") + "/../rig/neutral.obj",
+  expect_refused("blend " + p("rig") + " --weights 0.1,0,0,0,0 -o " + p("rig") + "/neutral.obj",
                  dir / "rig" / "neutral.obj");
+  expect_refused(
+      "blend " + p("rig") + " --weights 0.1,0,0,0,0 -o " + p("rig") + "/../rig/neutral.obj",
+      dir / "rig" / "neutral.obj");
   std::filesystem::create_directory_symlink(dir / "rig", dir / "link");
-  expect_refused("blend " + p("rig") + " --weights 0.1,0,0,0,0 -o " + p("link") + "/neutral.obj", dir / "rig" / "neutral.obj");
+  expect_refused("blend " + p("rig") + " --weights 0.1,0,0,0,0 -o " + p("link") + "/neutral.obj",
+                 dir / "rig" / "neutral.obj");
   // An output over its own input file.
-  expect_refused("features " + p("rig") + " --expressions " + p("e.csv") + " -o " + p("e.csv"), dir / "e.csv");
+  expect_refused("features " + p("rig") + " --expressions " + p("e.csv") + " -o " + p("e.csv"),
+                 dir / "e.csv");
   expect_refused("matrix " + p("rig") + " " + p("e.csv") + " -o " + p("e.csv"), dir / "e.csv");
   testing::write_text(dir / "l.csv", "ref,a,c,r,votes_a,votes_c\n");
-  expect_refused("learn --labels " + p("l.csv") + " --features " + p("f.csv") + " -o " + p("f.csv"), dir / "f.csv");
-  testing::write_text(dir / "r.csv", "worker,hit,question,triplet,ref,a,c,choice,rt_ms,control,qualification\n");
+  expect_refused("learn --labels " + p("l.csv") + " --features " + p("f.csv") + " -o " + p("f.csv"),
+                 dir / "f.csv");
+  testing::write_text(dir / "r.csv",
+                      "worker,hit,question,triplet,ref,a,c,choice,rt_ms,control,qualification\n");
   expect_refused("aggregate " + p("r.csv") + " -o " + p("r.csv"), dir / "r.csv");
   // Beside-outputs count too: matrix's SVG over an input named like it.
   testing::write_text(dir / "m.svg", "<svg/>");
-  expect_refused("matrix " + p("rig") + " " + p("e.csv") + " --metric " + p("m.svg") + " -o " + p("m.csv"), dir / "m.svg");
+  expect_refused(
+      "matrix " + p("rig") + " " + p("e.csv") + " --metric " + p("m.svg") + " -o " + p("m.csv"),
+      dir / "m.svg");
 }
 
 TEST(OutputsOverInputs, AStudyExportIntoItsStudyFolderIsRefused) {
   testing::TempDir dir;
   std::filesystem::create_directories(dir / "st");
   testing::write_text(dir / "st" / "responses.sqlite", "keep me");
-  expect_refused("study export " + (dir / "st").string() + " -o " + (dir / "st" / "responses.sqlite").string(),
-                 dir / "st" / "responses.sqlite");
+  expect_refused(
+      "study export " + (dir / "st").string() + " -o " + (dir / "st" / "responses.sqlite").string(),
+      dir / "st" / "responses.sqlite");
 }
 
 }  // namespace
@@ -78,7 +89,9 @@ TEST(OutputsTogether, ALaterOutputThatFailsLeavesNoEarlierOne) {
   EXPECT_FALSE(std::filesystem::exists(dir / "kept.csv"));
   // The simulated study gives responses to aggregate.
   ASSERT_EQ(run_cli("triplets " + p("e.csv") + " -o " + p("t.csv")).exit_code, 0);
-  ASSERT_EQ(run_cli("simulate " + p("t.csv") + " --expressions " + p("e.csv") + " -o " + p("r.csv")).exit_code, 0);
+  ASSERT_EQ(run_cli("simulate " + p("t.csv") + " --expressions " + p("e.csv") + " -o " + p("r.csv"))
+                .exit_code,
+            0);
   std::filesystem::create_directories(dir / "l.quality.json");
   r = run_cli("aggregate " + p("r.csv") + " -o " + p("l.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.err;

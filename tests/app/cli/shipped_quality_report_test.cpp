@@ -12,13 +12,16 @@ namespace blendmetric {
 namespace {
 
 TEST(ShippedQualityReport, MatchesAggregateOnThePanel) {
-  const auto panel = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "panels" / "ict-train-v1";
-  if (!std::filesystem::exists(panel / "responses.csv")) GTEST_SKIP() << "the ict-train-v1 panel is not in ../shared";
+  const auto panel =
+      std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "panels" / "ict-train-v1";
+  if (!std::filesystem::exists(panel / "responses.csv"))
+    GTEST_SKIP() << "the ict-train-v1 panel is not in ../shared";
   const std::string* shipped = find_embedded_asset("metrics/ict-panels-v2.quality.txt");
   ASSERT_NE(shipped, nullptr);
   testing::TempDir dir;
-  const auto r = testing::run_cli("aggregate " + (panel / "responses.csv").string() + " --triplets " +
-                                  (panel / "triplets.csv").string() + " -o " + (dir / "labels.csv").string());
+  const auto r =
+      testing::run_cli("aggregate " + (panel / "responses.csv").string() + " --triplets " +
+                       (panel / "triplets.csv").string() + " -o " + (dir / "labels.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(r.out + r.err);
   std::string line;

@@ -3,8 +3,8 @@
 // one-command `experiment` report; plus the bad-input cases of the learning steps.
 #include <gtest/gtest.h>
 
-#include "blendmetric/judgments/labels.h"
 #include "blendmetric/io/csv.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/learned_metric.h"
 #include "support/cli_runner.h"
 
@@ -20,21 +20,26 @@ TEST(StudyCli, StepByStepPipeline) {
   const auto g = run_cli("grid --step 0.1 -o " + p("grid.csv"));
   ASSERT_EQ(g.exit_code, 0) << g.err;
   EXPECT_NE(g.out.find("3003 weight vectors"), std::string::npos);
-  ASSERT_EQ(run_cli("select --from " + p("grid.csv") + " --count 12 -o " + p("e.csv")).exit_code, 0);
+  ASSERT_EQ(run_cli("select --from " + p("grid.csv") + " --count 12 -o " + p("e.csv")).exit_code,
+            0);
   const auto t = run_cli("triplets " + p("e.csv") + " -o " + p("t.csv"));
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const CsvTable triplets = read_csv(dir / "t.csv");
   EXPECT_LE(triplets.rows.size(), 12u * 55u);  // 12 * C(11, 2)
-  ASSERT_EQ(run_cli("simulate " + p("t.csv") + " --expressions " + p("e.csv") + " --votes 8 --observers 60 -o " +
-                    p("r.csv")).exit_code, 0);
+  ASSERT_EQ(run_cli("simulate " + p("t.csv") + " --expressions " + p("e.csv") +
+                    " --votes 8 --observers 60 -o " + p("r.csv"))
+                .exit_code,
+            0);
   EXPECT_TRUE(std::filesystem::exists(dir / "r.qualification.csv"));
-  const auto a = run_cli("aggregate " + p("r.csv") + " --triplets " + p("t.csv") + " -o " + p("labels.csv"));
+  const auto a =
+      run_cli("aggregate " + p("r.csv") + " --triplets " + p("t.csv") + " -o " + p("labels.csv"));
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_NE(a.out.find("rejected"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "labels.quality.json"));
   ASSERT_EQ(run_cli("features --expressions " + p("e.csv") + " -o " + p("f.csv")).exit_code, 0);
-  const auto l = run_cli("learn --labels " + p("labels.csv") + " --features " + p("f.csv") +
-                         " --rig sample-face --observers 'simulated observers' -o " + p("metric.json"));
+  const auto l =
+      run_cli("learn --labels " + p("labels.csv") + " --features " + p("f.csv") +
+              " --rig sample-face --observers 'simulated observers' -o " + p("metric.json"));
   ASSERT_EQ(l.exit_code, 0) << l.err;
   EXPECT_NE(l.out.find("weights non-zero"), std::string::npos);
   const LearnedMetric m = load_metric(dir / "metric.json");
@@ -46,16 +51,19 @@ TEST(StudyCli, StepByStepPipeline) {
     ASSERT_EQ(r.exit_code, 0) << metric << r.err;
     EXPECT_TRUE(std::filesystem::exists(dir / "d.svg"));
   }
-  const auto mm = run_cli("matrix " + p("e.csv") + " --metric " + p("metric.json") + " -o " + p("dp.csv"));
+  const auto mm =
+      run_cli("matrix " + p("e.csv") + " --metric " + p("metric.json") + " -o " + p("dp.csv"));
   ASSERT_EQ(mm.exit_code, 0) << mm.err;
   const CsvTable d = read_csv(dir / "dp.csv");
   ASSERT_EQ(d.rows.size(), 12u);
-  EXPECT_EQ(d.number(3, 4), 0.0);  // diagonal
+  EXPECT_EQ(d.number(3, 4), 0.0);             // diagonal
   EXPECT_EQ(d.number(2, 5), d.number(4, 3));  // symmetric
-  const auto dist = run_cli("distance --metric " + p("metric.json") + " --a 0.5,0,0,0,0 --b 0,0.5,0,0,0");
+  const auto dist =
+      run_cli("distance --metric " + p("metric.json") + " --a 0.5,0,0,0,0 --b 0,0.5,0,0,0");
   ASSERT_EQ(dist.exit_code, 0) << dist.err;
   EXPECT_NE(dist.out.find("perceptual"), std::string::npos);
-  const auto ev = run_cli("evaluate " + p("e.csv") + " --labels " + p("labels.csv") + " --repeats 3 -o " + p("t1.csv"));
+  const auto ev = run_cli("evaluate " + p("e.csv") + " --labels " + p("labels.csv") +
+                          " --repeats 3 -o " + p("t1.csv"));
   ASSERT_EQ(ev.exit_code, 0) << ev.err;
   const CsvTable t1 = read_csv(dir / "t1.csv");
   ASSERT_EQ(t1.rows.size(), 6u);
@@ -67,20 +75,25 @@ TEST(StudyCli, StepByStepPipeline) {
 
 TEST(StudyCli, ExperimentWritesTheReport) {
   TempDir dir;
-  const auto r = run_cli("experiment --count 14 --votes 6 --repeats 2 -o " + (dir / "report").string());
+  const auto r =
+      run_cli("experiment --count 14 --votes 6 --repeats 2 -o " + (dir / "report").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"index.html", "table1.csv", "table2.csv", "table1.svg", "weights.svg", "heatmap_perceptual.svg",
-                        "mds_perceptual.svg", "metric.json", "labels.csv", "quality.json", "clustering.csv"}) {
+  for (const char* f : {"index.html", "table1.csv", "table2.csv", "table1.svg", "weights.svg",
+                        "heatmap_perceptual.svg", "mds_perceptual.svg", "metric.json", "labels.csv",
+                        "quality.json", "clustering.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "report" / f)) << f;
   }
   const std::string html = testing::read_text(dir / "report" / "index.html");
   EXPECT_NE(html.find("SIMULATED observers"), std::string::npos);
   EXPECT_NE(html.find("Perceptual + parametric"), std::string::npos);
   // Running again replaces the earlier report; a folder with other content is refused.
-  EXPECT_EQ(run_cli("experiment --count 14 --votes 6 --repeats 2 -o " + (dir / "report").string()).exit_code, 0);
+  EXPECT_EQ(run_cli("experiment --count 14 --votes 6 --repeats 2 -o " + (dir / "report").string())
+                .exit_code,
+            0);
   std::filesystem::create_directories(dir / "mine");
   testing::write_text(dir / "mine" / "notes.txt", "keep me");
-  const auto refused = run_cli("experiment --count 14 --votes 6 --repeats 2 -o " + (dir / "mine").string());
+  const auto refused =
+      run_cli("experiment --count 14 --votes 6 --repeats 2 -o " + (dir / "mine").string());
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_EQ(testing::read_text(dir / "mine" / "notes.txt"), "keep me");
 }
@@ -93,7 +106,8 @@ TEST(StudyCli, LearningBadInput) {
   ASSERT_EQ(run_cli("features --expressions " + p("e.csv") + " -o " + p("f.csv")).exit_code, 0);
   const CsvTable e = read_csv(dir / "e.csv");
   const std::string a = e.rows[0][0], b = e.rows[1][0], c = e.rows[2][0];
-  testing::write_text(dir / "unknown.csv", "ref,a,c,r,votes_a,votes_c\n" + a + "," + b + ",nobody,1,3,1\n");
+  testing::write_text(dir / "unknown.csv",
+                      "ref,a,c,r,votes_a,votes_c\n" + a + "," + b + ",nobody,1,3,1\n");
   auto check = [&](const std::string& args, const std::string& needle) {
     const auto r = run_cli(args + " -o " + p("m.json"));
     EXPECT_EQ(r.exit_code, 2) << args << r.err;
@@ -101,17 +115,20 @@ TEST(StudyCli, LearningBadInput) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
   };
-  check("learn --labels " + p("unknown.csv") + " --features " + p("f.csv"), "unknown expression id 'nobody'");
+  check("learn --labels " + p("unknown.csv") + " --features " + p("f.csv"),
+        "unknown expression id 'nobody'");
   // A features file with a missing column, and one with NaN.
   const std::string f = testing::read_text(dir / "f.csv");
   testing::write_text(dir / "missing.csv", "id,disp_x.mean\n" + a + ",0.1\n");
   testing::write_text(dir / "good.csv", "ref,a,c,r\n" + a + "," + b + "," + c + ",1\n");
-  check("learn --labels " + p("good.csv") + " --features " + p("missing.csv"), "missing column 'disp_x.var'");
+  check("learn --labels " + p("good.csv") + " --features " + p("missing.csv"),
+        "missing column 'disp_x.var'");
   std::string with_nan = f;
   const size_t pos = with_nan.find('\n', with_nan.find('\n') + 1);  // end of the first data row
   with_nan.insert(pos, "x");
   testing::write_text(dir / "nan.csv", with_nan);
-  check("learn --labels " + p("good.csv") + " --features " + p("nan.csv"), "is not a finite number");
+  check("learn --labels " + p("good.csv") + " --features " + p("nan.csv"),
+        "is not a finite number");
   testing::write_text(dir / "empty.csv", "ref,a,c,r\n");
   check("learn --labels " + p("empty.csv") + " --features " + p("f.csv"), "no labels");
   check("evaluate " + p("e.csv") + " --labels " + p("good.csv"), "too few");

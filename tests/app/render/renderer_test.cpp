@@ -5,12 +5,12 @@
 #include <cmath>
 
 #include "blendmetric/geometry/mesh_io.h"
-#include "blendmetric/report/colormap.h"
-#include "blendmetric/rig/sample_face.h"
 #include "blendmetric/render/face_renderer.h"
 #include "blendmetric/render/gl_context.h"
 #include "blendmetric/render/mesh_renderer.h"
 #include "blendmetric/render/render_target.h"
+#include "blendmetric/report/colormap.h"
+#include "blendmetric/rig/sample_face.h"
 #include "support/analytic_meshes.h"
 
 namespace blendmetric::render {
@@ -96,7 +96,8 @@ Image flat_overlay(double value, const ScalarRange& range, ColorMapKind map) {
 
 void expect_colour(const Image& img, const Rgb& c, int tolerance) {
   const std::uint8_t* p = img.pixel(16, 16);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], c[static_cast<size_t>(k)], tolerance) << "channel " << k;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(p[k], c[static_cast<size_t>(k)], tolerance) << "channel " << k;
 }
 
 TEST_F(RendererTest, OverlayMapsValuesToColourMapColours) {
@@ -145,7 +146,8 @@ namespace {
 // Two squares side by side, left "skin" (2 triangles + a third polygon), right "paint".
 Mesh two_materials(double paint_opacity) {
   Mesh m = parse_obj(
-      "v -2 -1 0\nv 0 -1 0\nv 0 1 0\nv -2 1 0\nv 0.1 -1 0\nv 2 -1 0\nv 2 1 0\nv 0.1 1 0\nv -2 -2 0\n"
+      "v -2 -1 0\nv 0 -1 0\nv 0 1 0\nv -2 1 0\nv 0.1 -1 0\nv 2 -1 0\nv 2 1 0\nv 0.1 1 0\nv -2 -2 "
+      "0\n"
       "usemtl skin\nf 1 2 3 4\nf 9 2 1\nusemtl paint\nf 5 6 7 8\n",
       "two.obj");
   m.materials[1].color = std::array<double, 3>{0.9, 0.1, 0.1};

@@ -11,9 +11,9 @@
 #include <memory>
 #include <set>
 
+#include "blendmetric/server/study_store.h"
 #include "blendmetric/study/study_config.h"
 #include "blendmetric/study/study_plan.h"
-#include "blendmetric/server/study_store.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
 
@@ -57,8 +57,7 @@ class Study {
 };
 
 SessionDecision arrive(Study& s, const std::string& worker, double now = kStart,
-                       const std::string& address = "198.51.100.1",
-                       const std::string& page = "") {
+                       const std::string& address = "198.51.100.1", const std::string& page = "") {
   SessionRequest r;
   r.worker = worker;
   r.page = page;
@@ -222,7 +221,8 @@ TEST(AssignmentPolicy, WithTheGateOffAFailedTestStillLetsTheWorkerAnswer) {
   Study s([](StudyConfig& c) { c.qualification_gate = false; });
   const SessionDecision d = arrive(s, "careless");
   const size_t last = s.plan.qualification.size() - 1;
-  for (size_t i = 0; i < last; ++i) answer(s, d.held, true, static_cast<int>(i) + 1, key(s.plan, i));
+  for (size_t i = 0; i < last; ++i)
+    answer(s, d.held, true, static_cast<int>(i) + 1, key(s.plan, i));
   const AnswerDecision a = answer(s, d.held, true, static_cast<int>(last) + 1, wrong(s.plan, last));
   EXPECT_EQ(a.qualified, std::optional<bool>(false));
   EXPECT_FALSE(a.screened_out);

@@ -21,7 +21,9 @@ namespace {
 class Serving {
  public:
   explicit Serving(const ConnectionLimits& limits, int threads) : http_(limits) {
-    http_.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+    http_.new_task_queue = [threads] {
+      return new httplib::ThreadPool(static_cast<size_t>(threads));
+    };
     http_.Get("/hello", [](const httplib::Request& req, httplib::Response& res) {
       res.set_content("hello " + req.remote_addr, "text/plain");
     });
@@ -172,7 +174,8 @@ TEST(GuardedHttpServer, OrdinaryClientsAreServedOverKeepAlive) {
   // A request split into pieces that arrive quickly is one request, not a slow client.
   const int s = connect_from("127.0.0.4", server.port());
   ASSERT_GE(s, 0);
-  for (const char* piece : {"GET /hel", "lo HTTP/1.1\r\nHo", "st: t\r\nConnection: close\r\n", "\r\n"}) {
+  for (const char* piece :
+       {"GET /hel", "lo HTTP/1.1\r\nHo", "st: t\r\nConnection: close\r\n", "\r\n"}) {
     send_all(s, piece);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -13,15 +13,15 @@
 #include <atomic>
 #include <functional>
 #include <map>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "blendmetric/experiment/aggregation.h"
-#include "blendmetric/study/study_config.h"
-#include "blendmetric/study/study_plan.h"
 #include "blendmetric/server/study_export.h"
 #include "blendmetric/server/study_store.h"
+#include "blendmetric/study/study_config.h"
+#include "blendmetric/study/study_plan.h"
 #include "support/cli_runner.h"
 #include "support/study_fixture.h"
 
@@ -177,11 +177,11 @@ TEST(StudyServer, OneAddressCannotClaimEveryHit) {
     const Reply real = call_from(c, "203.0.113.7", "/api/session", {{"worker", "real"}});
     EXPECT_EQ(real.body.value("status", ""), "assigned") << real.body.dump();
     // One of the script's HITs answered: it is a participant's, and one more claim fits.
-    ASSERT_EQ(call(c, "/api/answer",
-                   answer(claims[0], "qualification", 1,
-                          std::string(1, plan.qualification[0].answer)))
-                  .status,
-              200);
+    ASSERT_EQ(
+        call(c, "/api/answer",
+             answer(claims[0], "qualification", 1, std::string(1, plan.qualification[0].answer)))
+            .status,
+        200);
     EXPECT_EQ(call_from(c, "198.51.100.66", "/api/session", {{"worker", "bot-y"}}).status, 200);
   }
   // Without --trust-proxy the header is the client's to forge: every request is loopback's.
@@ -230,9 +230,9 @@ TEST(StudyServer, ClaimsNeverAnsweredAreWithdrawnWithoutATrace) {
     clock = 1000.0 + 60 * claim_minutes + 1;
     const Reply newcomer = call_from(c, "203.0.113.8", "/api/session", {{"worker", "newcomer"}});
     EXPECT_EQ(newcomer.body.value("status", ""), "assigned") << newcomer.body.dump();
-    const Reply late = call(c, "/api/answer",
-                            answer(ghosts[0], "qualification", 1,
-                                   std::string(1, plan.qualification[0].answer)));
+    const Reply late =
+        call(c, "/api/answer",
+             answer(ghosts[0], "qualification", 1, std::string(1, plan.qualification[0].answer)));
     EXPECT_EQ(late.status, 410);
     EXPECT_NE(late.body.value("error", "").find("reload"), std::string::npos) << late.body.dump();
     // The participant who answered still has the same HIT.
@@ -255,7 +255,8 @@ TEST(StudyServer, TheResearcherIsNotLockedOutByTheParticipantsRateLimit) {
   LiveServer server(tmp / "s", &clock, 1.0);
   auto c = server.client();
   int limited = 0;
-  for (int i = 0; i < 20; ++i) limited += call(c, "/api/session", {{"worker", "w" + std::to_string(i)}}).status == 429;
+  for (int i = 0; i < 20; ++i)
+    limited += call(c, "/api/session", {{"worker", "w" + std::to_string(i)}}).status == 429;
   EXPECT_GT(limited, 0);
   httplib::Headers good{{"Authorization", "Bearer secret-token"}};
   for (int i = 0; i < 5; ++i) {
@@ -593,7 +594,6 @@ TEST(StudyServer, AcknowledgedAnswersSurviveKillNine) {
   }
 }
 
-
 Reply status_of(httplib::Client& c, const json& body) { return call(c, "/api/status", body); }
 
 json paged(json body, const std::string& page) {
@@ -688,7 +688,8 @@ TEST(StudyServer, TheLastPageToAskHoldsTheHitAndAStaleTabIsTold) {
   auto c = srv.client();
   const Reply r1 = call(c, "/api/session", {{"worker", "twotabs"}, {"page", "tab1"}});
   ASSERT_EQ(r1.status, 200);
-  const Session s{r1.body["assignment"], r1.body["token"], r1.body["hit"], r1.body["qualification"]};
+  const Session s{r1.body["assignment"], r1.body["token"], r1.body["hit"],
+                  r1.body["qualification"]};
   for (size_t i = 0; i < plan.qualification.size(); ++i) {
     ASSERT_EQ(call(c, "/api/answer",
                    paged(answer(s, "qualification", static_cast<int>(i) + 1,
@@ -697,7 +698,8 @@ TEST(StudyServer, TheLastPageToAskHoldsTheHitAndAStaleTabIsTold) {
                   .status,
               200);
   }
-  ASSERT_EQ(call(c, "/api/answer", paged(answer(s, "hit", 1, "a"), "tab1")).body["status"], "stored");
+  ASSERT_EQ(call(c, "/api/answer", paged(answer(s, "hit", 1, "a"), "tab1")).body["status"],
+            "stored");
   // A second browser (no token) takes over.
   const Reply r2 = call(c, "/api/session", {{"worker", "twotabs"}, {"page", "tab2"}});
   ASSERT_EQ(r2.status, 200);
@@ -712,9 +714,11 @@ TEST(StudyServer, TheLastPageToAskHoldsTheHitAndAStaleTabIsTold) {
   for (const auto& q : s.hit["questions"]) {
     const int n = q["question"];
     if (n == 1) continue;
-    ASSERT_EQ(call(c, "/api/answer", paged(answer(s, "hit", n, n % 2 ? "a" : "c"), "tab2")).status, 200);
+    ASSERT_EQ(call(c, "/api/answer", paged(answer(s, "hit", n, n % 2 ? "a" : "c"), "tab2")).status,
+              200);
   }
-  ASSERT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).status, 200);
+  ASSERT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).status,
+            200);
   StudyStore store((tmp / "s" / "responses.sqlite").string());
   ASSERT_EQ(store.assignments().size(), 1u);
   std::map<int, std::string> hit;
@@ -751,8 +755,9 @@ TEST(StudyServer, AnAnswerAfterTheTimeoutIsRefusedAndThePageIsToldWhy) {
   const Reply st = status_of(c, {{"worker", "breaker"}, {"assignment", s.assignment}});
   EXPECT_EQ(st.body["status"], "timed_out");
   EXPECT_EQ(st.body["can_restart"], true);
-  EXPECT_EQ(call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).body["status"],
-            "timed_out");
+  EXPECT_EQ(
+      call(c, "/api/complete", {{"assignment", s.assignment}, {"token", s.token}}).body["status"],
+      "timed_out");
 }
 
 // The researcher's list of participants: the ids Prolific's submissions are checked
@@ -764,8 +769,8 @@ TEST(StudyServer, TheParticipantListNamesSessionIdsStatusesAndCodes) {
   const StudyConfig config = read_study_config(tmp / "s" / "study.json");
   LiveServer srv(tmp / "s");
   auto c = srv.client();
-  const Reply r = call(c, "/api/session",
-                       {{"worker", "p1"}, {"study_id", "st1"}, {"session_id", "se1"}});
+  const Reply r =
+      call(c, "/api/session", {{"worker", "p1"}, {"study_id", "st1"}, {"session_id", "se1"}});
   const Session s{r.body["assignment"], r.body["token"], r.body["hit"], r.body["qualification"]};
   qualify(c, s, plan);
   finish_hit(c, s);

@@ -8,17 +8,17 @@
 #include <cstdio>
 #include <memory>
 
+#include "app/studio/studio_fixture.h"
 #include "blendmetric/features/vertex_overlay.h"
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/geometry/vertex_welding.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/metric/typical_distance.h"
+#include "blendmetric/render/scalar_range.h"
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"
-#include "blendmetric/render/scalar_range.h"
 #include "blendmetric/studio/headless_host.h"
 #include "support/cli_runner.h"
-#include "app/studio/studio_fixture.h"
 
 namespace blendmetric::studio {
 namespace {
@@ -27,14 +27,16 @@ using testing::TempDir;
 constexpr auto options_in = testing::studio_options_in;
 
 // Writes the sample face blended at `weights` as an OBJ of its topology.
-std::string write_face(const TempDir& dir, const std::string& name, const Eigen::VectorXd& weights) {
+std::string write_face(const TempDir& dir, const std::string& name,
+                       const Eigen::VectorXd& weights) {
   const Rig rig = make_sample_face();
   const std::string path = (dir / name).string();
   write_obj(path, rig.neutral, blend(rig, weights));
   return path;
 }
 
-Eigen::VectorXd sample_weights(double happy, double angry, double sad, double surprised, double bored) {
+Eigen::VectorXd sample_weights(double happy, double angry, double sad, double surprised,
+                               double bored) {
   Eigen::VectorXd w(5);
   w << happy, angry, sad, surprised, bored;
   return w;
@@ -59,7 +61,8 @@ std::unique_ptr<HeadlessHost> studio_at(const TempDir& dir, const std::string& w
 
 // The readout and sensitivities of `app` equal a fresh LiveDistances on its weights and
 // `reference` (a face: parametric n/a; weights: parametric |w - w_ref|).
-void expect_fresh(StudioApp& app, const Positions* reference_face, const Eigen::VectorXd* reference_weights) {
+void expect_fresh(StudioApp& app, const Positions* reference_face,
+                  const Eigen::VectorXd* reference_weights) {
   LiveDistances fresh(app.rig(), app.metric());
   if (reference_face) fresh.set_reference_positions(*reference_face);
   if (reference_weights) fresh.set_reference(*reference_weights);
@@ -75,7 +78,8 @@ void expect_fresh(StudioApp& app, const Positions* reference_face, const Eigen::
   }
   const std::vector<double> expected = fresh.sensitivities(), shown = app.sensitivities();
   ASSERT_EQ(shown.size(), expected.size());
-  for (size_t k = 0; k < shown.size(); ++k) EXPECT_NEAR(shown[k], expected[k], 1e-9) << "target " << k;
+  for (size_t k = 0; k < shown.size(); ++k)
+    EXPECT_NEAR(shown[k], expected[k], 1e-9) << "target " << k;
 }
 
 TEST(StudioStaleNumbers, LoadingAReferenceFaceRemeasuresReadoutsAndSensitivities) {
@@ -137,7 +141,8 @@ TEST(StudioStaleNumbers, SwitchingRigsDropsTheFitAndTheFilter) {
   host.app().open_rig((dir / "renamed").string());
   settle(host);
   EXPECT_FALSE(host.app().fit_result());
-  for (const std::string& name : other.target_names) EXPECT_TRUE(host.app().widget("slider:" + name)) << name;
+  for (const std::string& name : other.target_names)
+    EXPECT_TRUE(host.app().widget("slider:" + name)) << name;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(5);
   expect_fresh(host.app(), nullptr, &zero);
 }
@@ -163,7 +168,8 @@ TEST(StudioStaleNumbers, RecentFilesOpenAsTheyWereOpened) {
   ASSERT_EQ(entry.kind, RecentKind::kReferenceFace);
   host.app().open_recent(entry);  // what File > Recent > smile.obj does
   settle(host);
-  EXPECT_EQ(host.app().rig().num_targets(), 5);  // still the sample face, not "a rig without targets"
+  EXPECT_EQ(host.app().rig().num_targets(),
+            5);  // still the sample face, not "a rig without targets"
   EXPECT_EQ(host.app().document().reference_file(), face);
   expect_fresh(host.app(), &smile, nullptr);
 
@@ -171,18 +177,23 @@ TEST(StudioStaleNumbers, RecentFilesOpenAsTheyWereOpened) {
   testing::write_text(dir / "small.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   host.app().open_recent({(dir / "small.obj").string(), RecentKind::kReferenceFace});
   settle(host);
-  EXPECT_NE(host.app().status().find("not a face of this rig"), std::string::npos) << host.app().status();
+  EXPECT_NE(host.app().status().find("not a face of this rig"), std::string::npos)
+      << host.app().status();
   EXPECT_EQ(host.app().rig().num_targets(), 5);
   expect_fresh(host.app(), &smile, nullptr);
 
   // A session from before recent files had kinds still reads: its paths open by path.
-  testing::write_text(dir / "old.json", R"({"format": "blendmetric-studio-session", "recent": ["a.obj"]})");
-  EXPECT_EQ(load_session(dir / "old.json").recent, (std::vector<RecentFile>{{"a.obj", RecentKind::kByPath}}));
+  testing::write_text(dir / "old.json",
+                      R"({"format": "blendmetric-studio-session", "recent": ["a.obj"]})");
+  EXPECT_EQ(load_session(dir / "old.json").recent,
+            (std::vector<RecentFile>{{"a.obj", RecentKind::kByPath}}));
 }
 
 TEST(StudioStaleNumbers, CancelAndStopSayWhatHappened) {
   TempDir dir;
-  testing::write_text(dir / "e.csv", "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nh,1,0,0,0,0\ns,0,0,1,0,0\nu,0,0,0,1,0\n");
+  testing::write_text(
+      dir / "e.csv",
+      "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nh,1,0,0,0,0\ns,0,0,1,0,0\nu,0,0,0,1,0\n");
   StudioOptions o = options_in(dir);
   o.weights = "0.3,0,0.4,0,0";
   o.expressions = (dir / "e.csv").string();
@@ -256,13 +267,14 @@ TEST(StudioStaleNumbers, BothViewsOfOneFieldShareOneScaleWithLabelsBesideThem) {
   settle(host);
   const Rig& rig = host.app().rig();
   // The field on each face, computed here.
-  SurfaceAnalyzer analyzer(weld_triangles(rig.neutral.triangles, rig.surface_vertex), rig.num_vertices());
+  SurfaceAnalyzer analyzer(weld_triangles(rig.neutral.triangles, rig.surface_vertex),
+                           rig.num_vertices());
   const Eigen::VectorXd a = overlay_values(analyzer, OverlayField::kMeanCurvature,
-                                           blend(rig, sample_weights(0, 0, 0, 0.8, 0)), rig.neutral.vertices, nullptr,
-                                           rig.surface_vertex);
+                                           blend(rig, sample_weights(0, 0, 0, 0.8, 0)),
+                                           rig.neutral.vertices, nullptr, rig.surface_vertex);
   const Eigen::VectorXd b = overlay_values(analyzer, OverlayField::kMeanCurvature,
-                                           blend(rig, sample_weights(0.9, 0, 0, 0, 0)), rig.neutral.vertices, nullptr,
-                                           rig.surface_vertex);
+                                           blend(rig, sample_weights(0.9, 0, 0, 0, 0)),
+                                           rig.neutral.vertices, nullptr, rig.surface_vertex);
   const render::ScalarRange shared = render::shared_robust_range(
       {&a, &b}, overlay_is_signed(OverlayField::kMeanCurvature), 0.02,
       overlay_resolution(OverlayField::kMeanCurvature, rig.neutral.vertices));
@@ -272,7 +284,8 @@ TEST(StudioStaleNumbers, BothViewsOfOneFieldShareOneScaleWithLabelsBesideThem) {
   EXPECT_NEAR(host.app().document().reference_view().range().max, shared.max, 1e-12);
   // Each colour bar, labels and title, lies in the strip beside its view: off the face,
   // before the next view (or the window's edge), within the view's height.
-  const auto left = host.app().widget("view:current"), right = host.app().widget("view:reference: happy");
+  const auto left = host.app().widget("view:current"),
+             right = host.app().widget("view:reference: happy");
   ASSERT_TRUE(left && right);
   for (const std::string& view : {std::string("current"), std::string("reference: happy")}) {
     const auto v = host.app().widget("view:" + view), bar = host.app().widget("colorbar:" + view);
@@ -288,10 +301,11 @@ TEST(StudioStaleNumbers, BothViewsOfOneFieldShareOneScaleWithLabelsBesideThem) {
   host.app().overlay().field = OverlayField::kDistance;
   settle(host);
   const Positions reference = blend(rig, sample_weights(0.9, 0, 0, 0, 0));
-  const Eigen::VectorXd d = overlay_values(analyzer, OverlayField::kDistance, blend(rig, sample_weights(0, 0, 0, 0.8, 0)),
-                                           rig.neutral.vertices, &reference, rig.surface_vertex);
-  const render::ScalarRange own =
-      render::robust_range(d, false, 0.02, overlay_resolution(OverlayField::kDistance, rig.neutral.vertices));
+  const Eigen::VectorXd d =
+      overlay_values(analyzer, OverlayField::kDistance, blend(rig, sample_weights(0, 0, 0, 0.8, 0)),
+                     rig.neutral.vertices, &reference, rig.surface_vertex);
+  const render::ScalarRange own = render::robust_range(
+      d, false, 0.02, overlay_resolution(OverlayField::kDistance, rig.neutral.vertices));
   EXPECT_NEAR(host.app().current_view().range().max, own.max, 1e-12);
   EXPECT_TRUE(host.app().widget("colorbar:current"));
   EXPECT_FALSE(host.app().widget("colorbar:reference: happy"));

@@ -38,7 +38,9 @@ StudioOptions on(const std::string& rig, const TempDir& dir) {
   return o;
 }
 
-double weight(StudioApp& app, const std::string& name) { return app.editor().values()[app.rig().target_index(name)]; }
+double weight(StudioApp& app, const std::string& name) {
+  return app.editor().values()[app.rig().target_index(name)];
+}
 
 void fit(HeadlessHost& host) {
   host.app().fit_to_reference();
@@ -163,7 +165,8 @@ TEST(StudioAnimator, TheMixExportsAsObjAndGltfAndReadsBack) {
   EXPECT_EQ(back.target_names, app.rig().target_names);
   EXPECT_LT((blend(back, w) - expected).cwiseAbs().maxCoeff(), 1e-5);
   app.export_mix((dir / "mix.txt").string());
-  EXPECT_NE(app.status().find(".obj"), std::string::npos) << app.status();  // an error naming the kinds
+  EXPECT_NE(app.status().find(".obj"), std::string::npos)
+      << app.status();  // an error naming the kinds
 }
 
 TEST(StudioAnimator, Keys135SetFrontSideAndOrthographicViews) {

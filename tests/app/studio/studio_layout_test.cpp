@@ -18,7 +18,8 @@ namespace {
 
 const fs::path kScreenshots = fs::path(BLENDMETRIC_TEST_OUTPUT_DIR) / "screenshots";
 const fs::path kIct = fs::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "ict-facekit";
-const char* const kToolbar[] = {"overlay", "auto range", "isolines", "wire", "landmarks", "reference", "Front", "Side", "ortho"};
+const char* const kToolbar[] = {"overlay",   "auto range", "isolines", "wire", "landmarks",
+                                "reference", "Front",      "Side",     "ortho"};
 
 // The bounding box of the pixels inside `r` that differ from the views' background
 // (0.16, 0.16, 0.18), below the caption line: the face's silhouette. Empty (x0 > x1)
@@ -29,16 +30,20 @@ WidgetRect silhouette(const render::Image& image, const WidgetRect& r) {
     for (int x = static_cast<int>(r.x0); x < static_cast<int>(r.x1); ++x) {
       const auto* p = image.pixel(x, y);
       if (std::abs(p[0] - 41) + std::abs(p[1] - 41) + std::abs(p[2] - 46) <= 30) continue;
-      box = {std::min(box.x0, float(x)), std::min(box.y0, float(y)), std::max(box.x1, float(x + 1)), std::max(box.y1, float(y + 1))};
+      box = {std::min(box.x0, float(x)), std::min(box.y0, float(y)), std::max(box.x1, float(x + 1)),
+             std::max(box.y1, float(y + 1))};
     }
   }
   return box;
 }
 
-bool overlap(const WidgetRect& a, const WidgetRect& b) { return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1; }
+bool overlap(const WidgetRect& a, const WidgetRect& b) {
+  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
 
 std::string describe(const WidgetRect& r) {
-  return "[" + std::to_string(r.x0) + ", " + std::to_string(r.y0) + "]-[" + std::to_string(r.x1) + ", " + std::to_string(r.y1) + "]";
+  return "[" + std::to_string(r.x0) + ", " + std::to_string(r.y0) + "]-[" + std::to_string(r.x1) +
+         ", " + std::to_string(r.y1) + "]";
 }
 
 // A Studio on `rig` at w x h with the saliency overlay (so the colour bars show), the
@@ -60,7 +65,9 @@ void check_layout(const std::string& rig, const std::string& name, int w, int h)
   auto host = settled(rig, w, h);
   fs::create_directories(kScreenshots);
   const render::Image shot = host->screenshot();
-  render::write_png((kScreenshots / (name + "-" + std::to_string(w) + "x" + std::to_string(h) + ".png")).string(), shot);
+  render::write_png(
+      (kScreenshots / (name + "-" + std::to_string(w) + "x" + std::to_string(h) + ".png")).string(),
+      shot);
   StudioApp& app = host->app();
   const std::string reference = "reference: " + app.document().reference_label();
   const auto bar = app.widget("colorbar:" + reference);
@@ -84,7 +91,8 @@ void check_layout(const std::string& rig, const std::string& name, int w, int h)
     EXPECT_GE(face.x0, view->x0 + 3) << describe(face) << " in " << describe(*view);
     EXPECT_LE(face.x1, view->x1 - 3) << describe(face) << " in " << describe(*view);
     EXPECT_GE(face.y0, view->y0 + 25) << describe(face) << " in " << describe(*view);
-    EXPECT_FALSE(overlap(face, *colour_bar)) << describe(face) << " and bar " << describe(*colour_bar);
+    EXPECT_FALSE(overlap(face, *colour_bar))
+        << describe(face) << " and bar " << describe(*colour_bar);
     EXPECT_LE(colour_bar->x1, w);
   }
 }
@@ -112,8 +120,9 @@ TEST(StudioLayout, InspectorTabsAt1280x720) {
   render::write_png((kScreenshots / "metric-tab-1280x720.png").string(), host->screenshot());
   const fs::path csv = kScreenshots / "layout-expressions.csv";
   {
-    std::ofstream(csv) << "id,happy,angry,sad,surprised,bored\nneutral,0,0,0,0,0\nhappy,1,0,0,0,0\nsad,0,0,1,0,0\n"
-                          "surprised,0,0,0,1,0\nhalf-happy,0.5,0,0,0,0\n";
+    std::ofstream(csv)
+        << "id,happy,angry,sad,surprised,bored\nneutral,0,0,0,0,0\nhappy,1,0,0,0,0\nsad,0,0,1,0,0\n"
+           "surprised,0,0,0,1,0\nhalf-happy,0.5,0,0,0,0\n";
   }
   host->app().load_expressions(csv.string());
   host->app().wait_for_work();

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <fstream>
 
+#include "app/studio/studio_fixture.h"
 #include "blendmetric/experiment/responses.h"
 #include "blendmetric/studio/headless_host.h"
 #include "support/cli_runner.h"
-#include "app/studio/studio_fixture.h"
 
 namespace blendmetric::studio {
 namespace {
@@ -20,7 +20,9 @@ constexpr auto options_in = testing::studio_options_in;
 // A Studio on the sample face with four expressions (n, h, s, u) loaded and their
 // matrices computed.
 std::unique_ptr<HeadlessHost> studio_with_expressions(const TempDir& dir) {
-  testing::write_text(dir / "e.csv", "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nh,1,0,0,0,0\ns,0,0,1,0,0\nu,0,0,0,1,0\n");
+  testing::write_text(
+      dir / "e.csv",
+      "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nh,1,0,0,0,0\ns,0,0,1,0,0\nu,0,0,0,1,0\n");
   StudioOptions o = options_in(dir);
   o.expressions = (dir / "e.csv").string();
   auto host = std::make_unique<HeadlessHost>(1280, 800, o);
@@ -52,7 +54,8 @@ TEST(StudioUi, DraggingASliderChangesWeightsDistancesAndPixels) {
   const render::Image before = host.screenshot();
   EXPECT_EQ(host.app().distances().perceptual, 0.0);
   // Drag from the left end to 70% of the slider.
-  host.drag(slider->x0 + 2, slider->cy(), slider->x0 + 0.7f * (slider->x1 - slider->x0), slider->cy());
+  host.drag(slider->x0 + 2, slider->cy(), slider->x0 + 0.7f * (slider->x1 - slider->x0),
+            slider->cy());
   host.frame();
   const double w = host.app().editor().values()[host.app().rig().target_index("surprised")];
   EXPECT_GT(w, 0.5);
@@ -88,7 +91,9 @@ TEST(StudioUi, PinReferenceButtonAndSensitivities) {
   // At the reference the distance is at its minimum 0 and every weight is below 0.98, so
   // every (forward) difference quotient is >= 0; and some weight matters.
   for (double v : s) EXPECT_GE(v, 0.0);
-  EXPECT_GT(*std::max_element(s.begin(), s.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }), 0.0);
+  EXPECT_GT(*std::max_element(s.begin(), s.end(),
+                              [](double a, double b) { return std::abs(a) < std::abs(b); }),
+            0.0);
 }
 
 TEST(StudioUi, MatrixCellClickLoadsThePair) {
@@ -110,7 +115,7 @@ TEST(StudioUi, MatrixCellClickLoadsThePair) {
   host.click(m->x0 + 3.5f * cell, m->y0 + 1.5f * cell);
   host.frame();
   EXPECT_EQ(host.app().reference_weights()[0], 1.0);  // h
-  EXPECT_EQ(host.app().editor().values()[3], 1.0);     // u
+  EXPECT_EQ(host.app().editor().values()[3], 1.0);    // u
   EXPECT_NEAR(host.app().distances().perceptual, P(1, 3), 1e-9);
   // Pruning shown on the matrix: a threshold at the largest distance keeps one face, a
   // threshold below the smallest off-diagonal one keeps all four.

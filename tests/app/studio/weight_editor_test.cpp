@@ -96,7 +96,8 @@ TEST(WeightEditor, GroupsAndMirrorPairsFromArkitNames) {
   EXPECT_EQ(target_group("eyeBlink_L"), "eye");
   EXPECT_EQ(target_group("eyes_closed"), "eye");
   EXPECT_EQ(target_group("cheekPuff"), "cheek");
-  const Rig rig = named_rig({"eyeBlinkLeft", "eyeBlinkRight", "jawOpen", "brow_L", "brow_R"}, WeightConstraint::kBox);
+  const Rig rig = named_rig({"eyeBlinkLeft", "eyeBlinkRight", "jawOpen", "brow_L", "brow_R"},
+                            WeightConstraint::kBox);
   EXPECT_EQ(mirror_partner(rig, 0), 1);
   EXPECT_EQ(mirror_partner(rig, 1), 0);
   EXPECT_EQ(mirror_partner(rig, 2), -1);

@@ -93,7 +93,8 @@ TEST(PerceptualFit, DefaultMetricFitIsNeverWorseThanItsStartsAndStaysFeasibleOnA
   const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
   Eigen::VectorXd truth(5);
   truth << 0.8, 0.0, 0.6, 1.0, 0.2;  // sum 2.6: only the box allows it
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "truth");
+  const FitReference ref =
+      reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "truth");
   PerceptualFitOptions opt;
   opt.geometric_start = fit_geometric(rig, ref.positions).weights;
   const PerceptualFitSummary fit = fit_perceptual(rig, ref, metric, {}, opt);
@@ -101,7 +102,8 @@ TEST(PerceptualFit, DefaultMetricFitIsNeverWorseThanItsStartsAndStaysFeasibleOnA
   PerceptualObjective objective(rig, ref.features, metric, {}, 0.0);
   EXPECT_LE(fit.distance, objective.distance(truth) + 1e-3);
   // Never worse than a start, up to the tie within which the geometric answer is preferred.
-  const double tie = kPerceptualTie * std::max(fit.distance_before, objective.distance(Eigen::VectorXd::Zero(5)));
+  const double tie =
+      kPerceptualTie * std::max(fit.distance_before, objective.distance(Eigen::VectorXd::Zero(5)));
   for (const FitStart& s : fit.starts) EXPECT_LE(fit.objective, s.objective + tie) << s.name;
   EXPECT_EQ(fit.starts[0].name, "geometric");
   EXPECT_TRUE(fit.starts[0].optimized);
@@ -117,9 +119,11 @@ TEST(PerceptualFit, WhereTheMetricIsFlatTheFitKeepsTheGeometricAnswer) {
   // The feature region: the front of the head (z above the median); the hidden target
   // moves the back.
   std::vector<double> z(static_cast<size_t>(rig.num_vertices()));
-  for (int v = 0; v < rig.num_vertices(); ++v) z[static_cast<size_t>(v)] = rig.neutral.vertices(v, 2);
+  for (int v = 0; v < rig.num_vertices(); ++v)
+    z[static_cast<size_t>(v)] = rig.neutral.vertices(v, 2);
   std::vector<double> sorted = z;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
   const double mid = sorted[sorted.size() / 2];
   Positions hidden = rig.neutral.vertices;
   for (int v = 0; v < rig.num_vertices(); ++v) {
@@ -132,13 +136,15 @@ TEST(PerceptualFit, WhereTheMetricIsFlatTheFitKeepsTheGeometricAnswer) {
   // The face's regions, restricted to the feature region.
   const std::vector<int> regions = rig.regions;
   for (int& g : rig.regions) g = -1;
-  for (int v : rig.feature_region) rig.regions[static_cast<size_t>(v)] = regions[static_cast<size_t>(v)];
+  for (int v : rig.feature_region)
+    rig.regions[static_cast<size_t>(v)] = regions[static_cast<size_t>(v)];
   add_target(rig, "hidden", hidden);
   const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
   Eigen::VectorXd truth = Eigen::VectorXd::Zero(6);
   truth << 0.5, 0.0, 0.0, 0.3, 0.0, 0.0;
   Positions reference = blend(rig, truth);
-  const FitReference ref = reference_from_positions(rig, reference, metric_feature_options(metric, {}), "truth");
+  const FitReference ref =
+      reference_from_positions(rig, reference, metric_feature_options(metric, {}), "truth");
   PerceptualFitOptions opt;
   opt.geometric_start = fit_geometric(rig, ref.positions).weights;
   Eigen::VectorXd shown = truth;
@@ -146,10 +152,12 @@ TEST(PerceptualFit, WhereTheMetricIsFlatTheFitKeepsTheGeometricAnswer) {
   opt.initial_weights = shown;
   const PerceptualFitSummary fit = fit_perceptual(rig, ref, metric, {}, opt);
   ASSERT_EQ(fit.starts[0].name, "initial");
-  EXPECT_LT(fit.starts[0].objective, 1e-6 * fit.distance_before + 1e-9) << "the test needs a second, equally close answer";
+  EXPECT_LT(fit.starts[0].objective, 1e-6 * fit.distance_before + 1e-9)
+      << "the test needs a second, equally close answer";
   EXPECT_LT(opt.geometric_start->coeff(5), 1e-6);
   EXPECT_LE(fit.weights[5], 1e-6) << "the invisible target moved";
-  for (int k = 0; k < 5; ++k) EXPECT_NEAR(fit.weights[k], truth[k], 1e-3) << rig.target_names[static_cast<size_t>(k)];
+  for (int k = 0; k < 5; ++k)
+    EXPECT_NEAR(fit.weights[k], truth[k], 1e-3) << rig.target_names[static_cast<size_t>(k)];
 }
 
 // The case from the Studio: on ICT-FaceKit, jawOpen 0.4, both smiles 0.6, both
@@ -160,15 +168,17 @@ TEST(PerceptualFit, IctReferenceIsRecoveredWithTheEyesOpen) {
   const Rig rig = load_rig(ict);
   const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
   Eigen::VectorXd truth = Eigen::VectorXd::Zero(rig.num_targets());
-  for (const auto& [name, w] : std::vector<std::pair<std::string, double>>{{"jawOpen", 0.4},
-                                                                        {"mouthSmile_L", 0.6},
-                                                                        {"mouthSmile_R", 0.6},
-                                                                        {"browInnerUp_L", 0.3},
-                                                                        {"browInnerUp_R", 0.3}}) {
+  for (const auto& [name, w] :
+       std::vector<std::pair<std::string, double>>{{"jawOpen", 0.4},
+                                                   {"mouthSmile_L", 0.6},
+                                                   {"mouthSmile_R", 0.6},
+                                                   {"browInnerUp_L", 0.3},
+                                                   {"browInnerUp_R", 0.3}}) {
     ASSERT_GE(rig.target_index(name), 0) << name;
     truth[rig.target_index(name)] = w;
   }
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "truth");
+  const FitReference ref =
+      reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "truth");
   PerceptualFitOptions opt;
   opt.geometric_start = fit_geometric(rig, ref.positions).weights;
   const PerceptualFitSummary fit = fit_perceptual(rig, ref, metric, {}, opt);
@@ -179,7 +189,9 @@ TEST(PerceptualFit, IctReferenceIsRecoveredWithTheEyesOpen) {
   }
   std::string moved;
   for (int k = 0; k < rig.num_targets(); ++k) {
-    if (fit.weights[k] > 0 && truth[k] == 0) moved += " " + rig.target_names[static_cast<size_t>(k)] + "=" + std::to_string(fit.weights[k]);
+    if (fit.weights[k] > 0 && truth[k] == 0)
+      moved +=
+          " " + rig.target_names[static_cast<size_t>(k)] + "=" + std::to_string(fit.weights[k]);
   }
   EXPECT_EQ(fit.nonzero, 5) << "from " << fit.best_start << ":" << moved;
 }

@@ -14,7 +14,8 @@ namespace {
 std::string message_of(const ReferenceFitOptions& o) {
   const Rig rig = make_sample_face();
   const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
-  const FitReference ref = reference_from_positions(rig, rig.neutral.vertices, metric_feature_options(metric, {}), "n");
+  const FitReference ref =
+      reference_from_positions(rig, rig.neutral.vertices, metric_feature_options(metric, {}), "n");
   try {
     fit_to_reference(rig, ref, metric, metric_feature_options(metric, {}), o);
   } catch (const InputError& e) {
@@ -58,7 +59,8 @@ TEST(ReferenceFit, GeometricThenPerceptualRecoversABlendAndReportsIt) {
   o.solver = FitSolver::kPerceptual;
   const ReferenceFitSummary p = fit_to_reference(rig, ref, metric, features, o);
   ASSERT_TRUE(p.perceptual && p.geometric);
-  EXPECT_LE(p.distance, p.geometric_perceptual_distance + 1e-12) << "the geometric answer was a start";
+  EXPECT_LE(p.distance, p.geometric_perceptual_distance + 1e-12)
+      << "the geometric answer was a start";
   EXPECT_EQ(p.weights, p.perceptual->weights);
   const std::string r = p.brief_report();
   EXPECT_EQ(r.rfind("perceptual fit: distance", 0), 0u) << r;
@@ -88,18 +90,35 @@ TEST(ReferenceFit, ACancelledRunSaysSoAndKeepsAFeasibleAnswer) {
 namespace blendmetric {
 namespace {
 
+// The sample face (simplex, 5 targets), the shipped metric adapted to it, and a reference
+// blended from `truth`.
+struct SampleFaceReference {
+  explicit SampleFaceReference(const Eigen::VectorXd& w)
+      : truth(w), ref(reference_from_positions(rig, blend(rig, truth), features, "truth")) {}
+  ReferenceFitSummary fit(const ReferenceFitOptions& o) const {
+    return fit_to_reference(rig, ref, metric, features, o);
+  }
+  Rig rig = make_sample_face();
+  LearnedMetric metric = adapt_metric(default_metric(), rig, {});
+  FeatureOptions features = metric_feature_options(metric, {});
+  Eigen::VectorXd truth;
+  FitReference ref;
+};
+
+Eigen::VectorXd five(double a, double b, double c, double d, double e) {
+  Eigen::VectorXd w(5);
+  w << a, b, c, d, e;
+  return w;
+}
+
 // Fit part of the face: locked targets keep their value, limited ones stay within their
 // limits, in the geometric answer and in the perceptual one.
 TEST(ReferenceFit, LockedTargetsKeepTheirValueAndLimitsHold) {
-  const Rig rig = make_sample_face();  // simplex, 5 targets
-  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
-  const FeatureOptions features = metric_feature_options(metric, {});
-  Eigen::VectorXd truth(5);
-  truth << 0.3, 0.0, 0.2, 0.0, 0.1;
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), features, "truth");
+  const SampleFaceReference f(five(0.3, 0.0, 0.2, 0.0, 0.1));
+  const Rig& rig = f.rig;
   WeightLimits limits = WeightLimits::full(rig);
-  limits.lock(1, 0.25);     // the user's value of target 1, kept
-  limits.upper[0] = 0.2;    // target 0 may not pass 0.2 (the reference has 0.3)
+  limits.lock(1, 0.25);   // the user's value of target 1, kept
+  limits.upper[0] = 0.2;  // target 0 may not pass 0.2 (the reference has 0.3)
   ReferenceFitOptions o;
   o.limits = limits;
   Eigen::VectorXd now = Eigen::VectorXd::Zero(5);
@@ -107,7 +126,7 @@ TEST(ReferenceFit, LockedTargetsKeepTheirValueAndLimitsHold) {
   o.initial_weights = now;
   for (FitSolver solver : {FitSolver::kGeometric, FitSolver::kPerceptual}) {
     o.solver = solver;
-    const ReferenceFitSummary s = fit_to_reference(rig, ref, metric, features, o);
+    const ReferenceFitSummary s = f.fit(o);
     EXPECT_EQ(s.weights[1], 0.25) << s.brief_report();
     EXPECT_LE(s.weights[0], 0.2 + 1e-12);
     EXPECT_GE(s.weights.minCoeff(), 0.0);
@@ -121,34 +140,25 @@ TEST(ReferenceFit, LockedTargetsKeepTheirValueAndLimitsHold) {
 }
 
 TEST(ReferenceFit, LockingATargetAtItsTrueValueChangesNothing) {
-  const Rig rig = make_sample_face();
-  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
-  const FeatureOptions features = metric_feature_options(metric, {});
-  Eigen::VectorXd truth(5);
-  truth << 0.3, 0.0, 0.2, 0.0, 0.1;
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), features, "truth");
+  const SampleFaceReference f(five(0.3, 0.0, 0.2, 0.0, 0.1));
   ReferenceFitOptions o;
   o.solver = FitSolver::kGeometric;
-  WeightLimits limits = WeightLimits::full(rig);
+  WeightLimits limits = WeightLimits::full(f.rig);
   limits.lock(2, 0.2);
   o.limits = limits;
-  const ReferenceFitSummary s = fit_to_reference(rig, ref, metric, features, o);
-  EXPECT_LT((s.weights - truth).cwiseAbs().maxCoeff(), 1e-6);
+  const ReferenceFitSummary s = f.fit(o);
+  EXPECT_LT((s.weights - f.truth).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(s.weights[2], 0.2);
 }
 
 TEST(ReferenceFit, EveryTargetLockedGivesTheLockedFace) {
-  const Rig rig = make_sample_face();
-  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
-  const FeatureOptions features = metric_feature_options(metric, {});
-  const FitReference ref = reference_from_positions(rig, blend(rig, Eigen::VectorXd::Constant(5, 0.1)), features, "r");
-  Eigen::VectorXd held(5);
-  held << 0.1, 0.2, 0.0, 0.3, 0.0;
-  WeightLimits limits = WeightLimits::full(rig);
+  const SampleFaceReference f(Eigen::VectorXd::Constant(5, 0.1));
+  const Eigen::VectorXd held = five(0.1, 0.2, 0.0, 0.3, 0.0);
+  WeightLimits limits = WeightLimits::full(f.rig);
   for (int k = 0; k < 5; ++k) limits.lock(k, held[k]);
   ReferenceFitOptions o;
   o.limits = limits;
-  const ReferenceFitSummary s = fit_to_reference(rig, ref, metric, features, o);
+  const ReferenceFitSummary s = f.fit(o);
   EXPECT_EQ(s.weights, held);
   EXPECT_EQ(s.locked, 5);
 }
@@ -161,7 +171,8 @@ TEST(ReferenceFit, InvalidLimitsNameTheTarget) {
   ReferenceFitOptions o;
   o.limits = limits;
   const std::string m = message_of(o);
-  EXPECT_EQ(m, "limits: target '" + rig.target_names[3] + "' has its lower limit above its upper") << m;
+  EXPECT_EQ(m, "limits: target '" + rig.target_names[3] + "' has its lower limit above its upper")
+      << m;
 }
 
 }  // namespace

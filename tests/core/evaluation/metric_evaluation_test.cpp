@@ -32,7 +32,8 @@ StudyData line_study(int m) {
   d.sources = {"agrees", "reversed"};
   std::mt19937 rng(3);
   for (int t = 0; t < 2000; ++t) {
-    const int r = static_cast<int>(rng() % m), a = static_cast<int>(rng() % m), c = static_cast<int>(rng() % m);
+    const int r = static_cast<int>(rng() % m), a = static_cast<int>(rng() % m),
+              c = static_cast<int>(rng() % m);
     if (r == a || r == c || a == c || std::abs(r - a) == std::abs(r - c)) continue;
     const int source = t % 2;
     const int nearer_a = std::abs(r - a) < std::abs(r - c) ? 1 : 0;
@@ -70,7 +71,8 @@ TEST(MetricEvaluation, TripletSplitsAreTheSeventyThirtyOfTheLabels) {
   const StudyData d = line_study(20);
   const Split s = evaluation_split(d, EvaluationOptions{}, 0);
   EXPECT_EQ(s.train.size() + s.test.size(), d.labels.size());
-  EXPECT_NEAR(static_cast<double>(s.train.size()) / static_cast<double>(d.labels.size()), 0.7, 0.01);
+  EXPECT_NEAR(static_cast<double>(s.train.size()) / static_cast<double>(d.labels.size()), 0.7,
+              0.01);
 }
 
 TEST(MetricEvaluation, PerSourceTablesScoreEachSourceOnItsOwnLabels) {
@@ -105,7 +107,8 @@ TEST(MetricEvaluation, ProgressRisesToOneAndACancelKeepsTheFinishedSplits) {
   ASSERT_FALSE(seen.empty());
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
   EXPECT_DOUBLE_EQ(seen.back(), 1.0);
-  EXPECT_EQ(all.brief_report().rfind("Table 1 over 4 splits of the triplets", 0), 0u) << all.brief_report();
+  EXPECT_EQ(all.brief_report().rfind("Table 1 over 4 splits of the triplets", 0), 0u)
+      << all.brief_report();
 
   std::atomic<bool> cancel{false};
   control.cancel = &cancel;
@@ -116,7 +119,8 @@ TEST(MetricEvaluation, ProgressRisesToOneAndACancelKeepsTheFinishedSplits) {
   EXPECT_EQ(part.termination, Termination::kCancelled);
   EXPECT_EQ(part.repeats, 2);
   EXPECT_EQ(part.table1[0].test_accuracy.size(), 2u);
-  EXPECT_NE(part.brief_report().find("cancelled after 2 of 4 splits"), std::string::npos) << part.brief_report();
+  EXPECT_NE(part.brief_report().find("cancelled after 2 of 4 splits"), std::string::npos)
+      << part.brief_report();
 }
 
 }  // namespace

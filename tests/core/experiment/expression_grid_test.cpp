@@ -92,7 +92,8 @@ TEST(Triplets, CountAndThreshold) {
   ASSERT_EQ(back.size(), q.size());
   EXPECT_EQ(back[5].ref, q[5].ref);
   EXPECT_EQ(back[5].c, q[5].c);
-  testing::write_text(dir / "bad.csv", "triplet,ref,a,c\nq1," + s.ids[0] + ",nope," + s.ids[1] + "\n");
+  testing::write_text(dir / "bad.csv",
+                      "triplet,ref,a,c\nq1," + s.ids[0] + ",nope," + s.ids[1] + "\n");
   EXPECT_THROW(read_triplets(dir / "bad.csv", s), InputError);
 }
 

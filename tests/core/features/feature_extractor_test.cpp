@@ -18,11 +18,13 @@ int index_of(const std::string& name) {
 TEST(Features, FiftyFiveNamedAttributeMajor) {
   const auto& n = feature_names();
   ASSERT_EQ(n.size(), 55u);
-  const std::vector<std::string> attributes = {"disp_x",   "disp_y", "disp_z", "normal_x", "normal_y", "normal_z",
-                                               "k_min",    "k_max",  "k_mean", "k_gauss",  "saliency"};
+  const std::vector<std::string> attributes = {"disp_x",   "disp_y",   "disp_z",  "normal_x",
+                                               "normal_y", "normal_z", "k_min",   "k_max",
+                                               "k_mean",   "k_gauss",  "saliency"};
   const std::vector<std::string> stats = {"mean", "var", "skew", "kurt", "median"};
   for (size_t a = 0; a < attributes.size(); ++a) {
-    for (size_t s = 0; s < stats.size(); ++s) EXPECT_EQ(n[a * 5 + s], attributes[a] + "." + stats[s]);
+    for (size_t s = 0; s < stats.size(); ++s)
+      EXPECT_EQ(n[a * 5 + s], attributes[a] + "." + stats[s]);
   }
 }
 
@@ -75,7 +77,8 @@ TEST(Features, PerModelNormalisationUsesEachExpressionsOwnBox) {
   const Eigen::VectorXd fa = a.compute(w), fb = b.compute(w);
   EXPECT_NE(fa[index_of("disp_x.mean")], fb[index_of("disp_x.mean")]);
   // At the neutral both agree: the per-rig box is the neutral's own box.
-  const Eigen::VectorXd na = a.compute(Eigen::VectorXd::Zero(3)), nb = b.compute(Eigen::VectorXd::Zero(3));
+  const Eigen::VectorXd na = a.compute(Eigen::VectorXd::Zero(3)),
+                        nb = b.compute(Eigen::VectorXd::Zero(3));
   EXPECT_LT((na - nb).cwiseAbs().maxCoeff(), 1e-12);
 }
 
@@ -144,7 +147,9 @@ TEST(FeatureRanges, MinMaxToUnitInterval) {
 
 TEST(IctFaceKit, AllExpressionsGiveFiniteFeatures) {
   const auto ict = testing::ict_facekit_path();
-  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit not found (set BLENDMETRIC_ICT_FACEKIT or place ../shared/ict-facekit)";
+  if (ict.empty())
+    GTEST_SKIP()
+        << "ICT-FaceKit not found (set BLENDMETRIC_ICT_FACEKIT or place ../shared/ict-facekit)";
   const Rig rig = load_rig(ict);
   FeatureExtractor fx(rig);
   // Landmarks come from the face region only, and a share comparable to the paper's.

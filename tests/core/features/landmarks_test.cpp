@@ -26,7 +26,8 @@ TEST(Landmarks, VarianceMatchesDefinition) {
   }
   EXPECT_GT(checked, 0);
   // Scaling the rig by s scales the variance by s^2.
-  const Eigen::VectorXd var2 = displacement_variance(rig, UnitBoxTransform{Eigen::RowVector3d::Zero(), 2.0});
+  const Eigen::VectorXd var2 =
+      displacement_variance(rig, UnitBoxTransform{Eigen::RowVector3d::Zero(), 2.0});
   EXPECT_NEAR((var2 - 4 * var).cwiseAbs().maxCoeff(), 0.0, 1e-15);
 }
 

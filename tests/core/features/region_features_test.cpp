@@ -23,7 +23,8 @@ Rig grid_face() {
   const int n = 8;
   rig.neutral.vertices.resize(n * n, 3);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) rig.neutral.vertices.row(i * n + j) << j / (n - 1.0), i / (n - 1.0), 0;
+    for (int j = 0; j < n; ++j)
+      rig.neutral.vertices.row(i * n + j) << j / (n - 1.0), i / (n - 1.0), 0;
   }
   std::vector<Eigen::Vector3i> tris;
   for (int i = 0; i + 1 < n; ++i) {
@@ -34,15 +35,25 @@ Rig grid_face() {
     }
   }
   rig.neutral.triangles.resize(static_cast<Eigen::Index>(tris.size()), 3);
-  for (size_t t = 0; t < tris.size(); ++t) rig.neutral.triangles.row(static_cast<Eigen::Index>(t)) = tris[t].transpose();
+  for (size_t t = 0; t < tris.size(); ++t)
+    rig.neutral.triangles.row(static_cast<Eigen::Index>(t)) = tris[t].transpose();
   auto target = [&](const char* name, auto move) {
     Positions p = rig.neutral.vertices;
     for (Eigen::Index v = 0; v < p.rows(); ++v) move(p.row(v));
     add_target(rig, name, p);
   };
-  target("browUp_L", [](auto r) { if (r[1] > 0.8 && r[0] > 0.5) r[1] += 0.05 * r[0]; });
-  target("jawOpen", [](auto r) { if (r[1] < 0.3) { r[1] -= 0.1 * (0.3 - r[1]); r[2] += 0.02; } });
-  target("jawLeft", [](auto r) { if (r[1] < 0.3) r[0] += 0.03; });
+  target("browUp_L", [](auto r) {
+    if (r[1] > 0.8 && r[0] > 0.5) r[1] += 0.05 * r[0];
+  });
+  target("jawOpen", [](auto r) {
+    if (r[1] < 0.3) {
+      r[1] -= 0.1 * (0.3 - r[1]);
+      r[2] += 0.02;
+    }
+  });
+  target("jawLeft", [](auto r) {
+    if (r[1] < 0.3) r[0] += 0.03;
+  });
   return rig;
 }
 
@@ -70,7 +81,8 @@ TEST(RegionFeatures, ModesGiveTheRegionsMeanSquaredDistanceAndHalvesTheirMeans) 
   const double unit = fx.transform().scale;
   // The span scale: median over the targets of the RMS displacement over all vertices.
   std::vector<double> rms;
-  for (int k = 0; k < rig.num_targets(); ++k) rms.push_back(rig.deltas.col(k).norm() * unit / std::sqrt(64.0));
+  for (int k = 0; k < rig.num_targets(); ++k)
+    rms.push_back(rig.deltas.col(k).norm() * unit / std::sqrt(64.0));
   std::sort(rms.begin(), rms.end());
   EXPECT_NEAR(rf.span_scale(), rms[1], 1e-12);
 
@@ -90,7 +102,8 @@ TEST(RegionFeatures, ModesGiveTheRegionsMeanSquaredDistanceAndHalvesTheirMeans) 
     }
     const std::string name = g < kNumRegionGroups ? groups[static_cast<size_t>(g)] : "face";
     const int first = kNumFeatures + index_of("region." + name + ".shape.1");
-    const double modes = (fa.segment(first, kRegionModes) - fb.segment(first, kRegionModes)).squaredNorm();
+    const double modes =
+        (fa.segment(first, kRegionModes) - fb.segment(first, kRegionModes)).squaredNorm();
     const double expected = count >= 3 ? sum / count / (rf.span_scale() * rf.span_scale()) : 0.0;
     EXPECT_NEAR(modes, expected, 1e-9 * (1 + expected)) << name;
   }
@@ -99,29 +112,34 @@ TEST(RegionFeatures, ModesGiveTheRegionsMeanSquaredDistanceAndHalvesTheirMeans) 
     double up = 0, out = 0;
     int count = 0;
     for (int v = 0; v < rig.num_vertices(); ++v) {
-      if (regions.group[static_cast<size_t>(v)] != 0 || regions.side[static_cast<size_t>(v)] != side) continue;
+      if (regions.group[static_cast<size_t>(v)] != 0 ||
+          regions.side[static_cast<size_t>(v)] != side)
+        continue;
       up += (pa(v, 1) - rig.neutral.vertices(v, 1)) * unit;
       out += (pa(v, 0) - rig.neutral.vertices(v, 0)) * unit * (side == 1 ? 1 : -1);
       ++count;
     }
     const char* s = side == 1 ? "plus_x" : "minus_x";
     const double e_up = count >= 3 ? up / count / rf.span_scale() : 0.0;
-    EXPECT_NEAR(fa[kNumFeatures + index_of(std::string("region.brow.") + s + ".up")], e_up, 1e-12) << s;
+    EXPECT_NEAR(fa[kNumFeatures + index_of(std::string("region.brow.") + s + ".up")], e_up, 1e-12)
+        << s;
     const double e_out = count >= 3 ? out / count / rf.span_scale() : 0.0;
-    EXPECT_NEAR(fa[kNumFeatures + index_of(std::string("region.brow.") + s + ".out")], e_out, 1e-12) << s;
+    EXPECT_NEAR(fa[kNumFeatures + index_of(std::string("region.brow.") + s + ".out")], e_out, 1e-12)
+        << s;
   }
   EXPECT_GT(fa[kNumFeatures + index_of("region.brow.plus_x.up")], 0);
   EXPECT_EQ(fa[kNumFeatures + index_of("region.brow.minus_x.up")], 0);
   // Linear: the Jacobian reproduces the features of a blend.
   EXPECT_LT((rf.jacobian() * wb - fb.tail(kNumRegionFeatures)).cwiseAbs().maxCoeff(), 1e-12);
   // The neutral is at the origin.
-  EXPECT_LT(fx.compute(Eigen::Vector3d::Zero()).tail(kNumRegionFeatures).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT(fx.compute(Eigen::Vector3d::Zero()).tail(kNumRegionFeatures).cwiseAbs().maxCoeff(),
+            1e-15);
 }
 
 TEST(RigSpan, CentreIsTheNeutralAndSpanTheRootMeanSquare) {
   Eigen::MatrixXd f(3, 3);
-  f << 1.0, 5.0, 0.0,   // the neutral
-      2.0, 5.0, 0.3,    //
+  f << 1.0, 5.0, 0.0,  // the neutral
+      2.0, 5.0, 0.3,   //
       4.0, 5.0, -0.4;
   const FeatureRanges r = fit_rig_span(f, {"a", "b", "region.face.shape.1"});
   EXPECT_EQ(r.scaling, FeatureScaling::kRigSpan);
@@ -139,7 +157,8 @@ TEST(RigSpan, ARoundingLevelFeatureOfASymmetricFaceGetsZero) {
   FeatureExtractor fx(rig);
   const Eigen::MatrixXd w = rig_span_expressions(rig);
   Eigen::MatrixXd f(w.rows(), kNumFeatures);
-  for (Eigen::Index i = 0; i < w.rows(); ++i) f.row(i) = fx.compute(w.row(i).transpose()).transpose();
+  for (Eigen::Index i = 0; i < w.rows(); ++i)
+    f.row(i) = fx.compute(w.row(i).transpose()).transpose();
   const FeatureRanges r = fit_rig_span(f, feature_names());
   const int disp_x_mean = 0;
   EXPECT_LT(f.col(disp_x_mean).cwiseAbs().maxCoeff(), 1e-12);

@@ -64,7 +64,8 @@ TEST(Statistics, ConstantAndEmptyInputsStayFinite) {
 TEST(Statistics, GradientMatchesCentralDifferences) {
   for (const size_t n : {9u, 10u}) {
     std::vector<double> v(n);
-    for (size_t i = 0; i < n; ++i) v[i] = std::exp(0.3 * static_cast<double>(i)) + 0.1 * std::sin(7.0 * i);
+    for (size_t i = 0; i < n; ++i)
+      v[i] = std::exp(0.3 * static_cast<double>(i)) + 0.1 * std::sin(7.0 * i);
     StatisticsGradient g;
     describe_gradient(v.data(), n, g);
     const double h = 1e-6;

@@ -34,11 +34,13 @@ TEST(MeshIo, ReadsTrianglesQuadsAndNgonsKeepingPolygons) {
 TEST(MeshIo, MalformedInputNamesFileAndLine) {
   EXPECT_EQ(error_of("v 0 0 0\nv 1 0 x\n"), "m.obj:2: bad vertex coordinate 'x'");
   EXPECT_EQ(error_of("v 0 0\n"), "m.obj:1: vertex needs 3 coordinates");
-  EXPECT_EQ(error_of("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "m.obj:1: non-finite vertex coordinate");
+  EXPECT_EQ(error_of("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+            "m.obj:1: non-finite vertex coordinate");
   EXPECT_EQ(error_of("v 0 0 inf\n"), "m.obj:1: non-finite vertex coordinate");
   EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
             "m.obj:4: face index 4 out of range (3 vertices)");
-  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"), "m.obj:4: face needs at least 3 vertices");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"),
+            "m.obj:4: face needs at least 3 vertices");
   EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 two 3\n"), "m.obj:4: bad face index 'two'");
   EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "m.obj:4: bad face index '0'");
   EXPECT_EQ(error_of("v 0 0 0\nf -2 -1 -3\n"), "m.obj:2: relative face index out of range");
@@ -71,7 +73,10 @@ namespace blendmetric {
 namespace {
 
 TEST(MeshIo, MaterialGroupsAreReadPerPolygonAndTriangleAndWrittenBack) {
-  const Mesh m = parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nusemtl eye\nf 1 2 3 4\nusemtl skin\nf 1 3 4\nusemtl eye\nf 2 3 4\n", "m.obj");
+  const Mesh m = parse_obj(
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nusemtl eye\nf 1 2 3 4\nusemtl skin\nf 1 3 "
+      "4\nusemtl eye\nf 2 3 4\n",
+      "m.obj");
   ASSERT_EQ(m.materials.size(), 2u);
   EXPECT_EQ(m.materials[0].name, "eye");
   EXPECT_EQ(m.polygon_material, (std::vector<int>{-1, 0, 1, 0}));
@@ -85,8 +90,11 @@ TEST(MeshIo, MaterialGroupsAreReadPerPolygonAndTriangleAndWrittenBack) {
 
 TEST(MeshIo, MaterialColoursComeFromTheMtlBesideTheObjOnly) {
   testing::TempDir dir;
-  testing::write_text(dir / "m.mtl", "newmtl eye\nKd 0.9 0.8 2.0\nd 0.25\nnewmtl skin\nKd x y z\nTr 0.1\n");
-  testing::write_text(dir / "m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl eye\nf 1 2 3\nusemtl skin\nf 1 3 2\n");
+  testing::write_text(dir / "m.mtl",
+                      "newmtl eye\nKd 0.9 0.8 2.0\nd 0.25\nnewmtl skin\nKd x y z\nTr 0.1\n");
+  testing::write_text(
+      dir / "m.obj",
+      "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl eye\nf 1 2 3\nusemtl skin\nf 1 3 2\n");
   const Mesh m = read_mesh(dir / "m.obj");
   ASSERT_TRUE(m.materials[0].color);
   EXPECT_EQ(*m.materials[0].color, (std::array<double, 3>{0.9, 0.8, 1.0}));  // clamped
@@ -95,7 +103,8 @@ TEST(MeshIo, MaterialColoursComeFromTheMtlBesideTheObjOnly) {
   EXPECT_DOUBLE_EQ(m.materials[1].opacity, 0.9);
   // A library outside the OBJ's folder is not read.
   std::filesystem::create_directories(dir / "sub");
-  testing::write_text(dir / "sub" / "m.obj", "mtllib ../m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl eye\nf 1 2 3\n");
+  testing::write_text(dir / "sub" / "m.obj",
+                      "mtllib ../m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl eye\nf 1 2 3\n");
   EXPECT_FALSE(read_mesh(dir / "sub" / "m.obj").materials[0].color);
 }
 

@@ -16,7 +16,8 @@ TEST(TaskRunner, RunsEveryTaskExactlyOnce) {
     for (int count : {0, 1, 3, 1000}) {
       std::vector<std::atomic<int>> hits(static_cast<size_t>(count));
       runner.run(count, [&](int i) { ++hits[static_cast<size_t>(i)]; });
-      for (int i = 0; i < count; ++i) EXPECT_EQ(hits[static_cast<size_t>(i)].load(), 1) << threads << " threads, task " << i;
+      for (int i = 0; i < count; ++i)
+        EXPECT_EQ(hits[static_cast<size_t>(i)].load(), 1) << threads << " threads, task " << i;
     }
   }
 }

@@ -39,7 +39,8 @@ std::vector<int> cut_at_x(Mesh& mesh) {
     }
   }
   mesh.vertices.conservativeResize(n + static_cast<Eigen::Index>(extra.size()), 3);
-  for (size_t i = 0; i < extra.size(); ++i) mesh.vertices.row(n + static_cast<Eigen::Index>(i)) = extra[i];
+  for (size_t i = 0; i < extra.size(); ++i)
+    mesh.vertices.row(n + static_cast<Eigen::Index>(i)) = extra[i];
   return original;
 }
 
@@ -75,7 +76,8 @@ TEST(VertexWelding, AWeldedSeamHasTheSpheresCurvatureAndACutOneDoesNot) {
     worst_cut = std::max(worst_cut, std::abs(std::abs(k_cut[i]) - 0.5));
   }
   EXPECT_LT(worst_welded, 0.01);  // measured 0.004 (level-4 icosphere, radius 2)
-  EXPECT_GT(worst_cut, 0.04) << "the cut must show, or the test shows nothing (welded: " << worst_welded << ")";
+  EXPECT_GT(worst_cut, 0.04) << "the cut must show, or the test shows nothing (welded: "
+                             << worst_welded << ")";
 }
 
 TEST(VertexWelding, ARigWithSeamDuplicatesHasTheFeaturesOfTheRigWithout) {
@@ -85,7 +87,8 @@ TEST(VertexWelding, ARigWithSeamDuplicatesHasTheFeaturesOfTheRigWithout) {
   const Eigen::Index n3 = 3 * static_cast<Eigen::Index>(original.size());
   seamed.deltas.resize(n3, rig.num_targets());
   for (size_t i = 0; i < original.size(); ++i)
-    seamed.deltas.middleRows(3 * static_cast<Eigen::Index>(i), 3) = rig.deltas.middleRows(3 * original[i], 3);
+    seamed.deltas.middleRows(3 * static_cast<Eigen::Index>(i), 3) =
+        rig.deltas.middleRows(3 * original[i], 3);
   seamed.neutral.polygon_offsets = {0};
   seamed.neutral.polygon_indices.clear();
   seamed.feature_region.clear();
@@ -102,7 +105,8 @@ TEST(VertexWelding, ARigWithSeamDuplicatesHasTheFeaturesOfTheRigWithout) {
   w[3] = 0.3;
   const Eigen::VectorXd fa = a.compute(w), fb = b.compute(w);
   for (Eigen::Index i = 0; i < fa.size(); ++i)
-    EXPECT_NEAR(fb[i], fa[i], 1e-9 * (1 + std::abs(fa[i]))) << all_feature_names()[static_cast<size_t>(i)];
+    EXPECT_NEAR(fb[i], fa[i], 1e-9 * (1 + std::abs(fa[i])))
+        << all_feature_names()[static_cast<size_t>(i)];
   // Unwelded, the cut changes the curvature features.
   seamed.surface_vertex.clear();
   FeatureExtractor c(seamed, o);

@@ -8,7 +8,8 @@ namespace blendmetric {
 namespace {
 
 TEST(Csv, ParsesQuotesCrLfAndBom) {
-  const CsvTable t = parse_csv("\xEF\xBB\xBFid,name\r\n1,\"a, \"\"b\"\"\"\r\n\r\n2,plain\n", "t.csv");
+  const CsvTable t =
+      parse_csv("\xEF\xBB\xBFid,name\r\n1,\"a, \"\"b\"\"\"\r\n\r\n2,plain\n", "t.csv");
   ASSERT_EQ(t.header, (std::vector<std::string>{"id", "name"}));
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_EQ(t.rows[0][1], "a, \"b\"");

@@ -9,11 +9,11 @@
 #include "blendmetric/experiment/responses.h"
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/csv.h"
+#include "blendmetric/io/embedded_assets.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/metric/learned_metric.h"
 #include "blendmetric/rig/derived_targets.h"
-#include "blendmetric/io/embedded_assets.h"
 
 namespace blendmetric {
 namespace {
@@ -29,7 +29,8 @@ std::string mutate(const std::string& in, std::mt19937_64& rng) {
         if (!s.empty()) s[std::min(pos, s.size() - 1)] = alphabet[rng() % (sizeof alphabet - 1)];
         break;
       case 1:  // insert a byte
-        s.insert(s.begin() + static_cast<std::ptrdiff_t>(pos), alphabet[rng() % (sizeof alphabet - 1)]);
+        s.insert(s.begin() + static_cast<std::ptrdiff_t>(pos),
+                 alphabet[rng() % (sizeof alphabet - 1)]);
         break;
       case 2:  // delete a run
         if (!s.empty()) s.erase(std::min(pos, s.size() - 1), 1 + rng() % 8);
@@ -64,7 +65,8 @@ void fuzz(const std::string& seed_text, int iterations, Parse&& parse) {
 
 TEST(Fuzz, ObjParser) {
   const std::string obj =
-      "# test\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0.5\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\nf 1//1 3//1 4//1\nf -4 -3 -1\n";
+      "# test\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0.5\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\nf 1//1 "
+      "3//1 4//1\nf -4 -3 -1\n";
   fuzz(obj, 4000, [](const std::string& s) {
     const Mesh m = parse_obj(s, "fuzz.obj");
     for (int i : m.polygon_indices) ASSERT_TRUE(i >= 0 && i < m.num_vertices());

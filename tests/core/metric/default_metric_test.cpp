@@ -2,9 +2,9 @@
 // how it is applied to another face.
 #include <gtest/gtest.h>
 
+#include "blendmetric/evaluation/metric_evaluation.h"
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/experiment/response_triplets.h"
-#include "blendmetric/evaluation/metric_evaluation.h"
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/metric/baseline_distances.h"
 #include "blendmetric/metric/expression_metric.h"
@@ -31,7 +31,9 @@ TEST(DefaultMetric, LoadsAndNamesItsProvenance) {
   // Held-out-expression accuracies per panel, beside Euclidean's.
   int recorded = 0;
   for (const auto& [name, v] : m.accuracy) {
-    if (name.rfind("heldout_expressions_", 0) == 0 || name.rfind("euclidean_heldout_expressions_", 0) == 0) ++recorded;
+    if (name.rfind("heldout_expressions_", 0) == 0 ||
+        name.rfind("euclidean_heldout_expressions_", 0) == 0)
+      ++recorded;
     EXPECT_GT(v, 0.5) << name;
     EXPECT_LE(v, 1.0) << name;
   }
@@ -44,7 +46,8 @@ TEST(DefaultMetric, LoadsAndNamesItsProvenance) {
     const std::string twin = n[j].substr(0, at) + ".plus_x." + n[j].substr(at + 9);
     const auto k = static_cast<size_t>(std::find(n.begin(), n.end(), twin) - n.begin());
     ASSERT_LT(k, n.size());
-    EXPECT_EQ(m.weights[static_cast<Eigen::Index>(j)], m.weights[static_cast<Eigen::Index>(k)]) << n[j];
+    EXPECT_EQ(m.weights[static_cast<Eigen::Index>(j)], m.weights[static_cast<Eigen::Index>(k)])
+        << n[j];
   }
 }
 
@@ -60,7 +63,8 @@ TEST(DefaultMetric, OnTheSampleFaceItIsRescaledByTheFacesOwnSpan) {
     Eigen::VectorXd weak = Eigen::VectorXd::Zero(5), full = Eigen::VectorXd::Zero(5);
     weak[k] = 0.25;
     full[k] = 1.0;
-    EXPECT_LT(m.distance(f0, fx.compute(weak)), m.distance(f0, fx.compute(full))) << rig.target_names[k];
+    EXPECT_LT(m.distance(f0, fx.compute(weak)), m.distance(f0, fx.compute(full)))
+        << rig.target_names[k];
   }
 }
 
@@ -74,7 +78,8 @@ struct Panel {
 
 bool load_panel(Panel& p) {
   const auto ict = testing::ict_facekit_path();
-  p.dir = std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "panels" / "ict-train-v1";
+  p.dir =
+      std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "panels" / "ict-train-v1";
   if (ict.empty() || !std::filesystem::exists(p.dir / "responses.csv")) return false;
   p.rig = load_rig(ict);
   p.expressions = read_expression_set(p.dir / "expressions.csv", p.rig);
@@ -84,11 +89,12 @@ bool load_panel(Panel& p) {
 
 TEST(AiObserverPanel, MajorityLabelsMatchAnIndependentCount) {
   Panel p;
-  if (!load_panel(p)) GTEST_SKIP() << "ICT-FaceKit or the ict-train-v1 panel not found in ../shared";
+  if (!load_panel(p))
+    GTEST_SKIP() << "ICT-FaceKit or the ict-train-v1 panel not found in ../shared";
   const ResponseTriplets rt = triplets_from_responses(p.responses);
   ASSERT_EQ(rt.triplets.size(), 600u);
-  const AggregationResult agg =
-      aggregate_responses(p.responses, rt.expressions, rt.triplets, rt.triplet_ids, {}, AggregationOptions{});
+  const AggregationResult agg = aggregate_responses(p.responses, rt.expressions, rt.triplets,
+                                                    rt.triplet_ids, {}, AggregationOptions{});
   ASSERT_EQ(agg.labels.size(), 600u);  // 3 judgments each: never a tie
   // Count from the raw rows: for each triplet id, how often the chosen face is the
   // first-shown A of that triplet.
@@ -111,21 +117,26 @@ TEST(AiObserverPanel, MajorityLabelsMatchAnIndependentCount) {
 
 TEST(AiObserverPanel, LearningOnSeventyPercentBeatsUniformWeightsOnTheRest) {
   Panel p;
-  if (!load_panel(p)) GTEST_SKIP() << "ICT-FaceKit or the ict-train-v1 panel not found in ../shared";
+  if (!load_panel(p))
+    GTEST_SKIP() << "ICT-FaceKit or the ict-train-v1 panel not found in ../shared";
   std::vector<std::string> ids;
   const auto triplets = read_triplets(p.dir / "triplets.csv", p.expressions, &ids);
-  const AggregationResult agg = aggregate_responses(p.responses, p.expressions, triplets, ids, {}, {});
+  const AggregationResult agg =
+      aggregate_responses(p.responses, p.expressions, triplets, ids, {}, {});
   FeatureExtractor fx(p.rig);
   Eigen::MatrixXd f(p.expressions.size(), kNumFeatures);
-  for (int i = 0; i < p.expressions.size(); ++i) f.row(i) = fx.compute(p.expressions.weights.row(i).transpose()).transpose();
+  for (int i = 0; i < p.expressions.size(); ++i)
+    f.row(i) = fx.compute(p.expressions.weights.row(i).transpose()).transpose();
   const Eigen::MatrixXd fn = normalized_features(f);
   const Split split = random_split(static_cast<int>(agg.labels.size()), 0.7, 1);
   std::vector<LabeledTriplet> train;
   for (int i : split.train) train.push_back(agg.labels[static_cast<size_t>(i)]);
   const LearnedMetric m = learn_metric(fn, train, MetricLearningOptions{});
-  const double learned = prediction_accuracy(weighted_feature_distance_matrix(fn, m.weights), agg.labels, split.test);
+  const double learned =
+      prediction_accuracy(weighted_feature_distance_matrix(fn, m.weights), agg.labels, split.test);
   const double uniform =
-      prediction_accuracy(weighted_feature_distance_matrix(fn, Eigen::VectorXd::Ones(kNumFeatures)), agg.labels, split.test);
+      prediction_accuracy(weighted_feature_distance_matrix(fn, Eigen::VectorXd::Ones(kNumFeatures)),
+                          agg.labels, split.test);
   EXPECT_GT(learned, uniform);
 }
 

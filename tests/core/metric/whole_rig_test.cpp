@@ -27,7 +27,9 @@ struct Measured {
 class WholeRig {
  public:
   WholeRig(const Rig& rig, const LearnedMetric& metric)
-      : rig_(rig), metric_(adapt_metric(metric, rig, {})), fx_(rig, metric_feature_options(metric_, {})) {}
+      : rig_(rig),
+        metric_(adapt_metric(metric, rig, {})),
+        fx_(rig, metric_feature_options(metric_, {})) {}
   double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return metric_.distance(fx_.compute(a), fx_.compute(b));
   }
@@ -80,7 +82,8 @@ void check_whole_rig(const Rig& rig, const LearnedMetric& metric) {
       if (name.size() > ls.size() && name.compare(name.size() - ls.size(), ls.size(), ls) == 0) {
         const std::string twin = name.substr(0, name.size() - ls.size()) + r;
         if (!m.full.count(twin)) continue;
-        EXPECT_LE(std::abs(d - m.full.at(twin)), 0.25 * std::max(d, m.full.at(twin))) << name << " vs " << twin;
+        EXPECT_LE(std::abs(d - m.full.at(twin)), 0.25 * std::max(d, m.full.at(twin)))
+            << name << " vs " << twin;
       }
     }
   }
@@ -105,14 +108,17 @@ TEST(WholeRig, DefaultMetricOnIctFaceKit) {
   check_whole_rig(load_rig(ict), default_metric());
 }
 
-TEST(WholeRig, DefaultMetricOnTheSampleFace) { check_whole_rig(make_sample_face(), default_metric()); }
+TEST(WholeRig, DefaultMetricOnTheSampleFace) {
+  check_whole_rig(make_sample_face(), default_metric());
+}
 
 // A metric `experiment` learns on the sample face by default (SIMULATED observers; the
 // paper's and the region features, rig span), over the sample face's whole rig.
 TEST(WholeRig, AMetricTheExperimentLearnsOnTheSampleFace) {
   const Rig rig = make_sample_face();
   ExperimentOptions o;
-  o.learned = LearnedFeatures::kAll;  // the learner chooses among the paper's and the region features
+  o.learned =
+      LearnedFeatures::kAll;  // the learner chooses among the paper's and the region features
   o.evaluation.repeats = 2;
   o.expression_repeats = 2;
   o.evaluation.lambdas = {0.1, 1};

@@ -15,15 +15,17 @@ namespace blendmetric {
 namespace {
 
 const std::vector<std::string> kIctNames = {
-    "browDown_L", "browDown_R", "browInnerUp_L", "browInnerUp_R", "browOuterUp_L", "browOuterUp_R",
-    "cheekPuff_L", "cheekPuff_R", "cheekSquint_L", "cheekSquint_R", "eyeBlink_L", "eyeBlink_R",
-    "eyeLookDown_L", "eyeLookDown_R", "eyeLookIn_L", "eyeLookIn_R", "eyeLookOut_L", "eyeLookOut_R",
-    "eyeLookUp_L", "eyeLookUp_R", "eyeSquint_L", "eyeSquint_R", "eyeWide_L", "eyeWide_R",
-    "jawForward", "jawLeft", "jawOpen", "jawRight", "mouthClose", "mouthDimple_L", "mouthDimple_R",
-    "mouthFrown_L", "mouthFrown_R", "mouthFunnel", "mouthLeft", "mouthLowerDown_L", "mouthLowerDown_R",
-    "mouthPress_L", "mouthPress_R", "mouthPucker", "mouthRight", "mouthRollLower", "mouthRollUpper",
-    "mouthShrugLower", "mouthShrugUpper", "mouthSmile_L", "mouthSmile_R", "mouthStretch_L",
-    "mouthStretch_R", "mouthUpperUp_L", "mouthUpperUp_R", "noseSneer_L", "noseSneer_R"};
+    "browDown_L",       "browDown_R",       "browInnerUp_L",  "browInnerUp_R",   "browOuterUp_L",
+    "browOuterUp_R",    "cheekPuff_L",      "cheekPuff_R",    "cheekSquint_L",   "cheekSquint_R",
+    "eyeBlink_L",       "eyeBlink_R",       "eyeLookDown_L",  "eyeLookDown_R",   "eyeLookIn_L",
+    "eyeLookIn_R",      "eyeLookOut_L",     "eyeLookOut_R",   "eyeLookUp_L",     "eyeLookUp_R",
+    "eyeSquint_L",      "eyeSquint_R",      "eyeWide_L",      "eyeWide_R",       "jawForward",
+    "jawLeft",          "jawOpen",          "jawRight",       "mouthClose",      "mouthDimple_L",
+    "mouthDimple_R",    "mouthFrown_L",     "mouthFrown_R",   "mouthFunnel",     "mouthLeft",
+    "mouthLowerDown_L", "mouthLowerDown_R", "mouthPress_L",   "mouthPress_R",    "mouthPucker",
+    "mouthRight",       "mouthRollLower",   "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper",
+    "mouthSmile_L",     "mouthSmile_R",     "mouthStretch_L", "mouthStretch_R",  "mouthUpperUp_L",
+    "mouthUpperUp_R",   "noseSneer_L",      "noseSneer_R"};
 
 // ICT-FaceKit's 53 names on a small mesh with random deltas.
 Rig ict_named_rig() {
@@ -46,8 +48,9 @@ Rig apple_named(const Rig& ict) {
   for (int k = 0; k < ict.num_targets(); ++k) {
     const auto shape = parse_arkit_name(ict.target_names[static_cast<size_t>(k)]);
     const std::string apple = apple_name(*shape);
-    const int at = static_cast<int>(std::find(rig.target_names.begin(), rig.target_names.end(), apple) -
-                                    rig.target_names.begin());
+    const int at =
+        static_cast<int>(std::find(rig.target_names.begin(), rig.target_names.end(), apple) -
+                         rig.target_names.begin());
     if (at < static_cast<int>(rig.target_names.size())) {
       cols[static_cast<size_t>(at)] += ict.deltas.col(k);
     } else {
@@ -84,11 +87,15 @@ TEST(ArkitNames, TargetsResolveAcrossSpellingsWithHalvesAddingUp) {
   const Rig apple = apple_named(ict);
   ASSERT_EQ(apple.num_targets(), 51);  // ICT has no tongueOut; two split pairs merged
   using Pairs = std::vector<std::pair<int, double>>;
-  EXPECT_EQ(resolve_arkit_target(ict, "eyeBlinkLeft"), (Pairs{{ict.target_index("eyeBlink_L"), 1.0}}));
-  EXPECT_EQ(resolve_arkit_target(apple, "eyeBlink_L"), (Pairs{{apple.target_index("eyeBlinkLeft"), 1.0}}));
-  EXPECT_EQ(resolve_arkit_target(ict, "BrowInnerUp"),
-            (Pairs{{ict.target_index("browInnerUp_L"), 1.0}, {ict.target_index("browInnerUp_R"), 1.0}}));
-  EXPECT_EQ(resolve_arkit_target(apple, "browInnerUp_L"), (Pairs{{apple.target_index("browInnerUp"), 0.5}}));
+  EXPECT_EQ(resolve_arkit_target(ict, "eyeBlinkLeft"),
+            (Pairs{{ict.target_index("eyeBlink_L"), 1.0}}));
+  EXPECT_EQ(resolve_arkit_target(apple, "eyeBlink_L"),
+            (Pairs{{apple.target_index("eyeBlinkLeft"), 1.0}}));
+  EXPECT_EQ(
+      resolve_arkit_target(ict, "BrowInnerUp"),
+      (Pairs{{ict.target_index("browInnerUp_L"), 1.0}, {ict.target_index("browInnerUp_R"), 1.0}}));
+  EXPECT_EQ(resolve_arkit_target(apple, "browInnerUp_L"),
+            (Pairs{{apple.target_index("browInnerUp"), 0.5}}));
   EXPECT_TRUE(resolve_arkit_target(ict, "tongueOut").empty());
 }
 
@@ -105,10 +112,11 @@ TEST(ArkitNames, FacsEmotionsDeriveTheSameTargetsOnAppleAndIctNames) {
 
 TEST(ArkitNames, ACaptureTakeDrivesARigByShapeAndReportsTheRest) {
   testing::TempDir dir;
-  testing::write_text(dir / "take.csv",
-                      "Timecode,BlendShapeCount,EyeBlinkLeft,BrowInnerUp,JawOpen,TongueOut,HeadYaw\n"
-                      "17:35:58:02.845,52,0.8,0.4,0.1,0.0,0.12\n"
-                      "17:35:58:03.845,52,0.1,0.0,0.6,0.3,-0.05\n");
+  testing::write_text(
+      dir / "take.csv",
+      "Timecode,BlendShapeCount,EyeBlinkLeft,BrowInnerUp,JawOpen,TongueOut,HeadYaw\n"
+      "17:35:58:02.845,52,0.8,0.4,0.1,0.0,0.12\n"
+      "17:35:58:03.845,52,0.1,0.0,0.6,0.3,-0.05\n");
   const Rig ict = ict_named_rig();
   const ExpressionSet take = read_expression_set(dir / "take.csv", ict);
   ASSERT_EQ(take.size(), 2);

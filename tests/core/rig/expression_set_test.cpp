@@ -65,18 +65,21 @@ TEST(ExpressionSet, OtherColumnsAreKeptAsDataAndWrittenBack) {
   EXPECT_DOUBLE_EQ(s.extra(1, 1), 0.25);
   EXPECT_EQ(s.text[0][0], "smile, wide");
   ASSERT_EQ(s.notes.size(), 1u);
-  EXPECT_NE(s.notes[0].find("3 columns not targets of rig 'sphere-rig', kept as data: emo_happy, emo_sad, label"),
-            std::string::npos);
+  EXPECT_NE(
+      s.notes[0].find(
+          "3 columns not targets of rig 'sphere-rig', kept as data: emo_happy, emo_sad, label"),
+      std::string::npos);
 
   // A subset (what prune keeps) carries its rows' data; written and read back, equal.
   const ExpressionSet b = s.subset({1});
   write_expression_set(dir / "b.csv", rig, b);
-  EXPECT_EQ(testing::read_text(dir / "b.csv"), "id,push_x,pull_y,lift_z,emo_happy,emo_sad,label\nb,0.2,0,0,,0.25,neutral\n");
+  EXPECT_EQ(testing::read_text(dir / "b.csv"),
+            "id,push_x,pull_y,lift_z,emo_happy,emo_sad,label\nb,0.2,0,0,,0.25,neutral\n");
 
   const ExtraColumns emo = extra_columns(s, {"emo_*"});
   EXPECT_EQ(emo.names, (std::vector<std::string>{"emo_happy", "emo_sad"}));
   EXPECT_DOUBLE_EQ(emo.values(1, 1), 0.25);
-  EXPECT_THROW(extra_columns(s, {"lab*"}), InputError);   // text, not numbers
+  EXPECT_THROW(extra_columns(s, {"lab*"}), InputError);    // text, not numbers
   EXPECT_THROW(extra_columns(s, {"pose_*"}), InputError);  // matches nothing
 }
 
@@ -115,7 +118,8 @@ TEST(ExpressionSet, AppendingKeepsEveryByteAndTheFilesOwnColumns) {
   const std::string before = testing::read_text(dir / "e.csv");
   EXPECT_NE(err("mix1", w).find("already has an expression 'mix1'"), std::string::npos);
   // pull_y has no column in this file.
-  EXPECT_NE(err("mix2", Eigen::Vector3d(0, 0.3, 0)).find("no column for target 'pull_y'"), std::string::npos);
+  EXPECT_NE(err("mix2", Eigen::Vector3d(0, 0.3, 0)).find("no column for target 'pull_y'"),
+            std::string::npos);
   // Another rig's file.
   testing::write_text(dir / "other.csv", "id,happy,sad\na,0.1,0\n");
   try {

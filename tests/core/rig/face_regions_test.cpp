@@ -37,12 +37,12 @@ TEST(FaceRegions, EachVertexGoesToTheGroupThatMovesItMost) {
   // moves by less than 5% of the large motions, vertex 4 is outside the vertex list.
   const int n = 5;
   Eigen::VectorXd a = Eigen::VectorXd::Zero(3 * n), b = Eigen::VectorXd::Zero(3 * n);
-  a[0] = 1.0;         // vertex 0 by 1
-  a[3 + 1] = 0.5;     // vertex 1 by 0.5
-  b[3 + 2] = -0.8;    // vertex 1 by 0.8 (more than group 0)
-  b[6] = 1.0;         // vertex 2 by 1
-  b[9] = 0.01;        // vertex 3 by 0.01: below the threshold
-  b[12] = 1.0;        // vertex 4: not in the list
+  a[0] = 1.0;       // vertex 0 by 1
+  a[3 + 1] = 0.5;   // vertex 1 by 0.5
+  b[3 + 2] = -0.8;  // vertex 1 by 0.8 (more than group 0)
+  b[6] = 1.0;       // vertex 2 by 1
+  b[9] = 0.01;      // vertex 3 by 0.01: below the threshold
+  b[12] = 1.0;      // vertex 4: not in the list
   const std::vector<int> r = regions_from_motion({{a}, {b}}, {0, 1, 2, 3}, n);
   EXPECT_EQ(r, (std::vector<int>{0, 1, 1, -1, -1}));
 }

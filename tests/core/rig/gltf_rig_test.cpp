@@ -74,7 +74,8 @@ TEST(GltfRig, LoadsVertexForVertexAsTheSourceRig) {
   const auto file = testing::write_rig_glb(source, layout);
   const Rig rig = parse_gltf_rig(file.bytes, "face.glb");
   ASSERT_EQ(rig.num_vertices(), static_cast<int>(file.source_vertex.size()));
-  EXPECT_GT(rig.num_vertices(), source.num_vertices()) << "two primitives duplicate their shared vertices";
+  EXPECT_GT(rig.num_vertices(), source.num_vertices())
+      << "two primitives duplicate their shared vertices";
   EXPECT_EQ(rig.target_names, source.target_names);
   EXPECT_EQ(rig.num_targets(), source.num_targets());
   EXPECT_EQ(rig.neutral.num_triangles(), source.neutral.num_triangles());
@@ -82,9 +83,13 @@ TEST(GltfRig, LoadsVertexForVertexAsTheSourceRig) {
   double pos_err = 0, delta_err = 0, quantized_err = 0;
   for (int k = 0; k < rig.num_vertices(); ++k) {
     const int v = file.source_vertex[static_cast<size_t>(k)];
-    pos_err = std::max(pos_err, (rig.neutral.vertices.row(k) - source.neutral.vertices.row(v)).cwiseAbs().maxCoeff());
+    pos_err = std::max(
+        pos_err,
+        (rig.neutral.vertices.row(k) - source.neutral.vertices.row(v)).cwiseAbs().maxCoeff());
     for (int t = 0; t < rig.num_targets(); ++t) {
-      const double e = (rig.deltas.block<3, 1>(3 * k, t) - source.deltas.block<3, 1>(3 * v, t)).cwiseAbs().maxCoeff();
+      const double e = (rig.deltas.block<3, 1>(3 * k, t) - source.deltas.block<3, 1>(3 * v, t))
+                           .cwiseAbs()
+                           .maxCoeff();
       (t == 1 ? quantized_err : delta_err) = std::max(t == 1 ? quantized_err : delta_err, e);
     }
   }
@@ -98,7 +103,8 @@ TEST(GltfRig, LoadsVertexForVertexAsTheSourceRig) {
   // Triangles are the source's, through the vertex map, with the winding kept.
   for (int t = 0; t < 10; ++t) {
     for (int c = 0; c < 3; ++c)
-      EXPECT_EQ(file.source_vertex[static_cast<size_t>(rig.neutral.triangles(t, c))], source.neutral.triangles(t, c));
+      EXPECT_EQ(file.source_vertex[static_cast<size_t>(rig.neutral.triangles(t, c))],
+                source.neutral.triangles(t, c));
   }
 }
 
@@ -113,7 +119,8 @@ TEST(GltfRig, ASkinnedMeshIsTakenInBindPose) {
   double err = 0;
   for (int k = 0; k < rig.num_vertices(); ++k) {
     const int v = file.source_vertex[static_cast<size_t>(k)];
-    const Eigen::RowVector3d stored = source.neutral.vertices.row(v) - Eigen::RowVector3d(5.0, 0.0, 0.0);
+    const Eigen::RowVector3d stored =
+        source.neutral.vertices.row(v) - Eigen::RowVector3d(5.0, 0.0, 0.0);
     err = std::max(err, (rig.neutral.vertices.row(k) - stored).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(err, 1e-5);
@@ -130,14 +137,16 @@ TEST(GltfRig, SeamDuplicatesOfTwoPrimitivesAreWeldedForGeometry) {
   EXPECT_EQ(weld_seams(rig), duplicates);
   for (int k = 0; k < rig.num_vertices(); ++k) {
     const int s = surface_vertex_of(rig, k);
-    EXPECT_EQ(file.source_vertex[static_cast<size_t>(s)], file.source_vertex[static_cast<size_t>(k)]);
+    EXPECT_EQ(file.source_vertex[static_cast<size_t>(s)],
+              file.source_vertex[static_cast<size_t>(k)]);
   }
 }
 
 TEST(GltfRig, UnnamedTargetsAreNumberedAndSaidSo) {
   GltfLayout layout;
   layout.names = false;
-  const Rig rig = parse_gltf_rig(testing::write_rig_glb(make_sample_face(), layout).bytes, "face.glb");
+  const Rig rig =
+      parse_gltf_rig(testing::write_rig_glb(make_sample_face(), layout).bytes, "face.glb");
   EXPECT_EQ(rig.target_names.front(), "target_0");
   ASSERT_FALSE(rig.notes.empty());
   EXPECT_NE(rig.notes.front().find("targetNames"), std::string::npos);
@@ -167,20 +176,28 @@ TEST(GltfRig, AMeshSharingTheTargetNamesJoinsAndMeshPicksAnother) {
   double sad = 0, happy = 0, angry = 0;
   for (int k = 0; k < teeth.num_vertices(); ++k) {
     const int v = file.extra_source_vertex[0][static_cast<size_t>(k)];
-    sad = std::max(sad, (rig.deltas.block<3, 1>(3 * (t0 + k), 2) - teeth.deltas.block<3, 1>(3 * v, 0)).cwiseAbs().maxCoeff());
-    happy = std::max(happy, (rig.deltas.block<3, 1>(3 * (t0 + k), 0) - teeth.deltas.block<3, 1>(3 * v, 1)).cwiseAbs().maxCoeff());
+    sad =
+        std::max(sad, (rig.deltas.block<3, 1>(3 * (t0 + k), 2) - teeth.deltas.block<3, 1>(3 * v, 0))
+                          .cwiseAbs()
+                          .maxCoeff());
+    happy = std::max(happy,
+                     (rig.deltas.block<3, 1>(3 * (t0 + k), 0) - teeth.deltas.block<3, 1>(3 * v, 1))
+                         .cwiseAbs()
+                         .maxCoeff());
     angry = std::max(angry, rig.deltas.block<3, 1>(3 * (t0 + k), 1).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(sad, 1e-6);
   EXPECT_LT(happy, 1e-6);
   EXPECT_EQ(angry, 0.0) << "the teeth have no 'angry'";
   bool noted = false;
-  for (const auto& n : rig.notes) noted = noted || n.find("joined meshes sharing its target names: teeth") != std::string::npos;
+  for (const auto& n : rig.notes)
+    noted = noted || n.find("joined meshes sharing its target names: teeth") != std::string::npos;
   EXPECT_TRUE(noted);
   const Rig other = parse_gltf_rig(glb, "head.glb", {"prop"});
   EXPECT_EQ(other.target_names, (std::vector<std::string>{"spin"}));
   EXPECT_EQ(other.num_vertices(), prop.num_vertices());
-  EXPECT_NE(error_of(glb, {"nose"}).find("no mesh named 'nose' (meshes: face, teeth, prop)"), std::string::npos);
+  EXPECT_NE(error_of(glb, {"nose"}).find("no mesh named 'nose' (meshes: face, teeth, prop)"),
+            std::string::npos);
 }
 
 TEST(GltfRig, MalformedFilesAreOneLineInputErrors) {
@@ -190,8 +207,11 @@ TEST(GltfRig, MalformedFilesAreOneLineInputErrors) {
       {"accessor that does not exist", replace_once(json, "\"POSITION\":0", "\"POSITION\":999")},
       {"count past the buffer view", replace_once(json, "\"count\":3807", "\"count\":3808")},
       {"ten billion elements", replace_once(json, "\"count\":3807", "\"count\":10000000000")},
-      {"buffer view past the buffer", replace_once(json, "\"byteLength\":45684", "\"byteLength\":99999999")},
-      {"compressed", replace_once(json, "\"asset\":", "\"extensionsRequired\":[\"KHR_draco_mesh_compression\"],\"asset\":")},
+      {"buffer view past the buffer",
+       replace_once(json, "\"byteLength\":45684", "\"byteLength\":99999999")},
+      {"compressed",
+       replace_once(json, "\"asset\":",
+                    "\"extensionsRequired\":[\"KHR_draco_mesh_compression\"],\"asset\":")},
   };
   for (const auto& [what, text] : cases) {
     const std::string e = error_of(with_json(glb, text));
@@ -199,7 +219,8 @@ TEST(GltfRig, MalformedFilesAreOneLineInputErrors) {
     EXPECT_EQ(e.find('\n'), std::string::npos) << what << ": " << e;
     EXPECT_EQ(e.rfind("bad.glb", 0), 0u) << what << ": " << e;
   }
-  EXPECT_NE(error_of(with_json(glb, cases.back().second)).find("KHR_draco_mesh_compression"), std::string::npos);
+  EXPECT_NE(error_of(with_json(glb, cases.back().second)).find("KHR_draco_mesh_compression"),
+            std::string::npos);
   // An index past the vertices: the first index of the triangle accessor set to 10^6.
   EXPECT_FALSE(error_of("glTF garbage").empty());
   EXPECT_FALSE(error_of("").empty());
@@ -215,7 +236,8 @@ TEST(GltfRig, APoseWrittenBackLoadsWithItsWeights) {
   w << 0.25, 0, 0.5, 0, 0.25;  // valid for the sample face's simplex too
   write_gltf_pose(rig, w, dir / "posed.glb");
   const std::string json = json_of(read_file(dir / "posed.glb"));
-  EXPECT_NE(json.find("\"weights\":[0.25,0.0,0.5,0.0,0.25]"), std::string::npos) << json.substr(0, 400);
+  EXPECT_NE(json.find("\"weights\":[0.25,0.0,0.5,0.0,0.25]"), std::string::npos)
+      << json.substr(0, 400);
   // The posed file is still the same rig.
   const Rig back = load_rig(dir / "posed.glb");
   EXPECT_EQ(back.target_names, rig.target_names);

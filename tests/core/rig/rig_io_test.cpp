@@ -43,20 +43,27 @@ TEST(RigIo, BadRigsNameTheFileOrField) {
   const auto json = dir / "rig" / "rig.json";
   // A target with a different vertex count.
   write_obj(dir / "rig" / "push_x.obj", testing::sphere_rig(0).neutral);
-  EXPECT_NE(load_error(dir / "rig").find("push_x.obj: target 'push_x' has 12 vertices, the neutral has 42"),
+  EXPECT_NE(load_error(dir / "rig")
+                .find("push_x.obj: target 'push_x' has 12 vertices, the neutral has 42"),
             std::string::npos);
-  testing::write_text(json, "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": 3}");
-  EXPECT_EQ(load_error(dir / "rig"), json.string() + ": field 'targets': must be an array of {name, file}");
+  testing::write_text(
+      json, "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": 3}");
+  EXPECT_EQ(load_error(dir / "rig"),
+            json.string() + ": field 'targets': must be an array of {name, file}");
   testing::write_text(json, "{not json");
   EXPECT_NE(load_error(dir / "rig").find(json.string() + ": invalid JSON"), std::string::npos);
-  testing::write_text(json,
-                      "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": [],"
-                      " \"feature_region\": [[0, 99]]}");
-  EXPECT_NE(load_error(dir / "rig").find("field 'feature_region': range [0, 99] outside"), std::string::npos);
-  testing::write_text(json,
-                      "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": [],"
-                      " \"constraint\": \"cube\"}");
-  EXPECT_NE(load_error(dir / "rig").find("constraint must be 'simplex' or 'box'"), std::string::npos);
+  testing::write_text(
+      json,
+      "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": [],"
+      " \"feature_region\": [[0, 99]]}");
+  EXPECT_NE(load_error(dir / "rig").find("field 'feature_region': range [0, 99] outside"),
+            std::string::npos);
+  testing::write_text(
+      json,
+      "{\"format\": \"blendmetric-rig\", \"neutral\": \"neutral.obj\", \"targets\": [],"
+      " \"constraint\": \"cube\"}");
+  EXPECT_NE(load_error(dir / "rig").find("constraint must be 'simplex' or 'box'"),
+            std::string::npos);
   EXPECT_NE(load_error(dir / "missing").find("no such rig folder"), std::string::npos);
 }
 
@@ -66,7 +73,8 @@ TEST(RigIo, BasesThatFormACycleAreRefusedNotFollowed) {
   const std::string base = "{\"format\": \"blendmetric-rig\", \"base\": ";
   std::filesystem::create_directories(dir / "self");
   testing::write_text(dir / "self" / "rig.json", base + "\"rig.json\"}");
-  EXPECT_NE(load_error(dir / "self").find("bases form a cycle"), std::string::npos) << load_error(dir / "self");
+  EXPECT_NE(load_error(dir / "self").find("bases form a cycle"), std::string::npos)
+      << load_error(dir / "self");
   testing::write_text(dir / "self" / "rig.json", base + "\".\"}");
   EXPECT_NE(load_error(dir / "self").find("bases form a cycle"), std::string::npos);
   std::filesystem::create_directories(dir / "a");
@@ -90,7 +98,8 @@ TEST(RigIo, RegionsRoundTripThroughRigJson) {
   std::string text = testing::read_text(json);
   text.replace(text.find("\"regions\""), 9, "\"regions\": {\"ears\": [[0, 1]]}, \"unused\"");
   testing::write_text(json, text);
-  EXPECT_NE(load_error(dir / "face").find("unknown region 'ears'"), std::string::npos) << load_error(dir / "face");
+  EXPECT_NE(load_error(dir / "face").find("unknown region 'ears'"), std::string::npos)
+      << load_error(dir / "face");
 }
 
 TEST(DerivedTargets, DeltasAreTheWeightedSums) {
@@ -106,19 +115,23 @@ TEST(DerivedTargets, DeltasAreTheWeightedSums) {
   const Eigen::VectorXd expected = 0.5 * base.deltas.col(0) + 2.0 * base.deltas.col(1);
   EXPECT_LT((rig.deltas.col(0) - expected).cwiseAbs().maxCoeff(), 1e-15);
   const auto bad = parse_derived_preset(
-      R"({"format": "blendmetric-derived-targets", "targets": [{"name": "x", "mix": {"smile": 1}}]})", "bad.json");
+      R"({"format": "blendmetric-derived-targets", "targets": [{"name": "x", "mix": {"smile": 1}}]})",
+      "bad.json");
   EXPECT_THROW(derive_targets(base, bad), InputError);
 }
 
 TEST(DerivedTargets, ShippedFacsPresetNamesArkitTargets) {
   const auto preset = load_derived_preset("facs-emotions");
-  EXPECT_EQ(preset.target_names, (std::vector<std::string>{"happy", "angry", "sad", "surprised", "bored"}));
+  EXPECT_EQ(preset.target_names,
+            (std::vector<std::string>{"happy", "angry", "sad", "surprised", "bored"}));
   EXPECT_EQ(preset.constraint, WeightConstraint::kSimplex);
 }
 
 TEST(IctFaceKit, LoadsAsRigWith53TargetsAndFaceRegion) {
   const auto ict = testing::ict_facekit_path();
-  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit not found (set BLENDMETRIC_ICT_FACEKIT or place ../shared/ict-facekit)";
+  if (ict.empty())
+    GTEST_SKIP()
+        << "ICT-FaceKit not found (set BLENDMETRIC_ICT_FACEKIT or place ../shared/ict-facekit)";
   const Rig rig = load_rig(ict);
   EXPECT_EQ(rig.num_targets(), 53);
   EXPECT_EQ(rig.num_vertices(), 26719);

@@ -36,7 +36,8 @@ TEST(WeightLimits, SimplexProjectionMatchesTheHandSolvedKktPoint) {
   WeightLimits l = WeightLimits::full(rig);
   l.lower[0] = 0.3;
   l.upper[1] = 0.4;
-  EXPECT_TRUE(project_weights(rig, l, Eigen::Vector2d(0.9, 0.9)).isApprox(Eigen::Vector2d(0.6, 0.4), 1e-12));
+  EXPECT_TRUE(project_weights(rig, l, Eigen::Vector2d(0.9, 0.9))
+                  .isApprox(Eigen::Vector2d(0.6, 0.4), 1e-12));
   // Inside already: unchanged.
   EXPECT_EQ(project_weights(rig, l, Eigen::Vector2d(0.35, 0.2)), Eigen::Vector2d(0.35, 0.2));
 }

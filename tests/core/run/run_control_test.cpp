@@ -38,7 +38,8 @@ TEST(RunControl, ACancelledExperimentWritesNothing) {
   std::atomic<bool> cancel{true};
   RunControl control;
   control.cancel = &cancel;
-  EXPECT_THROW(run_experiment(make_sample_face(), ExperimentOptions{}, dir / "report", control), Cancelled);
+  EXPECT_THROW(run_experiment(make_sample_face(), ExperimentOptions{}, dir / "report", control),
+               Cancelled);
   EXPECT_FALSE(std::filesystem::exists(dir / "report"));
 }
 

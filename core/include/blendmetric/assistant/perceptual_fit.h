@@ -148,8 +148,8 @@ class PerceptualObjective {
   std::vector<int> active_;           // features with weight > 0 and a non-empty range
   std::vector<double> root_weights_;  // sqrt(W_j) for those
   std::vector<double> minimum_, range_;
-  std::vector<char> soft_;            // soft-clamped (rig-span, not a region feature)
-  Eigen::VectorXd reference_;         // normalised reference features of the active ones
+  std::vector<char> soft_;     // soft-clamped (rig-span, not a region feature)
+  Eigen::VectorXd reference_;  // normalised reference features of the active ones
   Eigen::VectorXd scratch_;
   Eigen::MatrixXd scratch_jacobian_;
   double alpha_, fd_step_;

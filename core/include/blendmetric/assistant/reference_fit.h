@@ -26,8 +26,8 @@ enum class FitSolver { kPerceptual, kGeometric };
 // cancel flag (the best answer so far stands) come from RunControl.
 struct ReferenceFitOptions : RunControl {
   FitSolver solver = FitSolver::kPerceptual;
-  double alpha = 0;   // L1 weight of Eq. 8, >= 0
-  int starts = 3;     // perceptual starts optimised, >= 1
+  double alpha = 0;                                // L1 weight of Eq. 8, >= 0
+  int starts = 3;                                  // perceptual starts optimised, >= 1
   std::optional<Eigen::VectorXd> initial_weights;  // the user's weights now (a start)
   // Fit part of the face: targets locked at a value and per-target limits (weight_limits.h),
   // for both the geometric and the perceptual answer; none: the rig's constraint alone.

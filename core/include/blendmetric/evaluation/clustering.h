@@ -8,7 +8,7 @@ namespace blendmetric {
 
 struct KMeansOptions {
   int k = 4;
-  int restarts = 20;       // best of this many k-means++ starts (lowest inertia)
+  int restarts = 20;  // best of this many k-means++ starts (lowest inertia)
   int max_iterations = 100;
   unsigned long seed = 1;
 };

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
-#include "blendmetric/run/run_control.h"
 #include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/experiment/simulated_observers.h"
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/rig/expression_set.h"
+#include "blendmetric/run/run_control.h"
 
 namespace blendmetric {
 
@@ -51,7 +51,8 @@ struct ExperimentOptions {
   // Renders one picture per expression into `dir` and returns their file names (one
   // per expression, in order). Set by the app, which has the renderer (core draws
   // nothing); empty: the report has no face thumbnails.
-  std::function<std::vector<std::string>(const Rig&, const ExpressionSet&, const std::filesystem::path& dir)>
+  std::function<std::vector<std::string>(const Rig&, const ExpressionSet&,
+                                         const std::filesystem::path& dir)>
       thumbnails;
 };
 
@@ -71,7 +72,8 @@ struct ExperimentSummary {
 // under a temporary name and renamed into place; an existing `out_dir` is replaced only
 // if it is empty or an earlier experiment report. Progress reports the stage by name;
 // cancelled (control.cancel), it throws Cancelled and writes nothing.
-ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& options, const std::filesystem::path& out_dir,
+ExperimentSummary run_experiment(const Rig& rig, const ExperimentOptions& options,
+                                 const std::filesystem::path& out_dir,
                                  const RunControl& control = {});
 
 }  // namespace blendmetric

@@ -26,15 +26,16 @@ const char* to_string(LearnedFeatures f);
 LearnedFeatures parse_learned_features(const std::string& text, const std::string& field);
 // Sets to 0 the columns of `normalized` (named `names`) that `which` may not weigh: a
 // zero column only pays lambda in Eq. 4, so the solver gives it weight exactly 0.
-void zero_unweighed_columns(Eigen::MatrixXd& normalized, const std::vector<std::string>& names, LearnedFeatures which);
+void zero_unweighed_columns(Eigen::MatrixXd& normalized, const std::vector<std::string>& names,
+                            LearnedFeatures which);
 
 // Everything the evaluation needs about one study.
 struct StudyData {
-  std::vector<std::string> ids;         // expression ids (M)
-  Eigen::MatrixXd euclidean;            // M x M mean vertex distances
-  Eigen::MatrixXd features;             // M x F raw features (normalised inside)
+  std::vector<std::string> ids;  // expression ids (M)
+  Eigen::MatrixXd euclidean;     // M x M mean vertex distances
+  Eigen::MatrixXd features;      // M x F raw features (normalised inside)
   std::vector<std::string> feature_names;
-  Eigen::MatrixXd params;               // M x P parametric description (blend weights)
+  Eigen::MatrixXd params;  // M x P parametric description (blend weights)
   std::vector<std::string> param_names;
   std::vector<LabeledTriplet> labels;
   // How the features are normalised: these ranges (the rig's span) when set, else
@@ -83,7 +84,7 @@ struct EvaluationResult {
   std::vector<MetricScore> table1;  // the six metrics, in the paper's order
   // Mean cross-validated accuracy of the perceptual metric per lambda of the grid.
   std::vector<std::pair<double, Interval>> lambda_cv;
-  double chosen_lambda = 0.1;       // the lambda with the best mean CV accuracy
+  double chosen_lambda = 0.1;  // the lambda with the best mean CV accuracy
   int repeats = 0;
   int train_tuples = 0, test_tuples = 0;  // of the last split (mean over splits for expressions)
   SplitUnit unit = SplitUnit::kTriplets;
@@ -103,9 +104,11 @@ Eigen::MatrixXd normalized_features(const Eigen::MatrixXd& raw);
 // Mean k-fold cross-validated accuracy of the perceptual metric over all `labels`
 // (folds seeded by `seed`), each fold learned with `learning`; `euclidean` (optional)
 // receives the accuracy of matrix `baseline` on the same test folds.
-double cross_validated_accuracy(const Eigen::MatrixXd& normalized_features, const std::vector<LabeledTriplet>& labels,
-                                int folds, unsigned long seed, const MetricLearningOptions& learning,
-                                const Eigen::MatrixXd* baseline = nullptr, double* baseline_accuracy = nullptr);
+double cross_validated_accuracy(const Eigen::MatrixXd& normalized_features,
+                                const std::vector<LabeledTriplet>& labels, int folds,
+                                unsigned long seed, const MetricLearningOptions& learning,
+                                const Eigen::MatrixXd* baseline = nullptr,
+                                double* baseline_accuracy = nullptr);
 
 // Split `repeat` of the protocol: label indices that train and test. For
 // SplitUnit::kExpressions the expressions are split (seed moving on until the test part

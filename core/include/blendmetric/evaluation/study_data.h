@@ -13,8 +13,8 @@ namespace blendmetric {
 // over the rows later), else the 55 and the region features with the rig's span ranges
 // (for kRegions the span set computes no curvature or saliency: those never get weight).
 // params, param_names and labels are the caller's to fill.
-StudyData study_data(const Rig& rig, const ExpressionSet& expressions, const FeatureOptions& options,
-                     LearnedFeatures learned);
+StudyData study_data(const Rig& rig, const ExpressionSet& expressions,
+                     const FeatureOptions& options, LearnedFeatures learned);
 
 // The metric.json of weights learned on `data` (names, ranges, weights); provenance is
 // the caller's.

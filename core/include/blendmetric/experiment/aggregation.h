@@ -32,8 +32,8 @@
 
 #include "blendmetric/experiment/dawid_skene.h"
 #include "blendmetric/experiment/hit_design.h"
-#include "blendmetric/judgments/labels.h"
 #include "blendmetric/experiment/responses.h"
+#include "blendmetric/judgments/labels.h"
 
 namespace blendmetric {
 

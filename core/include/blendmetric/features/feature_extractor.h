@@ -50,7 +50,17 @@ struct FeatureOptions {
 // The eleven per-landmark attributes, in feature order (feature 5a+s is statistic s of
 // attribute a).
 enum LandmarkAttribute {
-  kDispX, kDispY, kDispZ, kNormalX, kNormalY, kNormalZ, kKMin, kKMax, kKMean, kKGauss, kSaliency,
+  kDispX,
+  kDispY,
+  kDispZ,
+  kNormalX,
+  kNormalY,
+  kNormalZ,
+  kKMin,
+  kKMax,
+  kKMean,
+  kKGauss,
+  kSaliency,
 };
 inline constexpr int kNumAttributes = 11;
 inline constexpr int kNumStatistics = 5;
@@ -121,8 +131,8 @@ class FeatureExtractor {
 
   const Rig& rig_;
   FeatureOptions options_;
-  std::vector<int> region_;           // full-mesh indices of region vertices
-  std::vector<int> landmark_local_;   // landmark indices into region_
+  std::vector<int> region_;          // full-mesh indices of region vertices
+  std::vector<int> landmark_local_;  // landmark indices into region_
   std::vector<int> landmarks_;
   UnitBoxTransform transform_;
   Positions neutral_region_;          // region positions, unnormalised
@@ -142,6 +152,7 @@ class FeatureExtractor {
 
 // Triangles of `triangles` whose three vertices are all in `region` (sorted), with
 // indices renumbered to positions in `region`.
-Triangles region_triangles(const Triangles& triangles, const std::vector<int>& region, int num_vertices);
+Triangles region_triangles(const Triangles& triangles, const std::vector<int>& region,
+                           int num_vertices);
 
 }  // namespace blendmetric

@@ -20,8 +20,10 @@ struct FeatureTable {
 // Reads a features file. With `required` non-empty, those columns must all be present
 // (an error names the first missing one) and the table keeps exactly them, in that
 // order. Cells must be finite numbers; ids unique. Errors name file, line and column.
-FeatureTable read_feature_table(const std::filesystem::path& path, const std::vector<std::string>& required = {});
+FeatureTable read_feature_table(const std::filesystem::path& path,
+                                const std::vector<std::string>& required = {});
 // Writes atomically with 12 significant digits.
-void write_feature_table(const std::filesystem::path& path, const std::string& id_header, const FeatureTable& table);
+void write_feature_table(const std::filesystem::path& path, const std::string& id_header,
+                         const FeatureTable& table);
 
 }  // namespace blendmetric

@@ -30,6 +30,7 @@ Eigen::VectorXd displacement_variance(const Rig& rig, const UnitBoxTransform& tr
 // Vertices with zero variance are never selected. The rig's explicit `landmarks`, when
 // present, are returned as they are.
 std::vector<int> select_landmarks(const Rig& rig, const UnitBoxTransform& transform,
-                                  const std::vector<int>& candidates, const LandmarkOptions& options);
+                                  const std::vector<int>& candidates,
+                                  const LandmarkOptions& options);
 
 }  // namespace blendmetric

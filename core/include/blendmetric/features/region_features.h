@@ -33,7 +33,8 @@ namespace blendmetric {
 
 inline constexpr int kRegionModes = 12;
 inline constexpr int kNumRegionShapes = kNumRegionGroups + 1;  // the groups and the whole face
-inline constexpr int kNumRegionFeatures = kNumRegionShapes * kRegionModes + kNumRegionGroups * 2 * 3;
+inline constexpr int kNumRegionFeatures =
+    kNumRegionShapes * kRegionModes + kNumRegionGroups * 2 * 3;
 
 // The kNumRegionFeatures names in order (shapes group by group, then the means).
 const std::vector<std::string>& region_feature_names();
@@ -64,8 +65,8 @@ class RegionFeatures {
     std::vector<int> local;  // indices into the region
     Eigen::MatrixXd basis;   // 3|local| x modes, already divided by sqrt(|local|) * scale
   };
-  std::vector<Part> shapes_;                // kNumRegionShapes
-  std::vector<std::vector<int>> halves_;    // kNumRegionGroups * 2, local indices
+  std::vector<Part> shapes_;              // kNumRegionShapes
+  std::vector<std::vector<int>> halves_;  // kNumRegionGroups * 2, local indices
   FaceRegions regions_;
   double span_scale_ = 1;
   Eigen::MatrixXd jacobian_;

@@ -30,7 +30,8 @@ Eigen::MatrixXd rig_span_expressions(const Rig& rig, unsigned seed = 1);
 // Ranges of kind kRigSpan from the features of rig_span_expressions (row 0 the
 // neutral): min = the neutral's value, max = min + span (= min when constant). Region
 // features (already in span units) get min 0, max 1.
-FeatureRanges fit_rig_span(const Eigen::MatrixXd& span_features, const std::vector<std::string>& names);
+FeatureRanges fit_rig_span(const Eigen::MatrixXd& span_features,
+                           const std::vector<std::string>& names);
 
 // The rig-span ranges of `rig` for the features `options` computes: fit_rig_span over
 // the features of rig_span_expressions(rig). Names are feature_names(options).

@@ -18,7 +18,8 @@ struct DescriptiveStatistics {
 // returns NaN (N = 0, or zero variance for skewness and kurtosis) these return 0, so a
 // feature vector is always finite. `scratch` (optional) avoids an allocation for the
 // median's partial sort.
-DescriptiveStatistics describe(const double* values, size_t n, std::vector<double>* scratch = nullptr);
+DescriptiveStatistics describe(const double* values, size_t n,
+                               std::vector<double>* scratch = nullptr);
 
 // Gradient of the five statistics of describe() with respect to each value, for
 // gradient-based fitting (the fitting assistant differentiates features through them).

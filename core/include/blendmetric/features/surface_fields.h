@@ -29,10 +29,10 @@ struct SurfaceFieldOptions {
 };
 
 struct SurfaceFields {
-  Positions normals;       // unit, outward for counter-clockwise triangles
+  Positions normals;  // unit, outward for counter-clockwise triangles
   CurvatureField curvature;
-  Eigen::VectorXd k_mean;  // (k_min + k_max) / 2
-  Eigen::VectorXd k_gauss; // k_min * k_max
+  Eigen::VectorXd k_mean;   // (k_min + k_max) / 2
+  Eigen::VectorXd k_gauss;  // k_min * k_max
   Eigen::VectorXd saliency;
   Eigen::VectorXd saliency_curvature;  // the mean curvature saliency smoothed
 };

@@ -13,13 +13,13 @@ namespace blendmetric {
 
 enum class OverlayField {
   kNone,
-  kSaliency,      // mesh saliency (Eq. 3), units of mean curvature (1/length)
-  kMeanCurvature, // k_mean = (k_min + k_max)/2 (1/length), signed
-  kGaussCurvature,// k_gauss = k_min k_max (1/length^2), signed
-  kMinCurvature,  // k_min (1/length), signed
-  kMaxCurvature,  // k_max (1/length), signed
-  kDisplacement,  // |f_i - b_0,i| (length)
-  kDistance,      // |f_i - r_i| to a reference face of the same topology (length)
+  kSaliency,        // mesh saliency (Eq. 3), units of mean curvature (1/length)
+  kMeanCurvature,   // k_mean = (k_min + k_max)/2 (1/length), signed
+  kGaussCurvature,  // k_gauss = k_min k_max (1/length^2), signed
+  kMinCurvature,    // k_min (1/length), signed
+  kMaxCurvature,    // k_max (1/length), signed
+  kDisplacement,    // |f_i - b_0,i| (length)
+  kDistance,        // |f_i - r_i| to a reference face of the same topology (length)
 };
 
 // "none", "saliency", "k_mean", "k_gauss", "k_min", "k_max", "displacement", "distance".
@@ -49,8 +49,9 @@ double overlay_resolution(OverlayField field, const Positions& neutral);
 // lengths) at every vertex, saliency the paper's epsilon.
 // `surface_vertex` (Rig::surface_vertex): seam duplicates get their surface vertex's value
 // (the analyzer then being built on weld_triangles).
-Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field, const Positions& positions,
-                               const Positions& neutral, const Positions* reference,
+Eigen::VectorXd overlay_values(SurfaceAnalyzer& analyzer, OverlayField field,
+                               const Positions& positions, const Positions& neutral,
+                               const Positions* reference,
                                const std::vector<int>& surface_vertex = {});
 
 }  // namespace blendmetric

@@ -17,7 +17,8 @@ namespace blendmetric {
 // isolated vertices) get 0 and are listed in `boundary` (sorted) when it is given, so
 // the caller can fill them from another estimator. Degenerate triangles contribute
 // nothing; the result is always finite.
-void cotan_mean_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo, const Positions& N,
-                          Eigen::VectorXd& H, std::vector<int>* boundary = nullptr);
+void cotan_mean_curvature(const Positions& V, const Triangles& F, const MeshTopology& topo,
+                          const Positions& N, Eigen::VectorXd& H,
+                          std::vector<int>* boundary = nullptr);
 
 }  // namespace blendmetric

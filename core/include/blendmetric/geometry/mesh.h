@@ -23,7 +23,7 @@ using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 struct MeshMaterial {
   std::string name;
   std::optional<std::array<double, 3>> color;  // diffuse RGB in [0, 1] (MTL Kd), if given
-  double opacity = 1;                           // MTL d (or 1 - Tr); below 0.5 not drawn
+  double opacity = 1;                          // MTL d (or 1 - Tr); below 0.5 not drawn
 };
 
 struct Mesh {

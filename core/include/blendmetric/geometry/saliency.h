@@ -69,9 +69,9 @@ struct SaliencyWorkspace {
   std::vector<double> sigmas, r2, a;  // distinct sigmas / epsilon (ascending); 4 s^2; 1/(2 s^2)
   std::vector<int> centre_index, surround_index;  // per scale: sigma_i, 2 sigma_i in sigmas
   std::vector<int> half_of;  // per distinct sigma k: m with sigma_m = 2 sigma_k, or -1
-  std::vector<int> vertex_cell, cell_count;       // binning
-  std::vector<int> cell_order, cell_start;        // cell_order[r] = vertex; cells' first ranks
-  Positions P;                                    // positions by rank
+  std::vector<int> vertex_cell, cell_count;  // binning
+  std::vector<int> cell_order, cell_start;   // cell_order[r] = vertex; cells' first ranks
+  Positions P;                               // positions by rank
   // Per rank (C, weight), a non-finite C as (0, 0); per rank and exact sigma (sum w C,
   // sum w), side by side.
   std::vector<double> value_mask, sums;

@@ -34,7 +34,8 @@ class SpatialGrid {
   // Calls visit_run(ids, count) for the contiguous runs of point indices of the cells the
   // bounding box of the ball (q, radius) overlaps: a superset of the points within it.
   template <class VisitRun>
-  void for_each_candidate_run(const Eigen::RowVector3d& q, double radius, VisitRun&& visit_run) const;
+  void for_each_candidate_run(const Eigen::RowVector3d& q, double radius,
+                              VisitRun&& visit_run) const;
 
   // Inline: a query computes one per row of cells.
   std::int64_t key(std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -71,8 +72,7 @@ void SpatialGrid::for_each_candidate_run(const Eigen::RowVector3d& q, double rad
 }
 
 template <class Visit>
-void SpatialGrid::for_each_within(const Eigen::RowVector3d& q, double radius,
-                                  Visit&& visit) const {
+void SpatialGrid::for_each_within(const Eigen::RowVector3d& q, double radius, Visit&& visit) const {
   const Positions& P = *points_;
   const double r2 = radius * radius;
   for_each_candidate_run(q, radius, [&](const int* ids, int count) {

@@ -12,8 +12,9 @@ namespace blendmetric {
 // returns true (then the old folder is removed just before the rename). On an exception
 // the temporary folder is removed and the exception propagates. Throws InputError
 // naming the folder when it exists, is not empty and may not be replaced.
-void write_folder_atomically(const std::filesystem::path& folder,
-                             const std::function<void(const std::filesystem::path& temp)>& write,
-                             const std::function<bool(const std::filesystem::path&)>& may_replace = {});
+void write_folder_atomically(
+    const std::filesystem::path& folder,
+    const std::function<void(const std::filesystem::path& temp)>& write,
+    const std::function<bool(const std::filesystem::path&)>& may_replace = {});
 
 }  // namespace blendmetric

@@ -9,10 +9,10 @@
 namespace blendmetric {
 
 struct CsvTable {
-  std::string file;                       // for error messages
+  std::string file;  // for error messages
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  std::vector<long> row_lines;            // 1-based line number of each row in the file
+  std::vector<long> row_lines;  // 1-based line number of each row in the file
 
   // Index of a header column, or -1.
   int column(const std::string& name) const;

@@ -7,7 +7,7 @@
 namespace blendmetric {
 
 struct EmbeddedAsset {
-  std::string path;     // relative to assets/, e.g. "presets/facs-emotions.json"
+  std::string path;  // relative to assets/, e.g. "presets/facs-emotions.json"
   std::string content;
 };
 

@@ -21,7 +21,8 @@ void write_labels(const std::filesystem::path& path, const ExpressionSet& expres
                   const std::vector<LabeledTriplet>& labels);
 // Reads labels.csv against an expression set. Errors (unknown ids, r not 0/1, negative
 // votes, repeated expressions in a row) name the file, line and column.
-std::vector<LabeledTriplet> read_labels(const std::filesystem::path& path, const ExpressionSet& expressions);
+std::vector<LabeledTriplet> read_labels(const std::filesystem::path& path,
+                                        const ExpressionSet& expressions);
 
 // The expression ids a labels file names (ref, a, c columns), in order of first
 // appearance, as an ids-only expression set for read_labels.
@@ -30,6 +31,7 @@ ExpressionSet label_expressions(const std::filesystem::path& path);
 // cblearn-style triplets for Python users: `anchor,near,far`, 0-based indices into
 // `expressions` (ids in that order), one row per label with the candidate the majority
 // found closer as `near`. Written atomically.
-void write_cblearn_triplets(const std::filesystem::path& path, const std::vector<LabeledTriplet>& labels);
+void write_cblearn_triplets(const std::filesystem::path& path,
+                            const std::vector<LabeledTriplet>& labels);
 
 }  // namespace blendmetric

@@ -16,6 +16,7 @@ Eigen::MatrixXd parametric_distance_matrix(const Eigen::MatrixXd& params);
 Eigen::MatrixXd dominant_target_distance_matrix(const Eigen::MatrixXd& params);
 // Eq. 6 with diagonal weights `w` over feature rows: sqrt(sum_j w_j (f_x,j - f_y,j)^2).
 // Uniform weights (w = 1) give the paper's uniform-weight metric.
-Eigen::MatrixXd weighted_feature_distance_matrix(const Eigen::MatrixXd& features, const Eigen::VectorXd& w);
+Eigen::MatrixXd weighted_feature_distance_matrix(const Eigen::MatrixXd& features,
+                                                 const Eigen::VectorXd& w);
 
 }  // namespace blendmetric

@@ -16,7 +16,8 @@ namespace blendmetric {
 // rig's target names (a perceptual + parametric metric). Throws InputError naming
 // `source` if the metric was learned on another feature set.
 Eigen::VectorXd metric_input(const LearnedMetric& metric, const Eigen::VectorXd& features,
-                             const Eigen::VectorXd& weights, const Rig& rig, const std::string& source);
+                             const Eigen::VectorXd& weights, const Rig& rig,
+                             const std::string& source);
 void check_metric_matches(const LearnedMetric& metric, const Rig& rig, const std::string& source);
 // Whether the metric's features are the paper's 55 followed by the region features.
 bool uses_region_features(const LearnedMetric& metric);
@@ -33,25 +34,26 @@ std::string metric_provenance(const LearnedMetric& metric);
 
 // Applies a metric learned on one face to `rig`. The feature weights carry over. A
 // rig-span metric (FeatureScaling::kRigSpan) is rescaled by `rig`'s own span set
-// (rig_span.h) unless its fingerprint is the rig's. A min-max metric's ranges do not carry over either, since the statistics of curvature and displacement depend on
-// the mesh: unless the metric's fingerprint is the rig's own, the ranges are refit on a
-// calibration set of the rig — its neutral and each target at weights 0.5 and 1 — so a
-// range spans the rig's own neutral-to-full-expression variation, as the stored ranges
-// did on the training face. Parametric columns keep their stored ranges, and so do
-// features of zero weight (only the fields the metric uses are computed). A feature
-// whose refit range is below kNegligibleRangeShare of its stored one does not vary on
-// this rig (on a symmetric face the mean left-right displacement is rounding noise) and
-// gets an empty range, so it maps to 0 and drops out of the distance. `refit`
-// receives whether the ranges were refit.
+// (rig_span.h) unless its fingerprint is the rig's. A min-max metric's ranges do not carry over
+// either, since the statistics of curvature and displacement depend on the mesh: unless the
+// metric's fingerprint is the rig's own, the ranges are refit on a calibration set of the rig — its
+// neutral and each target at weights 0.5 and 1 — so a range spans the rig's own
+// neutral-to-full-expression variation, as the stored ranges did on the training face. Parametric
+// columns keep their stored ranges, and so do features of zero weight (only the fields the metric
+// uses are computed). A feature whose refit range is below kNegligibleRangeShare of its stored one
+// does not vary on this rig (on a symmetric face the mean left-right displacement is rounding
+// noise) and gets an empty range, so it maps to 0 and drops out of the distance. `refit` receives
+// whether the ranges were refit.
 inline constexpr double kNegligibleRangeShare = 1e-6;
-LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig, const FeatureOptions& options,
-                           bool* refit = nullptr);
+LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig,
+                           const FeatureOptions& options, bool* refit = nullptr);
 
 // Distance matrix over rows of `weights` by name: "euclidean", "parametric",
 // "dominant", "uniform" (min-max normalised features over these rows, W = I), a path
 // to metric.json, or "default" (the shipped metric); learned metrics go through
 // adapt_metric. Indexed [reference][other]. `label` receives a human name.
-Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights, const std::string& metric,
-                                const FeatureOptions& options, std::string* label = nullptr);
+Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights,
+                                const std::string& metric, const FeatureOptions& options,
+                                std::string* label = nullptr);
 
 }  // namespace blendmetric

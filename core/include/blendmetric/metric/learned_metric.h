@@ -39,7 +39,7 @@ struct MetricTraining {
   int nonzero = 0;  // weights counted non-zero (see count_nonzero_weights)
   int tuples = 0;   // training triplets
   bool converged = false;
-  int seed = 1;     // seed of the random initial weights
+  int seed = 1;  // seed of the random initial weights
 };
 
 struct LearnedMetric {

@@ -24,6 +24,7 @@ struct TypicalDistances {
 // options the metric is computed with (metric_feature_options). Output: the distances of
 // each target alone at weight 1 from the neutral and their medians. Cost: one feature
 // evaluation per target (ICT-FaceKit, 53 targets: about 1.5 s on one thread).
-TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric, const FeatureOptions& options);
+TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric,
+                                   const FeatureOptions& options);
 
 }  // namespace blendmetric

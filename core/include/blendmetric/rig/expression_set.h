@@ -61,7 +61,8 @@ bool is_capture_take(const CsvTable& table);
 
 // Writes `id,<target names>,<extra columns>,<text columns>` rows atomically (an unknown
 // extra value as an empty cell).
-void write_expression_set(const std::filesystem::path& path, const Rig& rig, const ExpressionSet& set);
+void write_expression_set(const std::filesystem::path& path, const Rig& rig,
+                          const ExpressionSet& set);
 
 // Appends one expression to an expressions CSV, keeping every byte already there: the
 // row follows the file's own header (its target columns in its order, its other

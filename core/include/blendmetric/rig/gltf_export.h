@@ -20,7 +20,8 @@
 namespace blendmetric {
 
 // The rig posed with `weights` (num_targets entries) as its default weights.
-void write_gltf_pose(const Rig& rig, const Eigen::VectorXd& weights, const std::filesystem::path& out);
+void write_gltf_pose(const Rig& rig, const Eigen::VectorXd& weights,
+                     const std::filesystem::path& out);
 
 // The expression set as an animation "expressions": one keyframe per row,
 // `seconds_per_row` apart, linearly interpolated; the default weights are the first row.

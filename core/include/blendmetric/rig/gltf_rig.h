@@ -41,7 +41,8 @@ Rig load_gltf_rig(const std::filesystem::path& file, const GltfRigOptions& optio
 
 // The same from a file's bytes (for fuzzing and tests): buffers must be in the file (GLB
 // or data: URIs); Rig::gltf_file stays empty.
-Rig parse_gltf_rig(const std::string& bytes, const std::string& source, const GltfRigOptions& options = {});
+Rig parse_gltf_rig(const std::string& bytes, const std::string& source,
+                   const GltfRigOptions& options = {});
 
 // True for a path ending in .gltf or .glb (any case).
 bool is_gltf_file(const std::filesystem::path& path);

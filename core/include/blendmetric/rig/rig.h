@@ -94,7 +94,8 @@ Eigen::VectorXd project_capped_simplex(const Eigen::VectorXd& weights, double bu
 // Euclidean projection onto {lower <= w <= upper, sum w <= budget}: clamp(w - tau, lower,
 // upper) with the smallest tau >= 0 that meets the budget. Needs sum lower <= budget
 // (else the set is empty and the lower limits are returned).
-Eigen::VectorXd project_bounded_simplex(const Eigen::VectorXd& weights, const Eigen::VectorXd& lower,
-                                        const Eigen::VectorXd& upper, double budget);
+Eigen::VectorXd project_bounded_simplex(const Eigen::VectorXd& weights,
+                                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                        double budget);
 
 }  // namespace blendmetric

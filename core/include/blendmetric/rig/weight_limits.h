@@ -31,7 +31,8 @@ struct WeightLimits {
 // The Euclidean projection of `weights` onto the rig's constraint within `limits`:
 // clamp(w - tau, lower, upper) with tau >= 0 the smallest value meeting sum <= 1 on a
 // simplex rig (tau = 0 on a box rig). `limits` must be valid.
-Eigen::VectorXd project_weights(const Rig& rig, const WeightLimits& limits, const Eigen::VectorXd& weights);
+Eigen::VectorXd project_weights(const Rig& rig, const WeightLimits& limits,
+                                const Eigen::VectorXd& weights);
 
 // Targets a spec names: a target name, a glob over the names ('mouth*', '*_L'), or a face
 // region of the ARKit vocabulary ("brow", "eye", "cheek", "nose", "jaw", "mouth",
@@ -44,7 +45,8 @@ std::vector<int> targets_named(const Rig& rig, const std::string& spec, const st
 // NAMES=LO:HI; NAMES as targets_named(). InputError naming the field ("--lock",
 // "--limit") and the spec when it is malformed, and when the result is invalid.
 void apply_limit_specs(const Rig& rig, WeightLimits& limits, const std::vector<std::string>& locks,
-                       const std::vector<std::string>& ranges, const Eigen::VectorXd* current = nullptr);
+                       const std::vector<std::string>& ranges,
+                       const Eigen::VectorXd* current = nullptr);
 
 // True when `weights` lies within `limits` and the rig's constraint (tolerance 1e-9).
 bool within_limits(const Rig& rig, const WeightLimits& limits, const Eigen::VectorXd& weights);

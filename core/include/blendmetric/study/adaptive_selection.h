@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "blendmetric/judgments/labels.h"
 #include "blendmetric/experiment/triplets.h"
+#include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/metric_learning.h"
 
 namespace blendmetric {

@@ -34,8 +34,8 @@ struct StudyConfig {
   std::vector<std::string> instructions;  // HTML pages
   std::string payment_note;
   CompletionSettings completion;
-  bool qualification_gate = true;     // end the session of a participant who fails it
-  double hit_timeout_minutes = 30;    // an unfinished HIT is given to someone else after this
+  bool qualification_gate = true;   // end the session of a participant who fails it
+  double hit_timeout_minutes = 30;  // an unfinished HIT is given to someone else after this
   // A HIT claimed but not answered at all is withdrawn after this (and leaves no trace),
   // so sessions that never answer cannot hold the study's slots for hit_timeout_minutes.
   double claim_timeout_minutes = 5;

@@ -51,10 +51,12 @@ struct StudyCreateSummary {
 // categorisation) with their ids, options, the renderer, the output folder (must not
 // exist, or be empty). Throws InputError on bad input, and Cancelled when control.cancel
 // is set (between stages); nothing is written then.
-StudyCreateSummary create_study(
-    const Rig& rig, const ExpressionSet& expressions, const std::vector<Triplet>& triplets,
-    const std::vector<std::string>& triplet_ids, const StudyCreateOptions& options,
-    const StimulusRenderer& render, const std::filesystem::path& out_dir, const RunControl& control = {});
+StudyCreateSummary create_study(const Rig& rig, const ExpressionSet& expressions,
+                                const std::vector<Triplet>& triplets,
+                                const std::vector<std::string>& triplet_ids,
+                                const StudyCreateOptions& options, const StimulusRenderer& render,
+                                const std::filesystem::path& out_dir,
+                                const RunControl& control = {});
 
 // web/study-data.js for the page opened from disk: the public texts, every HIT and the
 // qualification items with answers (the offline page checks them itself). The server

@@ -67,6 +67,7 @@ StudySimulationResult simulate_study(const Eigen::MatrixXd& weights,
                                      const PerceptionModel& model,
                                      const std::vector<Triplet>& triplets,
                                      const std::vector<AllocationStrategy>& strategies,
-                                     const StudySimulationOptions& options, const RunControl& control = {});
+                                     const StudySimulationOptions& options,
+                                     const RunControl& control = {});
 
 }  // namespace blendmetric

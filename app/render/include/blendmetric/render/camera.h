@@ -9,11 +9,11 @@
 namespace blendmetric::render {
 
 struct Camera {
-  glm::vec3 target{0.0f};  // the point looked at (rig units)
-  float distance = 1.0f;   // eye to target (rig units)
-  float yaw = 0.0f;        // radians about +y; 0 looks at the face from +z
-  float pitch = 0.0f;      // radians, positive looks from above
-  float fov_y = 0.38f;     // vertical field of view, radians (~22 degrees, a portrait lens)
+  glm::vec3 target{0.0f};     // the point looked at (rig units)
+  float distance = 1.0f;      // eye to target (rig units)
+  float yaw = 0.0f;           // radians about +y; 0 looks at the face from +z
+  float pitch = 0.0f;         // radians, positive looks from above
+  float fov_y = 0.38f;        // vertical field of view, radians (~22 degrees, a portrait lens)
   float scene_radius = 1.0f;  // bounds the clip planes
   // Orthographic: parallel projection showing, at any distance, the height the
   // perspective view shows at the target (2 * distance * tan(fov_y / 2)).

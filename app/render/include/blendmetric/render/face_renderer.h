@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "blendmetric/features/vertex_overlay.h"
-#include "blendmetric/rig/rig.h"
 #include "blendmetric/render/camera.h"
 #include "blendmetric/render/gl_context.h"
 #include "blendmetric/render/image.h"
 #include "blendmetric/render/mesh_renderer.h"
 #include "blendmetric/render/render_target.h"
+#include "blendmetric/rig/rig.h"
 
 namespace blendmetric::render {
 

@@ -11,7 +11,9 @@ struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;  // width * height * 4, row 0 at the top
 
-  const std::uint8_t* pixel(int x, int y) const { return &rgba[(static_cast<size_t>(y) * width + x) * 4]; }
+  const std::uint8_t* pixel(int x, int y) const {
+    return &rgba[(static_cast<size_t>(y) * width + x) * 4];
+  }
 };
 
 // Encodes `image` as PNG bytes.

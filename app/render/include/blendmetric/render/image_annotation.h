@@ -22,7 +22,8 @@ int text_width(const std::string& text, int scale);
 
 // A vertical colour bar at the right edge: the map from range.min (bottom) to range.max
 // (top), its end and middle values printed beside it, and `title` above.
-void draw_color_bar(Image& image, const ScalarRange& range, ColorMapKind map, const std::string& title);
+void draw_color_bar(Image& image, const ScalarRange& range, ColorMapKind map,
+                    const std::string& title);
 
 // Value printed on a colour bar: 3 significant digits.
 std::string format_value(double v);

@@ -11,6 +11,7 @@ struct ImageSize {
 
 // Parses "WxH" with each side in [min_side, max_side]. Throws InputError naming `field`
 // for anything else (signs, other separators, trailing text, values that do not fit).
-ImageSize parse_image_size(const std::string& text, int min_side, int max_side, const std::string& field);
+ImageSize parse_image_size(const std::string& text, int min_side, int max_side,
+                           const std::string& field);
 
 }  // namespace blendmetric::render

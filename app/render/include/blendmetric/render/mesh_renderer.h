@@ -17,11 +17,11 @@ namespace blendmetric::render {
 
 struct DrawStyle {
   std::array<float, 3> albedo{0.80f, 0.74f, 0.68f};  // the clay
-  bool overlay = false;       // use the scalars set by set_scalars()
-  ScalarRange range;          // values mapped to the colour map's ends
+  bool overlay = false;                              // use the scalars set by set_scalars()
+  ScalarRange range;                                 // values mapped to the colour map's ends
   ColorMapKind colormap = ColorMapKind::kViridis;
-  int isolines = 0;           // isoline intervals across the range; 0 = none
-  bool lit = true;            // false: overlay colours exactly as the map gives them
+  int isolines = 0;  // isoline intervals across the range; 0 = none
+  bool lit = true;   // false: overlay colours exactly as the map gives them
   bool wireframe = false;
   std::array<float, 4> wire_color{0.12f, 0.12f, 0.14f, 0.55f};
   bool landmarks = false;

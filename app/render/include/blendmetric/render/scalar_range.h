@@ -27,12 +27,13 @@ struct ScalarRange {
 // zero, of a symmetric one) with range [value, value + resolution] ([-r, r]). When the
 // quantiles coincide but the field is not flat the full range is used. Empty or all-NaN
 // input gives a flat [0, 1].
-ScalarRange robust_range(const Eigen::VectorXd& values, bool symmetric, double clip = 0.02, double resolution = 0.0);
+ScalarRange robust_range(const Eigen::VectorXd& values, bool symmetric, double clip = 0.02,
+                         double resolution = 0.0);
 
 // One range for several fields shown side by side (the same colour means the same value
 // in each): robust_range of all their finite values together.
-ScalarRange shared_robust_range(const std::vector<const Eigen::VectorXd*>& fields, bool symmetric, double clip = 0.02,
-                                double resolution = 0.0);
+ScalarRange shared_robust_range(const std::vector<const Eigen::VectorXd*>& fields, bool symmetric,
+                                double clip = 0.02, double resolution = 0.0);
 
 // The colour bar's labels, top to bottom: max, middle, min (3 significant digits); or one
 // label for a flat field: "no difference" when its value is within the range's width of

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "blendmetric/rig/expression_set.h"
 #include "blendmetric/render/face_renderer.h"
+#include "blendmetric/rig/expression_set.h"
 
 namespace blendmetric::render {
 
@@ -19,7 +19,8 @@ std::string stimulus_file_name(const std::string& id);
 // Renders every expression of `set` into `dir` (which must exist) as
 // stimulus_file_name(id), each written atomically, and returns the file names in
 // order. `progress(done, total)` is called after each image.
-std::vector<std::string> write_stimuli(const Rig& rig, const ExpressionSet& set, const FaceRenderOptions& options,
+std::vector<std::string> write_stimuli(const Rig& rig, const ExpressionSet& set,
+                                       const FaceRenderOptions& options,
                                        const std::filesystem::path& dir,
                                        const std::function<void(int, int)>& progress = {});
 

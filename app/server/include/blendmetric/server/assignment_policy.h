@@ -29,20 +29,20 @@
 #include <vector>
 
 #include "blendmetric/experiment/hit_design.h"
-#include "blendmetric/study/study_config.h"
-#include "blendmetric/study/study_plan.h"
 #include "blendmetric/server/request_parser.h"
 #include "blendmetric/server/study_store.h"
+#include "blendmetric/study/study_config.h"
+#include "blendmetric/study/study_plan.h"
 
 namespace blendmetric::server {
 
 // A HIT held by a worker, as a page needs it to go on.
 struct HeldHit {
-  AssignmentRow row;                     // id, token, worker, status, times
-  Hit hit;                               // its questions
-  std::vector<int> answered_hit;         // questions answered or being committed, ascending
+  AssignmentRow row;              // id, token, worker, status, times
+  Hit hit;                        // its questions
+  std::vector<int> answered_hit;  // questions answered or being committed, ascending
   std::vector<int> answered_qualification;
-  bool needs_qualification = false;      // the worker must still pass the test
+  bool needs_qualification = false;  // the worker must still pass the test
 };
 
 // POST /api/status: what a worker would meet now, claiming nothing.

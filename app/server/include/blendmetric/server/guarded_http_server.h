@@ -36,8 +36,8 @@ class GuardedHttpServer : public httplib::Server {
   int bind(const std::string& host, int port);
   // Connections closed so far for each reason (for tests and the researcher view).
   struct Counters {
-    long refused = 0;    // over connections_per_address
-    long too_slow = 0;   // request not whole within request_seconds
+    long refused = 0;   // over connections_per_address
+    long too_slow = 0;  // request not whole within request_seconds
   };
   Counters counters() const;
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "blendmetric/experiment/responses.h"
-#include "blendmetric/study/study_plan.h"
 #include "blendmetric/server/study_store.h"
+#include "blendmetric/study/study_plan.h"
 
 namespace blendmetric::server {
 

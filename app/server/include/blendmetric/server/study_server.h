@@ -39,7 +39,7 @@ struct ServerOptions {
   int port = 8080;                // 0: any free port (see bound_port)
   std::string researcher_token;   // empty: a random one
   std::function<double()> clock;  // seconds; empty: the system clock (tests inject one)
-  int threads = 32;  // connections served at once (slow or idle ones hold one each)
+  int threads = 32;               // connections served at once (slow or idle ones hold one each)
   double rate_limit_per_second = -1;  // < 0: study.json's
   // Slow and greedy clients (guarded_http_server.h): a request must arrive whole within
   // request_seconds of its first byte; one address holds at most connections_per_address

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "blendmetric/studio/background_job.h"
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/metric/learned_metric.h"
 #include "blendmetric/rig/expression_set.h"
+#include "blendmetric/studio/background_job.h"
 
 namespace blendmetric::studio {
 
@@ -26,8 +26,9 @@ struct ExpressionMatrices {
 // the rig) on `features`, the MDS and `clusters_k` k-means clusters when the set has 3 or
 // more expressions. Reports progress through `control` and returns early, leaving `m`
 // partly filled, when control.cancel is set.
-void compute_expression_matrices(const Rig& rig, const LearnedMetric& metric, const FeatureOptions& features,
-                                 int clusters_k, ExpressionMatrices& m, JobControl& control);
+void compute_expression_matrices(const Rig& rig, const LearnedMetric& metric,
+                                 const FeatureOptions& features, int clusters_k,
+                                 ExpressionMatrices& m, JobControl& control);
 
 // k-means cluster of each row of `mds` (M x 2), with min(k, M) clusters.
 std::vector<int> cluster_embedding(const Eigen::MatrixXd& mds, int k);

@@ -23,10 +23,11 @@ struct OverlaySettings {
 
   // Equal when they draw the same: `range` counts only when it is not automatic.
   bool operator==(const OverlaySettings& o) const {
-    const bool same_range = automatic_range || (range.min == o.range.min && range.max == o.range.max);
-    return field == o.field && automatic_range == o.automatic_range && same_range && shared_range == o.shared_range &&
-           isolines == o.isolines &&
-           wireframe == o.wireframe && landmarks == o.landmarks;
+    const bool same_range =
+        automatic_range || (range.min == o.range.min && range.max == o.range.max);
+    return field == o.field && automatic_range == o.automatic_range && same_range &&
+           shared_range == o.shared_range && isolines == o.isolines && wireframe == o.wireframe &&
+           landmarks == o.landmarks;
   }
 };
 
@@ -56,7 +57,9 @@ class FaceView {
   const render::ScalarRange& range() const { return range_; }
   bool signed_overlay() const { return signed_; }
   const Positions& positions() const { return positions_; }
-  render::Image read_pixels() const { return drawn_fast_ ? fast_target_.read_pixels() : target_.read_pixels(); }
+  render::Image read_pixels() const {
+    return drawn_fast_ ? fast_target_.read_pixels() : target_.read_pixels();
+  }
 
  private:
   const Rig& rig_;

@@ -13,7 +13,9 @@
 namespace blendmetric::studio {
 
 // A GL texture name as ImGui::Image takes it.
-inline ImTextureID as_texture(unsigned id) { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id)); }
+inline ImTextureID as_texture(unsigned id) {
+  return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(id));
+}
 
 // A colour-map colour (0..255 channels) as an ImGui colour.
 inline ImU32 rgb(const Rgb& c, int alpha = 255) { return IM_COL32(c[0], c[1], c[2], alpha); }

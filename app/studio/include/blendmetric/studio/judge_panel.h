@@ -24,8 +24,8 @@ class JudgePanel {
   // Starts a session on the document's expression set (3 or more faces): the triplets of
   // `triplets_file`, or `random_count` random ones when it is empty; answers are appended
   // to `responses_file`. Errors go to the status line.
-  void start(RigDocument& doc, const std::string& triplets_file, const std::string& responses_file, int random_count,
-             StudioCommands& app);
+  void start(RigDocument& doc, const std::string& triplets_file, const std::string& responses_file,
+             int random_count, StudioCommands& app);
   // Answers the shown trial ('a' or 'c'), with the time since it was shown.
   void answer(const RigDocument& doc, char choice, StudioCommands& app);
   // Ends the session (the answers so far stay on disk) and says so in the status line.

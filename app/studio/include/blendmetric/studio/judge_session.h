@@ -14,7 +14,7 @@
 namespace blendmetric::studio {
 
 struct JudgeTrial {
-  std::string triplet;   // triplet id
+  std::string triplet;        // triplet id
   int ref = 0, a = 0, c = 0;  // expression rows, a and c in the order SHOWN
 };
 
@@ -23,8 +23,9 @@ class JudgeSession {
   // Shows `triplets` (ids `ids`) once each in a seeded random order with A and C sides
   // randomised; answers are appended to `responses` (created with its header when new)
   // as worker `worker`, hit `hit`.
-  JudgeSession(const ExpressionSet& set, const std::vector<Triplet>& triplets, const std::vector<std::string>& ids,
-               const std::filesystem::path& responses, std::string worker, std::string hit, unsigned seed);
+  JudgeSession(const ExpressionSet& set, const std::vector<Triplet>& triplets,
+               const std::vector<std::string>& ids, const std::filesystem::path& responses,
+               std::string worker, std::string hit, unsigned seed);
 
   // The trial to show, or nullptr when all are answered.
   const JudgeTrial* current() const;

@@ -85,7 +85,8 @@ class LiveDistances {
   const FeatureOptions& feature_options() const { return options_; }
 
  private:
-  double perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w, const Eigen::VectorXd& reference) const;
+  double perceptual(FeatureExtractor& fx, const Eigen::VectorXd& w,
+                    const Eigen::VectorXd& reference) const;
   void worker_loop();
   void forget_sensitivities();  // with mutex_ held
   // Worker steps, entered and left with `lock` held.

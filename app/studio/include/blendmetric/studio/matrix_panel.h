@@ -11,9 +11,9 @@
 #include <string>
 
 #include "blendmetric/assistant/expression_pruning.h"
-#include "blendmetric/studio/panel_context.h"
 #include "blendmetric/render/mesh_renderer.h"
 #include "blendmetric/render/render_target.h"
+#include "blendmetric/studio/panel_context.h"
 #include "blendmetric/studio/rig_document.h"
 
 namespace blendmetric::studio {

@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "blendmetric/studio/background_job.h"
 #include "blendmetric/metric/learned_metric.h"
+#include "blendmetric/render/camera.h"
 #include "blendmetric/rig/rig.h"
+#include "blendmetric/studio/background_job.h"
 #include "blendmetric/studio/expression_matrices.h"
 #include "blendmetric/studio/face_view.h"
 #include "blendmetric/studio/live_distances.h"
-#include "blendmetric/render/camera.h"
 #include "blendmetric/studio/target_limits.h"
 #include "blendmetric/studio/typical_scale.h"
 #include "blendmetric/studio/weight_editor.h"
@@ -128,7 +128,8 @@ class RigDocument {
   const BackgroundJob& job() const { return job_; }
 
  private:
-  void adopt_reference(const Eigen::VectorXd& weights, const Positions& positions, std::string label);
+  void adopt_reference(const Eigen::VectorXd& weights, const Positions& positions,
+                       std::string label);
   // After any change of the reference or metric: the readout, the sensitivities and the
   // overlay are measured anew at the next update().
   void measure_anew();

@@ -26,19 +26,20 @@ const char* to_string(RecentKind kind);
 RecentKind parse_recent_kind(const std::string& name);
 
 struct Session {
-  std::string rig = "sample-face";      // as load_rig takes it
-  std::map<std::string, double> weights;  // slider values by target name
+  std::string rig = "sample-face";                  // as load_rig takes it
+  std::map<std::string, double> weights;            // slider values by target name
   std::map<std::string, double> reference_weights;  // when the reference is an expression
-  std::string reference_file;           // when the reference is a face file
-  std::string expressions;              // expression set shown in the matrix panel
-  std::string metric;                   // metric.json; empty = the shipped default
+  std::string reference_file;                       // when the reference is a face file
+  std::string expressions;                          // expression set shown in the matrix panel
+  std::string metric;                               // metric.json; empty = the shipped default
   std::string overlay = "none";
   bool wireframe = false, landmarks = false, side_by_side = true;
   int isolines = 0;
-  bool mirror = false;                  // Mirror L/R in the morph panel
-  std::vector<std::string> locked;      // targets the fit keeps at their value
-  std::map<std::string, std::vector<double>> ranges;  // fit range [min, max] by target, when narrower than [0, 1]
-  std::vector<RecentFile> recent;       // most recent first, at most 10
+  bool mirror = false;              // Mirror L/R in the morph panel
+  std::vector<std::string> locked;  // targets the fit keeps at their value
+  std::map<std::string, std::vector<double>>
+      ranges;                      // fit range [min, max] by target, when narrower than [0, 1]
+  std::vector<RecentFile> recent;  // most recent first, at most 10
 };
 
 // Where the session lives by default: $BLENDMETRIC_STUDIO_SESSION, else

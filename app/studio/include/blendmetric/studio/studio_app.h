@@ -34,11 +34,11 @@
 namespace blendmetric::studio {
 
 struct StudioOptions {
-  std::string rig;          // empty: the session's, else the sample face
-  std::string metric;       // empty: the session's, else the shipped default
-  std::string expressions;  // empty: the session's
-  std::string weights;      // "w1,w2,..." to start from; empty: the session's
-  std::string overlay;      // empty: the session's
+  std::string rig;                     // empty: the session's, else the sample face
+  std::string metric;                  // empty: the session's, else the shipped default
+  std::string expressions;             // empty: the session's
+  std::string weights;                 // "w1,w2,..." to start from; empty: the session's
+  std::string overlay;                 // empty: the session's
   std::filesystem::path session_path;  // empty: no session is restored or saved
 };
 
@@ -67,9 +67,10 @@ class StudioApp {
   void pin_reference();                       // the current face becomes the reference
   void set_reference_expression(int row);
   void load_pair(int reference_row, int other_row);  // matrix cell click
-  void compute_matrices();                    // background job
-  void start_judging(const std::string& triplets_file, const std::string& responses_file, int random_count);
-  void judge(char choice);                    // answer the shown triplet
+  void compute_matrices();                           // background job
+  void start_judging(const std::string& triplets_file, const std::string& responses_file,
+                     int random_count);
+  void judge(char choice);  // answer the shown triplet
   void save_mix_as_expression(const std::string& id, const std::string& file);
   // The assistant (Eq. 8): fits the weights to the reference perceptually (and
   // geometrically, for comparison) on a background job; the result replaces the sliders

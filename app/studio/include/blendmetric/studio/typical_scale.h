@@ -31,7 +31,8 @@ std::string typical_ratio_text(double value, double typical);
 // `value` (4 significant digits) and, once `typical` is known, its ratio to the typical
 // distance of `measure`: "0.42 (0.8x a typical target)"; "0.42" while it is computed;
 // "n/a" for a value that is not finite.
-std::string distance_text(double value, const std::optional<TypicalDistances>& typical, Measure measure);
+std::string distance_text(double value, const std::optional<TypicalDistances>& typical,
+                          Measure measure);
 
 // The tooltip that explains the ratio for a rig of `num_targets` targets.
 std::string typical_ratio_help(int num_targets);

@@ -10,9 +10,9 @@
 
 #include <cstdint>
 
+#include "blendmetric/render/camera.h"
 #include "blendmetric/studio/face_view.h"
 #include "blendmetric/studio/panel_context.h"
-#include "blendmetric/render/camera.h"
 #include "blendmetric/studio/rig_document.h"
 #include "blendmetric/studio/widget_rects.h"
 
@@ -24,8 +24,8 @@ namespace blendmetric::studio {
 // labels of render::color_bar_labels beside it (one swatch and "no difference" /
 // "constant c" for a flat range) and `title` above, all measured to fit inside the view.
 // Returns the rectangle they cover.
-WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::ScalarRange& range, bool signed_map,
-                          const char* title);
+WidgetRect draw_color_bar(ImDrawList* dl, const WidgetRect& view, const render::ScalarRange& range,
+                          bool signed_map, const char* title);
 
 class ViewportPanel {
  public:
@@ -49,8 +49,8 @@ class ViewportPanel {
 
  private:
   void draw_toolbar(RigDocument& doc, PanelContext& ctx);
-  void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view, const OverlaySettings& overlay, float w,
-                 float h, const char* caption, bool fast);
+  void draw_face(RigDocument& doc, PanelContext& ctx, FaceView& view,
+                 const OverlaySettings& overlay, float w, float h, const char* caption, bool fast);
   // The automatic range both views share: shared_robust_range of their values of the
   // field, cached until either's values change.
   const render::ScalarRange& shared_range(RigDocument& doc);
