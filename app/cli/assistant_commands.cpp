@@ -232,7 +232,10 @@ void run_prune(const PruneArgs& a) {
                      std::to_string(e.size()) + ")");
   }
   std::string label;
-  const Eigen::MatrixXd d = distance_matrix(rig, e.weights, a.metric, opt, &label);
+  Progress bar("prune", 1000);
+  const Eigen::MatrixXd d = distance_matrix(
+      rig, e.weights, a.metric, opt, &label,
+      RunControl{[&](const std::string&, double f) { bar.step(static_cast<long>(f * 1000)); }});
   const PruneSummary s =
       a.threshold ? prune_by_threshold(d, *a.threshold) : prune_to_budget(d, *a.keep);
 

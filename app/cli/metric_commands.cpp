@@ -17,6 +17,7 @@
 #include "blendmetric/report/svg_charts.h"
 #include "blendmetric/rig/rig_fingerprint.h"
 #include "cli_common.h"
+#include "progress.h"
 
 namespace blendmetric::cli {
 namespace {
@@ -200,7 +201,10 @@ void register_metric_commands(CLI::App& app) {
       const FeatureOptions opt = feature_options(*feat, rig);
       const ExpressionSet e = read_expressions(*expressions, rig);
       std::string label;
-      const Eigen::MatrixXd d = distance_matrix(rig, e.weights, *metric, opt, &label);
+      Progress bar("matrix", 1000);
+      const Eigen::MatrixXd d = distance_matrix(
+          rig, e.weights, *metric, opt, &label,
+          RunControl{[&](const std::string&, double f) { bar.step(static_cast<long>(f * 1000)); }});
       OutputBatch outputs;  // the CSV and its heat map together or not at all
       write_feature_table(*out, "id", FeatureTable{e.ids, e.ids, d});
       write_file_atomically(svg, [&](std::ostream& o) { o << svg_heatmap(label, d, e.ids); });

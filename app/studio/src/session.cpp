@@ -82,18 +82,22 @@ Session load_session(const fs::path& path) {
   try {
     j = json::parse(read_file(path));
   } catch (const json::exception&) {
-    throw InputError(path.string(), 0, "not a JSON session file");
+    throw InputError(path.string(), 0, "invalid JSON: not a session file");
   }
+  // Messages as core's JSON files give them: "<file>: field '<path>': <what>".
+  auto bad = [&](const std::string& field, const std::string& what) {
+    throw InputError(path.string() + ": field '" + field + "': " + what);
+  };
   auto field = [&](const char* name, auto& out) {
     if (!j.contains(name)) return;
     try {
       j.at(name).get_to(out);
     } catch (const json::exception&) {
-      throw InputError(path.string() + ": field '" + name + "' has the wrong type");
+      bad(name, "has the wrong type");
     }
   };
   if (j.value("format", "") != "blendmetric-studio-session") {
-    throw InputError(path.string() + ": field 'format' is not blendmetric-studio-session");
+    bad("format", "must be \"blendmetric-studio-session\"");
   }
   field("rig", s.rig);
   field("weights", s.weights);
@@ -110,13 +114,12 @@ Session load_session(const fs::path& path) {
   field("locked", s.locked);
   field("ranges", s.ranges);
   for (const auto& [name, range] : s.ranges) {
-    if (range.size() != 2)
-      throw InputError(path.string() + ": field 'ranges' of '" + name + "' is not [min, max]");
+    if (range.size() != 2) bad("ranges." + name, "must be [min, max]");
   }
   // Each entry {"path", "kind"}; a bare path (sessions before kinds) is opened by path.
   if (j.contains("recent")) {
     const json& recent = j.at("recent");
-    if (!recent.is_array()) throw InputError(path.string() + ": field 'recent' has the wrong type");
+    if (!recent.is_array()) bad("recent", "has the wrong type");
     for (const json& r : recent) {
       if (r.is_string()) {
         s.recent.push_back({r.get<std::string>(), RecentKind::kByPath});
@@ -126,8 +129,7 @@ Session load_session(const fs::path& path) {
                                                   ? r.at("kind").get<std::string>()
                                                   : "")});
       } else {
-        throw InputError(path.string() +
-                         ": field 'recent' has an entry that is neither a path nor {path, kind}");
+        bad("recent", "has an entry that is neither a path nor {path, kind}");
       }
     }
   }

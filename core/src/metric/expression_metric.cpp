@@ -116,7 +116,7 @@ Eigen::VectorXd metric_input(const LearnedMetric& m, const Eigen::VectorXd& feat
 
 Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights,
                                 const std::string& metric, const FeatureOptions& options,
-                                std::string* label) {
+                                std::string* label, const RunControl& control) {
   auto named = [&](const char* l) {
     if (label) *label = l;
   };
@@ -141,8 +141,12 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights,
   }
   FeatureExtractor fx(rig, uniform ? options : metric_feature_options(m, options));
   Eigen::MatrixXd f(weights.rows(), fx.num_features());
-  for (Eigen::Index i = 0; i < weights.rows(); ++i)
+  // The features are the work (one extraction per expression); the pairs are cheap.
+  for (Eigen::Index i = 0; i < weights.rows(); ++i) {
+    if (control.cancelled()) throw Cancelled("distance matrix");
     f.row(i) = fx.compute(weights.row(i).transpose()).transpose();
+    control.report("features", static_cast<double>(i + 1) / static_cast<double>(weights.rows()));
+  }
   if (uniform) {
     named("Uniform weight (normalised features)");
     Eigen::MatrixXd n = f;

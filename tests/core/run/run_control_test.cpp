@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "blendmetric/evaluation/experiment_pipeline.h"
+#include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/sample_face.h"
 #include "blendmetric/run/termination.h"
 #include "support/cli_runner.h"
@@ -41,6 +42,29 @@ TEST(RunControl, ACancelledExperimentWritesNothing) {
   EXPECT_THROW(run_experiment(make_sample_face(), ExperimentOptions{}, dir / "report", control),
                Cancelled);
   EXPECT_FALSE(std::filesystem::exists(dir / "report"));
+}
+
+}  // namespace
+}  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+TEST(RunControl, ADistanceMatrixReportsEachExpressionAndStopsWhenCancelled) {
+  const Rig rig = make_sample_face();
+  const Eigen::MatrixXd w = Eigen::MatrixXd::Identity(5, 5) * 0.5;
+  std::vector<double> seen;
+  RunControl control;
+  control.progress = [&](const std::string& stage, double f) {
+    EXPECT_EQ(stage, "features");
+    seen.push_back(f);
+  };
+  const Eigen::MatrixXd d = distance_matrix(rig, w, "default", {}, nullptr, control);
+  EXPECT_EQ(d.rows(), 5);
+  EXPECT_EQ(seen, (std::vector<double>{0.2, 0.4, 0.6, 0.8, 1.0}));
+  std::atomic<bool> cancel{true};
+  control.cancel = &cancel;
+  EXPECT_THROW(distance_matrix(rig, w, "default", {}, nullptr, control), Cancelled);
 }
 
 }  // namespace

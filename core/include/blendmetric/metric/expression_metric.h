@@ -9,6 +9,7 @@
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/metric/learned_metric.h"
 #include "blendmetric/rig/rig.h"
+#include "blendmetric/run/run_control.h"
 
 namespace blendmetric {
 
@@ -51,9 +52,10 @@ LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig,
 // Distance matrix over rows of `weights` by name: "euclidean", "parametric",
 // "dominant", "uniform" (min-max normalised features over these rows, W = I), a path
 // to metric.json, or "default" (the shipped metric); learned metrics go through
-// adapt_metric. Indexed [reference][other]. `label` receives a human name.
+// adapt_metric. Indexed [reference][other]. `label` receives a human name. Progress is
+// stage "features" (one extraction per row, the work); cancelled, it throws Cancelled.
 Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights,
                                 const std::string& metric, const FeatureOptions& options,
-                                std::string* label = nullptr);
+                                std::string* label = nullptr, const RunControl& control = {});
 
 }  // namespace blendmetric
