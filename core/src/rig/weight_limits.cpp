@@ -55,16 +55,6 @@ Eigen::VectorXd project_weights(const Rig& rig, const WeightLimits& limits,
   return project_bounded_simplex(w, limits.lower, limits.upper, 1.0);
 }
 
-bool within_limits(const Rig& rig, const WeightLimits& limits, const Eigen::VectorXd& w) {
-  constexpr double kTolerance = 1e-9;
-  if (w.size() != limits.lower.size()) return false;
-  for (Eigen::Index k = 0; k < w.size(); ++k) {
-    if (!(w[k] >= limits.lower[k] - kTolerance && w[k] <= limits.upper[k] + kTolerance))
-      return false;
-  }
-  return rig.constraint == WeightConstraint::kBox || w.sum() <= 1 + kTolerance;
-}
-
 std::vector<int> targets_named(const Rig& rig, const std::string& spec, const std::string& field) {
   std::vector<int> out;
   const int exact = rig.target_index(spec);

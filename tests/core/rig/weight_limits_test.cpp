@@ -21,8 +21,6 @@ TEST(WeightLimits, BoxProjectionClampsToEachTargetsLimits) {
   l.lock(1, 0.7);
   const Eigen::VectorXd p = project_weights(rig, l, Eigen::Vector2d(0.9, 0.1));
   EXPECT_EQ(p, Eigen::Vector2d(0.4, 0.7));
-  EXPECT_TRUE(within_limits(rig, l, p));
-  EXPECT_FALSE(within_limits(rig, l, Eigen::Vector2d(0.5, 0.7)));
   EXPECT_EQ(l.num_locked(), 1);
 }
 

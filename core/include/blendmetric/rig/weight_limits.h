@@ -48,7 +48,4 @@ void apply_limit_specs(const Rig& rig, WeightLimits& limits, const std::vector<s
                        const std::vector<std::string>& ranges,
                        const Eigen::VectorXd* current = nullptr);
 
-// True when `weights` lies within `limits` and the rig's constraint (tolerance 1e-9).
-bool within_limits(const Rig& rig, const WeightLimits& limits, const Eigen::VectorXd& weights);
-
 }  // namespace blendmetric
