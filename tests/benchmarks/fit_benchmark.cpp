@@ -29,10 +29,11 @@ LearnedMetric all_features() {
 }
 
 void run(benchmark::State& state, const Rig& rig, const Eigen::VectorXd& truth,
-         const LearnedMetric& stored) {
+         const LearnedMetric& stored, bool off_span = false) {
   const LearnedMetric metric = adapt_metric(stored, rig, {});
   const FitReference ref = reference_from_positions(
-      rig, blend(rig, truth), metric_feature_options(metric, {}), "reference");
+      rig, off_span ? testing::off_span_blend(rig, truth) : blend(rig, truth),
+      metric_feature_options(metric, {}), "reference");
   PerceptualFitSummary fit;
   for (auto _ : state) {
     PerceptualFitOptions o;
@@ -70,6 +71,21 @@ void BM_FitSampleFaceAllFeatures(benchmark::State& state) {
 }
 BENCHMARK(BM_FitSampleFaceAllFeatures)->Unit(benchmark::kMillisecond);
 
+// A reference the rig reproduces is answered by its geometric start (no solver runs);
+// these give the solver work: the same two metrics on a reference no weights reproduce
+// (testing::off_span_blend, displacements grown by up to 40% across the face).
+void BM_FitSampleFaceOffSpan(benchmark::State& state) {
+  static const Rig rig = make_sample_face();
+  run(state, rig, sample_truth(), default_metric(), true);
+}
+BENCHMARK(BM_FitSampleFaceOffSpan)->Unit(benchmark::kMillisecond);
+
+void BM_FitSampleFaceAllFeaturesOffSpan(benchmark::State& state) {
+  static const Rig rig = make_sample_face();
+  run(state, rig, sample_truth(), all_features(), true);
+}
+BENCHMARK(BM_FitSampleFaceAllFeaturesOffSpan)->Unit(benchmark::kMillisecond);
+
 void BM_FitGrid50Targets(benchmark::State& state) {
   static const Rig rig = testing::many_target_grid_rig(100, 50);  // 10,000 vertices
   run(state, rig, grid_truth(50), default_metric());
@@ -78,7 +94,7 @@ BENCHMARK(BM_FitGrid50Targets)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // ICT-FaceKit, all 53 targets: the Studio's case (jawOpen 0.4, both smiles 0.6, both
 // browInnerUp 0.3). Target <= 2 s.
-void BM_FitIct53Targets(benchmark::State& state) {
+void run_ict(benchmark::State& state, bool off_span) {
   const std::filesystem::path p = testing::ict_facekit_path();
   if (p.empty()) {
     state.SkipWithError("ICT-FaceKit not found: set BLENDMETRIC_ICT_FACEKIT");
@@ -89,9 +105,12 @@ void BM_FitIct53Targets(benchmark::State& state) {
   for (const char* t : {"mouthSmile_L", "mouthSmile_R"}) truth[rig.target_index(t)] = 0.6;
   for (const char* t : {"browInnerUp_L", "browInnerUp_R"}) truth[rig.target_index(t)] = 0.3;
   truth[rig.target_index("jawOpen")] = 0.4;
-  run(state, rig, truth, default_metric());
+  run(state, rig, truth, default_metric(), off_span);
 }
+void BM_FitIct53Targets(benchmark::State& state) { run_ict(state, false); }
 BENCHMARK(BM_FitIct53Targets)->Unit(benchmark::kMillisecond)->Iterations(3);
+void BM_FitIct53TargetsOffSpan(benchmark::State& state) { run_ict(state, true); }
+BENCHMARK(BM_FitIct53TargetsOffSpan)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace blendmetric

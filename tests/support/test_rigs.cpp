@@ -146,3 +146,18 @@ std::filesystem::path ict_facekit_path() {
 }
 
 }  // namespace blendmetric::testing
+
+namespace blendmetric::testing {
+
+Positions off_span_blend(const Rig& rig, const Eigen::VectorXd& weights, double grow) {
+  const Positions& neutral = rig.neutral.vertices;
+  Positions p = blend(rig, weights);
+  const double lo = neutral.col(0).minCoeff(), hi = neutral.col(0).maxCoeff();
+  for (Eigen::Index v = 0; v < p.rows(); ++v) {
+    const double factor = 1 + grow * (neutral(v, 0) - lo) / std::max(hi - lo, 1e-300);
+    p.row(v) = neutral.row(v) + factor * (p.row(v) - neutral.row(v));
+  }
+  return p;
+}
+
+}  // namespace blendmetric::testing

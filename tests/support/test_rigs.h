@@ -46,3 +46,12 @@ namespace blendmetric::testing {
 std::filesystem::path ict_facekit_path();
 
 }  // namespace blendmetric::testing
+
+namespace blendmetric::testing {
+
+// The blend of `weights` with its displacement from the neutral grown by a factor rising
+// linearly in x from 1 to 1 + grow across the neutral's extent: a face close to the rig's
+// span that no weights reproduce (so a fit has work to do).
+Positions off_span_blend(const Rig& rig, const Eigen::VectorXd& weights, double grow = 0.4);
+
+}  // namespace blendmetric::testing

@@ -379,11 +379,29 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     }
   }
 
+  // Without the L1 term Eq. 8 is D >= 0, so an anchor within the tie of 0 is the answer
+  // every run would return (nothing beats it by more than the tie, and among ties the
+  // anchor is nearest itself): the runs are skipped. This is the common case of a
+  // reference the rig reproduces exactly (made by `blend`, fitted geometrically).
+  size_t planned_runs = runs;
+  if (options.alpha == 0 && runs > 0 && (options.geometric_start || options.initial_weights)) {
+    const double f_anchor = objective.evaluate(anchor);
+    if (f_anchor <= tie) {
+      global.objective = f_anchor;
+      global.weights = anchor;
+      best_name = options.geometric_start ? "geometric" : "initial";
+      best_message = "the " + best_name +
+                     " start reproduces the reference to within the perceptual tie: nothing to fit";
+      best_converged = true;
+      planned_runs = 0;
+    }
+  }
+
   const Parametrization param(rig.constraint, limits);
   FitProgress progress;
-  progress.num_starts = static_cast<int>(runs);
+  progress.num_starts = static_cast<int>(planned_runs);
   progress.max_iterations = options.max_iterations;
-  for (size_t r = 0; r < runs && !out.cancelled; ++r) {
+  for (size_t r = 0; r < planned_runs && !out.cancelled; ++r) {
     FitStart& s = starts[order[r]];
     BestPoint run;
     ceres::Solver::Options o;

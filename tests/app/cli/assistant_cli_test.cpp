@@ -50,7 +50,8 @@ TEST(AssistantCli, FitAnObjReferenceReportsBothSolversAndWritesTheFace) {
             j["perceptual"]["perceptual_distance_before"].get<double>());
   EXPECT_TRUE(j["geometric"]["perceptual_distance"].is_number());
   EXPECT_TRUE(j["perceptual"]["vertex_rms"].is_number());
-  EXPECT_GT(j["perceptual"]["iterations"].get<int>(), 0);
+  // The reference is the rig's own blend: the geometric start is the answer, no run made.
+  EXPECT_EQ(j["perceptual"]["iterations"].get<int>(), 0);
   const Mesh fitted = read_mesh(f.dir / "fitted.obj");
   EXPECT_EQ(fitted.num_vertices(), load_rig(f.rig).num_vertices());
 }

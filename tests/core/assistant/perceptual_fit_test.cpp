@@ -93,20 +93,46 @@ TEST(PerceptualFit, DefaultMetricFitIsNeverWorseThanItsStartsAndStaysFeasibleOnA
   const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
   Eigen::VectorXd truth(5);
   truth << 0.8, 0.0, 0.6, 1.0, 0.2;  // sum 2.6: only the box allows it
-  const FitReference ref =
-      reference_from_positions(rig, blend(rig, truth), metric_feature_options(metric, {}), "truth");
+  // Off the rig's span, so no start is already the answer and every run is made.
+  const FitReference ref = reference_from_positions(rig, testing::off_span_blend(rig, truth),
+                                                    metric_feature_options(metric, {}), "truth");
   PerceptualFitOptions opt;
   opt.geometric_start = fit_geometric(rig, ref.positions).weights;
   const PerceptualFitSummary fit = fit_perceptual(rig, ref, metric, {}, opt);
   expect_feasible(rig, fit.weights);
   PerceptualObjective objective(rig, ref.features, metric, {}, 0.0);
-  EXPECT_LE(fit.distance, objective.distance(truth) + 1e-3);
+  EXPECT_GT(fit.iterations, 0);
   // Never worse than a start, up to the tie within which the geometric answer is preferred.
   const double tie =
       kPerceptualTie * std::max(fit.distance_before, objective.distance(Eigen::VectorXd::Zero(5)));
   for (const FitStart& s : fit.starts) EXPECT_LE(fit.objective, s.objective + tie) << s.name;
   EXPECT_EQ(fit.starts[0].name, "geometric");
   EXPECT_TRUE(fit.starts[0].optimized);
+}
+
+// A reference the rig reproduces: the geometric start is within the tie of D = 0, so it is
+// the answer without a solver run, and the fit from every other start (no anchor given)
+// finds nothing closer.
+TEST(PerceptualFit, AReferenceTheGeometricStartReproducesIsAnsweredWithoutARun) {
+  const Rig rig = make_sample_face();
+  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
+  const FitReference ref = reference_from_positions(rig, blend(rig, sample_weights()),
+                                                    metric_feature_options(metric, {}), "truth");
+  PerceptualFitOptions opt;
+  opt.geometric_start = fit_geometric(rig, ref.positions).weights;
+  const PerceptualFitSummary fit = fit_perceptual(rig, ref, metric, {}, opt);
+  EXPECT_EQ(fit.iterations, 0);
+  EXPECT_EQ(fit.best_start, "geometric");
+  EXPECT_TRUE(fit.converged);
+  EXPECT_NE(fit.message.find("reproduces the reference"), std::string::npos) << fit.message;
+  for (const FitStart& s : fit.starts) EXPECT_FALSE(s.optimized) << s.name;
+  EXPECT_LT((fit.weights - sample_weights()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(fit.weights[2], 0.0) << "rounding-level weights snapped";
+
+  const PerceptualFitSummary searched = fit_perceptual(rig, ref, metric, {});
+  EXPECT_GT(searched.iterations, 0);
+  const double tie = kPerceptualTie * searched.distance_before;
+  EXPECT_LE(fit.distance, searched.distance + tie);
 }
 
 // Where the metric is flat, the fit stays with the geometric answer. A target that moves

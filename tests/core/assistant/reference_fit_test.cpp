@@ -7,6 +7,7 @@
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/sample_face.h"
+#include "support/test_rigs.h"
 
 namespace blendmetric {
 namespace {
@@ -74,7 +75,9 @@ TEST(ReferenceFit, ACancelledRunSaysSoAndKeepsAFeasibleAnswer) {
   const FeatureOptions features = metric_feature_options(metric, {});
   Eigen::VectorXd truth(5);
   truth << 0.1, 0.4, 0.0, 0.2, 0.0;
-  const FitReference ref = reference_from_positions(rig, blend(rig, truth), features, "truth");
+  // Off the rig's span: a reference the rig reproduces needs no run that could be cancelled.
+  const FitReference ref =
+      reference_from_positions(rig, testing::off_span_blend(rig, truth), features, "truth");
   std::atomic<bool> cancel{true};
   ReferenceFitOptions o;
   o.cancel = &cancel;

@@ -27,7 +27,9 @@
 // centre of the constraint set and each target at full weight — is evaluated; the best
 // `num_starts` of them (the geometric and initial ones always among them) are
 // optimised, and the result is the best point evaluated anywhere, so it is never worse
-// than the best start (up to kPerceptualTie, which breaks ties toward the anchor).
+// than the best start (up to kPerceptualTie, which breaks ties toward the anchor). With
+// alpha = 0, an anchor (geometric, else initial) within the tie of D = 0 is the answer
+// every run would return, so no run is made (iterations 0, the message says so).
 //
 // Threads: fit_perceptual runs on the calling thread and only reads `rig` and the
 // other inputs; the Studio runs it on a worker thread, watches `progress` and sets
