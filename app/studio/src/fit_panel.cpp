@@ -27,15 +27,24 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
   const double alpha = alpha_;
   const std::string label = doc.reference_label();
   const TargetLimits& target_limits = doc.limits();
+  // The fit works on the face as shown: a muted target (or one outside the solo) is
+  // held at 0, and keeps its slider value for when it is shown again.
+  for (int k = 0; k < rig.num_targets(); ++k) {
+    if (doc.editor().hidden(k)) result->hidden.push_back(rig.target_names[static_cast<size_t>(k)]);
+  }
   std::optional<WeightLimits> limits;
-  if (target_limits.any()) {
+  if (target_limits.any() || !result->hidden.empty()) {
     limits = target_limits.for_fit(start);
+    for (int k = 0; k < rig.num_targets(); ++k) {
+      if (doc.editor().hidden(k)) limits->lock(k, 0.0);
+    }
     if (const std::string why = limits->invalid(rig); !why.empty()) {
       app.set_status("fit not started: " + why, true);
       return;
     }
   }
   for (int k = 0; k < rig.num_targets(); ++k) {
+    if (doc.editor().hidden(k)) continue;
     if (target_limits.locked(k)) {
       result->locked.push_back(rig.target_names[static_cast<size_t>(k)]);
     } else if (target_limits.limited(k)) {
@@ -73,7 +82,7 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
         result_ = *result;
         result_generation_ = generation;
         showing_geometric_ = false;
-        doc.editor().set_all(result->perceptual.weights);  // one undo step
+        doc.editor().show_weights(result->perceptual.weights);  // one undo step
         app.set_status(result->report, false);
       },
       [&app] { app.set_status("fit cancelled", false); });
@@ -83,7 +92,7 @@ void FitPanel::show_geometric(RigDocument& doc, bool geometric) {
   const std::optional<FitResult>& fit = result(doc);
   if (!fit) return;
   showing_geometric_ = geometric && fit->has_geometric;
-  doc.editor().set_all(showing_geometric_ ? fit->geometric.weights : fit->perceptual.weights);
+  doc.editor().show_weights(showing_geometric_ ? fit->geometric.weights : fit->perceptual.weights);
 }
 
 void FitPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overlay) {
@@ -137,11 +146,17 @@ void FitPanel::draw(RigDocument& doc, PanelContext& ctx, OverlaySettings& overla
   ImGui::TextDisabled("before: %.5f; %d iterations, %s", f.perceptual.distance_before,
                       f.perceptual.iterations,
                       f.perceptual.converged ? "converged" : f.perceptual.message.c_str());
+  auto names = [](const std::vector<std::string>& list) {
+    std::string out;
+    for (const std::string& name : list) out += (out.empty() ? "" : ", ") + name;
+    return out;
+  };
+  if (!f.hidden.empty())
+    ImGui::TextWrapped("muted or outside the solo (held at 0): %s", names(f.hidden).c_str());
   if (f.locked.empty() && f.limited == 0) {
-    ImGui::TextDisabled("no locks: every target was fitted");
+    if (f.hidden.empty()) ImGui::TextDisabled("no locks: every target was fitted");
   } else {
-    std::string held;
-    for (const std::string& name : f.locked) held += (held.empty() ? "" : ", ") + name;
+    const std::string held = names(f.locked);
     ImGui::TextWrapped(
         "locked (kept as they were): %s%s", f.locked.empty() ? "none" : held.c_str(),
         f.limited > 0 ? ("; " + std::to_string(f.limited) + " more within their ranges").c_str()

@@ -58,7 +58,11 @@ void MatrixPanel::draw(RigDocument& doc, PanelContext& ctx) {
                                           : matrices.perceptual;
   if (D.rows() != set.size()) {
     ImGui::TextDisabled(doc.job().running() ? "computing..." : "not computed");
-    if (!doc.job().running() && ImGui::Button("Compute")) doc.compute_matrices(clusters_k_);
+    if (!doc.job().running() && ImGui::Button("Compute")) {
+      StudioCommands& app = ctx.app;
+      doc.compute_matrices(clusters_k_,
+                           [&app](const std::string& text) { app.set_status(text, false); });
+    }
     return;
   }
   const int m = set.size();

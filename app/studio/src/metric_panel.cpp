@@ -12,6 +12,7 @@
 #include "blendmetric/io/read_file.h"
 #include "blendmetric/studio/file_browser.h"
 #include "blendmetric/studio/imgui_helpers.h"
+#include "blendmetric/studio/widget_rects.h"
 
 namespace fs = std::filesystem;
 
@@ -25,10 +26,18 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
                                 ? "shipped default (assets/metrics/ict-panels-v2.json)"
                                 : metric_path.c_str());
   if (ImGui::BeginTable("prov", 2, ImGuiTableFlags_BordersInnerH)) {
+    ImGui::TableSetupColumn("key", ImGuiTableColumnFlags_WidthStretch, 0.42f);
+    ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch, 0.58f);
+    // Keys wrap too (accuracy names run long: "euclidean_heldout_expressions_<panel>"),
+    // at their underscores, so none is cut at the column's edge.
     auto kv = [](const char* k, const std::string& v) {
+      std::string key = k;
+      std::replace(key.begin(), key.end(), '_', ' ');
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::TextDisabled("%s", k);
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+      ImGui::TextWrapped("%s", key.c_str());
+      ImGui::PopStyleColor();
       ImGui::TableNextColumn();
       ImGui::TextWrapped("%s", v.empty() ? "-" : v.c_str());
     };
@@ -54,16 +63,30 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
               shown < order.size() ? (", top " + std::to_string(shown) + " shown").c_str() : "");
   const double wmax = std::max(m.weights.maxCoeff(), 1e-12);
   ImDrawList* dl = ImGui::GetWindowDrawList();
+  // The bars start after the widest name shown (region names run long), so no name is
+  // cut; at most 60% of the panel, where a longer name wraps onto its own line instead.
+  float name_w = 0;
+  for (size_t r = 0; r < shown; ++r)
+    name_w = std::max(
+        name_w, ImGui::CalcTextSize(m.feature_names[static_cast<size_t>(order[r])].c_str()).x);
+  const float column =
+      std::min(name_w + ImGui::GetStyle().ItemSpacing.x, 0.6f * ImGui::GetContentRegionAvail().x);
   for (size_t r = 0; r < shown; ++r) {
     const int j = order[r];
-    ImGui::TextUnformatted(m.feature_names[static_cast<size_t>(j)].c_str());
-    ImGui::SameLine(150);
+    const std::string& name = m.feature_names[static_cast<size_t>(j)];
+    ImGui::TextUnformatted(name.c_str());
+    ctx.widgets.note_last_item("feature-name:" + name);
+    if (ImGui::GetItemRectSize().x + ImGui::GetStyle().ItemSpacing.x <= column)
+      ImGui::SameLine(ImGui::GetCursorStartPos().x + column);
+    else
+      ImGui::SetCursorPosX(ImGui::GetCursorStartPos().x + column);
     const ImVec2 p = ImGui::GetCursorScreenPos();
-    const float bw =
-        (ImGui::GetContentRegionAvail().x - 60) * static_cast<float>(m.weights[j] / wmax);
+    const float bw = std::max(0.0f, ImGui::GetContentRegionAvail().x - 60) *
+                     static_cast<float>(m.weights[j] / wmax);
     dl->AddRectFilled(p, ImVec2(p.x + bw, p.y + ImGui::GetTextLineHeight()),
                       rgb(viridis(m.weights[j] / wmax)));
     ImGui::Dummy(ImVec2(std::max(bw, 1.0f), ImGui::GetTextLineHeight()));
+    ctx.widgets.note_last_item("feature-bar:" + name);
     ImGui::SameLine();
     ImGui::Text("%.3g", m.weights[j]);
   }

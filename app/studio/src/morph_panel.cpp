@@ -112,14 +112,22 @@ void MorphPanel::draw(RigDocument& doc, PanelContext& ctx, float x, float y, flo
     bool changed = ImGui::SliderFloat("##w", &v, 0.0f, 1.0f, format.c_str());
     ImGui::EndDisabled();
     ctx.widgets.note_last_item("slider:" + name);
-    if (ImGui::IsItemActive() && io.KeyShift) {
-      // Shift: 10x finer, from where the slider was, whatever the absolute mouse position.
-      v = std::clamp(before + 0.1f * io.MouseDelta.x / std::max(slider_w, 1.0f), 0.0f, 1.0f);
+    // Shift: 10x finer, from where the slider was, whatever the absolute mouse position.
+    // Once a drag has gone fine it stays relative to the pointer's moves, so releasing
+    // Shift mid-drag goes on at full speed from the value reached instead of jumping to
+    // the pointer.
+    if (ImGui::IsItemActive() && (io.KeyShift || relative_drag_ == k)) {
+      relative_drag_ = k;
+      const float speed = io.KeyShift ? 0.1f : 1.0f;
+      v = std::clamp(before + speed * io.MouseDelta.x / std::max(slider_w, 1.0f), 0.0f, 1.0f);
       changed = v != before;
     }
     if (ImGui::IsItemActivated()) editor.begin_edit();
     if (changed) editor.set(k, v, mirror_, false);
-    if (ImGui::IsItemDeactivated()) editor.end_edit();  // one step, or none if nothing changed
+    if (ImGui::IsItemDeactivated()) {
+      editor.end_edit();  // one step, or none if nothing changed
+      if (relative_drag_ == k) relative_drag_ = -1;
+    }
     if (ImGui::BeginPopupContextItem("limits")) {
       ImGui::TextUnformatted(name.c_str());
       bool lock = limits.locked(k);

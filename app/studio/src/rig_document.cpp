@@ -158,18 +158,25 @@ void RigDocument::set_expressions(ExpressionSet set, std::string path) {
   expressions_generation_ = next_stamp();
 }
 
-void RigDocument::compute_matrices(int clusters_k) {
+void RigDocument::compute_matrices(int clusters_k, std::function<void(const std::string&)> report) {
   if (expressions_.set.size() == 0) return;
   auto result = std::make_shared<ExpressionMatrices>(expressions_);
   const LearnedMetric metric = live_->metric();
   const FeatureOptions features = live_->feature_options();
   const Rig& rig = rig_;
+  const size_t count = expressions_.set.size();
   job_.start(
       "distance matrices",
       [result, metric, features, &rig, clusters_k](JobControl& control) {
         compute_expression_matrices(rig, metric, features, clusters_k, *result, control);
       },
-      [this, result] { expressions_ = std::move(*result); });
+      [this, result, report, count] {
+        expressions_ = std::move(*result);
+        if (report) report("distance matrices of " + std::to_string(count) + " expressions ready");
+      },
+      [report] {
+        if (report) report("distance matrices cancelled: none shown (Compute starts them again)");
+      });
 }
 
 void RigDocument::recluster(int clusters_k) {

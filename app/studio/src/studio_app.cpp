@@ -281,7 +281,10 @@ void StudioApp::load_expressions(const std::string& path) {
   }
 }
 
-void StudioApp::compute_matrices() { document_->compute_matrices(matrix_.clusters_k()); }
+void StudioApp::compute_matrices() {
+  document_->compute_matrices(matrix_.clusters_k(),
+                              [this](const std::string& text) { set_status(text, false); });
+}
 
 void StudioApp::pin_reference() { document_->pin_current(); }
 

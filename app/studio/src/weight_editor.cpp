@@ -74,13 +74,30 @@ WeightEditor::WeightEditor(const Rig& rig)
       muted_(static_cast<size_t>(rig.num_targets()), false),
       solo_(static_cast<size_t>(rig.num_targets()), false) {}
 
+bool WeightEditor::hidden(int k) const {
+  const bool any_solo = std::find(solo_.begin(), solo_.end(), true) != solo_.end();
+  return muted_[static_cast<size_t>(k)] || (any_solo && !solo_[static_cast<size_t>(k)]);
+}
+
 Eigen::VectorXd WeightEditor::effective() const {
   Eigen::VectorXd w = values_;
-  const bool any_solo = std::find(solo_.begin(), solo_.end(), true) != solo_.end();
   for (Eigen::Index k = 0; k < w.size(); ++k) {
-    if (muted_[static_cast<size_t>(k)] || (any_solo && !solo_[static_cast<size_t>(k)])) w[k] = 0.0;
+    if (hidden(static_cast<int>(k))) w[k] = 0.0;
   }
   return w;  // zeroing entries keeps a feasible vector feasible
+}
+
+void WeightEditor::show_weights(const Eigen::VectorXd& weights) {
+  Eigen::VectorXd next = project_weights(*rig_, weights);
+  Eigen::VectorXd keeping = next;
+  for (Eigen::Index k = 0; k < next.size(); ++k) {
+    if (hidden(static_cast<int>(k))) keeping[k] = values_[k];
+  }
+  // Hidden values are kept only where that leaves the shown ones as they are.
+  if (project_weights(*rig_, keeping) == keeping) next = keeping;
+  const Eigen::VectorXd before = values_;
+  values_ = next;
+  record_since(before);
 }
 
 void WeightEditor::record_since(const Eigen::VectorXd& before) {

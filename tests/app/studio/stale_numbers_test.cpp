@@ -218,6 +218,17 @@ TEST(StudioStaleNumbers, CancelAndStopSayWhatHappened) {
   settle(host);
   expect_fresh(host.app(), nullptr, &reference);
 
+  // The matrix job: ready, then cancelled, each said so.
+  host.app().compute_matrices();
+  host.app().wait_for_work();
+  host.frame();
+  EXPECT_EQ(host.app().status(), "distance matrices of 4 expressions ready");
+  host.app().compute_matrices();
+  host.app().document().job().cancel();
+  host.app().wait_for_work();
+  host.frame();
+  EXPECT_EQ(host.app().status().rfind("distance matrices cancelled", 0), 0u) << host.app().status();
+
   host.app().start_judging("", (dir / "responses.csv").string(), 5);
   ASSERT_TRUE(host.app().judge_session());
   host.frame();

@@ -87,6 +87,42 @@ TEST(StudioAnimator, ALockedGroupKeepsItsWeightsAndTheRestIsFitted) {
   EXPECT_EQ(app.limits().num_locked(), 0);
 }
 
+// A muted target is out of the face the user sees: the fit holds it at 0, so the face
+// shown after the fit is the fit's answer, and its slider value is still there when it
+// is unmuted. The same for targets outside a solo.
+TEST(StudioAnimator, AFitLeavesMutedTargetsOutAndKeepsTheirValues) {
+  TempDir dir;
+  HeadlessHost host(1280, 800, on("sample-face", dir));
+  host.frame();
+  StudioApp& app = host.app();
+  const Rig& rig = app.rig();
+  const int happy = rig.target_index("happy"), sad = rig.target_index("sad");
+  Eigen::VectorXd ref = Eigen::VectorXd::Zero(rig.num_targets());
+  ref[happy] = 0.5;
+  ref[sad] = 0.3;
+  app.document().set_reference(ref, "happy and sad");
+  app.editor().set(sad, 0.25);
+  app.editor().set_muted(sad, true);
+  fit(host);
+  ASSERT_TRUE(app.fit_result());
+  EXPECT_EQ(app.fit_result()->hidden, (std::vector<std::string>{"sad"}));
+  EXPECT_EQ(app.fit_result()->perceptual.weights[sad], 0.0);
+  EXPECT_EQ(app.editor().effective(), app.fit_result()->perceptual.weights)
+      << "the face shown is the fit's answer";
+  EXPECT_EQ(weight(app, "sad"), 0.25) << "the muted slider keeps its value";
+  EXPECT_GT(weight(app, "happy"), 0.3);
+  // The readout measures the face shown: the fit's distance.
+  EXPECT_NEAR(app.distances().perceptual, app.fit_result()->perceptual.distance, 1e-9);
+
+  app.editor().set_muted(sad, false);
+  app.editor().set_solo(happy, true);  // only happy shown: the others held at 0
+  fit(host);
+  ASSERT_TRUE(app.fit_result());
+  EXPECT_EQ(app.fit_result()->hidden.size(), static_cast<size_t>(rig.num_targets() - 1));
+  EXPECT_EQ(app.editor().effective(), app.fit_result()->perceptual.weights);
+  EXPECT_EQ(weight(app, "sad"), 0.25);
+}
+
 TEST(StudioAnimator, AFitStaysWithinATargetsRange) {
   TempDir dir;
   HeadlessHost host(1280, 800, on("sample-face", dir));
@@ -220,6 +256,40 @@ TEST(StudioAnimator, ShiftDragsASliderTenTimesFiner) {
   host.hold_shift(false);
   host.frame();
   EXPECT_NEAR(weight(host.app(), "surprised"), 0.07, 0.01);
+}
+
+// Shift released mid-drag: the drag goes on at full speed from the value it reached,
+// never jumping to where the pointer is.
+TEST(StudioAnimator, ReleasingShiftMidDragGoesOnFromTheValueReached) {
+  TempDir dir;
+  HeadlessHost host(1280, 800, on("sample-face", dir));
+  host.frame();
+  host.frame();
+  const auto slider = host.app().widget("slider:surprised");
+  ASSERT_TRUE(slider);
+  const float width = slider->x1 - slider->x0, y = slider->cy();
+  const float x0 = slider->x0 + 2;
+  host.mouse_move(x0, y);
+  host.frame();
+  host.mouse_button(true);
+  host.frame();
+  host.hold_shift(true);
+  for (int i = 1; i <= 8; ++i) {  // 0.5 of the width, fine: +0.05
+    host.mouse_move(x0 + 0.5f * width * static_cast<float>(i) / 8, y);
+    host.frame();
+  }
+  const double fine = weight(host.app(), "surprised");
+  host.hold_shift(false);
+  host.frame();
+  EXPECT_NEAR(weight(host.app(), "surprised"), fine, 1e-6) << "no jump when Shift goes up";
+  for (int i = 1; i <= 4; ++i) {  // 0.2 of the width more, at full speed: +0.2
+    host.mouse_move(x0 + (0.5f + 0.2f * static_cast<float>(i) / 4) * width, y);
+    host.frame();
+  }
+  host.mouse_button(false);
+  host.frame();
+  EXPECT_NEAR(fine, 0.05, 0.01);
+  EXPECT_NEAR(weight(host.app(), "surprised"), fine + 0.2, 0.01);
 }
 
 TEST(StudioAnimator, AFilterOpensTheGroupsItMatchesIn) {

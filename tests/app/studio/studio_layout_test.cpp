@@ -118,6 +118,23 @@ TEST(StudioLayout, InspectorTabsAt1280x720) {
   host->click(metric->cx(), metric->cy());
   host->frame();
   render::write_png((kScreenshots / "metric-tab-1280x720.png").string(), host->screenshot());
+  // Every weighted feature listed has its name in full before its bar (or above it).
+  const LearnedMetric& m = host->app().metric();
+  int listed = 0;
+  for (int j = 0; j < m.num_features(); ++j) {
+    const std::string& name = m.feature_names[static_cast<size_t>(j)];
+    const auto text = host->app().widget("feature-name:" + name);
+    const auto bar = host->app().widget("feature-bar:" + name);
+    if (m.weights[j] == 0) {
+      EXPECT_FALSE(text) << name << " has no weight and is not listed";
+      continue;
+    }
+    if (!text) continue;  // beyond the top 20
+    ++listed;
+    ASSERT_TRUE(bar) << name;
+    EXPECT_TRUE(text->x1 <= bar->x0 || text->y1 <= bar->y0) << name << " runs into its bar";
+  }
+  EXPECT_GT(listed, 0);
   const fs::path csv = kScreenshots / "layout-expressions.csv";
   {
     std::ofstream(csv)

@@ -23,6 +23,7 @@ struct FitResult {
   double geometric_perceptual_distance = 0;  // D at the geometric fit's weights
   std::string report;                        // ReferenceFitSummary::brief_report()
   std::vector<std::string> locked;           // targets the fit held at their value
+  std::vector<std::string> hidden;           // muted or outside the solo: held at 0
   int limited = 0;                           // other targets held within a narrower range
 };
 

@@ -25,7 +25,8 @@ class MorphPanel {
 
  private:
   std::string filter_;
-  std::string shown_filter_;           // the filter the groups were last opened for
+  int relative_drag_ = -1;    // the slider of a drag that went fine (Shift): it stays relative
+  std::string shown_filter_;  // the filter the groups were last opened for
   std::uint64_t filter_document_ = 0;  // RigDocument::id() the filter was typed on
   bool mirror_ = false;
   std::string mix_id_ = "mix1", mix_file_;

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -106,10 +107,11 @@ class RigDocument {
 
   // The expression set of the matrix panel: replacing it stops the job and drops the old
   // matrices; compute_matrices() starts the job that fills them (`clusters_k` k-means
-  // clusters), recluster() redoes only the clusters.
+  // clusters) and tells `report` (optional, on the UI thread) when it finished or was
+  // cancelled; recluster() redoes only the clusters.
   const ExpressionMatrices& expressions() const { return expressions_; }
   void set_expressions(ExpressionSet set, std::string path);
-  void compute_matrices(int clusters_k);
+  void compute_matrices(int clusters_k, std::function<void(const std::string&)> report = {});
   void recluster(int clusters_k);
 
   // The face views: the current weights' face and the reference.

@@ -40,6 +40,12 @@ class WeightEditor {
   void set(int k, double v, bool mirror = false, bool record = true);
   // Replaces all values (projected onto the constraint), one undo step.
   void set_all(const Eigen::VectorXd& values);
+  // Whether target k is out of the face: muted, or not soloed while another is.
+  bool hidden(int k) const;
+  // Shows `weights` (a fit's answer, hidden targets at 0 in it): the values of the shown
+  // targets become theirs, hidden targets keep their slider values when the constraint
+  // allows (else they go to 0), so effective() == weights. One undo step.
+  void show_weights(const Eigen::VectorXd& weights);
   void reset(int k);
   void reset_all();
 
