@@ -41,12 +41,24 @@ void add_rig_args(CLI::App& cmd, RigArgs& args,
   cmd.add_option("--mesh", args.mesh,
                  "glTF: the mesh to use as the face when the file has several with morph "
                  "targets (default: the one with the most; `info` lists them)");
+  cmd.add_option("--identity", args.identity,
+                 "ICT-FaceKit: another person, the coefficients c0,c1,... of its identity modes "
+                 "(identity000.obj, ...; c ~ N(0,1) is a plausible face)");
 }
 
 Rig load_rig_args(const RigArgs& args) {
-  Rig rig = load_rig(args.rig, {args.mesh});
+  RigLoadOptions options;
+  options.mesh = args.mesh;
+  if (!args.identity.empty()) options.identity = parse_number_list(args.identity, "--identity");
+  Rig rig = load_rig(args.rig, options);
   if (!args.derive.empty()) rig = derive_targets(rig, load_derived_preset(args.derive));
   return rig;
+}
+
+RigArgs rig_at(const std::string& path) {
+  RigArgs args;
+  args.rig = path;
+  return args;
 }
 
 ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig) {

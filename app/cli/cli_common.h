@@ -18,13 +18,16 @@ struct RigArgs {
   std::string rig = "sample-face";
   std::string derive;
   std::string mesh;                      // glTF: the main mesh
+  std::string identity;                  // ICT-FaceKit: identity coefficients "c0,c1,..."
   std::vector<std::string> positionals;  // [RIG] FILE... when files follow the rig
 };
-// Adds [RIG], --derive and --mesh. `files` are required positionals after the optional RIG
-// (e.g. expressions.csv): given one value fewer than rig + files, the RIG is left out.
+// Adds [RIG], --derive, --mesh and --identity. `files` are required positionals after the optional
+// RIG (e.g. expressions.csv): given one value fewer than rig + files, the RIG is left out.
 void add_rig_args(CLI::App& cmd, RigArgs& args,
                   const std::vector<std::pair<std::string*, std::string>>& files = {});
 Rig load_rig_args(const RigArgs& args);
+// The arguments of the rig at `path`, nothing else set (a rig named by an option).
+RigArgs rig_at(const std::string& path);
 
 // read_expression_set, with its notes (a capture take's unmapped columns) on stderr.
 ExpressionSet read_expressions(const std::filesystem::path& path, const Rig& rig);

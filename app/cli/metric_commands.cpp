@@ -72,7 +72,7 @@ void register_metric_commands(CLI::App& app) {
     cmd->add_option("-o,--output", *out, "Output metric.json")->required();
     cmd->callback([=] {
       CommandInputs in{{*labels, *features, *parametric}, {}};
-      if (!rig_path->empty()) add_rig_input(in, RigArgs{*rig_path, "", "", {}});
+      if (!rig_path->empty()) add_rig_input(in, rig_at(*rig_path));
       refuse_outputs_over_inputs(in, {*out});
       if (!(*lambda >= 0)) throw InputError("--lambda: must be >= 0");
       FeatureTable f = read_feature_table(*features);
@@ -95,7 +95,7 @@ void register_metric_commands(CLI::App& app) {
         throw InputError("--scaling rig-span: give --rig, the rig the features came from");
       std::unique_ptr<Rig> rig;
       if (!rig_path->empty())
-        rig = std::make_unique<Rig>(load_rig_args(RigArgs{*rig_path, "", "", {}}));
+        rig = std::make_unique<Rig>(load_rig_args(rig_at(*rig_path)));
       if (!parametric->empty()) {
         const FeatureTable p = read_feature_table(*parametric);
         Eigen::MatrixXd joined(f.values.rows(), f.values.cols() + p.values.cols());

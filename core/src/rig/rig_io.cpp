@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
@@ -74,6 +76,37 @@ Rig assemble(std::string name, const fs::path& neutral_file,
     rig.target_names.push_back(targets[k].first);
   }
   return rig;
+}
+
+// Another ICT-FaceKit person: the neutral moved by the identity modes' deltas; the
+// expression deltas stay (ICT-FaceKit adds them on top of any identity).
+void apply_identity(Rig& rig, const fs::path& dir, const std::vector<double>& identity) {
+  std::vector<fs::path> files;
+  std::string coefficients;
+  for (size_t i = 0; i < identity.size(); ++i) {
+    char name[48];
+    std::snprintf(name, sizeof name, "identity%03zu.obj", i);
+    files.push_back(dir / name);
+    if (!fs::exists(files.back()))
+      throw InputError(files.back().string(), 0,
+                       "identity coefficient " + std::to_string(i + 1) + " of " +
+                           std::to_string(identity.size()) + " has no identity mode file");
+    if (!std::isfinite(identity[i]))
+      throw InputError("identity: coefficient " + std::to_string(i + 1) + " is not finite");
+    char c[32];
+    std::snprintf(c, sizeof c, "%s%g", i ? "," : "", identity[i]);
+    coefficients += c;
+  }
+  const std::vector<Mesh> modes = read_meshes(files);
+  const Positions generic = rig.neutral.vertices;
+  for (size_t i = 0; i < modes.size(); ++i) {
+    if (modes[i].num_vertices() != rig.num_vertices())
+      throw InputError(files[i].string(), 0,
+                       "identity mode has " + std::to_string(modes[i].num_vertices()) +
+                           " vertices, the neutral has " + std::to_string(rig.num_vertices()));
+    rig.neutral.vertices += identity[i] * (modes[i].vertices - generic);
+  }
+  rig.name = "ict-facekit (identity " + coefficients + ")";
 }
 
 std::vector<int> vertex_set_from_json(const json& j, int num_vertices, const std::string& field) {
@@ -245,7 +278,7 @@ bool is_ict_facekit(const fs::path& folder) {
   return fs::exists(ict_model_dir(folder) / "generic_neutral_mesh.obj");
 }
 
-Rig load_ict_facekit(const fs::path& folder) {
+Rig load_ict_facekit(const fs::path& folder, const std::vector<double>& identity) {
   const fs::path dir = ict_model_dir(folder);
   std::vector<std::string> names;
   const fs::path index = dir / "vertex_indices.json";
@@ -271,6 +304,7 @@ Rig load_ict_facekit(const fs::path& folder) {
   for (const auto& n : names) targets.emplace_back(n, dir / (n + ".obj"));
   Rig rig = assemble("ict-facekit", dir / "generic_neutral_mesh.obj", targets);
   rig.constraint = WeightConstraint::kBox;
+  if (!identity.empty()) apply_identity(rig, dir, identity);
   // The lacrimal fluid, eye blend and eye occlusion meshes are ICT-FaceKit's transparent
   // overlays over the eyes (its MTL gives them no opacity); drawn opaque they hide the
   // eyes behind grey shells. The eyelashes are alpha-textured strips: drawn as solid
@@ -295,11 +329,15 @@ Rig load_ict_facekit(const fs::path& folder) {
 namespace {
 
 Rig load_rig_unwelded(const fs::path& path, const RigLoadOptions& options) {
+  if (!options.identity.empty() && !(fs::is_directory(path) && is_ict_facekit(path)))
+    throw InputError(path.string(), 0,
+                     "identity coefficients need an ICT-FaceKit folder (only it has identity "
+                     "modes)");
   if (path == "sample-face") return make_sample_face();
   if (!fs::exists(path)) throw InputError(path.string(), 0, "no such rig folder or file");
   if (fs::is_directory(path)) {
     if (fs::exists(path / "rig.json")) return load_rig_json(path / "rig.json");
-    if (is_ict_facekit(path)) return load_ict_facekit(path);
+    if (is_ict_facekit(path)) return load_ict_facekit(path, options.identity);
     throw InputError(path.string(), 0, "folder has no rig.json and is not an ICT-FaceKit folder");
   }
   if (path.extension() == ".json") return load_rig_json(path);

@@ -8,11 +8,11 @@
 
 namespace blendmetric {
 
-Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& field) {
+std::vector<double> parse_number_list(const std::string& text, const std::string& field) {
   std::vector<double> values;
-  if (text.empty()) throw InputError(field + ": no weights given");
+  if (text.empty()) throw InputError(field + ": no numbers given");
   if (text.back() == ',')
-    throw InputError(field + ": '" + text + "' ends with a comma (an empty weight)");
+    throw InputError(field + ": '" + text + "' ends with a comma (an empty number)");
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
@@ -21,6 +21,12 @@ Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std
       throw InputError(field + ": '" + item + "' is not a finite number");
     values.push_back(v);
   }
+  return values;
+}
+
+Eigen::VectorXd parse_weights(const std::string& text, const Rig& rig, const std::string& field) {
+  if (text.empty()) throw InputError(field + ": no weights given");
+  std::vector<double> values = parse_number_list(text, field);
   Eigen::VectorXd w =
       Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   check_weights(rig, w, field);

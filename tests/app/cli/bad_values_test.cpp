@@ -29,6 +29,10 @@ TEST(BadValues, AreRefusedWithOneLine) {
   expect_bad_input("serve " + dir.path().string() + " --threads 1000000000", "--threads", out);
   expect_bad_input("serve " + dir.path().string() + " --rate-limit nan", "--rate-limit", out);
   expect_bad_input("serve " + dir.path().string() + " --rate-limit -1", "--rate-limit", out);
+  expect_bad_input("blend sample-face --identity 1,-0.5 --weights 0.1,0,0,0,0" + o, "ICT-FaceKit",
+                   out);
+  expect_bad_input("blend sample-face --identity 1,x --weights 0.1,0,0,0,0" + o,
+                   "--identity: 'x' is not a finite number", out);
   // CLI11's own errors are one line too.
   expect_bad_input("features --no-such-option" + o, "no-such-option", out);
 }

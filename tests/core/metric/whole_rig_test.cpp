@@ -8,10 +8,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "blendmetric/evaluation/experiment_pipeline.h"
+#include "blendmetric/experiment/expression_grid.h"
+#include "blendmetric/experiment/triplets.h"
 #include "blendmetric/features/feature_extractor.h"
+#include "blendmetric/metric/baseline_distances.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"
@@ -110,6 +114,28 @@ TEST(WholeRig, DefaultMetricOnIctFaceKit) {
 
 TEST(WholeRig, DefaultMetricOnTheSampleFace) {
   check_whole_rig(make_sample_face(), default_metric());
+}
+
+// On a rig it was not learned on, the default metric may not lose more than a few points
+// to the Euclidean distance on any panel. Where the two order a triplet alike they score
+// alike, so their disagreement over the triplets of the paper's protocol on the sample
+// face (grid 0.1, 28 selected, all triplets past the 0.001 threshold) bounds the loss.
+// Measured 3.6% on 2026-12-24 (README); the test guards 5%.
+TEST(WholeRig, OnTheSampleFaceTheDefaultMetricOrdersThePapersTripletsAsEuclideanDoes) {
+  const Rig rig = make_sample_face();
+  const ExpressionSet set = select_uniform_by_distance(rig, expression_grid(rig, 0.1), 28);
+  const std::vector<Triplet> triplets = all_triplets(rig, set, 0.001);
+  ASSERT_GT(triplets.size(), 1000u);
+  const Eigen::MatrixXd p = distance_matrix(rig, set.weights, "default", {});
+  const Eigen::MatrixXd e = euclidean_distance_matrix(rig, set.weights);
+  int differ = 0;
+  for (const Triplet& t : triplets)
+    differ += (p(t.ref, t.a) < p(t.ref, t.c)) != (e(t.ref, t.a) < e(t.ref, t.c));
+  const double share = static_cast<double>(differ) / static_cast<double>(triplets.size());
+  std::printf(
+      "default metric vs Euclidean on the sample face: %d of %zu triplets differ (%.2f%%)\n",
+      differ, triplets.size(), 100 * share);
+  EXPECT_LE(share, 0.05);
 }
 
 // A metric `experiment` learns on the sample face by default (SIMULATED observers; the

@@ -144,5 +144,49 @@ TEST(IctFaceKit, LoadsAsRigWith53TargetsAndFaceRegion) {
   EXPECT_GT(emotions.deltas.col(0).norm(), 0.0);
 }
 
+// Another person: the neutral is ICT-FaceKit's rule, neutral + sum_i c_i (identity_i -
+// neutral), checked against the identity files read here; the expression deltas stay.
+TEST(IctFaceKit, IdentityCoefficientsMakeAnotherPersonWithTheSameDeltas) {
+  const auto ict = testing::ict_facekit_path();
+  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit not found";
+  const Rig generic = load_rig(ict);
+  RigLoadOptions o;
+  o.identity = {1.5, -0.75, 0.0, 2.0};
+  const Rig person = load_rig(ict, o);
+  const std::filesystem::path dir = ict / "FaceXModel";
+  const Mesh neutral = read_mesh(dir / "generic_neutral_mesh.obj");
+  Positions expected = neutral.vertices;
+  const char* files[] = {"identity000.obj", "identity001.obj", "identity002.obj",
+                         "identity003.obj"};
+  for (int i = 0; i < 4; ++i)
+    expected += o.identity[static_cast<size_t>(i)] *
+                (read_mesh(dir / files[i]).vertices - neutral.vertices);
+  EXPECT_LT((person.neutral.vertices - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((person.neutral.vertices - generic.neutral.vertices).cwiseAbs().maxCoeff(), 1e-3)
+      << "a different face";
+  EXPECT_EQ(person.deltas, generic.deltas);
+  EXPECT_EQ(person.feature_region, generic.feature_region);
+  EXPECT_EQ(person.name, "ict-facekit (identity 1.5,-0.75,0,2)");
+
+  o.identity.assign(11, 0.5);  // ICT-FaceKit ships 10 modes
+  try {
+    load_rig(ict, o);
+    ADD_FAILURE() << "11 coefficients accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("identity010.obj"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RigIo, IdentityCoefficientsAreRefusedForARigWithoutIdentityModes) {
+  RigLoadOptions o;
+  o.identity = {1.0};
+  try {
+    load_rig("sample-face", o);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ICT-FaceKit"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace blendmetric

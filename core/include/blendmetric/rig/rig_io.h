@@ -20,6 +20,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "blendmetric/rig/rig.h"
 
@@ -27,6 +28,11 @@ namespace blendmetric {
 
 struct RigLoadOptions {
   std::string mesh;  // glTF: the mesh to take (by name) when the file has several
+  // ICT-FaceKit: coefficients c_0, c_1, ... of its identity modes (identity000.obj, ...),
+  // making another person: neutral + sum_i c_i (identity_i - neutral), the expression
+  // deltas added on top unchanged (as ICT-FaceKit defines it; c_i ~ N(0, 1) is a
+  // plausible person). Empty: the generic neutral. Refused for any other rig.
+  std::vector<double> identity;
 };
 
 // Loads a rig from a folder, its rig.json, an ICT-FaceKit folder, a glTF 2.0 file
@@ -35,8 +41,9 @@ struct RigLoadOptions {
 Rig load_rig(const std::filesystem::path& path, const RigLoadOptions& options = {});
 
 // Loads an ICT-FaceKit folder: 53 ARKit-named targets, box constraint, feature region
-// = the face area (vertices 0-9408).
-Rig load_ict_facekit(const std::filesystem::path& folder);
+// = the face area (vertices 0-9408); with `identity`, another person (RigLoadOptions).
+// Throws InputError naming the identity file that is missing or does not fit.
+Rig load_ict_facekit(const std::filesystem::path& folder, const std::vector<double>& identity = {});
 // True if `folder` looks like an ICT-FaceKit folder (or its FaceXModel/).
 bool is_ict_facekit(const std::filesystem::path& folder);
 
