@@ -96,6 +96,23 @@ void BM_StudioFrameWhileDraggingIct(benchmark::State& state) {
 }
 BENCHMARK(BM_StudioFrameWhileDraggingIct)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same with the saliency overlay on (the field recomputed for the new face).
+void BM_StudioFrameWhileDraggingIctSaliency(benchmark::State& state) {
+  const auto hosted = ict_host(state);
+  if (!hosted) return;
+  HeadlessHost& host = *hosted;
+  host.app().overlay().field = blendmetric::OverlayField::kSaliency;
+  host.frame();
+  host.app().wait_for_work();
+  const int k = ict_slider(host.app().rig());
+  int i = 0;
+  for (auto _ : state) {
+    host.app().editor().set(k, 0.5 + 0.4 * std::sin(0.1 * i++), false, false);
+    host.frame();
+  }
+}
+BENCHMARK(BM_StudioFrameWhileDraggingIctSaliency)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // A frame while the camera orbits ICT (the left button dragged over the current view):
 // the weights stay, only the camera changes.
 void BM_StudioOrbitIct(benchmark::State& state) {

@@ -1,6 +1,8 @@
 #include "blendmetric/studio/face_view.h"
 
 #include <algorithm>
+#include <chrono>
+#include <optional>
 
 namespace blendmetric::studio {
 
@@ -16,24 +18,72 @@ FaceView::FaceView(const Rig& rig)
 void FaceView::set_positions(const Positions& positions) {
   positions_ = positions;
   mesh_.set_positions(positions_);
-  values_stale_ = drawn_stale_ = true;
+  ++positions_stamp_;
+  drawn_stale_ = true;
+}
+
+void FaceView::adopt_pending(bool wait) {
+  if (!pending_.valid()) return;
+  if (!wait && pending_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  values_ = pending_.get();  // leaves pending_ invalid
+  mesh_.set_scalars(values_);
+  ++values_version_;
+  values_stamp_ = pending_stamp_;
+  values_field_ = pending_field_;
+  values_reference_ = pending_reference_;
+  drawn_stale_ = true;
 }
 
 const Eigen::VectorXd& FaceView::overlay_values(OverlayField field, const Positions* reference) {
-  if (values_stale_ || values_field_ != field || values_reference_ != reference) {
-    values_ = blendmetric::overlay_values(analyzer_, field, positions_, rig_.neutral.vertices,
-                                          reference, rig_.surface_vertex);
-    mesh_.set_scalars(values_);
-    ++values_version_;
-    values_stale_ = false;
-    values_field_ = field;
-    values_reference_ = reference;
+  adopt_pending(false);
+  if (values_current(field, reference)) return values_;
+  const bool moved_only = values_field_ == field && values_reference_ == reference &&
+                          values_.size() == rig_.num_vertices();
+  if (moved_only && rig_.num_vertices() > kOverlayOnWorkerVertices) {
+    if (!pending_.valid()) {  // one at a time; the next starts from the newest face
+      pending_stamp_ = positions_stamp_;
+      pending_field_ = field;
+      pending_reference_ = reference;
+      const Rig& rig = rig_;
+      SurfaceAnalyzer& analyzer = analyzer_;
+      pending_ = std::async(
+          std::launch::async,
+          [&rig, &analyzer, field, positions = positions_,
+           ref = reference ? std::optional<Positions>(*reference) : std::nullopt] {
+            return blendmetric::overlay_values(analyzer, field, positions, rig.neutral.vertices,
+                                               ref ? &*ref : nullptr, rig.surface_vertex);
+          });
+    }
+    return values_;  // an earlier face's, until the worker's land
   }
+  adopt_pending(true);  // the analyzer is free again
+  values_ = blendmetric::overlay_values(analyzer_, field, positions_, rig_.neutral.vertices,
+                                        reference, rig_.surface_vertex);
+  mesh_.set_scalars(values_);
+  ++values_version_;
+  values_stamp_ = positions_stamp_;
+  values_field_ = field;
+  values_reference_ = reference;
   return values_;
+}
+
+void FaceView::wait_overlay() {
+  adopt_pending(true);
+  if (values_field_ != OverlayField::kNone) overlay_values(values_field_, values_reference_);
+  adopt_pending(true);
+  if (values_field_ != OverlayField::kNone && !values_current(values_field_, values_reference_)) {
+    // The worker had an earlier face: once more, now synchronously.
+    values_stamp_ = 0;
+    const OverlayField field = values_field_;
+    const Positions* reference = values_reference_;
+    values_field_ = OverlayField::kNone;
+    overlay_values(field, reference);
+  }
 }
 
 void FaceView::draw(int width, int height, const render::Camera& camera,
                     const OverlaySettings& overlay, const Positions* reference, bool fast) {
+  adopt_pending(false);  // values from the worker redraw the view
   if (!drawn_stale_ && fast == drawn_fast_ && width == drawn_w_ && height == drawn_h_ &&
       camera == drawn_camera_ && overlay == drawn_overlay_ &&
       (overlay.field != OverlayField::kDistance || values_reference_ == reference)) {

@@ -73,7 +73,8 @@ void RigDocument::update() {
 
 bool RigDocument::wants_frames() const {
   return job_.running() || live_->busy() || views_fast() || sensitivities_pending_ ||
-         current_view_.drawn_fast() || reference_view_.drawn_fast();
+         current_view_.drawn_fast() || reference_view_.drawn_fast() ||
+         current_view_.overlay_busy() || reference_view_.overlay_busy();
 }
 
 void RigDocument::wait_for_work() {
@@ -83,6 +84,8 @@ void RigDocument::wait_for_work() {
   live_->wait_idle();
   typical_->wait();
   readout_ = live_->readout();
+  current_view_.wait_overlay();
+  reference_view_.wait_overlay();
 }
 
 void RigDocument::measure_anew() {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <future>
 #include <memory>
 
 #include "blendmetric/features/vertex_overlay.h"
@@ -31,6 +32,10 @@ struct OverlaySettings {
   }
 };
 
+// Above this many vertices a moved face's overlay is computed on a worker thread
+// (ICT-FaceKit's saliency takes a third of a second; the sample face's a few ms).
+inline constexpr int kOverlayOnWorkerVertices = 10000;
+
 class FaceView {
  public:
   explicit FaceView(const Rig& rig);
@@ -45,11 +50,22 @@ class FaceView {
   // An unchanged view is not drawn again.
   void draw(int width, int height, const render::Camera& camera, const OverlaySettings& overlay,
             const Positions* reference, bool fast = false);
-  void invalidate_overlay() { values_stale_ = drawn_stale_ = true; }
-  // The values of `field` on this face (`reference` as for draw()), computed when stale;
-  // values_version() changes whenever they are recomputed.
+  void invalidate_overlay() {
+    ++positions_stamp_;
+    drawn_stale_ = true;
+  }
+  // The values of `field` on this face (`reference` as for draw()); values_version()
+  // changes whenever they are replaced. On a rig of more than kOverlayOnWorkerVertices
+  // vertices, a face that moved (same field and reference) gets its values from a worker
+  // thread: this returns the newest finished values (of an earlier face) at once and the
+  // view is redrawn when the new ones land, so a frame never waits on saliency or
+  // curvature. A new field or reference, and smaller rigs, are computed here and now.
   const Eigen::VectorXd& overlay_values(OverlayField field, const Positions* reference);
   std::uint64_t values_version() const { return values_version_; }
+  // Whether the worker is computing values (the window keeps drawing until they land).
+  bool overlay_busy() const { return pending_.valid(); }
+  // Blocks until the values of the current face are there (tests, screenshots).
+  void wait_overlay();
   unsigned texture() const { return drawn_fast_ ? fast_target_.texture() : target_.texture(); }
   // Whether the texture holds a fast frame, to be redrawn sharp by a still one.
   bool drawn_fast() const { return drawn_fast_; }
@@ -65,13 +81,27 @@ class FaceView {
   const Rig& rig_;
   render::MeshRenderer mesh_;
   render::RenderTarget target_, fast_target_;
-  SurfaceAnalyzer analyzer_;
+  // Takes a finished worker result, if any, as the view's values (UI thread).
+  void adopt_pending(bool wait);
+  bool values_current(OverlayField field, const Positions* reference) const {
+    return values_stamp_ == positions_stamp_ && values_field_ == field &&
+           values_reference_ == reference;
+  }
+
+  SurfaceAnalyzer analyzer_;  // used by one computation at a time: here or on the worker
   Positions positions_;
   Eigen::VectorXd values_;
   std::uint64_t values_version_ = 0;
-  bool values_stale_ = true;
+  // positions_stamp_ counts face changes; values_stamp_ is the face values_ belong to.
+  std::uint64_t positions_stamp_ = 1, values_stamp_ = 0;
   OverlayField values_field_ = OverlayField::kNone;
   const Positions* values_reference_ = nullptr;
+  // The worker's computation: of face pending_stamp_ (declared after the analyzer it uses,
+  // so it is waited for first on destruction).
+  std::future<Eigen::VectorXd> pending_;
+  std::uint64_t pending_stamp_ = 0;
+  OverlayField pending_field_ = OverlayField::kNone;
+  const Positions* pending_reference_ = nullptr;
   render::ScalarRange range_;
   bool signed_ = false;
   // What the texture shows, so an unchanged view is not drawn again.
