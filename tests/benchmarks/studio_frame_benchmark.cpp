@@ -82,26 +82,13 @@ std::unique_ptr<HeadlessHost> ict_host(benchmark::State& state) {
 // The slider an animator drags on ICT: the jaw.
 int ict_slider(const blendmetric::Rig& rig) { return std::max(0, rig.target_index("jawOpen")); }
 
-// A frame while a slider is dragged on ICT: what the user sees of the new face.
-void BM_StudioFrameWhileDraggingIct(benchmark::State& state) {
+// A frame while a slider is dragged on ICT: what the user sees of the new face, with
+// `overlay` shown (the field recomputed for each new face).
+void drag_ict(benchmark::State& state, blendmetric::OverlayField overlay) {
   const auto hosted = ict_host(state);
   if (!hosted) return;
   HeadlessHost& host = *hosted;
-  const int k = ict_slider(host.app().rig());
-  int i = 0;
-  for (auto _ : state) {
-    host.app().editor().set(k, 0.5 + 0.4 * std::sin(0.1 * i++), false, false);
-    host.frame();
-  }
-}
-BENCHMARK(BM_StudioFrameWhileDraggingIct)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-// The same with the saliency overlay on (the field recomputed for the new face).
-void BM_StudioFrameWhileDraggingIctSaliency(benchmark::State& state) {
-  const auto hosted = ict_host(state);
-  if (!hosted) return;
-  HeadlessHost& host = *hosted;
-  host.app().overlay().field = blendmetric::OverlayField::kSaliency;
+  host.app().overlay().field = overlay;
   host.frame();
   host.app().wait_for_work();
   const int k = ict_slider(host.app().rig());
@@ -110,6 +97,13 @@ void BM_StudioFrameWhileDraggingIctSaliency(benchmark::State& state) {
     host.app().editor().set(k, 0.5 + 0.4 * std::sin(0.1 * i++), false, false);
     host.frame();
   }
+}
+void BM_StudioFrameWhileDraggingIct(benchmark::State& state) {
+  drag_ict(state, blendmetric::OverlayField::kNone);
+}
+BENCHMARK(BM_StudioFrameWhileDraggingIct)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_StudioFrameWhileDraggingIctSaliency(benchmark::State& state) {
+  drag_ict(state, blendmetric::OverlayField::kSaliency);
 }
 BENCHMARK(BM_StudioFrameWhileDraggingIctSaliency)->Unit(benchmark::kMillisecond)->UseRealTime();
 
