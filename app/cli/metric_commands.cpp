@@ -94,8 +94,7 @@ void register_metric_commands(CLI::App& app) {
       if (span && rig_path->empty())
         throw InputError("--scaling rig-span: give --rig, the rig the features came from");
       std::unique_ptr<Rig> rig;
-      if (!rig_path->empty())
-        rig = std::make_unique<Rig>(load_rig_args(rig_at(*rig_path)));
+      if (!rig_path->empty()) rig = std::make_unique<Rig>(load_rig_args(rig_at(*rig_path)));
       if (!parametric->empty()) {
         const FeatureTable p = read_feature_table(*parametric);
         Eigen::MatrixXd joined(f.values.rows(), f.values.cols() + p.values.cols());

@@ -48,6 +48,7 @@ TypicalScale::~TypicalScale() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
+    cancel_ = true;
   }
   cv_.notify_all();
   worker_.join();
@@ -58,6 +59,7 @@ void TypicalScale::compute(const LearnedMetric& metric, const FeatureOptions& op
     std::lock_guard<std::mutex> lock(mutex_);
     request_ = Request{metric, options};
     result_.reset();
+    cancel_ = working_;  // the one in progress is superseded
   }
   cv_.notify_all();
 }
@@ -80,15 +82,22 @@ void TypicalScale::worker_loop() {
     const Request r = std::move(*request_);
     request_.reset();
     working_ = true;
+    cancel_ = false;
     lock.unlock();       // the UI reads distances() (none yet) meanwhile
     TypicalDistances d;  // medians 0 (no ratio shown) when the rig cannot say
+    bool cancelled = false;
     try {
-      d = typical_distances(rig_, r.metric, r.options);
+      RunControl control;
+      control.cancel = &cancel_;
+      d = typical_distances(rig_, r.metric, r.options, control);
+    } catch (const Cancelled&) {
+      cancelled = true;
     } catch (const std::exception&) {
     }
     lock.lock();
     working_ = false;
-    if (!request_) result_ = std::move(d);  // a newer request supersedes this result
+    // A newer request supersedes this result (and cancelled this one).
+    if (!request_ && !cancelled) result_ = std::move(d);
     cv_.notify_all();
   }
 }

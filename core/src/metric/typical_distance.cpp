@@ -11,7 +11,7 @@ double median_of(const std::vector<double>& v) { return describe(v.data(), v.siz
 }  // namespace
 
 TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric,
-                                   const FeatureOptions& options) {
+                                   const FeatureOptions& options, const RunControl& control) {
   TypicalDistances out;
   const int n = rig.num_targets();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
@@ -19,6 +19,8 @@ TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric,
   const VertexDistance euclidean(rig);
   const Eigen::VectorXd neutral = metric_input(metric, fx.compute(zero), zero, rig, "metric");
   for (int k = 0; k < n; ++k) {
+    if (control.cancelled()) throw Cancelled("typical distances");
+    control.report("targets", static_cast<double>(k) / n);
     const Eigen::VectorXd w = Eigen::VectorXd::Unit(n, k);
     out.euclidean.push_back(euclidean(zero, w));
     out.parametric.push_back(1.0);  // |e_k - 0|
@@ -28,6 +30,7 @@ TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric,
   out.median_euclidean = median_of(out.euclidean);
   out.median_parametric = median_of(out.parametric);
   out.median_perceptual = median_of(out.perceptual);
+  control.report("targets", 1.0);
   return out;
 }
 

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <string>
+#include <vector>
 
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/rig/sample_face.h"
@@ -42,6 +45,31 @@ TEST(TypicalDistances, EveryTargetOfTheSampleFaceHasAPerceptualDistanceAndTheMed
   std::vector<double> s = t.perceptual;
   std::sort(s.begin(), s.end());
   EXPECT_DOUBLE_EQ(t.median_perceptual, s[2]);
+}
+
+// The run contract: progress per target up to 1, and a cancel stops it with Cancelled
+// after the target in progress (no partial medians).
+TEST(TypicalDistances, ReportsProgressPerTargetAndStopsWhenCancelled) {
+  const Rig rig = make_sample_face();
+  const LearnedMetric metric = adapt_metric(default_metric(), rig, {});
+  std::vector<double> seen;
+  std::atomic<bool> cancel{false};
+  RunControl control;
+  control.cancel = &cancel;
+  control.progress = [&](const std::string& stage, double f) {
+    EXPECT_EQ(stage, "targets");
+    seen.push_back(f);
+  };
+  typical_distances(rig, metric, metric_feature_options(metric, {}), control);
+  EXPECT_EQ(seen, (std::vector<double>{0, 0.2, 0.4, 0.6, 0.8, 1.0}));
+  seen.clear();
+  control.progress = [&](const std::string&, double f) {
+    seen.push_back(f);
+    if (f >= 0.4) cancel = true;
+  };
+  EXPECT_THROW(typical_distances(rig, metric, metric_feature_options(metric, {}), control),
+               Cancelled);
+  EXPECT_EQ(seen.size(), 3u) << "stopped before the fourth target";
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/metric/learned_metric.h"
 #include "blendmetric/rig/rig.h"
+#include "blendmetric/run/run_control.h"
 
 namespace blendmetric {
 
@@ -23,8 +24,10 @@ struct TypicalDistances {
 // Inputs: `rig`; `metric` already adapted to the rig (adapt_metric); `options` the feature
 // options the metric is computed with (metric_feature_options). Output: the distances of
 // each target alone at weight 1 from the neutral and their medians. Cost: one feature
-// evaluation per target (ICT-FaceKit, 53 targets: about 1.5 s on one thread).
+// evaluation per target (ICT-FaceKit, 53 targets: about 1.5 s on one thread). `control`:
+// progress (stage "targets") and cancel, checked per target; cancelled, it throws
+// Cancelled (a partial median would mislead).
 TypicalDistances typical_distances(const Rig& rig, const LearnedMetric& metric,
-                                   const FeatureOptions& options);
+                                   const FeatureOptions& options, const RunControl& control = {});
 
 }  // namespace blendmetric

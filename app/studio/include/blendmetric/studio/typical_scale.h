@@ -5,6 +5,7 @@
 // computed on a thread of their own, once per rig and metric; a frame never waits on them.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -41,12 +42,12 @@ class TypicalScale {
  public:
   // `rig` must outlive this.
   explicit TypicalScale(const Rig& rig);
-  ~TypicalScale();  // waits for a computation in progress (at most one)
+  ~TypicalScale();  // cancels a computation in progress and waits for it to stop
   TypicalScale(const TypicalScale&) = delete;
   TypicalScale& operator=(const TypicalScale&) = delete;
 
   // Starts computing typical_distances(rig, metric, options) (`metric` adapted to the rig,
-  // `options` what it is computed with); replaces any earlier request.
+  // `options` what it is computed with); replaces any earlier request, cancelling it.
   void compute(const LearnedMetric& metric, const FeatureOptions& options);
   // The result of the newest request; none while it is being computed.
   std::optional<TypicalDistances> distances() const;
@@ -66,7 +67,8 @@ class TypicalScale {
   std::optional<Request> request_;
   std::optional<TypicalDistances> result_;
   bool working_ = false, stop_ = false;
-  std::thread worker_;  // last: started once the rest stands
+  std::atomic<bool> cancel_{false};  // stops the computation in progress
+  std::thread worker_;               // last: started once the rest stands
 };
 
 }  // namespace blendmetric::studio
