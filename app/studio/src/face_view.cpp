@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <optional>
 
 namespace blendmetric::studio {
 
@@ -39,24 +38,26 @@ const Eigen::VectorXd& FaceView::overlay_values(OverlayField field, const Positi
   if (values_current(field, reference)) return values_;
   const bool moved_only = values_field_ == field && values_reference_ == reference &&
                           values_.size() == rig_.num_vertices();
-  if (moved_only && rig_.num_vertices() > kOverlayOnWorkerVertices) {
+  // Displacement and distance are a norm per vertex: cheap enough for the frame.
+  const bool surface_field =
+      field != OverlayField::kDisplacement && field != OverlayField::kDistance;
+  if (moved_only && surface_field && rig_.num_vertices() > kOverlayOnWorkerVertices) {
     if (!pending_.valid()) {  // one at a time; the next starts from the newest face
       pending_stamp_ = positions_stamp_;
       pending_field_ = field;
       pending_reference_ = reference;
       const Rig& rig = rig_;
       SurfaceAnalyzer& analyzer = analyzer_;
-      pending_ = std::async(
-          std::launch::async,
-          [&rig, &analyzer, field, positions = positions_,
-           ref = reference ? std::optional<Positions>(*reference) : std::nullopt] {
-            return blendmetric::overlay_values(analyzer, field, positions, rig.neutral.vertices,
-                                               ref ? &*ref : nullptr, rig.surface_vertex);
-          });
+      pending_ = std::async(std::launch::async, [&rig, &analyzer, field, positions = positions_] {
+        // Surface fields read no reference face.
+        return blendmetric::overlay_values(analyzer, field, positions, rig.neutral.vertices,
+                                           nullptr, rig.surface_vertex);
+      });
     }
     return values_;  // an earlier face's, until the worker's land
   }
-  adopt_pending(true);  // the analyzer is free again
+  adopt_pending(true);                                   // the analyzer is free again
+  if (values_current(field, reference)) return values_;  // the worker's were this face's
   values_ = blendmetric::overlay_values(analyzer_, field, positions_, rig_.neutral.vertices,
                                         reference, rig_.surface_vertex);
   mesh_.set_scalars(values_);

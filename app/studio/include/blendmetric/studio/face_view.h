@@ -56,10 +56,10 @@ class FaceView {
   }
   // The values of `field` on this face (`reference` as for draw()); values_version()
   // changes whenever they are replaced. On a rig of more than kOverlayOnWorkerVertices
-  // vertices, a face that moved (same field and reference) gets its values from a worker
-  // thread: this returns the newest finished values (of an earlier face) at once and the
-  // view is redrawn when the new ones land, so a frame never waits on saliency or
-  // curvature. A new field or reference, and smaller rigs, are computed here and now.
+  // vertices, a face that moved (same field and reference) gets its curvature or saliency
+  // from a worker thread: this returns the newest finished values (of an earlier face) at once and
+  // the view is redrawn when the new ones land, so a frame never waits on saliency or curvature. A
+  // new field or reference, and smaller rigs, are computed here and now.
   const Eigen::VectorXd& overlay_values(OverlayField field, const Positions* reference);
   std::uint64_t values_version() const { return values_version_; }
   // Whether the worker is computing values (the window keeps drawing until they land).
