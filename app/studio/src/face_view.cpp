@@ -56,8 +56,13 @@ const Eigen::VectorXd& FaceView::overlay_values(OverlayField field, const Positi
     }
     return values_;  // an earlier face's, until the worker's land
   }
-  adopt_pending(true);                                   // the analyzer is free again
-  if (values_current(field, reference)) return values_;  // the worker's were this face's
+  compute_now(field, reference);
+  return values_;
+}
+
+void FaceView::compute_now(OverlayField field, const Positions* reference) {
+  adopt_pending(true);                           // the analyzer is free again
+  if (values_current(field, reference)) return;  // the worker's were this face's
   values_ = blendmetric::overlay_values(analyzer_, field, positions_, rig_.neutral.vertices,
                                         reference, rig_.surface_vertex);
   mesh_.set_scalars(values_);
@@ -65,21 +70,10 @@ const Eigen::VectorXd& FaceView::overlay_values(OverlayField field, const Positi
   values_stamp_ = positions_stamp_;
   values_field_ = field;
   values_reference_ = reference;
-  return values_;
 }
 
 void FaceView::wait_overlay() {
-  adopt_pending(true);
-  if (values_field_ != OverlayField::kNone) overlay_values(values_field_, values_reference_);
-  adopt_pending(true);
-  if (values_field_ != OverlayField::kNone && !values_current(values_field_, values_reference_)) {
-    // The worker had an earlier face: once more, now synchronously.
-    values_stamp_ = 0;
-    const OverlayField field = values_field_;
-    const Positions* reference = values_reference_;
-    values_field_ = OverlayField::kNone;
-    overlay_values(field, reference);
-  }
+  if (values_field_ != OverlayField::kNone) compute_now(values_field_, values_reference_);
 }
 
 void FaceView::draw(int width, int height, const render::Camera& camera,

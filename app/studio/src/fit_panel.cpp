@@ -29,14 +29,17 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
   const TargetLimits& target_limits = doc.limits();
   // The fit works on the face as shown: a muted target (or one outside the solo) is
   // held at 0, and keeps its slider value for when it is shown again.
+  std::vector<char> hidden(static_cast<size_t>(rig.num_targets()));
   for (int k = 0; k < rig.num_targets(); ++k) {
-    if (doc.editor().hidden(k)) result->hidden.push_back(rig.target_names[static_cast<size_t>(k)]);
+    hidden[static_cast<size_t>(k)] = doc.editor().hidden(k);
+    if (hidden[static_cast<size_t>(k)])
+      result->hidden.push_back(rig.target_names[static_cast<size_t>(k)]);
   }
   std::optional<WeightLimits> limits;
   if (target_limits.any() || !result->hidden.empty()) {
     limits = target_limits.for_fit(start);
     for (int k = 0; k < rig.num_targets(); ++k) {
-      if (doc.editor().hidden(k)) limits->lock(k, 0.0);
+      if (hidden[static_cast<size_t>(k)]) limits->lock(k, 0.0);
     }
     if (const std::string why = limits->invalid(rig); !why.empty()) {
       app.set_status("fit not started: " + why, true);
@@ -44,7 +47,7 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
     }
   }
   for (int k = 0; k < rig.num_targets(); ++k) {
-    if (doc.editor().hidden(k)) continue;
+    if (hidden[static_cast<size_t>(k)]) continue;
     if (target_limits.locked(k)) {
       result->locked.push_back(rig.target_names[static_cast<size_t>(k)]);
     } else if (target_limits.limited(k)) {

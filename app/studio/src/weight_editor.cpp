@@ -74,15 +74,20 @@ WeightEditor::WeightEditor(const Rig& rig)
       muted_(static_cast<size_t>(rig.num_targets()), false),
       solo_(static_cast<size_t>(rig.num_targets()), false) {}
 
+bool WeightEditor::any_solo() const {
+  return std::find(solo_.begin(), solo_.end(), true) != solo_.end();
+}
+
 bool WeightEditor::hidden(int k) const {
-  const bool any_solo = std::find(solo_.begin(), solo_.end(), true) != solo_.end();
-  return muted_[static_cast<size_t>(k)] || (any_solo && !solo_[static_cast<size_t>(k)]);
+  return muted_[static_cast<size_t>(k)] || (any_solo() && !solo_[static_cast<size_t>(k)]);
 }
 
 Eigen::VectorXd WeightEditor::effective() const {
   Eigen::VectorXd w = values_;
+  const bool solo = any_solo();  // once, not per target
   for (Eigen::Index k = 0; k < w.size(); ++k) {
-    if (hidden(static_cast<int>(k))) w[k] = 0.0;
+    const size_t i = static_cast<size_t>(k);
+    if (muted_[i] || (solo && !solo_[i])) w[k] = 0.0;
   }
   return w;  // zeroing entries keeps a feasible vector feasible
 }
@@ -90,8 +95,9 @@ Eigen::VectorXd WeightEditor::effective() const {
 void WeightEditor::show_weights(const Eigen::VectorXd& weights) {
   Eigen::VectorXd next = project_weights(*rig_, weights);
   Eigen::VectorXd keeping = next;
+  const Eigen::VectorXd shown = effective();
   for (Eigen::Index k = 0; k < next.size(); ++k) {
-    if (hidden(static_cast<int>(k))) keeping[k] = values_[k];
+    if (shown[k] != values_[k]) keeping[k] = values_[k];  // hidden (zeroed) with a value
   }
   // Hidden values are kept only where that leaves the shown ones as they are.
   if (project_weights(*rig_, keeping) == keeping) next = keeping;

@@ -83,6 +83,8 @@ class FaceView {
   render::RenderTarget target_, fast_target_;
   // Takes a finished worker result, if any, as the view's values (UI thread).
   void adopt_pending(bool wait);
+  // The values of `field` for the current face, computed here when the worker's are not.
+  void compute_now(OverlayField field, const Positions* reference);
   bool values_current(OverlayField field, const Positions* reference) const {
     return values_stamp_ == positions_stamp_ && values_field_ == field &&
            values_reference_ == reference;

@@ -79,6 +79,7 @@ class WeightEditor {
   const Rig* rig_;
   Eigen::VectorXd values_;
   std::vector<bool> muted_, solo_;
+  bool any_solo() const;
   std::vector<Eigen::VectorXd> undo_, redo_;
   std::optional<Eigen::VectorXd> edit_start_;  // between begin_edit() and end_edit()
 };
