@@ -264,10 +264,16 @@ void read_material_library(const std::string& obj_text, const std::filesystem::p
 Mesh read_mesh(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".obj") {
+  // A pipe or /dev/fd/N (`--reference <(blendmetric blend ...)`) has no extension and
+  // no size for OpenMesh's readers: it, and any name without an extension, is OBJ text.
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);
+  const bool stream =
+      !regular && std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec);
+  if (ext == ".obj" || ext.empty() || stream) {
     const std::string text = read_file(path);
     Mesh mesh = parse_obj(text, path.string());
-    if (!mesh.materials.empty()) read_material_library(text, path, mesh.materials);
+    if (!mesh.materials.empty() && regular) read_material_library(text, path, mesh.materials);
     return mesh;
   }
   if (!std::filesystem::exists(path)) throw InputError(path.string(), 0, "cannot open file");

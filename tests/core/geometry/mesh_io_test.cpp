@@ -1,6 +1,10 @@
 #include "blendmetric/geometry/mesh_io.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <fstream>
+#include <thread>
 
 #include "blendmetric/io/input_error.h"
 #include "support/cli_runner.h"
@@ -59,6 +63,22 @@ TEST(MeshIo, WriteReadRoundTripIsExactToNineDigits) {
   int files = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
   EXPECT_EQ(files, 1);
+}
+
+// `--reference <(blendmetric blend ...)` hands the reader a pipe: no extension, no size.
+TEST(MeshIo, APipeIsReadAsObjText) {
+  testing::TempDir dir;
+  const std::filesystem::path fifo = dir / "pipe";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] {
+    std::ofstream out(fifo);
+    out << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0.5 0.5 2\nf 1 2 3\nf 1 2 4\n";
+  });
+  const Mesh m = read_mesh(fifo);
+  writer.join();
+  EXPECT_EQ(m.num_vertices(), 4);
+  EXPECT_EQ(m.num_polygons(), 2);
+  EXPECT_DOUBLE_EQ(m.vertices(3, 2), 2.0);
 }
 
 TEST(MeshIo, MissingFileIsAnInputError) {

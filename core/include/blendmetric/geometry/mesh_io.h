@@ -28,7 +28,9 @@ Mesh parse_obj(const std::string& text, const std::string& file_name);
 void read_mtl_colors(const std::string& mtl_text, std::vector<MeshMaterial>& materials);
 
 // Reads a mesh file: .obj with parse_obj (and the colours of its `mtllib` when that file
-// is in the OBJ's folder), anything else through OpenMesh.
+// is in the OBJ's folder), anything else through OpenMesh. A name without an extension
+// or a path that is not a regular file (a pipe, /dev/stdin, /dev/fd/N) is read to its end
+// as OBJ text.
 Mesh read_mesh(const std::filesystem::path& path);
 
 // Writes the mesh as OBJ with its original polygons (vertex positions `positions`,
