@@ -6,6 +6,7 @@
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/render/image_size.h"
 #include "blendmetric/render/window_context.h"
+#include "blendmetric/rig/weight_list.h"
 #include "blendmetric/studio/headless_host.h"
 #include "blendmetric/studio/window_host.h"
 
@@ -15,12 +16,15 @@ int main(int argc, char** argv) {
       "Blendmetric Studio — blend morph targets and judge expressions as people perceive them"};
   cli.set_version_flag("--version", std::string("blendmetric-studio ") + BLENDMETRIC_VERSION);
   studio::StudioOptions o;
-  std::string rig_positional, screenshot, size = "1600x960", session;
+  std::string rig_positional, screenshot, size = "1600x960", session, identity;
   bool no_session = false;
   cli.add_option("rig", rig_positional,
                  "Rig folder, rig.json, ICT-FaceKit folder or OBJ (default: last session, or the "
                  "sample face)");
   cli.add_option("--rig", o.rig, "The same as the positional RIG");
+  cli.add_option("--identity", identity,
+                 "ICT-FaceKit: another person, the coefficients c0,c1,... of its identity modes "
+                 "(c ~ N(0,1) is a plausible face); kept in the session with the rig");
   cli.add_option("--metric", o.metric,
                  "metric.json (default: the shipped metric learned from an AI-observer panel)");
   cli.add_option("--expressions", o.expressions, "Expression set for the matrix panel");
@@ -41,6 +45,14 @@ int main(int argc, char** argv) {
     return cli.exit(e) == 0 ? 0 : 2;
   }
   if (!rig_positional.empty()) o.rig = rig_positional;
+  if (!identity.empty()) {
+    try {
+      o.identity = parse_number_list(identity, "--identity");
+    } catch (const InputError& e) {
+      std::cerr << "blendmetric-studio: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (!no_session)
     o.session_path =
         session.empty() ? studio::default_session_path() : std::filesystem::path(session);

@@ -55,6 +55,7 @@ std::string session_json(const Session& s) {
   j["format"] = "blendmetric-studio-session";
   j["version"] = 1;
   j["rig"] = s.rig;
+  if (!s.identity.empty()) j["identity"] = s.identity;
   j["weights"] = s.weights;
   j["reference_weights"] = s.reference_weights;
   j["reference_file"] = s.reference_file;
@@ -100,6 +101,7 @@ Session load_session(const fs::path& path) {
     bad("format", "must be \"blendmetric-studio-session\"");
   }
   field("rig", s.rig);
+  field("identity", s.identity);
   field("weights", s.weights);
   field("reference_weights", s.reference_weights);
   field("reference_file", s.reference_file);

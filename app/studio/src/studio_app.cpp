@@ -114,10 +114,17 @@ StudioApp::StudioApp(const StudioOptions& options)
     }
   }
   const std::string rig = !options.rig.empty() ? options.rig : session_.rig;
+  const bool session_rig = options.rig.empty() || options.rig == session_.rig;
   initial_metric_path_ = !options.metric.empty() ? options.metric : session_.metric;
-  open_rig(rig);
-  if (!document_) open_rig("sample-face");  // the session's rig is gone: start on the sample face
-  if (options.rig.empty() || options.rig == session_.rig) {
+  open_rig(rig, options.identity ? *options.identity
+                : session_rig    ? session_.identity
+                                 : std::vector<double>{});
+  if (!document_) {  // the rig is gone or refused: start on the sample face, saying why
+    const std::string why = status_.text();
+    open_rig("sample-face");
+    set_status(why + "; opened the sample face instead", true);
+  }
+  if (session_rig) {
     document_->editor().set_all(weights_from_map(document_->rig(), session_.weights));
     restore_limits(document_->rig(), session_, document_->limits());
     if (!session_.reference_file.empty()) {
@@ -176,7 +183,7 @@ void StudioApp::install_rig(Rig rig, const std::string& source) {
   document_ = std::make_unique<RigDocument>(std::move(rig), source, metric, metric_path);
 }
 
-void StudioApp::open_rig(const std::string& path) {
+void StudioApp::open_rig(const std::string& path, const std::vector<double>& identity) {
   try {
     if (is_obj(path)) {
       // An OBJ of its own: its mesh as the neutral of a rig without targets.
@@ -186,13 +193,17 @@ void StudioApp::open_rig(const std::string& path) {
       rig.deltas.resize(3 * rig.neutral.num_vertices(), 0);
       install_rig(std::move(rig), path);
     } else {
-      install_rig(load_rig(path), path);
+      RigLoadOptions load;
+      load.identity = identity;
+      install_rig(load_rig(path, load), path);
     }
     session_.rig = path;
+    session_.identity = identity;
     remember(path, RecentKind::kRig);
     const Rig& rig = document_->rig();
-    set_status("opened " + path + (rig.num_targets() == 0 ? " as a rig without targets" : "") +
-                   ": " + std::to_string(rig.num_targets()) + " targets, " +
+    set_status("opened " + path + (identity.empty() ? "" : " as " + rig.name) +
+                   (rig.num_targets() == 0 ? " as a rig without targets" : "") + ": " +
+                   std::to_string(rig.num_targets()) + " targets, " +
                    std::to_string(rig.num_vertices()) + " vertices",
                false);
   } catch (const std::exception& e) {

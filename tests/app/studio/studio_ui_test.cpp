@@ -8,6 +8,7 @@
 
 #include "app/studio/studio_fixture.h"
 #include "blendmetric/experiment/responses.h"
+#include "blendmetric/rig/rig_io.h"
 #include "blendmetric/studio/headless_host.h"
 #include "support/cli_runner.h"
 
@@ -262,6 +263,60 @@ TEST(StudioUi, OpeningARigReplacesTheDocumentWithWhatPointedIntoIt) {
   host.frame();
   EXPECT_EQ(host.app().distances().perceptual, 0.0);
   EXPECT_TRUE(host.app().widget("slider:happy"));
+}
+
+}  // namespace
+}  // namespace blendmetric::studio
+
+namespace blendmetric::studio {
+namespace {
+
+// --identity opens another ICT-FaceKit person, which the session keeps with its rig: the
+// next start shows the same person, and another rig given on the command line does not
+// inherit it.
+TEST(StudioUi, IdentityIsTheSessionsPersonUntilAnotherRigIsGiven) {
+  const auto ict = testing::ict_facekit_path();
+  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit not found";
+  testing::TempDir dir;
+  const std::vector<double> c = {1.0, -0.5, 0.25};
+  RigLoadOptions person;
+  person.identity = c;
+  const Positions expected = load_rig(ict, person).neutral.vertices;
+  {
+    StudioOptions o = testing::studio_options_in(dir);
+    o.rig = ict.string();
+    o.identity = c;
+    HeadlessHost host(800, 600, o);
+    host.frame();
+    EXPECT_EQ(host.app().rig().neutral.vertices, expected);
+    EXPECT_NE(host.app().status().find("identity 1,-0.5,0.25"), std::string::npos)
+        << host.app().status();
+  }
+  {
+    HeadlessHost again(800, 600, testing::studio_options_in(dir));
+    again.frame();
+    EXPECT_EQ(again.app().rig().neutral.vertices, expected);
+  }
+  StudioOptions other = testing::studio_options_in(dir);
+  other.rig = "sample-face";
+  HeadlessHost host(800, 600, other);
+  host.frame();
+  EXPECT_EQ(host.app().rig().name, "sample-face");
+}
+
+// On a rig without identity modes --identity is refused in the status line, and the
+// Studio still opens (on the sample face), saying so.
+TEST(StudioUi, IdentityForARigWithoutIdentityModesIsRefusedVisibly) {
+  testing::TempDir dir;
+  StudioOptions o = testing::studio_options_in(dir);
+  o.rig = "sample-face";
+  o.identity = std::vector<double>{1.0};
+  HeadlessHost host(800, 600, o);
+  host.frame();
+  const std::string status = host.app().status();
+  EXPECT_NE(status.find("ICT-FaceKit"), std::string::npos) << status;
+  EXPECT_NE(status.find("opened the sample face instead"), std::string::npos) << status;
+  EXPECT_TRUE(host.app().rig().neutral.num_vertices() > 0);
 }
 
 }  // namespace

@@ -26,8 +26,9 @@ const char* to_string(RecentKind kind);
 RecentKind parse_recent_kind(const std::string& name);
 
 struct Session {
-  std::string rig = "sample-face";                  // as load_rig takes it
-  std::map<std::string, double> weights;            // slider values by target name
+  std::string rig = "sample-face";        // as load_rig takes it
+  std::vector<double> identity;           // ICT-FaceKit: the person's identity coefficients, if any
+  std::map<std::string, double> weights;  // slider values by target name
   std::map<std::string, double> reference_weights;  // when the reference is an expression
   std::string reference_file;                       // when the reference is a face file
   std::string expressions;                          // expression set shown in the matrix panel

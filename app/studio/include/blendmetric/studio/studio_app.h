@@ -34,7 +34,10 @@
 namespace blendmetric::studio {
 
 struct StudioOptions {
-  std::string rig;                     // empty: the session's, else the sample face
+  std::string rig;  // empty: the session's, else the sample face
+  // ICT-FaceKit: another person (RigLoadOptions::identity) for `rig`; unset: the session's
+  // person when `rig` is the session's rig, else the generic face.
+  std::optional<std::vector<double>> identity;
   std::string metric;                  // empty: the session's, else the shipped default
   std::string expressions;             // empty: the session's
   std::string weights;                 // "w1,w2,..." to start from; empty: the session's
@@ -55,8 +58,9 @@ class StudioApp {
   // it has the rig's vertex count, else a rig without targets), an expressions CSV or a
   // metric.json, by what the path is. Errors go to the status line, never throw.
   void open(const std::string& path);
-  // A rig (an OBJ: a rig without targets), whatever its vertex count.
-  void open_rig(const std::string& path);
+  // A rig (an OBJ: a rig without targets), whatever its vertex count; `identity`: an
+  // ICT-FaceKit person (RigLoadOptions::identity), refused for other rigs.
+  void open_rig(const std::string& path, const std::vector<double>& identity = {});
   // A face of the rig's topology as the reference; an error (in the status line, nothing
   // changed) when its vertex count is not the rig's.
   void load_reference_face(const std::string& path);
