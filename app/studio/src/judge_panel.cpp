@@ -133,8 +133,7 @@ void JudgePanel::draw_window(RigDocument& doc, PanelContext& ctx) {
   if (trial_shown_index_ != index) {
     const int rows[3] = {t->a, t->ref, t->c};
     for (int i = 0; i < 3; ++i) {
-      views_[i]->set_positions(
-          blend(doc.rig(), doc.expressions().set.weights.row(rows[i]).transpose()));
+      views_[i]->set_positions(blend(doc.rig(), session_->set().weights.row(rows[i]).transpose()));
     }
     trial_shown_ = std::chrono::steady_clock::now();
     trial_shown_index_ = index;

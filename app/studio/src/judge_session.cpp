@@ -9,7 +9,7 @@ JudgeSession::JudgeSession(const ExpressionSet& set, const std::vector<Triplet>&
                            const std::vector<std::string>& ids,
                            const std::filesystem::path& responses, std::string worker,
                            std::string hit, unsigned seed)
-    : set_(&set),
+    : set_(set),
       log_(std::make_unique<ResponseLog>(responses)),
       worker_(std::move(worker)),
       hit_(std::move(hit)) {
@@ -38,9 +38,9 @@ void JudgeSession::answer(char choice, double rt_ms) {
   r.hit = hit_;
   r.question = next_ + 1;
   r.triplet = t->triplet;
-  r.ref = set_->ids[static_cast<size_t>(t->ref)];
-  r.a = set_->ids[static_cast<size_t>(t->a)];
-  r.c = set_->ids[static_cast<size_t>(t->c)];
+  r.ref = set_.ids[static_cast<size_t>(t->ref)];
+  r.a = set_.ids[static_cast<size_t>(t->a)];
+  r.c = set_.ids[static_cast<size_t>(t->c)];
   r.choice = choice;
   r.rt_ms = rt_ms;
   log_->append(r);  // durable before the next trial shows

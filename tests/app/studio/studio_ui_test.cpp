@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "app/studio/studio_fixture.h"
 #include "blendmetric/experiment/responses.h"
@@ -161,6 +162,36 @@ TEST(StudioUi, JudgeModeAppendsDurableResponsesByKey) {
   EXPECT_EQ(r[1].choice, 'c');
   EXPECT_EQ(r[2].choice, 'c');
   EXPECT_EQ(host.app().judge_session()->current(), nullptr);
+}
+
+// A set loaded while judging (a file dropped on the window) changes neither the faces
+// shown nor what the recorded ids mean: the answers name the set judging started with.
+TEST(StudioUi, JudgingKeepsItsExpressionSetWhenAnotherIsLoaded) {
+  TempDir dir;
+  auto hosted = studio_with_expressions(dir);
+  HeadlessHost& host = *hosted;
+  const auto responses = dir / "responses.csv";
+  host.app().start_judging("", responses.string(), 2);
+  ASSERT_TRUE(host.app().judge_session());
+  host.frame();
+  testing::write_text(dir / "other.csv",
+                      "id,happy,angry,sad,surprised,bored\nx,0,1,0,0,0\n"
+                      "y,0,0,0,0,1\nz,0.5,0,0,0,0.5\n");
+  host.app().open((dir / "other.csv").string());
+  host.frame();
+  ASSERT_EQ(host.app().document().expressions().set.size(), 3);
+  for (int k : {GLFW_KEY_LEFT, GLFW_KEY_RIGHT}) {
+    host.key_press(k);
+    host.frame();
+    host.frame();
+  }
+  const std::vector<Response> r = read_responses(responses);
+  ASSERT_EQ(r.size(), 2u);
+  const std::set<std::string> first = {"n", "h", "s", "u"};
+  for (const Response& x : r) {
+    EXPECT_TRUE(first.count(x.ref) && first.count(x.a) && first.count(x.c))
+        << x.ref << " " << x.a << " " << x.c;
+  }
 }
 
 TEST(StudioUi, SessionIsSavedAndRestored) {

@@ -22,7 +22,9 @@ class JudgeSession {
  public:
   // Shows `triplets` (ids `ids`) once each in a seeded random order with A and C sides
   // randomised; answers are appended to `responses` (created with its header when new)
-  // as worker `worker`, hit `hit`.
+  // as worker `worker`, hit `hit`. The session keeps its own copy of `set`, so a set
+  // loaded meanwhile (a file dropped on the window) cannot change what the recorded
+  // expression ids mean.
   JudgeSession(const ExpressionSet& set, const std::vector<Triplet>& triplets,
                const std::vector<std::string>& ids, const std::filesystem::path& responses,
                std::string worker, std::string hit, unsigned seed);
@@ -35,9 +37,11 @@ class JudgeSession {
   int answered() const { return next_; }
   int total() const { return static_cast<int>(trials_.size()); }
   const std::filesystem::path& responses_path() const { return log_->path(); }
+  // The expressions the trials' rows index.
+  const ExpressionSet& set() const { return set_; }
 
  private:
-  const ExpressionSet* set_;
+  ExpressionSet set_;
   std::vector<JudgeTrial> trials_;
   std::unique_ptr<ResponseLog> log_;
   std::string worker_, hit_;
