@@ -100,6 +100,20 @@ class StudioApp::PanelRequests final : public StudioCommands {
   std::vector<std::function<void()>> pending_;
 };
 
+namespace {
+
+// "ict", "./ict/" and "/abs/ict" name one rig: the session's weights belong to all of them.
+bool same_rig_path(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  std::error_code ea, eb;
+  const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+  if (ea || eb || !fs::exists(ca, ea)) return false;
+  auto trimmed = [](fs::path p) { return p.has_filename() ? p : p.parent_path(); };
+  return trimmed(ca) == trimmed(cb);
+}
+
+}  // namespace
+
 StudioApp::StudioApp(const StudioOptions& options)
     : session_path_(options.session_path), requests_(std::make_unique<PanelRequests>(*this)) {
   std::string session_error;
@@ -114,7 +128,7 @@ StudioApp::StudioApp(const StudioOptions& options)
     }
   }
   const std::string rig = !options.rig.empty() ? options.rig : session_.rig;
-  const bool session_rig = options.rig.empty() || options.rig == session_.rig;
+  const bool session_rig = options.rig.empty() || same_rig_path(options.rig, session_.rig);
   initial_metric_path_ = !options.metric.empty() ? options.metric : session_.metric;
   open_rig(rig, options.identity ? *options.identity
                 : session_rig    ? session_.identity

@@ -10,6 +10,7 @@
 #include "app/studio/studio_fixture.h"
 #include "blendmetric/experiment/responses.h"
 #include "blendmetric/rig/rig_io.h"
+#include "blendmetric/rig/sample_face.h"
 #include "blendmetric/studio/headless_host.h"
 #include "support/cli_runner.h"
 
@@ -333,6 +334,32 @@ TEST(StudioUi, IdentityIsTheSessionsPersonUntilAnotherRigIsGiven) {
   HeadlessHost host(800, 600, other);
   host.frame();
   EXPECT_EQ(host.app().rig().name, "sample-face");
+}
+
+// The session's weights come back when the command line names its rig by another
+// spelling of the same folder (relative, with a trailing slash).
+TEST(StudioUi, SessionWeightsComeBackForAnotherSpellingOfTheSameRig) {
+  testing::TempDir dir;
+  save_rig(make_sample_face(), dir / "face");
+  {
+    StudioOptions o = testing::studio_options_in(dir);
+    o.rig = (dir / "face").string();
+    HeadlessHost host(800, 600, o);
+    host.frame();
+    host.app().editor().set(2, 0.35);
+    host.frame();
+  }
+  namespace fs = std::filesystem;
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
+  StudioOptions o = testing::studio_options_in(dir);
+  o.rig = "./face/";
+  {
+    HeadlessHost again(800, 600, o);
+    again.frame();
+    EXPECT_DOUBLE_EQ(again.app().editor().values()[2], 0.35);
+  }
+  fs::current_path(cwd);
 }
 
 // On a rig without identity modes --identity is refused in the status line, and the
