@@ -264,7 +264,7 @@ void read_material_library(const std::string& obj_text, const std::filesystem::p
 Mesh read_mesh(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  // A pipe or /dev/fd/N (`--reference <(blendmetric blend ...)`) has no extension and
+  // A pipe or /dev/fd/N (`--reference <(cat face.obj)`, /dev/stdin) has no extension and
   // no size for OpenMesh's readers: it, and any name without an extension, is OBJ text.
   std::error_code ec;
   const bool regular = std::filesystem::is_regular_file(path, ec);
