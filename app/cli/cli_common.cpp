@@ -5,6 +5,7 @@
 
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/resolved_path.h"
 #include "blendmetric/rig/derived_targets.h"
 #include "blendmetric/rig/gltf_rig.h"
 #include "blendmetric/rig/rig_io.h"
@@ -144,15 +145,6 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig) {
 
 namespace {
 
-// Absolute, with symlinks of the existing part resolved and "." and ".." folded.
-std::filesystem::path resolved(const std::filesystem::path& p) {
-  std::error_code ec;
-  const std::filesystem::path a = std::filesystem::absolute(p, ec);
-  if (ec) return p.lexically_normal();
-  const std::filesystem::path c = std::filesystem::weakly_canonical(a, ec);
-  return ec ? a.lexically_normal() : c;
-}
-
 bool within(const std::filesystem::path& path, const std::filesystem::path& folder) {
   const std::filesystem::path rel = path.lexically_relative(folder);
   return !rel.empty() && *rel.begin() != "..";
@@ -178,16 +170,16 @@ void refuse_outputs_over_inputs(const CommandInputs& inputs,
                                 const std::vector<std::filesystem::path>& outputs) {
   for (const std::filesystem::path& out : outputs) {
     if (out.empty()) continue;
-    const std::filesystem::path o = resolved(out);
+    const std::filesystem::path o = resolved_path(out);
     for (const std::filesystem::path& in : inputs.files) {
-      if (!in.empty() && resolved(in) == o) {
+      if (!in.empty() && resolved_path(in) == o) {
         throw InputError(
             out.string(), 0,
             "is an input of this command (" + in.string() + "); choose another output");
       }
     }
     for (const std::filesystem::path& folder : inputs.folders) {
-      if (!folder.empty() && within(o, resolved(folder))) {
+      if (!folder.empty() && within(o, resolved_path(folder))) {
         throw InputError(out.string(), 0,
                          "lies in the folder " + folder.string() +
                              ", an input of this command; choose an output outside it");

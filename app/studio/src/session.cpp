@@ -7,6 +7,7 @@
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
+#include "blendmetric/io/resolved_path.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -156,9 +157,15 @@ void save_session(const fs::path& path, const Session& session) {
   write_file_atomically(path, [&](std::ostream& o) { o << text; });
 }
 
+std::string session_path_of(const std::string& path) {
+  if (path.empty() || path == "sample-face") return path;
+  return resolved_path(path).string();
+}
+
 void add_recent(Session& s, const std::string& path, RecentKind kind) {
-  std::erase_if(s.recent, [&](const RecentFile& r) { return r.path == path; });
-  s.recent.insert(s.recent.begin(), RecentFile{path, kind});
+  const std::string stored = session_path_of(path);
+  std::erase_if(s.recent, [&](const RecentFile& r) { return session_path_of(r.path) == stored; });
+  s.recent.insert(s.recent.begin(), RecentFile{stored, kind});
   if (s.recent.size() > 10) s.recent.resize(10);
 }
 

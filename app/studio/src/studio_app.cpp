@@ -100,20 +100,6 @@ class StudioApp::PanelRequests final : public StudioCommands {
   std::vector<std::function<void()>> pending_;
 };
 
-namespace {
-
-// "ict", "./ict/" and "/abs/ict" name one rig: the session's weights belong to all of them.
-bool same_rig_path(const std::string& a, const std::string& b) {
-  if (a == b) return true;
-  std::error_code ea, eb;
-  const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
-  if (ea || eb || !fs::exists(ca, ea)) return false;
-  auto trimmed = [](fs::path p) { return p.has_filename() ? p : p.parent_path(); };
-  return trimmed(ca) == trimmed(cb);
-}
-
-}  // namespace
-
 StudioApp::StudioApp(const StudioOptions& options)
     : session_path_(options.session_path), requests_(std::make_unique<PanelRequests>(*this)) {
   std::string session_error;
@@ -128,7 +114,9 @@ StudioApp::StudioApp(const StudioOptions& options)
     }
   }
   const std::string rig = !options.rig.empty() ? options.rig : session_.rig;
-  const bool session_rig = options.rig.empty() || same_rig_path(options.rig, session_.rig);
+  // "face", "./face/" and "/home/me/face" name one rig: the session's weights are its.
+  const bool session_rig =
+      options.rig.empty() || session_path_of(options.rig) == session_path_of(session_.rig);
   initial_metric_path_ = !options.metric.empty() ? options.metric : session_.metric;
   open_rig(rig, options.identity ? *options.identity
                 : session_rig    ? session_.identity
@@ -211,7 +199,7 @@ void StudioApp::open_rig(const std::string& path, const std::vector<double>& ide
       load.identity = identity;
       install_rig(load_rig(path, load), path);
     }
-    session_.rig = path;
+    session_.rig = session_path_of(path);
     session_.identity = identity;
     remember(path, RecentKind::kRig);
     const Rig& rig = document_->rig();
@@ -235,7 +223,7 @@ void StudioApp::load_reference_face(const std::string& path) {
                        ": not a face of this rig (open it as a rig with File > Open)");
     }
     document_->set_reference_face(mesh.vertices, fs::path(path).filename().string(), path);
-    session_.reference_file = path;
+    session_.reference_file = session_path_of(path);
     remember(path, RecentKind::kReferenceFace);
     set_status("reference face " + path, false);
   } catch (const std::exception& e) {
@@ -296,7 +284,7 @@ void StudioApp::load_expressions(const std::string& path) {
   try {
     ExpressionSet set = read_expression_set(path, document_->rig());
     document_->set_expressions(std::move(set), path);
-    session_.expressions = path;
+    session_.expressions = session_path_of(path);
     remember(path, RecentKind::kExpressions);
     set_status("expressions " + path + ": " + std::to_string(document_->expressions().set.size()),
                false);
@@ -347,13 +335,13 @@ void StudioApp::save_mix_as_expression(const std::string& id, const std::string&
 Session StudioApp::snapshot() const {
   const RigDocument& doc = *document_;
   Session s = session_;
-  s.rig = doc.source();
+  s.rig = session_path_of(doc.source());
   s.weights = weights_to_map(doc.rig(), doc.editor().values());
   s.reference_weights = doc.reference_weights().size() > 0
                             ? weights_to_map(doc.rig(), doc.reference_weights())
                             : std::map<std::string, double>{};
-  s.reference_file = doc.reference_file();
-  s.metric = doc.metric_path();
+  s.reference_file = session_path_of(doc.reference_file());
+  s.metric = session_path_of(doc.metric_path());
   const OverlaySettings& overlay = viewport_.overlay();
   s.overlay = to_string(overlay.field);
   s.wireframe = overlay.wireframe;

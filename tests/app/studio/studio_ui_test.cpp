@@ -12,6 +12,7 @@
 #include "blendmetric/rig/rig_io.h"
 #include "blendmetric/rig/sample_face.h"
 #include "blendmetric/studio/headless_host.h"
+#include "blendmetric/studio/session.h"
 #include "support/cli_runner.h"
 
 namespace blendmetric::studio {
@@ -336,25 +337,35 @@ TEST(StudioUi, IdentityIsTheSessionsPersonUntilAnotherRigIsGiven) {
   EXPECT_EQ(host.app().rig().name, "sample-face");
 }
 
-// The session's weights come back when the command line names its rig by another
+// A session names its files by absolute path: it opens them again from another working
+// directory, and its weights come back when the command line names its rig by another
 // spelling of the same folder (relative, with a trailing slash).
-TEST(StudioUi, SessionWeightsComeBackForAnotherSpellingOfTheSameRig) {
+TEST(StudioUi, SessionFindsItsRigFromAnyFolderWhateverItsSpelling) {
+  namespace fs = std::filesystem;
   testing::TempDir dir;
   save_rig(make_sample_face(), dir / "face");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
   {
     StudioOptions o = testing::studio_options_in(dir);
-    o.rig = (dir / "face").string();
+    o.rig = "face";
     HeadlessHost host(800, 600, o);
     host.frame();
     host.app().editor().set(2, 0.35);
     host.frame();
   }
-  namespace fs = std::filesystem;
-  const fs::path cwd = fs::current_path();
-  fs::current_path(dir.path());
-  StudioOptions o = testing::studio_options_in(dir);
-  o.rig = "./face/";
+  fs::current_path(fs::temp_directory_path());
   {
+    HeadlessHost again(800, 600, testing::studio_options_in(dir));
+    again.frame();
+    EXPECT_EQ(again.app().status().find("instead"), std::string::npos) << again.app().status();
+    EXPECT_DOUBLE_EQ(again.app().editor().values()[2], 0.35);
+  }
+  EXPECT_EQ(load_session(dir / "session.json").rig, fs::weakly_canonical(dir / "face").string());
+  fs::current_path(dir.path());
+  {
+    StudioOptions o = testing::studio_options_in(dir);
+    o.rig = "./face/";
     HeadlessHost again(800, 600, o);
     again.frame();
     EXPECT_DOUBLE_EQ(again.app().editor().values()[2], 0.35);

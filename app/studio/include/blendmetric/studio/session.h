@@ -58,7 +58,13 @@ void save_session(const std::filesystem::path& path, const Session& session);
 std::filesystem::path keep_unreadable_session(const std::filesystem::path& path);
 std::string session_json(const Session& session);
 
-// Puts `path`, opened as `kind`, first in the recent list (one entry per path, at most 10).
+// A path as the session stores it: absolute and resolved (resolved_path), so that it
+// opens again from any working directory and one file has one spelling; "" and
+// "sample-face" (names, not paths) as they are.
+std::string session_path_of(const std::string& path);
+
+// Puts `path` (session_path_of it), opened as `kind`, first in the recent list (one entry
+// per file, at most 10).
 void add_recent(Session& session, const std::string& path, RecentKind kind);
 
 }  // namespace blendmetric::studio
