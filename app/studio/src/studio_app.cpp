@@ -187,7 +187,7 @@ void StudioApp::install_rig(Rig rig, const std::string& source) {
 
 void StudioApp::open_rig(const std::string& path, const std::vector<double>& identity) {
   try {
-    if (is_obj(path)) {
+    if (is_obj(path) && identity.empty()) {  // with one, load_rig refuses it as it should
       // An OBJ of its own: its mesh as the neutral of a rig without targets.
       Rig rig;
       rig.name = fs::path(path).stem().string();

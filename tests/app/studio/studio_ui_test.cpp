@@ -386,6 +386,12 @@ TEST(StudioUi, IdentityForARigWithoutIdentityModesIsRefusedVisibly) {
   EXPECT_NE(status.find("ICT-FaceKit"), std::string::npos) << status;
   EXPECT_NE(status.find("opened the sample face instead"), std::string::npos) << status;
   EXPECT_TRUE(host.app().rig().neutral.num_vertices() > 0);
+  // An OBJ opened as a rig has no identity modes either.
+  save_rig(make_sample_face(), dir / "face");
+  o.rig = (dir / "face" / "neutral.obj").string();
+  HeadlessHost obj(800, 600, o);
+  obj.frame();
+  EXPECT_NE(obj.app().status().find("ICT-FaceKit"), std::string::npos) << obj.app().status();
 }
 
 }  // namespace
