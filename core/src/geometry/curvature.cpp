@@ -262,7 +262,6 @@ void tensor_at(const Positions& V, const Triangles& F, const MeshTopology& topo,
                const Positions& normals, int v, double r2, CurvatureField& out,
                CurvatureWorkspace& ws) {
   std::array<double, 6> sum{};
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
   const Vec3 n = normals.row(v).transpose();
   if (n.squaredNorm() == 0) return;  // isolated or undefined: zero curvature, no frame
   const double area = r2 > 0 ? gather_ball(V, F, topo, v, r2, ws, sum) : 0;
@@ -276,36 +275,22 @@ void tensor_at(const Positions& V, const Triangles& F, const MeshTopology& topo,
   T << sum[0], sum[1], sum[2], sum[1], sum[3], sum[4], sum[2], sum[4], sum[5];
   T /= area;
   if (!T.allFinite()) return;
-  eigen.computeDirect(T);
-  const Eigen::Vector3d& lambda = eigen.eigenvalues();  // increasing
-  const Eigen::Matrix3d& E = eigen.eigenvectors();
-  int normal = 0;
-  for (int k = 1; k < 3; ++k) {
-    if (std::abs(E.col(k).dot(n)) > std::abs(E.col(normal).dot(n))) normal = k;
-  }
-  const int lo = normal == 0 ? 1 : 0, hi = normal == 2 ? 1 : 2;  // tangent pair, lo < hi
-  // The eigenvector of the larger eigenvalue is the minimum-curvature direction and
-  // that eigenvalue is k_max (and vice versa). The frame is built from the more
-  // tangent of the two, projected onto the tangent plane: the other one can be mixed
-  // with the normal eigenvector when its eigenvalue is near zero. Both choices depend
-  // only on the eigenvectors, which T and -T share, so flipping the orientation gives
-  // the same frame with the roles swapped.
-  const bool from_hi = std::abs(E.col(hi).dot(n)) <= std::abs(E.col(lo).dot(n));
-  const Vec3 e = from_hi ? E.col(hi) : E.col(lo);
-  const Vec3 along = e - e.dot(n) * n;
-  if (along.squaredNorm() > 1e-24) {
-    if (from_hi) {
-      t1 = along.normalized();
-      t2 = n.cross(t1);
-    } else {
-      t2 = along.normalized();
-      t1 = t2.cross(n);
-    }
-  }
-  out.k_min[v] = lambda[lo];
-  out.k_max[v] = lambda[hi];
-  out.dir_min.row(v) = t1.transpose();
-  out.dir_max.row(v) = t2.transpose();
+  // The principal curvatures are the eigenvalues of T restricted to the tangent plane of
+  // n, a symmetric 2 x 2 matrix [a b; b c] in the frame (t1, t2). Unlike picking two of
+  // T's three eigenvalues by how tangent their eigenvectors are, this is continuous in
+  // the positions: where T's normal eigenvalue meets a tangent one (a flat direction)
+  // that choice could swap and make k_min, k_max jump. The eigenvector of the larger
+  // eigenvalue is the minimum-curvature direction (and vice versa); flipping the
+  // orientation negates T and so gives the same frame with the roles swapped.
+  const Eigen::Vector3d T1 = T * t1, T2 = T * t2;
+  const double a = t1.dot(T1), b = 0.5 * (t1.dot(T2) + t2.dot(T1)), c = t2.dot(T2);
+  const double half_gap = std::hypot(0.5 * (a - c), b), middle = 0.5 * (a + c);
+  const double theta = 0.5 * std::atan2(2 * b, a - c);  // angle of the larger eigenvalue's axis
+  const Vec3 e = std::cos(theta) * t1 + std::sin(theta) * t2;
+  out.k_min[v] = middle - half_gap;
+  out.k_max[v] = middle + half_gap;
+  out.dir_min.row(v) = e.transpose();
+  out.dir_max.row(v) = n.cross(e).transpose();
 }
 
 }  // namespace

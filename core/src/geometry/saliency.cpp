@@ -20,6 +20,11 @@ constexpr double kExactCellPerRadius = 0.5;
 // Centre-surround differences at most this fraction of max|C| are averaging round-off.
 constexpr double kRoundOff = 1e-10;
 
+// The Gaussian's value at the ball's edge, exp(-2): the kernel is exp(-d^2 / (2 sigma^2))
+// minus it, so that it falls to 0 at |d| = 2 sigma and a vertex crossing the edge of a
+// ball changes that ball's average continuously (see the header).
+constexpr double kEdge = 0.13533528323661269189;  // e^(-2)
+
 // The distinct multipliers {s_i} u {2 s_i}, ascending, and for scale i the indices of
 // sigma_i and 2 sigma_i among them.
 void distinct_multipliers(const std::vector<double>& scales, std::vector<double>& out,
@@ -115,12 +120,12 @@ void bin_vertices(const Positions& V, double h, SaliencyWorkspace& ws) {
 }
 
 // Adds the terms of the vertex of rank r (all indices below are ranks) to the sums of the
-// first K distinct sigmas: its own (weight 1 at every sigma) and, for each partner j > r
-// closer than 2 x sigma_(K-1) -- the later members of its own cell (ranks r + 1 .. end - 1)
-// and the cell's query candidates beyond it (ranks >= end) -- w = exp(-|x_j - x_r|^2 /
-// (2 sigma^2)) at every sigma whose ball holds j, to both r and j. ws.sums holds, per
-// rank, (sum w C, sum w) of each sigma side by side, and ws.value_mask (C, weight) per
-// rank, so that a pair's updates touch few cache lines.
+// first K distinct sigmas: its own (weight 1 - kEdge at every sigma) and, for each partner
+// j > r closer than 2 x sigma_(K-1) -- the later members of its own cell (ranks r + 1 ..
+// end - 1) and the cell's query candidates beyond it (ranks >= end) -- w = exp(-|x_j -
+// x_r|^2 / (2 sigma^2)) - kEdge at every sigma whose ball holds j, to both r and j. ws.sums holds,
+// per rank, (sum w C, sum w) of each sigma side by side, and ws.value_mask (C, weight) per rank, so
+// that a pair's updates touch few cache lines.
 BLENDMETRIC_VECTOR_CLONES
 void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, SaliencyWorkspace& ws) {
   const double* vm = ws.value_mask.data();
@@ -129,8 +134,8 @@ void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, Salie
   const size_t stride = 2 * static_cast<size_t>(K);
   double* own = sums + stride * r;
   for (int k = 0; k < K; ++k) {
-    own[2 * k] += cr;
-    own[2 * k + 1] += mr;
+    own[2 * k] += (1 - kEdge) * cr;
+    own[2 * k + 1] += (1 - kEdge) * mr;
   }
   const double* P = ws.P.data();  // row-major: rank i at P[3i .. 3i + 2]
   const double px = P[3 * r], py = P[3 * r + 1], pz = P[3 * r + 2];
@@ -211,11 +216,12 @@ void accumulate_vertex(int r, int end, int K, int num_cand, double r2_max, Salie
     double sum_wc = 0, sum_w = 0;
     double* at_k = sums + 2 * k;
     for (int p = 0; p < ball; ++p) {
-      sum_wc += w[p] * scm[2 * p];
-      sum_w += w[p] * scm[2 * p + 1];
+      const double wp = w[p] - kEdge;  // w[p] stays the Gaussian, for the next sigma down
+      sum_wc += wp * scm[2 * p];
+      sum_w += wp * scm[2 * p + 1];
       double* to = at_k + soff[p];
-      to[0] += w[p] * cr;
-      to[1] += w[p] * mr;
+      to[0] += wp * cr;
+      to[1] += wp * mr;
     }
     own[2 * k] += sum_wc;
     own[2 * k + 1] += sum_w;
@@ -360,7 +366,6 @@ void radix_sort(int bits, SaliencyWorkspace& ws) {
 
 // The cell approximation (see the header).
 constexpr double kCellsPerSigma = 2.5;  // aggregation cell side h = sigma / kCellsPerSigma
-constexpr double kRampPerCell = 1;      // width of the soft ball boundary, in cells
 
 // Sorts the vertices by cell of side h, cells grouped by tile (2 x 2 x 2 cells): ws.sort_index
 // in that order, ws.sort_key the keys, whose low 3 bits are the cell within its tile.
@@ -397,28 +402,26 @@ double sort_by_cell(const Positions& V, double h, SaliencyWorkspace& ws) {
 // scaled by -2) of their terms at the evaluation point e, with d = p - e, W the weight and
 // grad_d W = -2 hw d (see approximate_gaussian): out[0] = sum n W, out[1] = sum (c W -
 // 2 hw f . d), out[2 + i] = sum n hw d_i, out[5 + i] = sum c hw d_i. Branch-free, with
-// kLanes partial sums per output kept in registers, so that it vectorises: 2 chi =
-// 2 clamp(t, 0, 1) as |t| - |t - 1| + 1, twice its derivative (2 inside the ramp, else 0)
-// from the signs; beyond the ramp chi = 0.
+// kLanes partial sums per output kept in registers, so that it vectorises: inside the
+// ball (u = exp(-a |d|^2) - kEdge > 0) W = u and hw = a exp(-a |d|^2), outside both 0,
+// from the sign of u.
 BLENDMETRIC_VECTOR_CLONES
-void cell_sums(int m, double ex, double ey, double ez, double outer2, double inv_width, double a,
-               const double* __restrict px, const double* __restrict py,
-               const double* __restrict pz, const double* __restrict n, const double* __restrict c,
-               const double* __restrict fx, const double* __restrict fy,
+void cell_sums(int m, double ex, double ey, double ez, double a, const double* __restrict px,
+               const double* __restrict py, const double* __restrict pz, const double* __restrict n,
+               const double* __restrict c, const double* __restrict fx, const double* __restrict fy,
                const double* __restrict fz, double* __restrict out) {
   constexpr int kLanes = 4;
   double acc[8][kLanes] = {};
   auto add = [&](int q, int lane) {
     const double dx = px[q] - ex, dy = py[q] - ey, dz = pz[q] - ez;
     const double d2 = dx * dx + dy * dy + dz * dz;
-    const double t = (outer2 - d2) * inv_width;
-    const double chi2 = std::abs(t) - std::abs(t - 1) + 1;
-    const double ramped2 = std::copysign(1.0, t) - std::copysign(1.0, t - 1);
-    // -a d2 >= -3 within the ramp for the default cells; beyond, chi = 0 anyway: clamped
-    // (as (x - 3 + |x + 3|) / 2) only to keep it finite.
+    // -a d2 >= -2 within the ball; beyond, W = 0 anyway: clamped (as (x - 3 + |x + 3|)
+    // / 2) only to keep it finite.
     const double x = -a * d2;
     const double hg = half_exp(0.5 * (x - 3 + std::abs(x + 3)));  // exp(-a d2) / 2
-    const double w = hg * chi2, hw = hg * (inv_width * ramped2 + a * chi2);
+    const double u = 2 * hg - kEdge;
+    const double inside2 = 1 + std::copysign(1.0, u);  // 2 inside, 0 outside
+    const double w = 0.5 * (u + std::abs(u)), hw = a * hg * inside2;
     const double nhw = n[q] * hw, chw = c[q] * hw;
     acc[0][lane] += n[q] * w;
     acc[1][lane] += c[q] * w + hw * (fx[q] * dx + fy[q] * dy + fz[q] * dz);
@@ -442,7 +445,7 @@ void cell_sums(int m, double ex, double ey, double ez, double outer2, double inv
 void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double sigma, double C_lo,
                           double C_hi, SaliencyWorkspace& ws, Eigen::VectorXd& out) {
   const int n = static_cast<int>(V.rows());
-  const double h = sort_by_cell(V, sigma / kCellsPerSigma, ws);
+  sort_by_cell(V, sigma / kCellsPerSigma, ws);
 
   // Aggregate each cell: its evaluation point e (the centroid of all its vertices) and,
   // over its finite curvatures, the count, sum of C, centroid m and first moment
@@ -496,15 +499,13 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double s
   }
   ws.source.conservativeResize(num_sources, 3);
 
-  // Evaluate G and its gradient at each cell's point from the sources within the soft
-  // ball, and extrapolate linearly to the cell's vertices. With d = m - e: weight
-  // W = exp(-a |d|^2) chi, chi = 1 for |d| <= 2 sigma - ramp / 2, 0 for |d| >= 2 sigma +
-  // ramp / 2, linear in |d|^2 between. A source adds n W to the denominator and
-  // c W + f . grad_d W to the numerator (the first-order Taylor expansion of its vertices'
-  // weights about its centroid); their gradients in e are -n grad_d W and -c grad_d W.
-  const double a = 1 / (2 * sigma * sigma), ramp = kRampPerCell * h;
-  const double inner = 2 * sigma - ramp / 2, outer = 2 * sigma + ramp / 2;
-  const double outer2 = outer * outer, inv_width = 1 / (outer2 - inner * inner);
+  // Evaluate G and its gradient at each cell's point from the sources within the ball,
+  // and extrapolate linearly to the cell's vertices. With d = m - e: weight W =
+  // exp(-a |d|^2) - kEdge for |d| < 2 sigma, else 0 (continuous at the edge, as on the
+  // exact path). A source adds n W to the denominator and c W + f . grad_d W to the
+  // numerator (the first-order Taylor expansion of its vertices' weights about its
+  // centroid); their gradients in e are -n grad_d W and -c grad_d W.
+  const double a = 1 / (2 * sigma * sigma), outer = 2 * sigma;
   // Grid cells of a quarter of the query radius: the cells a query scans exceed its
   // ball less than with larger ones (the grid's rows are contiguous, so more cells cost
   // little).
@@ -543,7 +544,7 @@ void approximate_gaussian(const Positions& V, const Eigen::VectorXd& C, double s
       const double ex = ws.cell_point(cell, 0), ey = ws.cell_point(cell, 1),
                    ez = ws.cell_point(cell, 2);
       double sums[8];
-      cell_sums(m, ex, ey, ez, outer2, inv_width, a, px, py, pz, cn, cc, fx, fy, fz, sums);
+      cell_sums(m, ex, ey, ez, a, px, py, pz, cn, cc, fx, fy, fz, sums);
       const double den = sums[0];
       double g0 = 0, grad[3] = {0, 0, 0};
       if (den > 0) {
@@ -675,11 +676,14 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
 }
 
 double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorXd> map,
-                             SaliencyWorkspace* workspace) {
+                             SaliencyWorkspace* workspace, double prominence) {
   const int n = static_cast<int>(map.size());
   if (topo.num_vertices != n) {
     throw std::invalid_argument("mesh saliency: topology of " + std::to_string(topo.num_vertices) +
                                 " vertices for a map of " + std::to_string(n));
+  }
+  if (!(prominence >= 0) || !std::isfinite(prominence)) {
+    throw std::invalid_argument("mesh saliency: prominence must be finite and >= 0");
   }
   if (n == 0) return 0.0;
   const double lo = map.minCoeff(), hi = map.maxCoeff();
@@ -693,51 +697,87 @@ double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorX
 
   SaliencyWorkspace local;
   SaliencyWorkspace& ws = workspace ? *workspace : local;
-  // component[v]: first 1 where v has a larger 1-ring neighbour (one pass over the edges);
-  // then -1 for a vertex that is no local maximum, -2 for one not yet given its plateau,
-  // >= 0 the plateau's label.
-  std::vector<int>& component = ws.component;
-  component.assign(n, 0);
+  const double* s = map.data();
+  // The strict total order of the header: u above v.
+  auto above = [s](int u, int v) { return s[u] > s[v] || (s[u] == s[v] && u < v); };
+  // maximum[v] = 1 for a vertex with no 1-ring neighbour above it (exactly one end of an
+  // edge is above the other), then the stamp of the last search that reached it.
+  std::vector<int>& mark = ws.component;
+  mark.assign(n, 1);
   for (const auto& [a, b] : topo.edges) {
-    component[a] |= map[a] < map[b];
-    component[b] |= map[b] < map[a];
+    // Branch-free (the comparisons are unpredictable): the end below loses its mark.
+    const int a_above = (s[a] > s[b]) | ((s[a] == s[b]) & (a < b));
+    mark[a] &= a_above;
+    mark[b] &= 1 - a_above;
   }
   const auto& offsets = topo.vertex_edge_offsets;
+  std::vector<int>& maxima = ws.stack;
+  maxima.clear();
   for (int v = 0; v < n; ++v) {
-    const bool is_max = component[v] == 0 && offsets[v] < offsets[v + 1] && map[v] > 0;
-    component[v] = is_max ? -2 : -1;
+    if (mark[v] == 1 && offsets[v] < offsets[v + 1] && s[v] > 0 && v != global) maxima.push_back(v);
   }
+  std::fill(mark.begin(), mark.end(), -1);
   auto other = [&](int v, int e) {
     const auto& ab = topo.edges[topo.vertex_edges[e]];
     return ab[0] == v ? ab[1] : ab[0];
   };
-  double sum = 0;
-  int count = 0, label = 0;
-  std::vector<int>& stack = ws.stack;
-  for (int v = 0; v < n; ++v) {
-    if (component[v] != -2) continue;
-    bool contains_global = false;
-    stack.assign(1, v);
-    component[v] = label;
-    while (!stack.empty()) {
-      const int u = stack.back();
-      stack.pop_back();
-      contains_global |= u == global;
-      for (int e = offsets[u]; e < offsets[u + 1]; ++e) {
+  // Each maximum's persistence, capped at the prominence. The vertices above floor =
+  // max(0, s_v - prominence) connected to v are searched for one above v, first in any
+  // order (none: the peak stands at least s_v - floor above its surroundings, the common
+  // case), and only if there is one, again as a priority flood, highest first, until it
+  // pops a vertex above v: the lowest value popped before is the saddle where v's peak
+  // joins a higher one. (Vertices >= s_v are searched too: with prominence 0, the plateau
+  // of v, where a vertex above it may lie.) Each search stamps the vertices it reaches.
+  auto& frontier = ws.flood;
+  int stamp = -1;
+  auto enter = [&](int w, int v, double floor) {
+    if (mark[w] == stamp || !(s[w] > floor || s[w] >= s[v])) return false;
+    mark[w] = stamp;
+    return true;
+  };
+  double sum = 0, count = 0;
+  for (const int v : maxima) {
+    const double floor = std::max(0.0, s[v] - prominence);
+    bool found = false;
+    frontier.assign(1, {s[v], v});
+    mark[v] = ++stamp;
+    while (!frontier.empty() && !found) {
+      const int u = frontier.back().second;
+      frontier.pop_back();
+      found = above(u, v);
+      for (int e = offsets[u]; e < offsets[u + 1] && !found; ++e) {
         const int w = other(u, e);
-        if (component[w] == -2) {
-          component[w] = label;
-          stack.push_back(w);
+        if (enter(w, v, floor)) frontier.push_back({s[w], w});
+      }
+    }
+    double saddle = floor;
+    if (found) {
+      frontier.assign(1, {s[v], v});
+      mark[v] = ++stamp;
+      double level = s[v];
+      while (!frontier.empty()) {
+        std::pop_heap(frontier.begin(), frontier.end());
+        const int u = frontier.back().second;
+        frontier.pop_back();
+        if (above(u, v)) {
+          saddle = level;
+          break;
+        }
+        level = std::min(level, s[u]);
+        for (int e = offsets[u]; e < offsets[u + 1]; ++e) {
+          const int w = other(u, e);
+          if (!enter(w, v, floor)) continue;
+          frontier.push_back({s[w], w});
+          std::push_heap(frontier.begin(), frontier.end());
         }
       }
     }
-    ++label;
-    if (!contains_global) {
-      sum += map[v];
-      ++count;
-    }
+    const double weight = prominence > 0 ? std::min(1.0, (s[v] - saddle) / prominence)
+                                         : (found ? 0.0 : 1.0);  // Lee: every peak counts
+    sum += weight * s[v];
+    count += weight;
   }
-  const double m = count ? sum / count : 0.0;
+  const double m = sum / std::max(1.0, count);
   const double weight = (1 - m) * (1 - m);
   map *= weight;
   return weight;
@@ -762,7 +802,8 @@ void mesh_saliency(const Positions& V, const MeshTopology& topo,
     if (apart && static_cast<int>(ws.cell_parts.size()) < num_maps) ws.cell_parts.resize(num_maps);
     auto suppress = [&](int s) {
       ws.scale_weights[s] =
-          suppress_saliency_map(topo, ws.scale_maps.col(s), apart ? &ws.cell_parts[s] : &ws);
+          suppress_saliency_map(topo, ws.scale_maps.col(s), apart ? &ws.cell_parts[s] : &ws,
+                                options.suppression_prominence);
     };
     if (apart) {
       options.runner->run(num_maps, suppress);

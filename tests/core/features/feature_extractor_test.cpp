@@ -4,6 +4,7 @@
 
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/rig/rig_io.h"
+#include "blendmetric/rig/sample_face.h"
 #include "support/cli_runner.h"
 #include "support/test_rigs.h"
 
@@ -126,6 +127,35 @@ TEST(Features, ThreadsGiveBitwiseTheSameFeatures) {
     const SaliencyWorkspace& ws = b.analyzer().saliency_workspace();
     EXPECT_GT(ws.num_exact, 0);
     EXPECT_LT(ws.num_exact, static_cast<int>(ws.sigmas.size()));
+  }
+}
+
+// The features are continuous in the weights, so a distance on any of them is: from a
+// mixed expression of the sample face, each target moved in 50 steps of 2e-5, no single
+// step carries more than a quarter of a feature's total variation along the way (a jump
+// carries nearly all of it). Paths where the old principal curvatures swapped (a tensor
+// eigenvector chosen by its angle to the normal) and the old saliency jumped (a vertex
+// crossing a hard ball edge, a local maximum born in the suppression) are among these.
+TEST(Features, EveryFeatureIsContinuousInTheWeights) {
+  const Rig rig = make_sample_face();
+  FeatureExtractor fx(rig, {});
+  Eigen::VectorXd w0(rig.num_targets());
+  w0 << 0.3744, 0.1062, 0.0181, 0.2954, 0.0914;
+  for (int k = 0; k < rig.num_targets(); ++k) {
+    Eigen::VectorXd w = w0, previous = fx.compute(w);
+    Eigen::VectorXd largest = Eigen::VectorXd::Zero(previous.size()), total = largest;
+    for (int i = 1; i <= 50; ++i) {
+      w[k] = w0[k] + 2e-5 * i;
+      const Eigen::VectorXd f = fx.compute(w);
+      const Eigen::VectorXd step = (f - previous).cwiseAbs();
+      largest = largest.cwiseMax(step);
+      total += step;
+      previous = f;
+    }
+    for (Eigen::Index j = 0; j < total.size(); ++j) {
+      EXPECT_LE(largest[j], 0.25 * total[j] + 1e-12 * (1 + std::abs(previous[j])))
+          << rig.target_names[k] << " " << feature_names()[j];
+    }
   }
 }
 

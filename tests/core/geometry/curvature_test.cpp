@@ -302,11 +302,15 @@ TEST(Curvature, BallSumsEqualEdgeByEdgeSumsOverTheWholeMesh) {
         area += inside * share[e] / length[e];
       }
       T /= area;
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(T);
+      // The principal curvatures: T restricted to the tangent plane, i.e. the eigenvalues
+      // of P T P (P = I - n n^T) other than its exact 0 along n.
+      const Vec3 n = row(normals, v);
+      const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(P * T * P);
       int normal = 0;
       for (int k = 1; k < 3; ++k) {
-        if (std::abs(eigen.eigenvectors().col(k).dot(row(normals, v))) >
-            std::abs(eigen.eigenvectors().col(normal).dot(row(normals, v))))
+        if (std::abs(eigen.eigenvectors().col(k).dot(n)) >
+            std::abs(eigen.eigenvectors().col(normal).dot(n)))
           normal = k;
       }
       const int lo = normal == 0 ? 1 : 0, hi = normal == 2 ? 1 : 2;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -49,8 +50,9 @@ double bbox_epsilon(const Positions& V) {
   return 0.003 * (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
 }
 
-// O(N^2) reference of the centre-surround maps, straight from Lee et al. Eq. 3, a
-// non-finite C(x) left out of the sums (G = 0 when nothing is left).
+// O(N^2) reference of the centre-surround maps, straight from Lee et al. Eq. 3 with the
+// Gaussian lowered by its value at the ball's edge (saliency.h), a non-finite C(x) left
+// out of the sums (G = 0 when nothing is left).
 Eigen::MatrixXd brute_force_centre_surround(const Positions& V, const Eigen::VectorXd& C,
                                             double epsilon, const std::vector<double>& scales) {
   const Eigen::Index n = V.rows();
@@ -59,7 +61,7 @@ Eigen::MatrixXd brute_force_centre_surround(const Positions& V, const Eigen::Vec
     for (Eigen::Index x = 0; x < n; ++x) {
       const double d2 = (V.row(x) - V.row(v)).squaredNorm();
       if (d2 >= 4 * sigma * sigma || !std::isfinite(C[x])) continue;  // |x - v| < 2 sigma
-      const double w = std::exp(-d2 / (2 * sigma * sigma));
+      const double w = std::exp(-d2 / (2 * sigma * sigma)) - std::exp(-2.0);
       num += w * C[x];
       den += w;
     }
@@ -75,9 +77,13 @@ Eigen::MatrixXd brute_force_centre_surround(const Positions& V, const Eigen::Vec
   return maps;
 }
 
-// Reference suppression for maps without ties: normalise to [0, 1], local maxima are
-// vertices >= all their 1-ring neighbours and > 0, mean over all but the global one.
-double brute_force_suppress(const Triangles& F, Eigen::VectorXd& s) {
+// Reference suppression for maps without ties: normalise to [0, 1]; each local maximum's
+// persistence by the textbook union-find sweep (vertices from the highest down, a vertex
+// joins its higher neighbours' components, and where two meet the one with the lower
+// peak dies: its persistence is its peak minus this level; a component alive at the end
+// has its peak minus 0); every maximum but the global one weighs min(1, p / prominence).
+double brute_force_suppress(const Triangles& F, Eigen::VectorXd& s,
+                            double prominence = SaliencyOptions{}.suppression_prominence) {
   const Eigen::Index n = s.size();
   std::vector<std::vector<int>> ring(static_cast<size_t>(n));
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
@@ -94,18 +100,37 @@ double brute_force_suppress(const Triangles& F, Eigen::VectorXd& s) {
   s = (s.array() - lo) / (hi - lo);
   Eigen::Index global;
   s.maxCoeff(&global);
-  double sum = 0;
-  int count = 0;
-  for (Eigen::Index v = 0; v < n; ++v) {
-    if (v == global || ring[v].empty() || !(s[v] > 0)) continue;
-    bool is_max = true;
-    for (int u : ring[v]) is_max = is_max && s[u] <= s[v];
-    if (is_max) {
-      sum += s[v];
-      ++count;
+  std::vector<int> order(static_cast<size_t>(n));
+  for (Eigen::Index v = 0; v < n; ++v) order[v] = static_cast<int>(v);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return s[a] > s[b]; });
+  std::vector<int> parent(static_cast<size_t>(n), -1), peak(static_cast<size_t>(n), -1);
+  std::vector<double> persistence(static_cast<size_t>(n), -1);
+  std::function<int(int)> find = [&](int v) {
+    return parent[v] == v ? v : parent[v] = find(parent[v]);
+  };
+  for (const int u : order) {
+    if (ring[u].empty()) continue;
+    parent[u] = u;
+    peak[u] = u;
+    for (const int w : ring[u]) {
+      if (parent[w] < 0) continue;  // not yet swept (lower)
+      const int a = find(u), b = find(w);
+      if (a == b) continue;
+      const int young = s[peak[a]] < s[peak[b]] ? a : b, old = young == a ? b : a;
+      persistence[peak[young]] = s[peak[young]] - s[u];
+      parent[young] = old;
     }
   }
-  const double m = count ? sum / count : 0.0;
+  double sum = 0, count = 0;
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (ring[v].empty() || v == global || !(s[v] > 0)) continue;
+    if (parent[v] >= 0 && find(static_cast<int>(v)) == v && peak[v] == v) persistence[v] = s[v];
+    if (!(persistence[v] > 0)) continue;  // no local maximum
+    const double mu = std::min(1.0, persistence[v] / prominence);
+    sum += mu * s[v];
+    count += mu;
+  }
+  const double m = sum / std::max(1.0, count);
   s *= (1 - m) * (1 - m);
   return (1 - m) * (1 - m);
 }
@@ -368,6 +393,37 @@ TEST_F(Suppression, APlateauIsOneMaximumAndTheMinimumPlateauIsNone) {
   EXPECT_EQ(s.cwiseAbs().maxCoeff(), 0.0);
 }
 
+// A local maximum is born on the flank of a cone when a bump at Q outgrows Q's uphill
+// neighbour (0.46, the bump's height b = 0.02): Lee's mean of the other maxima jumps
+// from 0.5 (the cone's top) to (0.5 + 0.46) / 2 there; here the new maximum enters with
+// its persistence b - 0.02 over the prominence, so the factor is continuous.
+TEST_F(Suppression, AMaximumBornAtASaddleEntersContinuously) {
+  auto map = [&](double b) {
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(grid_.num_vertices());
+    for (int v = 0; v < grid_.num_vertices(); ++v) {
+      const double col = v % 41, row = v / 41;
+      s[v] = std::max(0.0, 0.5 - 0.02 * std::hypot(col - 10, row - 10));
+    }
+    s[30 * 41 + 30] = 1.0;  // the global maximum, on its own
+    s[10 * 41 + 13] += b;   // Q, 3 spacings from the cone's top: 0.44 + b
+    return s;
+  };
+  auto factor = [&](double b, double prominence) {
+    Eigen::VectorXd s = map(b);
+    return suppress_saliency_map(topo_, s, nullptr, prominence);
+  };
+  const double prominence = SaliencyOptions{}.suppression_prominence;
+  // Below the birth only the cone's top counts: m = 0.5.
+  EXPECT_NEAR(factor(0.02 - 1e-7, prominence), 0.25, 1e-12);
+  EXPECT_NEAR(factor(0.02 + 1e-7, prominence), 0.25, 1e-3);
+  // Halfway up the prominence Q (then 0.46 + prominence / 2) weighs 1/2:
+  // m = (0.5 + (0.46 + prominence / 2) / 2) / 1.5.
+  const double m = (0.5 + 0.5 * (0.46 + 0.5 * prominence)) / 1.5;
+  EXPECT_NEAR(factor(0.02 + 0.5 * prominence, prominence), (1 - m) * (1 - m), 1e-12);
+  // Lee's rule (prominence 0) counts Q fully at once: the jump.
+  EXPECT_NEAR(factor(0.02 + 1e-7, 0.0), (1 - 0.48) * (1 - 0.48), 1e-6);
+}
+
 TEST_F(Suppression, ConstantMapBecomesZero) {
   for (const double value : {0.0, 2.5}) {
     Eigen::VectorXd s = Eigen::VectorXd::Constant(grid_.num_vertices(), value);
@@ -442,6 +498,35 @@ TEST(Saliency, RejectsInvalidArguments) {
     options.scales = {2, scale};
     EXPECT_THROW(mesh_saliency(m.vertices, topo, C, options, s), std::invalid_argument);
   }
+}
+
+// Two points, C = 0 at the origin and 1 at distance d; epsilon 1 and the scale 1, so
+// sigma = 1 and the surround 2. The kernel exp(-d^2 / (2 sigma^2)) - e^-2 gives
+// G_sigma(0) = k / ((1 - e^-2) + k) with k the partner's weight, 0 beyond 2 sigma: the map
+// passes d = 2 continuously (Lee's hard truncation jumps by e^-2 / (1 + e^-2) = 0.12 there).
+TEST(Saliency, APointCrossingTheBallsEdgeChangesTheAverageContinuously) {
+  const double edge = std::exp(-2.0);
+  auto average = [&](double d, double sigma) {
+    if (d >= 2 * sigma) return 0.0;
+    const double k = std::exp(-d * d / (2 * sigma * sigma)) - edge;
+    return k / ((1 - edge) + k);
+  };
+  auto map_at = [](double d) {
+    Positions V(2, 3);
+    V << 0, 0, 0, d, 0, 0;
+    const Eigen::Vector2d C(0, 1);
+    SaliencyOptions options;
+    options.epsilon = 1;
+    options.scales = {1};
+    Eigen::MatrixXd maps;
+    centre_surround_maps(V, C, options, maps);
+    return maps(0, 0);
+  };
+  for (const double d : {0.5, 1.0, 1.9, 2.5, 3.5}) {
+    EXPECT_NEAR(map_at(d), std::abs(average(d, 1) - average(d, 2)), 1e-12) << d;
+  }
+  EXPECT_NEAR(map_at(2 - 1e-9), map_at(2 + 1e-9), 1e-8);
+  EXPECT_NEAR(map_at(4 - 1e-9), 0.0, 1e-8);
 }
 
 // A workspace reused across meshes of different sizes gives the same answers as none.

@@ -2,20 +2,26 @@
 //
 // For a scale sigma the Gaussian-weighted average of the mean curvature C is (Eq. 3)
 //
-//   G(C, sigma)(v) = sum_x C(x) exp(-|x-v|^2 / (2 sigma^2)) / sum_x exp(-|x-v|^2 / (2 sigma^2)),
+//   G(C, sigma)(v) = sum_x C(x) w(|x - v|) / sum_x w(|x - v|),
+//   w(d) = exp(-d^2 / (2 sigma^2)) - exp(-2),
 //
-// over the mesh vertices x with Euclidean |x - v| < 2 sigma (v itself included, weight 1).
-// The centre-surround map of scale i is S_i(v) = |G(C, sigma_i)(v) - G(C, 2 sigma_i)(v)| with
-// sigma_i = scales[i] * epsilon. The saliency is sum_i N(S_i), where N is Lee's (after Itti)
-// non-linear suppression, defined exactly at suppress_saliency_map below.
+// over the mesh vertices x with Euclidean |x - v| < 2 sigma (v itself included, weight
+// 1 - e^-2). Lee et al. truncate the Gaussian at 2 sigma, where it is still e^-2 = 0.135:
+// a vertex crossing the edge of a ball then changes its average by a jump. The kernel
+// here is the same Gaussian lowered by its value at the edge, so it falls to 0 there and
+// G is continuous in the positions (which the fitting assistant's differenced features
+// need); the shape inside the ball is unchanged. The centre-surround map of scale i is
+// S_i(v) = |G(C, sigma_i)(v) - G(C, 2 sigma_i)(v)| with sigma_i = scales[i] * epsilon. The
+// saliency is sum_i N(S_i), where N is Lee's (after Itti) non-linear suppression, defined
+// exactly at suppress_saliency_map below (continuous as well).
 //
 // Two paths, chosen per sigma (options.max_exact_neighbours): the exact Gaussian average
 // over all pairs of vertices within 2 sigma (O(pairs) time, O(N x sigmas) memory, bit for
 // bit on meshes like the 2,500-vertex test meshes), and, for a sigma whose ball holds
 // more than max_exact_neighbours vertices on average (estimated from up to 64 sample
 // vertices, independent of the vertex order), a cell approximation: the averages of cells
-// of side sigma / 2.5, expanded to first order about each cell's centroid, with the ball's
-// hard edge a ramp of one cell and each vertex's G clamped to the range of C. Its time
+// of side sigma / 2.5, expanded to first order about each cell's centroid, with each
+// vertex's G clamped to the range of C. Its time
 // per vertex stays bounded (the cells of a surface number ~ area / h^2 whatever N). A
 // constant curvature stays exactly constant (zero maps) and a neighbourhood without
 // finite curvature gives G = 0 on both paths. The construction of both paths and the
@@ -28,6 +34,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "blendmetric/geometry/mesh.h"
@@ -41,6 +48,10 @@ struct SaliencyOptions {
   double epsilon = 0.0;                          // length; <= 0: saliency_epsilon(V)
   std::vector<double> scales = {2, 3, 4, 5, 6};  // sigma_i / epsilon, each finite and > 0
   bool nonlinear_suppression = true;
+  // Persistence at which a local maximum counts fully in the suppression's mean of other
+  // maxima (suppress_saliency_map), in units of the [0, 1]-normalised map. 0 counts every
+  // maximum alike (Lee's rule, which jumps where a maximum appears or vanishes).
+  double suppression_prominence = 1e-2;
   // The switch (see above): a sigma whose ball holds more vertices than this on average
   // is averaged by cells. Infinity: every sigma exact; <= 0: every sigma by cells (N > 0).
   // NaN throws.
@@ -82,7 +93,8 @@ struct SaliencyWorkspace {
   std::vector<std::int64_t> nb_shell;
   std::vector<double> nb_d2, nb_cm, nb_w;  // nb_w: a weight per partner and exact sigma
   std::vector<size_t> nb_offset;
-  std::vector<int> component, stack;  // local-maximum plateaus
+  std::vector<int> component, stack;          // local maxima and the floods' marks
+  std::vector<std::pair<double, int>> flood;  // a flood's frontier (a max-heap)
   // The switch, for the last call: the first num_exact distinct sigmas were exact, the
   // others by cells; mean_neighbours the estimated mean vertices per ball of each (NaN
   // where not estimated: with N <= max_exact_neighbours every sigma is exact).
@@ -124,18 +136,27 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
 //  1. Normalise to the fixed range [0, 1] (Lee, after Itti, normalises each map to a fixed
 //     range; here min-max): s <- (s - min s) / (max s - min s). A constant
 //     map (max = min, e.g. all zero) becomes all 0 and the factor is 0.
-//  2. A local-maximum vertex is one with at least one 1-ring neighbour in topo, s > 0 (so a
-//     plateau at the minimum never counts) and s >= s of every 1-ring neighbour. Adjacent
-//     local-maximum vertices have equal values; each edge-connected set of them (a
-//     plateau) is ONE local maximum with that value.
-//  3. M = max s = 1. m = mean value of the local maxima other than the one containing the
-//     lowest-index vertex with s = M (another, non-adjacent peak of height M does count).
-//     With no other local maximum m = 0, so a single peak keeps factor 1.
+//  2. Vertices are ordered by s, ties by index (lower index above). A local maximum is a
+//     vertex with at least one 1-ring neighbour in topo, s > 0 (so a plateau at the
+//     minimum never counts) and no neighbour above it; so a plateau of equal values has
+//     one, its lowest-index vertex. The global maximum g is the lowest-index vertex with
+//     s = M = 1.
+//  3. Each other maximum v has a persistence p_v: s_v minus the saddle where its peak
+//     joins a higher one (the largest, over paths in topo from v to a vertex above v, of
+//     the lowest s on the path), or minus 0 if none can be reached. It counts with weight
+//     mu_v = min(1, p_v / prominence), and m = sum mu_v s_v / max(1, sum mu_v).
+//     Lee's m is the plain mean of the other maxima (0 without any): the same whenever
+//     every maximum stands at least `prominence` above its saddle, but it jumps where a
+//     maximum appears or vanishes (at a saddle, p = 0), and the fitting assistant's
+//     differenced features with it. Here m, and so the saliency, is continuous in the map
+//     (persistence is: |p - p'| <= 2 max|s - s'|). prominence 0: Lee's rule exactly.
 //  4. s <- s * (M - m)^2.
-// Inputs: topo over map.size() vertices; map finite. Throws std::invalid_argument on a size
-// mismatch.
+// Inputs: topo over map.size() vertices; map finite; prominence finite and >= 0.
+// Throws std::invalid_argument on a size mismatch or a bad prominence.
+// Cost: one flood per maximum over the vertices within `prominence` below it.
 double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorXd> map,
-                             SaliencyWorkspace* workspace = nullptr);
+                             SaliencyWorkspace* workspace = nullptr,
+                             double prominence = SaliencyOptions{}.suppression_prominence);
 
 // Mesh saliency.
 // Inputs: V (N x 3), topo (connectivity of V, for local maxima), mean_curvature (N, 1 /
