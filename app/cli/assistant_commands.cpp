@@ -1,8 +1,10 @@
 // fit, prune: the novice assistant (paper 5.2, Eq. 8) and perceptual pruning (5.1).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <thread>
 
 #include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/geometric_fit.h"
@@ -93,7 +95,10 @@ void run_fit(const FitArgs& a) {
   in.files = {a.reference, a.reference_neutral, a.metric};
   refuse_outputs_over_inputs(in, {a.out, a.write_obj, a.write_gltf});
   Rig rig = load_rig_args(a.rig);
-  const FeatureOptions opt = feature_options(a.features, rig);
+  FeatureOptions opt = feature_options(a.features, rig);
+  // One fit: its feature evaluations and per-target differences use the cores (the
+  // results do not depend on the number of threads).
+  opt.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const LearnedMetric stored = a.metric.empty() ? default_metric() : load_metric(a.metric);
   const std::string metric_source = a.metric.empty() ? "default (ict-panels-v2)" : a.metric;
   check_metric_matches(stored, rig, metric_source);

@@ -29,8 +29,10 @@ LearnedMetric all_features() {
 }
 
 void run(benchmark::State& state, const Rig& rig, const Eigen::VectorXd& truth,
-         const LearnedMetric& stored, bool off_span = false) {
+         const LearnedMetric& stored, bool off_span = false, int threads = 1) {
   const LearnedMetric metric = adapt_metric(stored, rig, {});
+  FeatureOptions features;
+  features.threads = threads;
   const FitReference ref = reference_from_positions(
       rig, off_span ? testing::off_span_blend(rig, truth) : blend(rig, truth),
       metric_feature_options(metric, {}), "reference");
@@ -38,7 +40,7 @@ void run(benchmark::State& state, const Rig& rig, const Eigen::VectorXd& truth,
   for (auto _ : state) {
     PerceptualFitOptions o;
     o.geometric_start = fit_geometric(rig, ref.positions).weights;
-    fit = fit_perceptual(rig, ref, metric, {}, o);
+    fit = fit_perceptual(rig, ref, metric, features, o);
     benchmark::DoNotOptimize(fit.weights.data());
   }
   state.counters["distance"] = fit.distance;
@@ -80,11 +82,12 @@ void BM_FitSampleFaceOffSpan(benchmark::State& state) {
 }
 BENCHMARK(BM_FitSampleFaceOffSpan)->Unit(benchmark::kMillisecond);
 
+// Argument: threads (FeatureOptions::threads); `fit` and the Studio use all cores.
 void BM_FitSampleFaceAllFeaturesOffSpan(benchmark::State& state) {
   static const Rig rig = make_sample_face();
-  run(state, rig, sample_truth(), all_features(), true);
+  run(state, rig, sample_truth(), all_features(), true, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_FitSampleFaceAllFeaturesOffSpan)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitSampleFaceAllFeaturesOffSpan)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_FitGrid50Targets(benchmark::State& state) {
   static const Rig rig = testing::many_target_grid_rig(100, 50);  // 10,000 vertices

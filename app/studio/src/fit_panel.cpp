@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <thread>
 
 #include "blendmetric/assistant/fit_reference.h"
 #include "blendmetric/assistant/reference_fit.h"
@@ -59,7 +60,10 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
   doc.job().start(
       "fit to reference",
       [=, &rig](JobControl& control) {
-        const FeatureOptions features = metric_feature_options(metric, {});
+        // The fit's evaluations and per-target differences use the cores (the same
+        // results with any number of threads).
+        FeatureOptions features = metric_feature_options(metric, {});
+        features.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
         const FitReference ref = reference_from_positions(rig, reference, features, label);
         // The one sequence `fit` runs too: the geometric answer, then Eq. 8 from it.
         ReferenceFitOptions o;

@@ -1,6 +1,8 @@
 #include "blendmetric/assistant/feature_jacobian.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -23,9 +25,7 @@ bool uses_any(const AttributeMask& m, int first, int last) {
 
 }  // namespace
 
-FeatureJacobian::FeatureJacobian(FeatureExtractor& extractor)
-    : fx_(extractor),
-      fd_analyzer_(extractor.analyzer().triangles(), static_cast<int>(extractor.region().size())) {}
+FeatureJacobian::FeatureJacobian(FeatureExtractor& extractor) : fx_(extractor) {}
 
 void FeatureJacobian::normal_derivatives(Eigen::MatrixXd* dn) {
   const Positions& x = fx_.last_normalized();
@@ -112,19 +112,38 @@ const Eigen::MatrixXd& FeatureJacobian::compute(const Eigen::VectorXd& weights,
     opt.compute_saliency = saliency;
     const Eigen::MatrixXd& base = fx_.last_attributes();
     const Positions& x = fx_.last_normalized();
-    for (Eigen::Index k = 0; k < n; ++k) {
-      moved_ = x;
-      Eigen::Map<Eigen::VectorXd>(moved_.data(), moved_.size()) +=
-          (fd_step * scale) * deltas.col(k);
-      const SurfaceFields& f = fd_analyzer_.compute(moved_, opt);
-      for (Eigen::Index i = 0; i < nl; ++i) {
-        const int v = lm[i];
-        const double moved_values[] = {f.curvature.k_min[v], f.curvature.k_max[v], f.k_mean[v],
-                                       f.k_gauss[v], saliency ? f.saliency[v] : 0.0};
-        for (int a = kKMin; a <= kSaliency; ++a) {
-          attribute_jacobian_[a](i, k) = (moved_values[a - kKMin] - base(i, a)) / fd_step;
+    // One part per thread, each with its own field buffers, taking targets in turn (a
+    // target's column is written by one part only, so the schedule does not matter). With
+    // one part, the fields still use the extractor's threads inside.
+    const TaskRunner& runner = fx_.runner();
+    const int parts = static_cast<int>(std::min<Eigen::Index>(runner.threads(), n));
+    while (static_cast<int>(fd_analyzers_.size()) < parts) {
+      fd_analyzers_.push_back(std::make_unique<SurfaceAnalyzer>(
+          fx_.analyzer().triangles(), static_cast<int>(fx_.region().size())));
+    }
+    moved_.resize(static_cast<size_t>(parts));
+    std::atomic<Eigen::Index> next{0};
+    auto part = [&](int p) {
+      Positions& moved = moved_[static_cast<size_t>(p)];
+      for (Eigen::Index k = next++; k < n; k = next++) {
+        moved = x;
+        Eigen::Map<Eigen::VectorXd>(moved.data(), moved.size()) +=
+            (fd_step * scale) * deltas.col(k);
+        const SurfaceFields& f = fd_analyzers_[static_cast<size_t>(p)]->compute(moved, opt);
+        for (Eigen::Index i = 0; i < nl; ++i) {
+          const int v = lm[i];
+          const double moved_values[] = {f.curvature.k_min[v], f.curvature.k_max[v], f.k_mean[v],
+                                         f.k_gauss[v], saliency ? f.saliency[v] : 0.0};
+          for (int a = kKMin; a <= kSaliency; ++a) {
+            attribute_jacobian_[a](i, k) = (moved_values[a - kKMin] - base(i, a)) / fd_step;
+          }
         }
       }
+    };
+    if (parts > 1) {
+      runner.run(parts, part);
+    } else {
+      part(0);
     }
   }
 

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <utility>
 
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/io/input_error.h"
@@ -261,6 +263,13 @@ double PerceptualObjective::normalized(size_t i, double raw) const {
 
 int PerceptualObjective::num_targets() const { return rig_.num_targets(); }
 
+bool PerceptualObjective::differences_surface_fields() const {
+  for (int a = kKMin; a <= kSaliency; ++a) {
+    if (attributes_[static_cast<size_t>(a)]) return true;
+  }
+  return false;
+}
+
 void PerceptualObjective::residuals(const Eigen::VectorXd& weights, Eigen::VectorXd& r,
                                     Eigen::MatrixXd* dr) {
   ++evaluations_;
@@ -398,11 +407,28 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   }
 
   const Parametrization param(rig.constraint, limits);
+  // Screening: where the metric weighs curvature or saliency (differenced per target, a
+  // Jacobian costs about one feature evaluation per target), the starts are optimised on
+  // the metric's other features first (exact Jacobians, no surface fields), and only the
+  // best point found (by the full metric) is refined on the full metric.
+  std::unique_ptr<PerceptualObjective> screen;
+  if (options.screen && planned_runs > 0 && objective.differences_surface_fields()) {
+    LearnedMetric cheap = metric;
+    for (int j = kNumStatistics * kKMin; j < kNumStatistics * (kSaliency + 1); ++j)
+      cheap.weights[j] = 0;
+    auto candidate = std::make_unique<PerceptualObjective>(rig, reference.features, cheap, features,
+                                                           options.alpha, options.fd_step);
+    if (candidate->num_residuals() > 0) screen = std::move(candidate);
+  }
   FitProgress progress;
-  progress.num_starts = static_cast<int>(planned_runs);
+  progress.num_starts = static_cast<int>(planned_runs) + (screen ? 1 : 0);
   progress.max_iterations = options.max_iterations;
-  for (size_t r = 0; r < planned_runs && !out.cancelled; ++r) {
-    FitStart& s = starts[order[r]];
+  // Optimises Eq. 8 on `target` (the full objective or the screen) from `from`; returns the
+  // run's answer, scored on the full objective: its best point, projected (exact
+  // feasibility), and that point with negligible weights snapped to 0 when this does not
+  // cost anything; `iterations` and `summary` of the run.
+  auto solve = [&](PerceptualObjective& target, const Eigen::VectorXd& from, double f_from,
+                   int& iterations, ceres::Solver::Summary& summary) {
     BestPoint run;
     ceres::Solver::Options o;
     o.linear_solver_type = ceres::DENSE_QR;
@@ -412,41 +438,31 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     o.parameter_tolerance = options.parameter_tolerance;
     o.logging_type = ceres::SILENT;
     o.num_threads = 1;
-    progress.start = static_cast<int>(r);
     ProgressCallback callback(options, progress, global, run);
     o.callbacks.push_back(&callback);
-    Eigen::VectorXd p = param.parameters(s.weights);
-    ceres::Solver::Summary summary;
-    double previous = s.objective;
+    Eigen::VectorXd p = param.parameters(from);
+    double previous = &target == &objective ? f_from : target.evaluate(from);
     const int outer = options.alpha > 0 ? std::max(1, options.max_outer_iterations) : 1;
-    s.iterations = 0;
+    iterations = 0;
     for (int t = 0; t < outer; ++t) {
       const Eigen::VectorXd w = param.weights(p.data());
-      const double c = 2 * options.alpha * std::max(objective.distance(w), 1e-12);
+      const double c = 2 * options.alpha * std::max(target.distance(w), 1e-12);
       ceres::Problem problem;  // owns the cost function and the manifold
       problem.AddParameterBlock(p.data(), param.size());
       if (rig.constraint == WeightConstraint::kSimplex) {
         problem.SetManifold(p.data(), new ceres::SphereManifold<ceres::DYNAMIC>(param.size()));
       }
-      problem.AddResidualBlock(new Eq8Residuals(objective, param, c, options.alpha, run), nullptr,
+      problem.AddResidualBlock(new Eq8Residuals(target, param, c, options.alpha, run), nullptr,
                                p.data());
       ceres::Solve(o, &problem, &summary);
-      s.iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
       if (options.cancel && options.cancel->load()) break;
       // Majorisation never raises Eq. 8; stop when it no longer lowers it either.
       if (previous - run.objective <= 1e-10 * (1 + std::abs(run.objective))) break;
       previous = run.objective;
     }
-    const bool run_converged = summary.termination_type == ceres::CONVERGENCE ||
-                               summary.termination_type == ceres::USER_SUCCESS;
-    all_converged = all_converged && run_converged;
-    out.cancelled = options.cancel && options.cancel->load();
-    s.optimized = true;
-    out.iterations += s.iterations;
-    // The answer of this run: its best point, projected (exact feasibility), and that
-    // point with negligible weights snapped to 0 when this does not cost anything.
-    double f_run = s.objective;
-    Eigen::VectorXd w_run = s.weights;
+    double f_run = f_from;
+    Eigen::VectorXd w_run = from;
     if (run.weights.size() == n) {
       const Eigen::VectorXd w = feasible(run.weights);
       const double f = objective.evaluate(w);
@@ -464,6 +480,23 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
         w_run = ws;
       }
     }
+    return std::make_pair(f_run, w_run);
+  };
+  auto converged = [](const ceres::Solver::Summary& summary) {
+    return summary.termination_type == ceres::CONVERGENCE ||
+           summary.termination_type == ceres::USER_SUCCESS;
+  };
+  for (size_t r = 0; r < planned_runs && !out.cancelled; ++r) {
+    FitStart& s = starts[order[r]];
+    progress.start = static_cast<int>(r);
+    ceres::Solver::Summary summary;
+    const auto [f_run, w_run] =
+        solve(screen ? *screen : objective, s.weights, s.objective, s.iterations, summary);
+    const bool run_converged = converged(summary);
+    all_converged = all_converged && run_converged;
+    out.cancelled = options.cancel && options.cancel->load();
+    s.optimized = true;
+    out.iterations += s.iterations;
     s.final_objective = f_run;
     if (better(f_run, w_run, global.objective, global.weights)) {
       global.objective = f_run;
@@ -472,6 +505,30 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
       best_message = summary.message;
       best_converged = run_converged;
     }
+  }
+  if (screen && !out.cancelled) {
+    // The refinement of the best point on the full metric; its iterations count to the
+    // start the point came from.
+    progress.start = static_cast<int>(planned_runs);
+    ceres::Solver::Summary summary;
+    int iterations = 0;
+    const auto [f_run, w_run] =
+        solve(objective, global.weights, global.objective, iterations, summary);
+    out.iterations += iterations;
+    out.cancelled = options.cancel && options.cancel->load();
+    for (FitStart& s : starts) {
+      if (s.name == best_name && s.optimized) {
+        s.iterations += iterations;
+        s.final_objective = std::min(s.final_objective, f_run);
+      }
+    }
+    all_converged = all_converged && converged(summary);
+    if (better(f_run, w_run, global.objective, global.weights)) {
+      global.objective = f_run;
+      global.weights = w_run;
+    }
+    best_message = summary.message;
+    best_converged = converged(summary);
   }
 
   out.weights = global.weights;
@@ -484,7 +541,8 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   out.nonzero = static_cast<int>((out.weights.array() > 0).count());
   if (reference.has_positions())
     out.vertex_rms = vertex_rms_error(rig, out.weights, reference.positions, feature_vertices(rig));
-  out.evaluations = objective.evaluations();
+  out.evaluations = objective.evaluations() + (screen ? screen->evaluations() : 0);
+  out.screened = screen != nullptr;
   // When no run improved on a start, the answer is that start and the runs from it
   // found nothing better: converged means they all stopped on a tolerance.
   out.converged = best_message.empty() ? all_converged && runs > 0 : best_converged;

@@ -49,8 +49,9 @@ TEST(FeatureJacobian, MatchesCentralDifferencesOnTheSampleFace) {
   // Curvature is a forward difference: first-order accurate.
   for (int a = kKMin; a <= kKGauss; ++a)
     EXPECT_LT(worst_error(J, fd, a, 1.0), 2e-2) << feature_names()[5 * a];
-  // Saliency is not smooth (min-max normalisation, local-maximum suppression), so its
-  // columns are the forward-difference slope of the whole field with the same step:
+  // Saliency is continuous but has kinks (min-max normalisation, the suppression's
+  // persistence weights), so its columns are the forward-difference slope of the whole
+  // field with the same step:
   // the restricted recomputation (positions moved after preprocessing, not before) must
   // give the extractor's own numbers up to rounding.
   const double h = 1e-5;
@@ -64,6 +65,30 @@ TEST(FeatureJacobian, MatchesCentralDifferencesOnTheSampleFace) {
       EXPECT_NEAR(J(j, k), slope[j], 1e-3 * (1e-3 + std::abs(slope[j]))) << feature_names()[j];
     }
   }
+}
+
+// The targets are differenced at once on the extractor's threads, each with its own
+// field buffers: the Jacobian is bitwise the one of a single thread.
+TEST(FeatureJacobian, ThreadsGiveBitwiseTheSameJacobian) {
+  const Rig rig = make_sample_face();
+  Eigen::VectorXd w(5);
+  w << 0.2, 0.1, 0.15, 0.2, 0.1;
+  AttributeMask all;
+  all.fill(true);
+  Eigen::MatrixXd J[2];
+  for (int t = 0; t < 2; ++t) {
+    FeatureOptions o;
+    o.threads = t + 1;
+    FeatureExtractor fx(rig, o);
+    fx.compute(w);
+    FeatureJacobian jac(fx);
+    J[t] = jac.compute(w, all);
+    // A second call reuses the buffers.
+    fx.compute(w);
+    EXPECT_EQ(jac.compute(w, all), J[t]);
+  }
+  EXPECT_EQ(J[0], J[1]);
+  EXPECT_GT(J[0].middleRows(kNumStatistics * kSaliency, kNumStatistics).cwiseAbs().maxCoeff(), 0);
 }
 
 TEST(FeatureJacobian, SkipsAttributesOutsideTheMaskAndHandlesPerModelNormalisation) {

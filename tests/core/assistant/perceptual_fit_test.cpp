@@ -87,6 +87,32 @@ TEST(PerceptualFit, ReachesTheTrueWeightsDistanceAndRecoversThemWhereTheMetricTe
   EXPECT_GE(fit.vertex_rms, 0.0);
 }
 
+// A metric on all 55 features weighs curvature and saliency: the starts are screened on
+// the displacement and normal features, the best point refined on all of them. It must
+// reach the true weights as the fit of every start on the full metric does.
+TEST(PerceptualFit, AMetricOnCurvatureAndSaliencyIsScreenedAndStillReachesTheTruth) {
+  const Rig rig = make_sample_face();
+  const LearnedMetric metric = metric_on(rig, first_features(kNumFeatures));
+  const Eigen::VectorXd truth = sample_weights();
+  const FitReference ref = reference_from_positions(rig, blend(rig, truth), {}, "truth");
+  PerceptualFitOptions screen;
+  screen.num_starts = 1;  // the best generic start (one run on the full metric is slow)
+  PerceptualFitOptions full = screen;
+  full.screen = false;
+  const PerceptualFitSummary screened = fit_perceptual(rig, ref, metric, {}, screen);
+  const PerceptualFitSummary unscreened = fit_perceptual(rig, ref, metric, {}, full);
+  EXPECT_TRUE(screened.screened);
+  EXPECT_FALSE(unscreened.screened);
+  for (const PerceptualFitSummary* fit : {&screened, &unscreened}) {
+    expect_feasible(rig, fit->weights);
+    EXPECT_LT(fit->distance, 1e-3 * fit->distance_before);
+    EXPECT_LT((fit->weights - truth).cwiseAbs().maxCoeff(), 0.01) << fit->weights.transpose();
+    EXPECT_LE(fit->objective, fit->best_start_objective);
+  }
+  // A metric without them is never screened.
+  EXPECT_FALSE(fit_perceptual(rig, ref, shape_metric(rig), {}).screened);
+}
+
 TEST(PerceptualFit, DefaultMetricFitIsNeverWorseThanItsStartsAndStaysFeasibleOnABoxRig) {
   Rig rig = make_sample_face();
   rig.constraint = WeightConstraint::kBox;

@@ -11,7 +11,9 @@
 //   k_*          forward differences, one per target, of the Eq. 2 tensor at the
 //                landmarks only (the positions moved along that target's delta)
 //   saliency     forward differences of the whole saliency field per target (global:
-//                min-max normalisation and local-maximum suppression), the costly part
+//                min-max normalisation and local-maximum suppression), the costly part;
+//                with the extractor's threads (FeatureOptions::threads) the targets are
+//                differenced at once, one field buffer per thread (the same results)
 // Attributes whose features all have zero metric weight are skipped (`attributes`),
 // so the shipped default metric (displacement and normal features only) needs no
 // differencing at all. With per-model normalisation the preprocessing depends on the
@@ -19,6 +21,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
+#include <vector>
 
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/features/statistics.h"
@@ -41,10 +45,11 @@ class FeatureJacobian {
   void normal_derivatives(Eigen::MatrixXd* dn);  // dn[c]: landmarks x n
 
   FeatureExtractor& fx_;
-  SurfaceAnalyzer fd_analyzer_;  // separate buffers for the differenced fields
+  // Separate buffers for the differenced fields, one per thread (created on first use).
+  std::vector<std::unique_ptr<SurfaceAnalyzer>> fd_analyzers_;
+  std::vector<Positions> moved_;
   Eigen::MatrixXd jacobian_;
   Eigen::MatrixXd attribute_jacobian_[kNumAttributes];  // landmarks x n each
-  Positions moved_;
   StatisticsGradient stats_;
   std::vector<int> index_scratch_;
 };

@@ -22,6 +22,13 @@
 // snap of weights below kSnapThreshold to 0, kept only when it does not raise Eq. 8
 // by more than the perceptual tie (kPerceptualTie).
 //
+// Screening: where the metric weighs curvature or saliency features, whose Jacobian
+// differences the surface fields once per target (about one feature evaluation each),
+// the starts are optimised on the metric's other features (displacement, normals,
+// regions: exact Jacobians, no surface fields), and the best point found, by the full
+// metric, is then refined on the full metric (its iterations count to the start it came
+// from). The default metric has no such features and is never screened.
+//
 // Robustness: every candidate start — the caller's initial weights, the geometric
 // least-squares answer when the reference has the rig's topology, the neutral, the
 // centre of the constraint set and each target at full weight — is evaluated; the best
@@ -74,11 +81,19 @@ struct PerceptualFitOptions {
   int max_iterations = 50;        // Levenberg-Marquardt iterations per least-squares step
   int max_outer_iterations = 20;  // majorisation steps per start (alpha > 0 only)
   // Ceres stopping rules (on the parametrised problem): relative decrease of the
-  // objective, max-norm of its gradient, relative step size.
-  double function_tolerance = 1e-10;
+  // objective, max-norm of its gradient, relative step size. An iteration that lowers
+  // the least-squares cost (D^2 / 2) by less than 1e-6 of it lowers D by less than
+  // kPerceptualTie, and steps of 1e-5 move weights far less than kSnapThreshold: finer
+  // than that, faces are equally close by this fit's own rules (a smooth problem ends in
+  // a quadratically small step anyway; at a kink of the metric, such as a median's, the
+  // solver would otherwise crawl on with steps of 1e-9).
+  double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
-  double parameter_tolerance = 1e-10;
+  double parameter_tolerance = 1e-5;
   double fd_step = 1e-5;  // forward-difference step of FeatureJacobian (weight units)
+  // Screening (above) where the metric weighs curvature or saliency; false optimises
+  // every start on the full metric (slower, for comparison).
+  bool screen = true;
   // Extra starts: the weights the user has now (the "before" of the summary) and a
   // geometric answer (fit_geometric); both optional, checked against the constraint.
   std::optional<Eigen::VectorXd> initial_weights;
@@ -108,10 +123,13 @@ struct PerceptualFitSummary {
   std::string best_start;  // the start the answer came from
   double vertex_rms = -1;  // vs. the reference positions (mesh units); -1 without them
   int nonzero = 0;         // weights > 0
-  int iterations = 0;      // L-BFGS iterations, all starts
-  int evaluations = 0;     // feature evaluations (value and gradient), all starts
+  int iterations = 0;      // Levenberg-Marquardt iterations, all starts and the refinement
+  int evaluations = 0;     // feature evaluations (value and gradient), screening included
   double seconds = 0;
   bool converged = false;  // a Ceres tolerance ended the run the answer came from
+  // The starts were screened (see above): optimised without the curvature and saliency
+  // features, the best point then refined on the full metric.
+  bool screened = false;
   bool cancelled = false;
   std::string message;  // why the answer's run stopped
   std::vector<FitStart> starts;
@@ -139,6 +157,9 @@ class PerceptualObjective {
   int num_targets() const;
   int evaluations() const { return evaluations_; }
   const AttributeMask& attributes() const { return attributes_; }
+  // Whether the Jacobian differences surface fields (the metric weighs curvature or
+  // saliency): then it costs about one feature evaluation per target.
+  bool differences_surface_fields() const;
 
  private:
   const Rig& rig_;

@@ -111,6 +111,8 @@ class FeatureExtractor {
   const SurfaceFieldOptions& surface_options() const { return surface_options_; }
   const SurfaceAnalyzer& analyzer() const { return analyzer_; }
   const FeatureOptions& options() const { return options_; }
+  // The extractor's threads (options.threads), for work on its computations.
+  const TaskRunner& runner() const { return runner_; }
   // Landmarks as indices into region(), sorted.
   const std::vector<int>& landmark_local() const { return landmark_local_; }
   // Region positions of the last computation after preprocessing, and the neutral's
