@@ -438,7 +438,9 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     o.parameter_tolerance = options.parameter_tolerance;
     o.logging_type = ceres::SILENT;
     o.num_threads = 1;
-    ProgressCallback callback(options, progress, global, run);
+    // A screening run's own best is on the cheaper metric: progress shows the full one's.
+    const BestPoint unscored;
+    ProgressCallback callback(options, progress, global, &target == &objective ? run : unscored);
     o.callbacks.push_back(&callback);
     Eigen::VectorXd p = param.parameters(from);
     double previous = &target == &objective ? f_from : target.evaluate(from);

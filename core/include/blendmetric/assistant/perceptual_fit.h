@@ -38,9 +38,10 @@
 // alpha = 0, an anchor (geometric, else initial) within the tie of D = 0 is the answer
 // every run would return, so no run is made (iterations 0, the message says so).
 //
-// Threads: fit_perceptual runs on the calling thread and only reads `rig` and the
-// other inputs; the Studio runs it on a worker thread, watches `progress` and sets
-// `cancel` to stop it (the best weights so far are returned, `cancelled` set).
+// Threads: fit_perceptual runs on the calling thread (its feature evaluations and
+// per-target differences also on FeatureOptions::threads, with the same results) and
+// only reads `rig` and the other inputs; the Studio runs it on a worker thread, watches `progress`
+// and sets `cancel` to stop it (the best weights so far are returned, `cancelled` set).
 #pragma once
 
 #include <Eigen/Core>
