@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -721,13 +722,17 @@ double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorX
     const auto& ab = topo.edges[topo.vertex_edges[e]];
     return ab[0] == v ? ab[1] : ab[0];
   };
-  // Each maximum's persistence, capped at the prominence. The vertices above floor =
-  // max(0, s_v - prominence) connected to v are searched for one above v, first in any
-  // order (none: the peak stands at least s_v - floor above its surroundings, the common
-  // case), and only if there is one, again as a priority flood, highest first, until it
-  // pops a vertex above v: the lowest value popped before is the saddle where v's peak
-  // joins a higher one. (Vertices >= s_v are searched too: with prominence 0, the plateau
-  // of v, where a vertex above it may lie.) Each search stamps the vertices it reaches.
+  // Each maximum's persistence p, capped at the prominence (weight min(1, p / prominence);
+  // with prominence 0, 1 for p > 0). First by local searches: the vertices above floor =
+  // max(0, s_v - prominence) connected to v are searched for one above v, in any order
+  // (none: the peak stands at least s_v - floor above its surroundings, the common case),
+  // and only if there is one, again as a priority flood, highest first, until it pops a
+  // vertex above v: the lowest value popped before is the saddle where v's peak joins a
+  // higher one. (Vertices >= s_v are searched too: with prominence 0, the plateau of v,
+  // where a vertex above it may lie.) Each search stamps the vertices it reaches. The
+  // searches have a budget of vertex visits: a map that needs more (many small maxima in
+  // a wide region within `prominence` of each other, e.g. noise below it) takes the
+  // global sweep instead, the same persistences in O(N log N).
   auto& frontier = ws.flood;
   int stamp = -1;
   auto enter = [&](int w, int v, double floor) {
@@ -735,13 +740,21 @@ double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorX
     mark[w] = stamp;
     return true;
   };
-  double sum = 0, count = 0;
-  for (const int v : maxima) {
+  auto weight_of = [&](double persistence) {
+    return prominence > 0 ? std::min(1.0, persistence / prominence) : (persistence > 0 ? 1.0 : 0.0);
+  };
+  const std::int64_t budget = 2 * static_cast<std::int64_t>(n) + 1024;
+  std::int64_t visits = 0;
+  std::vector<double>& weights = ws.maximum_weights;
+  weights.assign(maxima.size(), 0.0);
+  bool searched = true;
+  for (size_t i = 0; i < maxima.size() && searched; ++i) {
+    const int v = maxima[i];
     const double floor = std::max(0.0, s[v] - prominence);
     bool found = false;
     frontier.assign(1, {s[v], v});
     mark[v] = ++stamp;
-    while (!frontier.empty() && !found) {
+    while (!frontier.empty() && !found && (searched = ++visits <= budget)) {
       const int u = frontier.back().second;
       frontier.pop_back();
       found = above(u, v);
@@ -755,7 +768,7 @@ double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorX
       frontier.assign(1, {s[v], v});
       mark[v] = ++stamp;
       double level = s[v];
-      while (!frontier.empty()) {
+      while (!frontier.empty() && (searched = ++visits <= budget)) {
         std::pop_heap(frontier.begin(), frontier.end());
         const int u = frontier.back().second;
         frontier.pop_back();
@@ -772,10 +785,54 @@ double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorX
         }
       }
     }
-    const double weight = prominence > 0 ? std::min(1.0, (s[v] - saddle) / prominence)
-                                         : (found ? 0.0 : 1.0);  // Lee: every peak counts
-    sum += weight * s[v];
-    count += weight;
+    // Not found: p >= s_v - floor (> 0 even with prominence 0, where the search kept to
+    // v's plateau); found with prominence 0: a vertex above v on v's plateau, p = 0.
+    const double persistence = !found           ? std::max(s[v] - floor, s[v] * (prominence == 0))
+                               : prominence > 0 ? s[v] - saddle
+                                                : 0.0;
+    weights[i] = weight_of(persistence);
+  }
+  if (!searched) {
+    // The sweep: vertices from the highest down; each joins the components of its
+    // neighbours already swept, and where two meet, the one whose peak is lower dies at
+    // this vertex's value (its peak's persistence); a component alive at the end has its
+    // peak's value (down to 0). A component's root is its peak.
+    ++ws.suppression_sweeps;
+    // (-s, index) ascending is the order of `above`; pairs sort faster than indices.
+    auto& order = ws.sweep_order;
+    order.resize(static_cast<size_t>(n));
+    for (int v = 0; v < n; ++v) order[static_cast<size_t>(v)] = {-s[v], v};
+    std::sort(order.begin(), order.end());
+    std::vector<int>& parent = ws.component;  // the marks are no longer needed
+    parent.assign(static_cast<size_t>(n), -1);
+    std::vector<double>& persistence = ws.sweep_persistence;
+    persistence.assign(static_cast<size_t>(n), -1.0);
+    auto find = [&](int v) {
+      while (parent[v] != v) v = parent[v] = parent[parent[v]];
+      return v;
+    };
+    for (const auto& [negative, u] : order) {
+      if (offsets[u] == offsets[u + 1]) continue;
+      parent[u] = u;
+      for (int e = offsets[u]; e < offsets[u + 1]; ++e) {
+        const int w = other(u, e);
+        if (parent[w] < 0) continue;  // below u: not swept yet
+        const int a = find(u), b = find(w);
+        if (a == b) continue;
+        const int young = above(a, b) ? b : a;
+        persistence[young] = s[young] - s[u];
+        parent[young] = young == a ? b : a;
+      }
+    }
+    for (size_t i = 0; i < maxima.size(); ++i) {
+      const int v = maxima[i];
+      weights[i] = weight_of(persistence[v] >= 0 ? persistence[v] : s[v]);
+    }
+  }
+  double sum = 0, count = 0;
+  for (size_t i = 0; i < maxima.size(); ++i) {
+    sum += weights[i] * s[maxima[i]];
+    count += weights[i];
   }
   const double m = sum / std::max(1.0, count);
   const double weight = (1 - m) * (1 - m);

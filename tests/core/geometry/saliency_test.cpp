@@ -424,6 +424,30 @@ TEST_F(Suppression, AMaximumBornAtASaddleEntersContinuously) {
   EXPECT_NEAR(factor(0.02 + 1e-7, 0.0), (1 - 0.48) * (1 - 0.48), 1e-6);
 }
 
+// The persistences come from local searches, or, for a map that would take them too
+// long (noise below the prominence: every ripple a maximum, all within reach of each
+// other), from the global sweep; both give the textbook union-find's answer.
+TEST(Saliency, LocalSearchesAndTheGlobalSweepGiveTheReferencePersistence) {
+  const Mesh m = testing::bump_plane(1.0, 101, 0.0, 0.25);  // 10,201 vertices
+  const MeshTopology topo = build_topology(m.triangles, m.num_vertices());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double prominence = SaliencyOptions{}.suppression_prominence;
+  for (const double noise : {0.5 * prominence, 30 * prominence}) {
+    Eigen::VectorXd s(m.num_vertices());
+    for (Eigen::Index v = 0; v < s.size(); ++v) {
+      s[v] = noise * u(rng) + 0.3 * std::exp(-m.vertices.row(v).squaredNorm() / 0.05);
+    }
+    s[1234] = 1.0;
+    Eigen::VectorXd reference = s;
+    const double expected = brute_force_suppress(m.triangles, reference);
+    SaliencyWorkspace ws;
+    EXPECT_NEAR(suppress_saliency_map(topo, s, &ws), expected, 1e-12) << noise;
+    // Below the prominence the searches overrun their budget; well above, they do not.
+    EXPECT_EQ(ws.suppression_sweeps, noise < prominence ? 1 : 0) << noise;
+  }
+}
+
 TEST_F(Suppression, ConstantMapBecomesZero) {
   for (const double value : {0.0, 2.5}) {
     Eigen::VectorXd s = Eigen::VectorXd::Constant(grid_.num_vertices(), value);

@@ -95,6 +95,11 @@ struct SaliencyWorkspace {
   std::vector<size_t> nb_offset;
   std::vector<int> component, stack;          // local maxima and the floods' marks
   std::vector<std::pair<double, int>> flood;  // a flood's frontier (a max-heap)
+  std::vector<double> maximum_weights, sweep_persistence;
+  std::vector<std::pair<double, int>> sweep_order;
+  // Maps whose maxima took the global sweep rather than local searches (see
+  // suppress_saliency_map), counted over the workspace's life.
+  int suppression_sweeps = 0;
   // The switch, for the last call: the first num_exact distinct sigmas were exact, the
   // others by cells; mean_neighbours the estimated mean vertices per ball of each (NaN
   // where not estimated: with N <= max_exact_neighbours every sigma is exact).
@@ -153,7 +158,9 @@ void centre_surround_maps(const Positions& V, const Eigen::VectorXd& mean_curvat
 //  4. s <- s * (M - m)^2.
 // Inputs: topo over map.size() vertices; map finite; prominence finite and >= 0.
 // Throws std::invalid_argument on a size mismatch or a bad prominence.
-// Cost: one flood per maximum over the vertices within `prominence` below it.
+// Cost: one search per maximum over the vertices within `prominence` below it, within a
+// budget of 2 N visits; past it, one sweep of the vertices in order (O(N log N)), the
+// same result (counted in workspace->suppression_sweeps).
 double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorXd> map,
                              SaliencyWorkspace* workspace = nullptr,
                              double prominence = SaliencyOptions{}.suppression_prominence);
