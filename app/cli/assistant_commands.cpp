@@ -4,13 +4,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <thread>
 
 #include "blendmetric/assistant/expression_pruning.h"
 #include "blendmetric/assistant/geometric_fit.h"
 #include "blendmetric/assistant/perceptual_fit.h"
 #include "blendmetric/assistant/reference_fit.h"
 #include "blendmetric/geometry/mesh_io.h"
+#include "blendmetric/geometry/task_runner.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
@@ -98,7 +98,7 @@ void run_fit(const FitArgs& a) {
   FeatureOptions opt = feature_options(a.features, rig);
   // One fit: its feature evaluations and per-target differences use the cores (the
   // results do not depend on the number of threads).
-  opt.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.threads = hardware_threads();
   const LearnedMetric stored = a.metric.empty() ? default_metric() : load_metric(a.metric);
   const std::string metric_source = a.metric.empty() ? "default (ict-panels-v2)" : a.metric;
   check_metric_matches(stored, rig, metric_source);

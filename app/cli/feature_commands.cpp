@@ -24,14 +24,13 @@ Eigen::MatrixXd compute_all(const Rig& rig, const FeatureOptions& opt,
                             const Eigen::MatrixXd& weights) {
   const Eigen::Index m = weights.rows();
   Eigen::MatrixXd out(m, opt.region_features ? kNumAllFeatures : kNumFeatures);
-  const unsigned threads = static_cast<unsigned>(std::min<Eigen::Index>(
-      std::max(1u, std::thread::hardware_concurrency()), std::max<Eigen::Index>(1, m / 4)));
+  const unsigned threads = static_cast<unsigned>(
+      std::min<Eigen::Index>(hardware_threads(), std::max<Eigen::Index>(1, m / 4)));
   Progress progress("features", static_cast<long>(m));
   std::atomic<long> done{0};
   // Few expressions: one extractor, its work split over the cores instead.
   FeatureOptions each = opt;
-  if (threads == 1)
-    each.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads == 1) each.threads = hardware_threads();
   auto work = [&](unsigned t) {
     FeatureExtractor fx(rig, each);
     for (Eigen::Index i = t; i < m; i += threads) {

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <memory>
-#include <thread>
 
 #include "blendmetric/assistant/fit_reference.h"
 #include "blendmetric/assistant/reference_fit.h"
+#include "blendmetric/geometry/task_runner.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/studio/typical_scale.h"
 #include "blendmetric/studio/widget_rects.h"
@@ -63,7 +63,7 @@ void FitPanel::start(RigDocument& doc, StudioCommands& app) {
         // The fit's evaluations and per-target differences use the cores (the same
         // results with any number of threads).
         FeatureOptions features = metric_feature_options(metric, {});
-        features.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        features.threads = hardware_threads();
         const FitReference ref = reference_from_positions(rig, reference, features, label);
         // The one sequence `fit` runs too: the geometric answer, then Eq. 8 from it.
         ReferenceFitOptions o;

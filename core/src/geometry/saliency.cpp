@@ -701,7 +701,7 @@ double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorX
   const double* s = map.data();
   // The strict total order of the header: u above v.
   auto above = [s](int u, int v) { return s[u] > s[v] || (s[u] == s[v] && u < v); };
-  // maximum[v] = 1 for a vertex with no 1-ring neighbour above it (exactly one end of an
+  // mark[v] = 1 for a vertex with no 1-ring neighbour above it (exactly one end of an
   // edge is above the other), then the stamp of the last search that reached it.
   std::vector<int>& mark = ws.component;
   mark.assign(n, 1);
@@ -785,9 +785,9 @@ double suppress_saliency_map(const MeshTopology& topo, Eigen::Ref<Eigen::VectorX
         }
       }
     }
-    // Not found: p >= s_v - floor (> 0 even with prominence 0, where the search kept to
-    // v's plateau); found with prominence 0: a vertex above v on v's plateau, p = 0.
-    const double persistence = !found           ? std::max(s[v] - floor, s[v] * (prominence == 0))
+    // Not found: p >= s_v - floor, which counts fully (with prominence 0 the search kept
+    // to v's plateau: p > 0). Found with prominence 0: a vertex above v on v's plateau, p = 0.
+    const double persistence = !found           ? (prominence > 0 ? s[v] - floor : s[v])
                                : prominence > 0 ? s[v] - saddle
                                                 : 0.0;
     weights[i] = weight_of(persistence);

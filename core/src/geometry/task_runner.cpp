@@ -5,6 +5,10 @@
 
 namespace blendmetric {
 
+int hardware_threads() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 struct TaskRunner::Batch {
   const std::function<void(int)>* task;
   int count;

@@ -18,6 +18,10 @@
 
 namespace blendmetric {
 
+// The machine's hardware threads, at least 1 (std::thread::hardware_concurrency() may
+// report 0): the number a single computation that owns the machine uses.
+int hardware_threads();
+
 class TaskRunner {
  public:
   // threads: the most threads working at once, the callers' own included (>= 1; 0 or
