@@ -128,7 +128,8 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   surface_options_.compute_saliency = options.compute_saliency;
   attributes_.resize(static_cast<Eigen::Index>(landmark_local_.size()), kNumAttributes);
   if (options.region_features) {
-    region_features_ = std::make_unique<RegionFeatures>(rig, region_, transform_.scale);
+    region_features_ =
+        std::make_unique<RegionFeatures>(rig, region_, transform_.scale, analyzer_.topology());
   }
 }
 

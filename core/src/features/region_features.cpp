@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace blendmetric {
 namespace {
@@ -10,20 +11,41 @@ namespace {
 const char* const kSides[] = {"minus_x", "plus_x"};
 const char* const kAxes[] = {"out", "up", "fwd"};
 
+const std::string& shape_group_name(int s) {
+  static const std::string face = "face";
+  return s < kNumRegionGroups ? region_group_names()[static_cast<size_t>(s)] : face;
+}
+
+// Median over the columns of `d` (3R x n) of their RMS per vertex; 1 when that is not
+// a positive number.
+double median_rms(const Eigen::MatrixXd& d) {
+  const Eigen::Index n = d.cols(), nr = d.rows() / 3;
+  if (n == 0 || nr == 0) return 1;
+  std::vector<double> rms(static_cast<size_t>(n));
+  for (Eigen::Index k = 0; k < n; ++k)
+    rms[static_cast<size_t>(k)] = d.col(k).norm() / std::sqrt(static_cast<double>(nr));
+  std::nth_element(rms.begin(), rms.begin() + n / 2, rms.end());
+  const double median = rms[static_cast<size_t>(n / 2)];
+  return median > 0 && std::isfinite(median) ? median : 1;
+}
+
 }  // namespace
 
 const std::vector<std::string>& region_feature_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
-    for (int s = 0; s < kNumRegionShapes; ++s) {
-      const std::string g =
-          s < kNumRegionGroups ? region_group_names()[static_cast<size_t>(s)] : "face";
-      for (int k = 1; k <= kRegionModes; ++k)
-        n.push_back("region." + g + ".shape." + std::to_string(k));
-    }
-    for (const std::string& g : region_group_names()) {
-      for (const char* side : kSides) {
-        for (const char* a : kAxes) n.push_back("region." + g + "." + side + "." + a);
+    for (const char* field : {"shape", "half", "bend"}) {
+      if (std::string(field) == "half") {
+        for (const std::string& g : region_group_names()) {
+          for (const char* side : kSides) {
+            for (const char* a : kAxes) n.push_back("region." + g + "." + side + "." + a);
+          }
+        }
+        continue;
+      }
+      for (int s = 0; s < kNumRegionShapes; ++s) {
+        for (int k = 1; k <= kRegionModes; ++k)
+          n.push_back("region." + shape_group_name(s) + "." + field + "." + std::to_string(k));
       }
     }
     return n;
@@ -35,8 +57,10 @@ bool is_region_feature(const std::string& name) { return name.rfind("region.", 0
 
 std::string region_feature_group(const std::string& name) {
   if (!is_region_feature(name)) return name;
-  const size_t shape = name.find(".shape.");
-  if (shape != std::string::npos) return name.substr(0, shape + 6);
+  for (const char* field : {".shape.", ".bend."}) {
+    const size_t at = name.find(field);
+    if (at != std::string::npos) return name.substr(0, at + std::strlen(field) - 1);
+  }
   for (const char* side : kSides) {
     const std::string s = std::string(".") + side + ".";
     const size_t at = name.find(s);
@@ -45,7 +69,8 @@ std::string region_feature_group(const std::string& name) {
   return name;
 }
 
-RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, double unit_scale)
+RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, double unit_scale,
+                               const MeshTopology& topology)
     : regions_(face_regions(rig)) {
   const int n = rig.num_targets();
   const Eigen::Index nr = static_cast<Eigen::Index>(region.size());
@@ -53,14 +78,29 @@ RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, d
   Eigen::MatrixXd d(3 * nr, n);
   for (Eigen::Index i = 0; i < nr; ++i)
     d.middleRows(3 * i, 3) = rig.deltas.middleRows(3 * region[i], 3) * unit_scale;
-  if (n > 0 && nr > 0) {
-    std::vector<double> rms(static_cast<size_t>(n));
-    for (int k = 0; k < n; ++k)
-      rms[static_cast<size_t>(k)] = d.col(k).norm() / std::sqrt(static_cast<double>(nr));
-    std::nth_element(rms.begin(), rms.begin() + n / 2, rms.end());
-    const double median = rms[static_cast<size_t>(n / 2)];
-    if (median > 0 && std::isfinite(median)) span_scale_ = median;
+  span_scale_ = median_rms(d);
+  // The Laplacian's rows from the region's edges (a vertex without edges gets L d = 0).
+  const auto& offsets = topology.vertex_edge_offsets;
+  const Eigen::Index covered = offsets.empty() ? 0 : static_cast<Eigen::Index>(offsets.size()) - 1;
+  neighbour_offsets_.assign(static_cast<size_t>(nr) + 1, 0);
+  for (Eigen::Index i = 0; i < nr; ++i) {
+    for (int e = i < covered ? offsets[static_cast<size_t>(i)] : 0;
+         i < covered && e < offsets[static_cast<size_t>(i) + 1]; ++e) {
+      const auto& ab =
+          topology.edges[static_cast<size_t>(topology.vertex_edges[static_cast<size_t>(e)])];
+      neighbours_.push_back(ab[0] == i ? ab[1] : ab[0]);
+    }
+    neighbour_offsets_[static_cast<size_t>(i) + 1] = static_cast<int>(neighbours_.size());
   }
+  Eigen::MatrixXd ld(3 * nr, n);  // L d, 3R x n
+  Positions delta(nr, 3);
+  for (int k = 0; k < n; ++k) {
+    for (Eigen::Index i = 0; i < nr; ++i) delta.row(i) = d.col(k).segment<3>(3 * i).transpose();
+    laplacian(delta);
+    for (Eigen::Index i = 0; i < nr; ++i)
+      ld.col(k).segment<3>(3 * i) = laplacian_.row(i).transpose();
+  }
+  bend_scale_ = median_rms(ld);
   std::vector<std::vector<int>> members(kNumRegionShapes);
   halves_.assign(2 * kNumRegionGroups, {});
   for (Eigen::Index i = 0; i < nr; ++i) {
@@ -75,34 +115,40 @@ RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, d
   for (auto& h : halves_) {
     if (h.size() < 3) h.clear();
   }
-  shapes_.resize(kNumRegionShapes);
-  for (int s = 0; s < kNumRegionShapes; ++s) {
-    Part& p = shapes_[static_cast<size_t>(s)];
-    if (members[static_cast<size_t>(s)].size() < 3 || n == 0) continue;
-    p.local = members[static_cast<size_t>(s)];
-    const Eigen::Index m = static_cast<Eigen::Index>(p.local.size());
-    Eigen::MatrixXd a(3 * m, n);
-    for (Eigen::Index i = 0; i < m; ++i)
-      a.middleRows(3 * i, 3) = d.middleRows(3 * p.local[static_cast<size_t>(i)], 3);
-    // Principal directions from the n x n Gram matrix (n is small, 3m is not).
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a.transpose() * a);
-    const Eigen::VectorXd ev = es.eigenvalues();  // ascending
-    const double top = ev.size() ? ev[ev.size() - 1] : 0;
-    std::vector<Eigen::VectorXd> cols;
-    for (Eigen::Index k = ev.size() - 1; k >= 0 && static_cast<int>(cols.size()) < kRegionModes;
-         --k) {
-      if (!(ev[k] > 1e-20 * top) || top <= 0) break;
-      Eigen::VectorXd u = a * es.eigenvectors().col(k) / std::sqrt(ev[k]);
-      Eigen::Index big;
-      u.cwiseAbs().maxCoeff(&big);
-      if (u[big] < 0) u = -u;  // a fixed sign, so the features are reproducible
-      cols.push_back(u);
+  // Principal directions of each region's field over the rig's targets, scaled so that
+  // the squared differences of the modes sum to the region's mean squared field distance.
+  auto modes = [&](const Eigen::MatrixXd& field, double scale, std::vector<Part>& parts) {
+    parts.assign(kNumRegionShapes, {});
+    for (int s = 0; s < kNumRegionShapes; ++s) {
+      Part& p = parts[static_cast<size_t>(s)];
+      if (members[static_cast<size_t>(s)].size() < 3 || n == 0) continue;
+      p.local = members[static_cast<size_t>(s)];
+      const Eigen::Index m = static_cast<Eigen::Index>(p.local.size());
+      Eigen::MatrixXd a(3 * m, n);
+      for (Eigen::Index i = 0; i < m; ++i)
+        a.middleRows(3 * i, 3) = field.middleRows(3 * p.local[static_cast<size_t>(i)], 3);
+      // From the n x n Gram matrix (n is small, 3m is not).
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a.transpose() * a);
+      const Eigen::VectorXd ev = es.eigenvalues();  // ascending
+      const double top = ev.size() ? ev[ev.size() - 1] : 0;
+      std::vector<Eigen::VectorXd> cols;
+      for (Eigen::Index k = ev.size() - 1; k >= 0 && static_cast<int>(cols.size()) < kRegionModes;
+           --k) {
+        if (!(ev[k] > 1e-20 * top) || top <= 0) break;
+        Eigen::VectorXd u = a * es.eigenvectors().col(k) / std::sqrt(ev[k]);
+        Eigen::Index big;
+        u.cwiseAbs().maxCoeff(&big);
+        if (u[big] < 0) u = -u;  // a fixed sign, so the features are reproducible
+        cols.push_back(u);
+      }
+      p.basis.setZero(3 * m, kRegionModes);
+      const double norm = std::sqrt(static_cast<double>(m)) * scale;
+      for (size_t k = 0; k < cols.size(); ++k)
+        p.basis.col(static_cast<Eigen::Index>(k)) = cols[k] / norm;
     }
-    p.basis.setZero(3 * m, kRegionModes);
-    const double norm = std::sqrt(static_cast<double>(m)) * span_scale_;
-    for (size_t k = 0; k < cols.size(); ++k)
-      p.basis.col(static_cast<Eigen::Index>(k)) = cols[k] / norm;
-  }
+  };
+  modes(d, span_scale_, shapes_);
+  modes(ld, bend_scale_, bends_);
   // The features are linear in the displacement, so their Jacobian is the features of
   // each target's delta.
   jacobian_.setZero(kNumRegionFeatures, n);
@@ -113,22 +159,38 @@ RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, d
   }
 }
 
-void RegionFeatures::compute(const Positions& displacement, double* out) const {
-  int j = 0;
-  for (const Part& p : shapes_) {
+void RegionFeatures::laplacian(const Positions& field) const {
+  laplacian_.resize(field.rows(), 3);
+  for (Eigen::Index i = 0; i < field.rows(); ++i) {
+    const int b = neighbour_offsets_[static_cast<size_t>(i)],
+              e = neighbour_offsets_[static_cast<size_t>(i) + 1];
+    Eigen::RowVector3d mean = Eigen::RowVector3d::Zero();
+    for (int k = b; k < e; ++k) mean += field.row(neighbours_[static_cast<size_t>(k)]);
+    laplacian_.row(i) =
+        e > b ? Eigen::RowVector3d(field.row(i) - mean / (e - b)) : Eigen::RowVector3d::Zero();
+  }
+}
+
+void RegionFeatures::project(const std::vector<Part>& parts, const Positions& field,
+                             double* out) const {
+  for (const Part& p : parts) {
     if (p.local.empty()) {
-      for (int k = 0; k < kRegionModes; ++k) out[j++] = 0;
+      std::fill(out, out + kRegionModes, 0.0);
+      out += kRegionModes;
       continue;
     }
     scratch_.resize(3 * static_cast<Eigen::Index>(p.local.size()));
-    for (size_t i = 0; i < p.local.size(); ++i) {
-      scratch_.segment<3>(3 * static_cast<Eigen::Index>(i)) =
-          displacement.row(p.local[i]).transpose();
-    }
-    Eigen::Map<Eigen::Matrix<double, kRegionModes, 1>>(out + j).noalias() =
+    for (size_t i = 0; i < p.local.size(); ++i)
+      scratch_.segment<3>(3 * static_cast<Eigen::Index>(i)) = field.row(p.local[i]).transpose();
+    Eigen::Map<Eigen::Matrix<double, kRegionModes, 1>>(out).noalias() =
         p.basis.transpose() * scratch_;
-    j += kRegionModes;
+    out += kRegionModes;
   }
+}
+
+void RegionFeatures::compute(const Positions& displacement, double* out) const {
+  project(shapes_, displacement, out);
+  int j = kNumRegionShapeFeatures;
   for (size_t h = 0; h < halves_.size(); ++h) {
     Eigen::RowVector3d mean = Eigen::RowVector3d::Zero();
     for (int i : halves_[h]) mean += displacement.row(i);
@@ -138,6 +200,8 @@ void RegionFeatures::compute(const Positions& displacement, double* out) const {
     out[j++] = mean[1];
     out[j++] = mean[2];
   }
+  laplacian(displacement);
+  project(bends_, laplacian_, out + j);
 }
 
 }  // namespace blendmetric

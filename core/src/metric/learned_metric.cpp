@@ -1,5 +1,6 @@
 #include "blendmetric/metric/learned_metric.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "../io/json_fields.h"
+#include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
@@ -17,6 +19,34 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kFormat = "blendmetric-metric";
+
+// A metric learned before the bend features (region_features.h) names the paper's 55
+// and the first kNumRegionFeaturesV2 region features, optionally followed by target
+// weights: the bends are inserted after them with weight 0 (and an empty range), so
+// the metric keeps its distances exactly and reads on this build's feature vectors.
+void insert_bend_features(LearnedMetric& m) {
+  const auto& all = all_feature_names();
+  const size_t old_count = kNumFeatures + kNumRegionFeaturesV2;
+  if (m.feature_names.size() < old_count ||
+      !std::equal(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(old_count),
+                  m.feature_names.begin()) ||
+      (m.feature_names.size() > old_count && is_region_feature(m.feature_names[old_count]))) {
+    return;
+  }
+  const auto at = static_cast<Eigen::Index>(old_count);
+  const Eigen::Index added = kNumAllFeatures - at, tail = m.num_features() - at;
+  auto widen = [&](Eigen::VectorXd& v) {
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(v.size() + added);
+    w.head(at) = v.head(at);
+    w.tail(tail) = v.tail(tail);
+    v = std::move(w);
+  };
+  widen(m.weights);
+  widen(m.ranges.min);
+  widen(m.ranges.max);
+  m.feature_names.insert(m.feature_names.begin() + at, all.begin() + at, all.end());
+  m.ranges.names = m.feature_names;
+}
 
 // The consistency rules shared by saving and loading.
 void validate(const LearnedMetric& m, const std::string& source) {
@@ -169,6 +199,7 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
     }
   }
   validate(m, file_name);
+  insert_bend_features(m);
   return m;
 }
 

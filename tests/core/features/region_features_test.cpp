@@ -1,12 +1,14 @@
 // Region features on a hand-made rig, against values computed here independently: the
-// modes of a region sum to its mean squared vertex distance, the half means are the
-// means of the displacement, and the span scale is the median target RMS.
+// modes of a region sum to its mean squared vertex distance (the bends: to its mean
+// squared Laplacian-coordinate distance), the half means are the means of the
+// displacement, and the span and bend scales are the median target RMS.
 #include "blendmetric/features/region_features.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/features/rig_span.h"
@@ -62,6 +64,50 @@ int index_of(const std::string& name) {
   return static_cast<int>(std::find(n.begin(), n.end(), name) - n.begin());
 }
 
+// L d with L the uniform graph Laplacian of the grid's triangles, built here from the
+// triangle list: d_i minus the mean of d over the vertices sharing an edge with i.
+Positions uniform_laplacian(const Rig& rig, const Positions& d) {
+  std::vector<std::set<int>> nb(static_cast<size_t>(rig.num_vertices()));
+  for (Eigen::Index t = 0; t < rig.neutral.triangles.rows(); ++t) {
+    for (int a = 0; a < 3; ++a) {
+      const int u = rig.neutral.triangles(t, a), v = rig.neutral.triangles(t, (a + 1) % 3);
+      nb[static_cast<size_t>(u)].insert(v);
+      nb[static_cast<size_t>(v)].insert(u);
+    }
+  }
+  Positions l = d;
+  for (int i = 0; i < rig.num_vertices(); ++i) {
+    Eigen::RowVector3d mean = Eigen::RowVector3d::Zero();
+    for (int j : nb[static_cast<size_t>(i)]) mean += d.row(j);
+    l.row(i) -= mean / static_cast<double>(nb[static_cast<size_t>(i)].size());
+  }
+  return l;
+}
+
+// For the region and the whole face: the squared differences of the modes of `kind`
+// ("shape" or "bend") between fa and fb equal the mean over the region's vertices of
+// |diff|^2 / scale^2 (0 for a region of fewer than 3 vertices).
+void expect_modes_give_region_means(const Eigen::VectorXd& fa, const Eigen::VectorXd& fb,
+                                    const std::string& kind, const Positions& diff,
+                                    const FaceRegions& regions, double scale) {
+  const auto& groups = region_group_names();
+  for (int g = 0; g <= kNumRegionGroups; ++g) {
+    double sum = 0;
+    int count = 0;
+    for (Eigen::Index v = 0; v < diff.rows(); ++v) {
+      if (g < kNumRegionGroups && regions.group[static_cast<size_t>(v)] != g) continue;
+      sum += diff.row(v).squaredNorm();
+      ++count;
+    }
+    const std::string name = g < kNumRegionGroups ? groups[static_cast<size_t>(g)] : "face";
+    const int first = kNumFeatures + index_of("region." + name + "." + kind + ".1");
+    const double modes =
+        (fa.segment(first, kRegionModes) - fb.segment(first, kRegionModes)).squaredNorm();
+    const double expected = count >= 3 ? sum / count / (scale * scale) : 0.0;
+    EXPECT_NEAR(modes, expected, 1e-9 * (1 + expected)) << kind << " " << name;
+  }
+}
+
 TEST(RegionFeatures, NamesAndGroups) {
   EXPECT_EQ(static_cast<int>(region_feature_names().size()), kNumRegionFeatures);
   EXPECT_EQ(region_feature_group("region.mouth.shape.7"), "region.mouth.shape");
@@ -70,7 +116,7 @@ TEST(RegionFeatures, NamesAndGroups) {
   EXPECT_EQ(region_feature_group("disp_x.mean"), "disp_x.mean");
 }
 
-TEST(RegionFeatures, ModesGiveTheRegionsMeanSquaredDistanceAndHalvesTheirMeans) {
+TEST(RegionFeatures, ModesGiveTheRegionsMeanSquaredDistancesAndHalvesTheirMeans) {
   const Rig rig = grid_face();
   FeatureOptions o;
   o.region_features = true;
@@ -90,23 +136,8 @@ TEST(RegionFeatures, ModesGiveTheRegionsMeanSquaredDistanceAndHalvesTheirMeans) 
   const Eigen::VectorXd fa = fx.compute(wa), fb = fx.compute(wb);
   ASSERT_EQ(fa.size(), kNumAllFeatures);
   const Positions pa = blend(rig, wa), pb = blend(rig, wb);
-  const auto& groups = region_group_names();
-  for (int g = 0; g <= kNumRegionGroups; ++g) {
-    // Independently: the mean squared vertex distance over the region, in span units.
-    double sum = 0;
-    int count = 0;
-    for (int v = 0; v < rig.num_vertices(); ++v) {
-      if (g < kNumRegionGroups && regions.group[static_cast<size_t>(v)] != g) continue;
-      sum += ((pa.row(v) - pb.row(v)) * unit).squaredNorm();
-      ++count;
-    }
-    const std::string name = g < kNumRegionGroups ? groups[static_cast<size_t>(g)] : "face";
-    const int first = kNumFeatures + index_of("region." + name + ".shape.1");
-    const double modes =
-        (fa.segment(first, kRegionModes) - fb.segment(first, kRegionModes)).squaredNorm();
-    const double expected = count >= 3 ? sum / count / (rf.span_scale() * rf.span_scale()) : 0.0;
-    EXPECT_NEAR(modes, expected, 1e-9 * (1 + expected)) << name;
-  }
+  // Independently: the mean squared vertex distance over each region, in span units.
+  expect_modes_give_region_means(fa, fb, "shape", (pa - pb) * unit, regions, rf.span_scale());
   // The brow target is one-sided: the plus_x half's mean upward motion, the minus_x half's 0.
   for (int side = 0; side < 2; ++side) {
     double up = 0, out = 0;
@@ -134,6 +165,64 @@ TEST(RegionFeatures, ModesGiveTheRegionsMeanSquaredDistanceAndHalvesTheirMeans) 
   // The neutral is at the origin.
   EXPECT_LT(fx.compute(Eigen::Vector3d::Zero()).tail(kNumRegionFeatures).cwiseAbs().maxCoeff(),
             1e-15);
+
+  // The bends, against the Laplacian of the grid's triangles built in uniform_laplacian.
+  // The bend scale: the median over the targets of the RMS of L d over all vertices.
+  rms.clear();
+  for (int k = 0; k < rig.num_targets(); ++k) {
+    Positions d(rig.num_vertices(), 3);
+    for (int v = 0; v < rig.num_vertices(); ++v)
+      d.row(v) = rig.deltas.col(k).segment<3>(3 * v).transpose() * unit;
+    rms.push_back(uniform_laplacian(rig, d).norm() / std::sqrt(64.0));
+  }
+  std::sort(rms.begin(), rms.end());
+  EXPECT_NEAR(rf.bend_scale(), rms[1], 1e-12);
+
+  const Positions l = uniform_laplacian(rig, (blend(rig, wa) - blend(rig, wb)) * unit);
+  expect_modes_give_region_means(fa, fb, "bend", l, regions, rf.bend_scale());
+  // The jaw targets move the bottom rows rigidly: inside the moved block L d = 0, so
+  // all of their bend is at the block's edge, unlike their shape.
+  EXPECT_GT(std::abs(fa[kNumFeatures + index_of("region.jaw.bend.1")]), 0);
+  EXPECT_EQ(region_feature_group("region.jaw.bend.3"), "region.jaw.bend");
+}
+
+// A translation of the whole face changes no bend (L of a constant field is 0), while the
+// face's shape modes see it.
+TEST(RegionFeatures, ATranslationOfTheWholeFaceHasNoBend) {
+  Rig rig = grid_face();
+  Positions moved = rig.neutral.vertices;
+  moved.col(2).array() += 0.05;
+  add_target(rig, "mouthForward", moved);
+  FeatureOptions o;
+  o.region_features = true;
+  FeatureExtractor fx(rig, o);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
+  w[rig.num_targets() - 1] = 1;
+  const Eigen::VectorXd f = fx.compute(w);
+  const int bends = kNumFeatures + index_of("region.brow.bend.1");
+  EXPECT_LT(f.segment(bends, kNumRegionShapeFeatures).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(f.segment(kNumFeatures, kNumRegionShapeFeatures).cwiseAbs().maxCoeff(), 0.1);
+}
+
+// A lifted interior vertex of a flat grid: L d is +h at the vertex and -h / 6 at each of
+// its six neighbours, so the face's bend modes sum to (h^2 + 6 h^2 / 36) / 64 / scale^2.
+TEST(RegionFeatures, ALiftedVertexBendsByItsHeightAndItsNeighboursBySixths) {
+  Rig rig = grid_face();
+  const int v = 3 * 8 + 3;  // interior: six neighbours in this triangulation
+  Positions lifted = rig.neutral.vertices;
+  lifted(v, 2) += 0.01;
+  add_target(rig, "noseSneer_L", lifted);
+  FeatureOptions o;
+  o.region_features = true;
+  FeatureExtractor fx(rig, o);
+  const RegionFeatures& rf = *fx.region_features();
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_targets());
+  w[rig.num_targets() - 1] = 1;
+  const Eigen::VectorXd f = fx.compute(w);
+  const double h = 0.01 * fx.transform().scale;
+  const int first = kNumFeatures + index_of("region.face.bend.1");
+  EXPECT_NEAR(f.segment(first, kRegionModes).squaredNorm(),
+              (h * h + 6 * h * h / 36) / 64 / (rf.bend_scale() * rf.bend_scale()), 1e-12);
 }
 
 TEST(RigSpan, CentreIsTheNeutralAndSpanTheRootMeanSquare) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/io/input_error.h"
 #include "support/cli_runner.h"
 
@@ -51,6 +52,52 @@ TEST(LearnedMetric, DistanceAppliesTheStoredRangesThenEquationSix) {
   EXPECT_NEAR(m.distance_normalized(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.5, 1, 0)),
               std::sqrt(2.0), 1e-15);
   EXPECT_THROW(m.distance(Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0)), InputError);
+}
+
+// A metric saved before the bend features: the paper's 55, the first 120 region
+// features and two target weights. It loads on this build's layout, the bends inserted
+// with weight 0, and gives the same distance.
+TEST(LearnedMetric, AMetricFromBeforeTheBendFeaturesLoadsWithTheirWeightsZero) {
+  testing::TempDir dir;
+  const size_t old_count = kNumFeatures + kNumRegionFeaturesV2;
+  LearnedMetric m;
+  m.feature_names.assign(all_feature_names().begin(),
+                         all_feature_names().begin() + static_cast<std::ptrdiff_t>(old_count));
+  m.feature_names.push_back("jawOpen");
+  m.feature_names.push_back("mouthSmile_L");
+  const auto f = static_cast<Eigen::Index>(m.feature_names.size());
+  m.ranges.names = m.feature_names;
+  m.ranges.min = Eigen::VectorXd::LinSpaced(f, -1, 0);
+  m.ranges.max = Eigen::VectorXd::LinSpaced(f, 1, 3);
+  m.weights = Eigen::VectorXd::LinSpaced(f, 0.5, 2);
+  m.lambda = 0.1;
+  save_metric(m, dir / "old.json");
+  const LearnedMetric loaded = load_metric(dir / "old.json");
+  ASSERT_EQ(loaded.num_features(), kNumAllFeatures + 2);
+  for (int j = 0; j < kNumAllFeatures; ++j)
+    EXPECT_EQ(loaded.feature_names[static_cast<size_t>(j)],
+              all_feature_names()[static_cast<size_t>(j)]);
+  EXPECT_EQ(loaded.feature_names.back(), "mouthSmile_L");
+  EXPECT_EQ(loaded.weights
+                .segment(static_cast<Eigen::Index>(old_count),
+                         kNumAllFeatures - static_cast<Eigen::Index>(old_count))
+                .cwiseAbs()
+                .maxCoeff(),
+            0.0);
+  EXPECT_EQ(loaded.weights.tail(2), m.weights.tail(2));
+  // The same distance between two feature vectors, the bends' entries set to anything.
+  const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(f, 0, 1),
+                        b = Eigen::VectorXd::LinSpaced(f, 2, -1);
+  auto widen = [&](const Eigen::VectorXd& v, double fill) {
+    Eigen::VectorXd w = Eigen::VectorXd::Constant(loaded.num_features(), fill);
+    w.head(static_cast<Eigen::Index>(old_count)) = v.head(static_cast<Eigen::Index>(old_count));
+    w.tail(2) = v.tail(2);
+    return w;
+  };
+  EXPECT_NEAR(loaded.distance(widen(a, 5), widen(b, -7)), m.distance(a, b), 1e-12);
+  // A metric on other features is left as it is.
+  save_metric(small_metric(), dir / "small.json");
+  EXPECT_EQ(load_metric(dir / "small.json").num_features(), 3);
 }
 
 TEST(LearnedMetric, SaveLoadRoundTripIsExact) {
