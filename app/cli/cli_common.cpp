@@ -193,4 +193,12 @@ std::filesystem::path beside(const std::string& path, const std::string& suffix)
   return p.parent_path() / (p.stem().string() + suffix);
 }
 
+void add_euclidean_floor_option(CLI::App& cmd, double& floor) {
+  cmd.add_option("--euclidean-floor", floor,
+                 "Weight added to the whole-face modes (region.face.shape.*) after learning a "
+                 "region-aware metric: a Euclidean term under the learned ones that the labels "
+                 "cannot prune (default 0)")
+      ->check(CLI::NonNegativeNumber);
+}
+
 }  // namespace blendmetric::cli

@@ -45,6 +45,7 @@ void register_metric_commands(CLI::App& app) {
     auto seed = std::make_shared<unsigned>(1);
     auto scaling = std::make_shared<std::string>("min-max");
     auto weigh = std::make_shared<std::string>("all");
+    auto floor = std::make_shared<double>(0.0);
     cmd->add_option("--labels", *labels, "labels.csv: ref,a,c,r,votes_a,votes_c")->required();
     cmd->add_option(
            "--features", *features,
@@ -61,6 +62,7 @@ void register_metric_commands(CLI::App& app) {
            "features); the others get weight 0")
         ->check(CLI::IsMember({"all", "paper", "regions"}));
     cmd->add_option("--lambda", *lambda, "L1 weight of Eq. 4 (default 0.1)");
+    add_euclidean_floor_option(*cmd, *floor);
     cmd->add_option("--seed", *seed, "Seed of the random initial weights (default 1)");
     cmd->add_option("--parametric", *parametric,
                     "Expressions CSV whose weight columns are appended to the features (perceptual "
@@ -126,7 +128,8 @@ void register_metric_commands(CLI::App& app) {
       MetricLearningOptions opt;
       opt.lambda = *lambda;
       opt.seed = *seed;
-      opt.groups = learning_groups(f.names);
+      opt.euclidean_floor = *floor;
+      use_region_learning(opt, f.names);
       MetricLearningSummary summary;
       LearnedMetric metric = learn_metric(normalized, l, opt, &summary);
       metric.feature_names = f.names;

@@ -57,6 +57,7 @@ struct EvalArgs {
   int folds = 5;
   unsigned long seed = 1;
   std::string features = "all";
+  double euclidean_floor = 0;
 };
 
 void add_eval_args(CLI::App& cmd, EvalArgs& a) {
@@ -72,6 +73,7 @@ void add_eval_args(CLI::App& cmd, EvalArgs& a) {
   cmd.add_option("--repeats", a.repeats, "Seeded 70/30 splits to average over (default 10)");
   cmd.add_option("--folds", a.folds, "Cross-validation folds on each training part (default 5)");
   cmd.add_option("--seed", a.seed, "Seed (default 1)");
+  add_euclidean_floor_option(cmd, a.euclidean_floor);
 }
 
 EvaluationOptions eval_options(const EvalArgs& a) {
@@ -82,6 +84,7 @@ EvaluationOptions eval_options(const EvalArgs& a) {
   o.repeats = a.repeats;
   o.folds = a.folds;
   o.seed = a.seed;
+  o.learning.euclidean_floor = a.euclidean_floor;
   return o;
 }
 

@@ -83,6 +83,14 @@ class SquaredWeightObjective final : public ceres::FirstOrderFunction {
 
 }  // namespace
 
+void use_region_learning(MetricLearningOptions& o, const std::vector<std::string>& names) {
+  o.groups = learning_groups(names);
+  o.floor.assign(names.size(), 0.0);
+  for (size_t j = 0; j < names.size(); ++j) {
+    if (names[j].rfind("region.face.shape.", 0) == 0) o.floor[j] = o.euclidean_floor;
+  }
+}
+
 double nonzero_threshold(const Eigen::VectorXd& weights) {
   const double largest = weights.size() > 0 ? weights.maxCoeff() : 0.0;
   return kNonzeroWeightThreshold * std::max(1.0, largest);
@@ -229,6 +237,14 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
   }
   const MetricObjective objective(features, labels, options.lambda, options.groups);
   const int f = objective.num_weights();
+  if (!options.floor.empty() &&
+      static_cast<Eigen::Index>(options.floor.size()) != features.cols()) {
+    throw InputError("floor: " + std::to_string(options.floor.size()) + " entries for " +
+                     std::to_string(features.cols()) + " features");
+  }
+  for (double v : options.floor) {
+    if (!(v >= 0) || !std::isfinite(v)) throw InputError("floor: must be finite and >= 0");
+  }
   Eigen::VectorXd w = random_weights(f, options.seed, options.init_scale);
 
   Eigen::VectorXd u = w.cwiseSqrt();
@@ -261,6 +277,8 @@ LearnedMetric learn_metric(const Eigen::MatrixXd& features,
     for (Eigen::Index j = 0; j < features.cols(); ++j)
       metric.weights[j] = w[options.groups[static_cast<size_t>(j)]];
   }
+  for (size_t j = 0; j < options.floor.size(); ++j)
+    metric.weights[static_cast<Eigen::Index>(j)] += options.floor[j];
   metric.lambda = options.lambda;
   metric.software = std::string("blendmetric ") + BLENDMETRIC_VERSION;
   MetricTraining& tr = metric.training;

@@ -3,6 +3,7 @@
 // one-command `experiment` report; plus the bad-input cases of the learning steps.
 #include <gtest/gtest.h>
 
+#include "blendmetric/features/region_features.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/learned_metric.h"
@@ -46,6 +47,30 @@ TEST(StudyCli, StepByStepPipeline) {
   EXPECT_EQ(m.observers, "simulated observers");
   EXPECT_EQ(m.num_features(), 55);
   EXPECT_FALSE(m.rig_fingerprint.empty());
+  // Region-aware learning with and without the Euclidean floor: the same learned weights,
+  // the whole-face modes raised by exactly the floor; a negative floor is refused.
+  ASSERT_EQ(
+      run_cli("features --expressions " + p("e.csv") + " --feature-set regions -o " + p("fr.csv"))
+          .exit_code,
+      0);
+  const std::string region_learn = "learn --labels " + p("labels.csv") + " --features " +
+                                   p("fr.csv") +
+                                   " --rig sample-face --scaling rig-span --weigh regions";
+  ASSERT_EQ(run_cli(region_learn + " -o " + p("m0.json")).exit_code, 0);
+  const auto lf = run_cli(region_learn + " --euclidean-floor 8 -o " + p("m8.json"));
+  ASSERT_EQ(lf.exit_code, 0) << lf.err;
+  const LearnedMetric m0 = load_metric(dir / "m0.json"), m8 = load_metric(dir / "m8.json");
+  ASSERT_EQ(m8.num_features(), m0.num_features());
+  int floored = 0;
+  for (int j = 0; j < m8.num_features(); ++j) {
+    const bool face = m8.feature_names[static_cast<size_t>(j)].rfind("region.face.shape.", 0) == 0;
+    floored += face;
+    EXPECT_NEAR(m8.weights[j], m0.weights[j] + (face ? 8.0 : 0.0), 1e-12)
+        << m8.feature_names[static_cast<size_t>(j)];
+  }
+  EXPECT_EQ(floored, kRegionModes);
+  EXPECT_EQ(run_cli(region_learn + " --euclidean-floor -1 -o " + p("mneg.json")).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "mneg.json"));
   for (const char* metric : {"euclidean", "parametric", "dominant", "uniform"}) {
     const auto r = run_cli("matrix " + p("e.csv") + " --metric " + metric + " -o " + p("d.csv"));
     ASSERT_EQ(r.exit_code, 0) << metric << r.err;

@@ -269,5 +269,44 @@ TEST(MetricLearning, DeterministicForAFixedSeed) {
   EXPECT_NEAR(other.objective, first.objective, 1e-6 * first.objective);
 }
 
+// The floor is added to the learned weights after the solve: the same solve as without
+// it (the same objective and iterations), every weight raised by exactly its floor, and
+// a floor of the wrong length or sign refused.
+TEST(MetricLearning, AFloorIsAddedToTheLearnedWeightsAfterTheSolve) {
+  const auto s = simulate_triplets(16, 20, 6, 800, 4);
+  MetricLearningOptions o;
+  MetricLearningSummary plain, floored;
+  const LearnedMetric a = learn_metric(s.features, s.labels, o, &plain);
+  o.floor.assign(20, 0.0);
+  o.floor[3] = 2.5;
+  o.floor[7] = 0.25;
+  const LearnedMetric b = learn_metric(s.features, s.labels, o, &floored);
+  Eigen::VectorXd expected = a.weights;
+  expected[3] += 2.5;
+  expected[7] += 0.25;
+  EXPECT_EQ(b.weights, expected);
+  EXPECT_EQ(floored.objective, plain.objective);
+  EXPECT_EQ(floored.iterations, plain.iterations);
+  o.floor.assign(19, 0.0);
+  EXPECT_THROW(learn_metric(s.features, s.labels, o), InputError);
+  o.floor.assign(20, 0.0);
+  o.floor[0] = -1;
+  EXPECT_THROW(learn_metric(s.features, s.labels, o), InputError);
+}
+
+// use_region_learning puts the Euclidean floor on the whole-face modes only, and groups
+// a region's modes as learning_groups does.
+TEST(MetricLearning, TheEuclideanFloorIsOnTheWholeFaceModesOnly) {
+  const std::vector<std::string> names = {"disp_x.mean", "region.face.shape.1",
+                                          "region.face.shape.2", "region.mouth.shape.1",
+                                          "region.face.bend.1"};
+  MetricLearningOptions o;
+  o.euclidean_floor = 8;
+  use_region_learning(o, names);
+  EXPECT_EQ(o.floor, (std::vector<double>{0, 8, 8, 0, 0}));
+  EXPECT_EQ(o.groups, learning_groups(names));
+  EXPECT_EQ(o.groups[1], o.groups[2]);
+}
+
 }  // namespace
 }  // namespace blendmetric
