@@ -100,7 +100,7 @@ void run_fit(const FitArgs& a) {
   // results do not depend on the number of threads).
   opt.threads = hardware_threads();
   const LearnedMetric stored = a.metric.empty() ? default_metric() : load_metric(a.metric);
-  const std::string metric_source = a.metric.empty() ? "default (ict-panels-v2)" : a.metric;
+  const std::string metric_source = a.metric.empty() ? "default (ict-panels-v3)" : a.metric;
   check_metric_matches(stored, rig, metric_source);
   if (stored.num_features() != kNumFeatures && stored.num_features() != kNumAllFeatures) {
     throw InputError(metric_source, 0,

@@ -43,9 +43,9 @@ void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::str
 }
 
 LearnedMetric default_metric() {
-  const std::string* text = find_embedded_asset("metrics/ict-panels-v2.json");
+  const std::string* text = find_embedded_asset("metrics/ict-panels-v3.json");
   if (!text) throw InputError("the default metric is missing from this build");
-  return parse_metric(*text, "default metric (ict-panels-v2)");
+  return parse_metric(*text, "default metric (ict-panels-v3)");
 }
 
 std::string metric_provenance(const LearnedMetric& m) {

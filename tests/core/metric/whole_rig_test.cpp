@@ -120,7 +120,7 @@ TEST(WholeRig, DefaultMetricOnTheSampleFace) {
 // to the Euclidean distance on any panel. Where the two order a triplet alike they score
 // alike, so their disagreement over the triplets of the paper's protocol on the sample
 // face (grid 0.1, 28 selected, all triplets past the 0.001 threshold) bounds the loss.
-// Measured 3.6% on 2026-12-24 (README); the test guards 5%.
+// Measured 2.65% on 2026-12-24 with ict-panels-v3 (README): the 3 points hold.
 TEST(WholeRig, OnTheSampleFaceTheDefaultMetricOrdersThePapersTripletsAsEuclideanDoes) {
   const Rig rig = make_sample_face();
   const ExpressionSet set = select_uniform_by_distance(rig, expression_grid(rig, 0.1), 28);
@@ -135,7 +135,7 @@ TEST(WholeRig, OnTheSampleFaceTheDefaultMetricOrdersThePapersTripletsAsEuclidean
   std::printf(
       "default metric vs Euclidean on the sample face: %d of %zu triplets differ (%.2f%%)\n",
       differ, triplets.size(), 100 * share);
-  EXPECT_LE(share, 0.05);
+  EXPECT_LE(share, 0.03);
 }
 
 // A metric `experiment` learns on the sample face by default (SIMULATED observers; the

@@ -26,8 +26,9 @@ bool uses_region_features(const LearnedMetric& metric);
 // the region features when the metric has them.
 FeatureOptions metric_feature_options(const LearnedMetric& metric, const FeatureOptions& options);
 
-// The shipped default metric (assets/metrics/ict-panels-v2.json): learned from the
-// AI-observer panel's 1,800 judgments on the ICT-FaceKit neutral, provenance inside.
+// The shipped default metric (assets/metrics/ict-panels-v3.json): learned from two
+// AI-observer panels' 3,000 judgments on the ICT-FaceKit neutral (the emotion mixes and
+// the ARKit poses), on the region features with a Euclidean floor; provenance inside.
 LearnedMetric default_metric();
 // How a metric is named to users: "learned from <observers>", shortened for the
 // AI-observer panel to "learned from an AI-observer panel".
