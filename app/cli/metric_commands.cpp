@@ -90,6 +90,11 @@ void register_metric_commands(CLI::App& app) {
                   "' (the 55 feature names come first, then optionally the region features)");
         }
       }
+      if (*floor > 0 && (!regions || *weigh == "paper")) {
+        throw InputError(
+            "--euclidean-floor: needs the region features (features --feature-set regions) and "
+            "--weigh regions or all; the whole-face modes are region features");
+      }
       f.names.resize(base.size());
       f.values.conservativeResize(Eigen::NoChange, static_cast<Eigen::Index>(base.size()));
       const bool span = *scaling == "rig-span";

@@ -84,6 +84,11 @@ EvaluationOptions eval_options(const EvalArgs& a) {
   o.repeats = a.repeats;
   o.folds = a.folds;
   o.seed = a.seed;
+  if (a.euclidean_floor > 0 && a.features == "paper") {
+    throw InputError(
+        "--euclidean-floor: needs --features regions or all; the whole-face modes are region "
+        "features");
+  }
   o.learning.euclidean_floor = a.euclidean_floor;
   return o;
 }

@@ -34,20 +34,19 @@ double median_rms(const Eigen::MatrixXd& d) {
 const std::vector<std::string>& region_feature_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
-    for (const char* field : {"shape", "half", "bend"}) {
-      if (std::string(field) == "half") {
-        for (const std::string& g : region_group_names()) {
-          for (const char* side : kSides) {
-            for (const char* a : kAxes) n.push_back("region." + g + "." + side + "." + a);
-          }
-        }
-        continue;
-      }
+    auto modes = [&](const char* field) {
       for (int s = 0; s < kNumRegionShapes; ++s) {
         for (int k = 1; k <= kRegionModes; ++k)
           n.push_back("region." + shape_group_name(s) + "." + field + "." + std::to_string(k));
       }
+    };
+    modes("shape");
+    for (const std::string& g : region_group_names()) {
+      for (const char* side : kSides) {
+        for (const char* a : kAxes) n.push_back("region." + g + "." + side + "." + a);
+      }
     }
+    modes("bend");
     return n;
   }();
   return names;
@@ -84,11 +83,12 @@ RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, d
   const Eigen::Index covered = offsets.empty() ? 0 : static_cast<Eigen::Index>(offsets.size()) - 1;
   neighbour_offsets_.assign(static_cast<size_t>(nr) + 1, 0);
   for (Eigen::Index i = 0; i < nr; ++i) {
-    for (int e = i < covered ? offsets[static_cast<size_t>(i)] : 0;
-         i < covered && e < offsets[static_cast<size_t>(i) + 1]; ++e) {
-      const auto& ab =
-          topology.edges[static_cast<size_t>(topology.vertex_edges[static_cast<size_t>(e)])];
-      neighbours_.push_back(ab[0] == i ? ab[1] : ab[0]);
+    if (i < covered) {
+      for (int e = offsets[static_cast<size_t>(i)]; e < offsets[static_cast<size_t>(i) + 1]; ++e) {
+        const auto& ab =
+            topology.edges[static_cast<size_t>(topology.vertex_edges[static_cast<size_t>(e)])];
+        neighbours_.push_back(ab[0] == i ? ab[1] : ab[0]);
+      }
     }
     neighbour_offsets_[static_cast<size_t>(i) + 1] = static_cast<int>(neighbours_.size());
   }

@@ -71,6 +71,16 @@ TEST(StudyCli, StepByStepPipeline) {
   EXPECT_EQ(floored, kRegionModes);
   EXPECT_EQ(run_cli(region_learn + " --euclidean-floor -1 -o " + p("mneg.json")).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "mneg.json"));
+  // The floor is on region features: refused with the paper's 55 alone.
+  const auto paper_floor = run_cli("learn --labels " + p("labels.csv") + " --features " +
+                                   p("f.csv") + " --euclidean-floor 8 -o " + p("mpaper.json"));
+  EXPECT_EQ(paper_floor.exit_code, 2);
+  EXPECT_NE(paper_floor.err.find("--euclidean-floor"), std::string::npos) << paper_floor.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "mpaper.json"));
+  EXPECT_EQ(run_cli("evaluate " + p("e.csv") + " --labels " + p("labels.csv") +
+                    " --features paper --euclidean-floor 8")
+                .exit_code,
+            2);
   for (const char* metric : {"euclidean", "parametric", "dominant", "uniform"}) {
     const auto r = run_cli("matrix " + p("e.csv") + " --metric " + metric + " -o " + p("d.csv"));
     ASSERT_EQ(r.exit_code, 0) << metric << r.err;
