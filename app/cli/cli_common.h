@@ -62,7 +62,7 @@ struct CommandInputs {
 void add_rig_input(CommandInputs& inputs, const RigArgs& rig);
 
 // --euclidean-floor A: the weight added to the whole-face modes of a learned region-aware
-// metric (MetricLearningOptions::euclidean_floor); checked >= 0.
+// metric (use_region_learning); checked >= 0.
 void add_euclidean_floor_option(CLI::App& cmd, double& floor);
 // Refuses, before anything is written, an output that resolves (symlinks and ".."
 // included) to one of the inputs or into one of the input folders: InputError naming the

@@ -133,8 +133,7 @@ void register_metric_commands(CLI::App& app) {
       MetricLearningOptions opt;
       opt.lambda = *lambda;
       opt.seed = *seed;
-      opt.euclidean_floor = *floor;
-      use_region_learning(opt, f.names);
+      use_region_learning(opt, f.names, *floor);
       MetricLearningSummary summary;
       LearnedMetric metric = learn_metric(normalized, l, opt, &summary);
       metric.feature_names = f.names;

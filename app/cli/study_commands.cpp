@@ -89,7 +89,7 @@ EvaluationOptions eval_options(const EvalArgs& a) {
         "--euclidean-floor: needs --features regions or all; the whole-face modes are region "
         "features");
   }
-  o.learning.euclidean_floor = a.euclidean_floor;
+  o.euclidean_floor = a.euclidean_floor;
   return o;
 }
 

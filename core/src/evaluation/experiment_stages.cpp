@@ -178,7 +178,8 @@ ExperimentLearning experiment_learning(const Rig& rig, const ExperimentOptions& 
   MetricLearningOptions lo = ev.triplet_options.learning;
   lo.lambda = ev.triplet_splits.chosen_lambda;
   lo.seed = static_cast<unsigned>(o.seed);
-  if (data.learned != LearnedFeatures::kPaper) use_region_learning(lo, data.feature_names);
+  if (data.learned != LearnedFeatures::kPaper)
+    use_region_learning(lo, data.feature_names, ev.triplet_options.euclidean_floor);
   LearnedMetric& metric = out.metric;
   metric = study_metric(data, learn_metric(out.normalized, data.labels, lo, &out.solver));
   metric.observers = judgments.observers;

@@ -211,7 +211,7 @@ EvaluationResult evaluate_metrics(const StudyData& d, const EvaluationOptions& o
   // A region's modes and halves share a weight (identity groups for the paper's 55).
   MetricLearningOptions learning[2] = {o.learning, o.learning};
   if (d.learned != LearnedFeatures::kPaper) {
-    use_region_learning(learning[0], d.feature_names);
+    use_region_learning(learning[0], d.feature_names, o.euclidean_floor);
     learning[1].groups = with_params(learning[0].groups, static_cast<int>(d.params.cols()));
     learning[1].floor = learning[0].floor;
     learning[1].floor.resize(learning[1].floor.size() + static_cast<size_t>(d.params.cols()), 0.0);

@@ -83,11 +83,12 @@ class SquaredWeightObjective final : public ceres::FirstOrderFunction {
 
 }  // namespace
 
-void use_region_learning(MetricLearningOptions& o, const std::vector<std::string>& names) {
+void use_region_learning(MetricLearningOptions& o, const std::vector<std::string>& names,
+                         double euclidean_floor) {
   o.groups = learning_groups(names);
   o.floor.assign(names.size(), 0.0);
   for (size_t j = 0; j < names.size(); ++j) {
-    if (names[j].rfind("region.face.shape.", 0) == 0) o.floor[j] = o.euclidean_floor;
+    if (names[j].rfind("region.face.shape.", 0) == 0) o.floor[j] = euclidean_floor;
   }
 }
 

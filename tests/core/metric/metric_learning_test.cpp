@@ -301,8 +301,7 @@ TEST(MetricLearning, TheEuclideanFloorIsOnTheWholeFaceModesOnly) {
                                           "region.face.shape.2", "region.mouth.shape.1",
                                           "region.face.bend.1"};
   MetricLearningOptions o;
-  o.euclidean_floor = 8;
-  use_region_learning(o, names);
+  use_region_learning(o, names, 8);
   EXPECT_EQ(o.floor, (std::vector<double>{0, 8, 8, 0, 0}));
   EXPECT_EQ(o.groups, learning_groups(names));
   EXPECT_EQ(o.groups[1], o.groups[2]);

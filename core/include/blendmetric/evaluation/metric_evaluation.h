@@ -71,6 +71,9 @@ struct EvaluationOptions {
   // test part has no triplet is drawn again with the next seed.
   double expression_train_share = 0.7;
   MetricLearningOptions learning;
+  // For region-aware learning: the Euclidean floor (use_region_learning) added to every
+  // learned metric after its solve.
+  double euclidean_floor = 0;
 };
 
 struct MetricScore {

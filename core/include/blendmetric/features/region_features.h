@@ -45,7 +45,8 @@ inline constexpr int kNumRegionShapes = kNumRegionGroups + 1;  // the groups and
 inline constexpr int kNumRegionShapeFeatures = kNumRegionShapes * kRegionModes;
 inline constexpr int kNumRegionHalfFeatures = kNumRegionGroups * 2 * 3;
 // The shapes and the half means: the region features before the bends were added
-// (metrics learned then name these; learned_metric.h reads them as they are).
+// (metrics learned then name these; load_metric inserts the bends after them, see
+// learned_metric.cpp).
 inline constexpr int kNumRegionFeaturesV2 = kNumRegionShapeFeatures + kNumRegionHalfFeatures;
 inline constexpr int kNumRegionFeatures = kNumRegionFeaturesV2 + kNumRegionShapeFeatures;
 

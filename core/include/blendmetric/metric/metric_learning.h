@@ -47,18 +47,18 @@ struct MetricLearningOptions {
   // rescale. (Inside the solve, as a lower bound w >= floor, it does not hold: the
   // logistic loss of Eq. 5 rewards larger distances, so the other weights grow until the
   // floor hardly counts; docs/derivations.md.) The reported objective is Eq. 4 at the
-  // learned weights, before the floor. use_region_learning sets it from euclidean_floor.
+  // learned weights, before the floor. use_region_learning sets it.
   std::vector<double> floor;
-  // The fixed weight of the whole-face modes (region.face.shape.*, whose squared
-  // differences sum to the mean squared vertex distance over the feature region in span
-  // units): a Euclidean floor under the learned terms, so a rig the labels never saw is
-  // still ordered by its geometry where the learned terms do not tell faces apart.
-  double euclidean_floor = 0;
 };
 
 // Region-aware learning on features named `feature_names`: groups from learning_groups,
-// and the floor from o.euclidean_floor on the whole-face modes.
-void use_region_learning(MetricLearningOptions& o, const std::vector<std::string>& feature_names);
+// and the floor `euclidean_floor` on the whole-face modes (region.face.shape.*, whose
+// squared differences sum to the mean squared vertex distance over the feature region in
+// span units), 0 elsewhere: a Euclidean term under the learned ones, so a rig the labels
+// never saw is still ordered by its geometry where the learned terms do not tell faces
+// apart.
+void use_region_learning(MetricLearningOptions& o, const std::vector<std::string>& feature_names,
+                         double euclidean_floor = 0);
 
 // Groups for learning_groups: a region feature's group is region_feature_group(name)
 // (a region's modes together, a region's left and right halves together); every other
