@@ -117,6 +117,7 @@ RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, d
   }
   // Principal directions of each region's field over the rig's targets, scaled so that
   // the squared differences of the modes sum to the region's mean squared field distance.
+  Eigen::MatrixXd gathered, gram;
   auto modes = [&](const Eigen::MatrixXd& field, double scale, std::vector<Part>& parts) {
     parts.assign(kNumRegionShapes, {});
     for (int s = 0; s < kNumRegionShapes; ++s) {
@@ -124,11 +125,19 @@ RegionFeatures::RegionFeatures(const Rig& rig, const std::vector<int>& region, d
       if (members[static_cast<size_t>(s)].size() < 3 || n == 0) continue;
       p.local = members[static_cast<size_t>(s)];
       const Eigen::Index m = static_cast<Eigen::Index>(p.local.size());
-      Eigen::MatrixXd a(3 * m, n);
-      for (Eigen::Index i = 0; i < m; ++i)
-        a.middleRows(3 * i, 3) = field.middleRows(3 * p.local[static_cast<size_t>(i)], 3);
-      // From the n x n Gram matrix (n is small, 3m is not).
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a.transpose() * a);
+      // The whole face's part is the field itself; a region's rows are gathered.
+      const bool whole = m == nr;
+      if (!whole) {
+        gathered.resize(3 * m, n);
+        for (Eigen::Index i = 0; i < m; ++i)
+          gathered.middleRows(3 * i, 3) = field.middleRows(3 * p.local[static_cast<size_t>(i)], 3);
+      }
+      const Eigen::MatrixXd& a = whole ? field : gathered;
+      // From the n x n Gram matrix (n is small, 3m is not); its lower half is all the
+      // solver reads.
+      gram.setZero(n, n);
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(a.transpose());
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(gram);
       const Eigen::VectorXd ev = es.eigenvalues();  // ascending
       const double top = ev.size() ? ev[ev.size() - 1] : 0;
       std::vector<Eigen::VectorXd> cols;

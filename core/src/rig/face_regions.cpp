@@ -24,21 +24,24 @@ int arkit_region_group(const std::string& name) {
   return -1;
 }
 
-std::vector<int> regions_from_motion(const std::vector<std::vector<Eigen::VectorXd>>& fields,
+std::vector<int> regions_from_motion(const Eigen::MatrixXd& fields,
+                                     const std::vector<int>& field_group,
                                      const std::vector<int>& vertices, int num_vertices) {
   std::vector<int> out(static_cast<size_t>(num_vertices), -1);
   const size_t nv = vertices.size();
   if (nv == 0) return out;
   std::vector<double> best(nv, 0.0);
   std::vector<int> best_group(nv, -1);
-  for (size_t g = 0; g < fields.size(); ++g) {
-    for (const Eigen::VectorXd& f : fields[g]) {
-      for (size_t i = 0; i < nv; ++i) {
-        const double m = f.segment<3>(3 * vertices[i]).norm();
-        if (m > best[i]) {
-          best[i] = m;
-          best_group[i] = static_cast<int>(g);
-        }
+  for (Eigen::Index f = 0; f < fields.cols(); ++f) {
+    const int g = f < static_cast<Eigen::Index>(field_group.size())
+                      ? field_group[static_cast<size_t>(f)]
+                      : -1;
+    if (g < 0) continue;
+    for (size_t i = 0; i < nv; ++i) {
+      const double m = fields.col(f).segment<3>(3 * vertices[i]).norm();
+      if (m > best[i]) {
+        best[i] = m;
+        best_group[i] = g;
       }
     }
   }
@@ -63,16 +66,16 @@ FaceRegions face_regions(const Rig& rig) {
     r.group = rig.regions;
     r.source = "rig";
   } else {
-    std::vector<std::vector<Eigen::VectorXd>> fields(kNumRegionGroups);
+    // The targets' own deltas, not copies (a large rig's are tens of megabytes).
+    std::vector<int> target_group(static_cast<size_t>(rig.num_targets()));
     bool any = false;
     for (int k = 0; k < rig.num_targets(); ++k) {
       const int g = arkit_region_group(rig.target_names[static_cast<size_t>(k)]);
-      if (g < 0) continue;
-      fields[static_cast<size_t>(g)].push_back(rig.deltas.col(k));
-      any = true;
+      target_group[static_cast<size_t>(k)] = g;
+      any = any || g >= 0;
     }
     if (any) {
-      r.group = regions_from_motion(fields, region, n);
+      r.group = regions_from_motion(rig.deltas, target_group, region, n);
       r.source = "target names";
     } else {
       r.group.assign(static_cast<size_t>(n), -1);

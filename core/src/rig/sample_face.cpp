@@ -599,25 +599,31 @@ Rig make_sample_face() {
       d.segment<3>(3 * i) = (p.row(i) - rig.neutral.vertices.row(i)).transpose();
     return d;
   };
-  std::vector<std::vector<Eigen::VectorXd>> fields(kNumRegionGroups);
+  std::vector<Eigen::VectorXd> columns;
+  std::vector<int> column_group;
   auto& names = region_group_names();
-  auto group = [&](const char* name) -> std::vector<Eigen::VectorXd>& {
-    return fields[static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin())];
+  auto add = [&](const char* name, Eigen::VectorXd field) {
+    columns.push_back(std::move(field));
+    column_group.push_back(
+        static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin()));
   };
-  group("brow").push_back(control([](Expression& e) { e.brow_inner = 1; }));
-  group("brow").push_back(control([](Expression& e) { e.brow_outer = 1; }));
-  group("brow").push_back(control([](Expression& e) { e.brow_in = 1; }));
-  group("eye").push_back(control([](Expression& e) { e.upper_lid = -1; }));
-  group("eye").push_back(control([](Expression& e) { e.upper_lid = 1; }));
-  group("eye").push_back(control([](Expression& e) { e.lower_lid = 1; }));
-  group("cheek").push_back(control([](Expression& e) { e.cheek = 1; }));
-  group("jaw").push_back(control([](Expression& e) { e.jaw = 0.17; }));
-  group("mouth").push_back(control([](Expression& e) { e.corner_up = 1; }));
-  group("mouth").push_back(control([](Expression& e) { e.corner_out = 1; }));
-  group("mouth").push_back(control([](Expression& e) { e.corner_back = 1; }));
-  group("mouth").push_back(control([](Expression& e) { e.lip_press = 1; }));
-  group("mouth").push_back(control([](Expression& e) { e.lower_lip = 1; }));
-  rig.regions = regions_from_motion(fields, feature_vertices(rig), rig.num_vertices());
+  add("brow", control([](Expression& e) { e.brow_inner = 1; }));
+  add("brow", control([](Expression& e) { e.brow_outer = 1; }));
+  add("brow", control([](Expression& e) { e.brow_in = 1; }));
+  add("eye", control([](Expression& e) { e.upper_lid = -1; }));
+  add("eye", control([](Expression& e) { e.upper_lid = 1; }));
+  add("eye", control([](Expression& e) { e.lower_lid = 1; }));
+  add("cheek", control([](Expression& e) { e.cheek = 1; }));
+  add("jaw", control([](Expression& e) { e.jaw = 0.17; }));
+  add("mouth", control([](Expression& e) { e.corner_up = 1; }));
+  add("mouth", control([](Expression& e) { e.corner_out = 1; }));
+  add("mouth", control([](Expression& e) { e.corner_back = 1; }));
+  add("mouth", control([](Expression& e) { e.lip_press = 1; }));
+  add("mouth", control([](Expression& e) { e.lower_lip = 1; }));
+  Eigen::MatrixXd fields(columns.front().size(), static_cast<Eigen::Index>(columns.size()));
+  for (size_t c = 0; c < columns.size(); ++c) fields.col(static_cast<Eigen::Index>(c)) = columns[c];
+  rig.regions =
+      regions_from_motion(fields, column_group, feature_vertices(rig), rig.num_vertices());
   return rig;
 }
 

@@ -43,7 +43,9 @@ TEST(FaceRegions, EachVertexGoesToTheGroupThatMovesItMost) {
   b[6] = 1.0;       // vertex 2 by 1
   b[9] = 0.01;      // vertex 3 by 0.01: below the threshold
   b[12] = 1.0;      // vertex 4: not in the list
-  const std::vector<int> r = regions_from_motion({{a}, {b}}, {0, 1, 2, 3}, n);
+  Eigen::MatrixXd fields(3 * n, 3);
+  fields << a, b, Eigen::VectorXd::Constant(3 * n, 5.0);  // the third column is skipped
+  const std::vector<int> r = regions_from_motion(fields, {0, 1, -1}, {0, 1, 2, 3}, n);
   EXPECT_EQ(r, (std::vector<int>{0, 1, 1, -1, -1}));
 }
 

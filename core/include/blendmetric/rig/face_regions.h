@@ -41,10 +41,12 @@ struct FaceRegions {
   std::string source;  // "rig", "target names" or "none"
 };
 
-// Assigns each of `vertices` to the group of `fields` that moves it most. fields[g] is a
-// list of displacement fields (3N-vectors, row 3i+c as Rig::deltas) of group g. Vertices
-// outside `vertices`, or moved less than kRegionMotionShare of the 99th percentile, get -1.
-std::vector<int> regions_from_motion(const std::vector<std::vector<Eigen::VectorXd>>& fields,
+// Assigns each of `vertices` to the group whose fields move it most. `fields`: one
+// displacement field per column (3N rows, row 3i+c as Rig::deltas, which can be passed
+// as it is); field_group[f]: the group of column f, or -1 to skip it. Vertices outside
+// `vertices`, or moved less than kRegionMotionShare of the 99th percentile, get -1.
+std::vector<int> regions_from_motion(const Eigen::MatrixXd& fields,
+                                     const std::vector<int>& field_group,
                                      const std::vector<int>& vertices, int num_vertices);
 
 // The rig's regions by the rules above; sides split at the middle of the feature region's
