@@ -1,5 +1,6 @@
 // fit, prune: the novice assistant (paper 5.2, Eq. 8) and perceptual pruning (5.1).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -159,11 +160,13 @@ void run_fit(const FitArgs& a) {
   if (perceptual) {
     const PerceptualFitSummary& p = *perceptual;
     nlohmann::json starts = nlohmann::json::array();
+    // null: a start screening ranked without evaluating it on the full metric.
+    auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
     for (const FitStart& s : p.starts) {
       starts.push_back({{"name", s.name},
-                        {"objective", s.objective},
+                        {"objective", number(s.objective)},
                         {"optimized", s.optimized},
-                        {"final_objective", s.final_objective},
+                        {"final_objective", number(s.final_objective)},
                         {"iterations", s.iterations}});
     }
     j["perceptual"] = {{"weights", by_name(rig, p.weights)},

@@ -97,7 +97,7 @@ BENCHMARK(BM_FitGrid50Targets)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // ICT-FaceKit, all 53 targets: the Studio's case (jawOpen 0.4, both smiles 0.6, both
 // browInnerUp 0.3). Target <= 2 s.
-void run_ict(benchmark::State& state, bool off_span) {
+void run_ict(benchmark::State& state, bool off_span, bool all = false, int threads = 1) {
   const std::filesystem::path p = testing::ict_facekit_path();
   if (p.empty()) {
     state.SkipWithError("ICT-FaceKit not found: set BLENDMETRIC_ICT_FACEKIT");
@@ -108,12 +108,30 @@ void run_ict(benchmark::State& state, bool off_span) {
   for (const char* t : {"mouthSmile_L", "mouthSmile_R"}) truth[rig.target_index(t)] = 0.6;
   for (const char* t : {"browInnerUp_L", "browInnerUp_R"}) truth[rig.target_index(t)] = 0.3;
   truth[rig.target_index("jawOpen")] = 0.4;
-  run(state, rig, truth, default_metric(), off_span);
+  run(state, rig, truth, all ? all_features() : default_metric(), off_span, threads);
 }
 void BM_FitIct53Targets(benchmark::State& state) { run_ict(state, false); }
 BENCHMARK(BM_FitIct53Targets)->Unit(benchmark::kMillisecond)->Iterations(3);
 void BM_FitIct53TargetsOffSpan(benchmark::State& state) { run_ict(state, true); }
 BENCHMARK(BM_FitIct53TargetsOffSpan)->Unit(benchmark::kMillisecond)->Iterations(3);
+// The same two with a metric on all 259 features (curvature and saliency differenced);
+// argument: threads.
+void BM_FitIct53TargetsAllFeatures(benchmark::State& state) {
+  run_ict(state, false, true, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_FitIct53TargetsAllFeatures)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+void BM_FitIct53TargetsAllFeaturesOffSpan(benchmark::State& state) {
+  run_ict(state, true, true, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_FitIct53TargetsAllFeaturesOffSpan)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace blendmetric

@@ -218,10 +218,11 @@ Eigen::VectorXd snapped(const Eigen::VectorXd& w) {
 PerceptualObjective::PerceptualObjective(const Rig& rig, const Eigen::VectorXd& reference_features,
                                          const LearnedMetric& metric,
                                          const FeatureOptions& features, double alpha,
-                                         double fd_step)
+                                         double fd_step, const PerceptualObjective* share)
     : rig_(rig),
       attributes_(attributes_used(metric.weights)),
-      extractor_(rig, metric_feature_options(metric, features)),
+      extractor_(rig, metric_feature_options(metric, features),
+                 share ? share->extractor_.region_features() : nullptr),
       jacobian_(extractor_),
       alpha_(alpha),
       fd_step_(fd_step) {
@@ -272,16 +273,23 @@ bool PerceptualObjective::differences_surface_fields() const {
 
 void PerceptualObjective::residuals(const Eigen::VectorXd& weights, Eigen::VectorXd& r,
                                     Eigen::MatrixXd* dr) {
-  ++evaluations_;
-  const Eigen::VectorXd& f = extractor_.compute(weights);
+  // Ceres evaluates an accepted step twice (its residuals, then with the Jacobian):
+  // the features of the last point are kept, and the extractor's last computation is
+  // still that point's, as FeatureJacobian requires.
+  if (last_weights_.size() != weights.size() || last_weights_ != weights) {
+    ++evaluations_;
+    last_features_ = extractor_.compute(weights);
+    last_weights_ = weights;
+  }
+  const Eigen::VectorXd& f = last_features_;
   r.resize(num_residuals());
   for (size_t i = 0; i < active_.size(); ++i) {
     r[static_cast<Eigen::Index>(i)] = root_weights_[i] * (normalized(i, f[active_[i]]) -
                                                           reference_[static_cast<Eigen::Index>(i)]);
   }
   if (!dr) return;
-  const Eigen::MatrixXd& J = jacobian_.compute(weights, attributes_, fd_step_);
   const RegionFeatures* region = extractor_.region_features();
+  const Eigen::MatrixXd& J = feature_jacobian(weights, f);
   dr->resize(num_residuals(), weights.size());
   for (size_t i = 0; i < active_.size(); ++i) {
     const int j = active_[i];
@@ -291,6 +299,39 @@ void PerceptualObjective::residuals(const Eigen::VectorXd& weights, Eigen::Vecto
     dr->row(static_cast<Eigen::Index>(i)) =
         scale * (j < kNumFeatures ? J.row(j) : region->jacobian().row(j - kNumFeatures));
   }
+}
+
+void PerceptualObjective::set_secant(bool on) {
+  secant_ = on && differences_surface_fields() && !extractor_.options().per_model_normalization;
+  exact_attributes_ = attributes_;
+  for (int a = kKMin; a <= kSaliency; ++a) exact_attributes_[static_cast<size_t>(a)] = false;
+  secant_rows_.resize(0, 0);
+}
+
+const Eigen::MatrixXd& PerceptualObjective::feature_jacobian(const Eigen::VectorXd& weights,
+                                                             const Eigen::VectorXd& features) {
+  constexpr Eigen::Index first = kNumStatistics * kKMin;
+  constexpr Eigen::Index rows = kNumStatistics * (kSaliency - kKMin + 1);
+  if (!secant_ || secant_rows_.size() == 0) {
+    if (differences_surface_fields()) ++differenced_jacobians_;
+    const Eigen::VectorXd moved = features.segment(first, rows);  // compute may reuse f
+    const Eigen::MatrixXd& J = jacobian_.compute(weights, attributes_, fd_step_);
+    if (secant_) {
+      secant_rows_ = J.middleRows(first, rows);
+      secant_weights_ = weights;
+      secant_features_ = moved;
+    }
+    return J;
+  }
+  const Eigen::VectorXd y = features.segment(first, rows) - secant_features_;
+  const Eigen::VectorXd step = weights - secant_weights_;
+  const double step2 = step.squaredNorm();
+  if (step2 > 0) secant_rows_.noalias() += ((y - secant_rows_ * step) / step2) * step.transpose();
+  secant_weights_ = weights;
+  secant_features_ = features.segment(first, rows);
+  combined_ = jacobian_.compute(weights, exact_attributes_, fd_step_);
+  combined_.middleRows(first, rows) = secant_rows_;
+  return combined_;
 }
 
 double PerceptualObjective::distance(const Eigen::VectorXd& weights) {
@@ -323,44 +364,9 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   // Every start and answer lies within the limits (locked targets at their values).
   auto feasible = [&](const Eigen::VectorXd& w) { return project_weights(rig, limits, w); };
 
-  // Candidate starts, each evaluated once.
-  std::vector<FitStart> starts;
-  auto add = [&](const std::string& name, const Eigen::VectorXd& w) {
-    FitStart s;
-    s.name = name;
-    s.weights = feasible(w);
-    s.objective = s.final_objective = objective.evaluate(s.weights);
-    starts.push_back(std::move(s));
-  };
-  if (options.initial_weights) {
-    check_weights(rig, *options.initial_weights, "initial weights");
-    add("initial", *options.initial_weights);
-  }
-  if (options.geometric_start) {
-    check_weights(rig, *options.geometric_start, "geometric start");
-    add("geometric", *options.geometric_start);
-  }
-  const size_t forced = starts.size();
-  add("neutral", Eigen::VectorXd::Zero(n));
-  if (n > 0) {
-    add("centre", Eigen::VectorXd::Constant(
-                      n, rig.constraint == WeightConstraint::kSimplex ? 1.0 / (n + 1) : 0.5));
-    for (int k = 0; k < n; ++k) {
-      if (!limits.locked(k)) add("target:" + rig.target_names[k], Eigen::VectorXd::Unit(n, k));
-    }
-  }
+  const bool nothing_free = n == limits.num_locked();
   out.distance_before = objective.distance(options.initial_weights ? *options.initial_weights
                                                                    : Eigen::VectorXd::Zero(n));
-
-  // The forced starts first, then the best of the others.
-  std::vector<size_t> order(starts.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(forced), order.end(),
-                   [&](size_t a, size_t b) { return starts[a].objective < starts[b].objective; });
-  const size_t runs = n == limits.num_locked()
-                          ? 0
-                          : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
-
   // Where the metric is flat, equally good answers are told apart by their distance from
   // the anchor: the geometric answer, else the caller's weights, else the neutral.
   // (Snapped: rounding-level weights of the anchor are not part of the face it means.)
@@ -375,25 +381,37 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     if (w_best.size() != w.size() || f < f_best - tie) return true;
     return f <= f_best + tie && (w - anchor).squaredNorm() < (w_best - anchor).squaredNorm();
   };
-  BestPoint global;
-  const bool nothing_free = n == limits.num_locked();
-  std::string best_message = n == 0 ? "no targets" : nothing_free ? "every target locked" : "";
-  bool best_converged = nothing_free, all_converged = true;
-  std::string best_name = starts[order[0]].name;
-  for (const FitStart& s : starts) {
-    if (better(s.objective, s.weights, global.objective, global.weights)) {
-      global.objective = s.objective;
-      global.weights = s.weights;
-      best_name = s.name;
-    }
+
+  // The forced starts (the caller's weights, the geometric answer), on the full metric.
+  std::vector<FitStart> starts;
+  auto make_start = [&](const std::string& name, const Eigen::VectorXd& w) {
+    FitStart s;
+    s.name = name;
+    s.weights = feasible(w);
+    return s;
+  };
+  if (options.initial_weights) {
+    check_weights(rig, *options.initial_weights, "initial weights");
+    starts.push_back(make_start("initial", *options.initial_weights));
   }
+  if (options.geometric_start) {
+    check_weights(rig, *options.geometric_start, "geometric start");
+    starts.push_back(make_start("geometric", *options.geometric_start));
+  }
+  for (FitStart& s : starts) s.objective = s.final_objective = objective.evaluate(s.weights);
+  const size_t forced = starts.size();
 
   // Without the L1 term Eq. 8 is D >= 0, so an anchor within the tie of 0 is the answer
   // every run would return (nothing beats it by more than the tie, and among ties the
-  // anchor is nearest itself): the runs are skipped. This is the common case of a
-  // reference the rig reproduces exactly (made by `blend`, fitted geometrically).
-  size_t planned_runs = runs;
-  if (options.alpha == 0 && runs > 0 && (options.geometric_start || options.initial_weights)) {
+  // anchor is nearest itself): no other start is evaluated and no run is made. This is
+  // the common case of a reference the rig reproduces exactly (made by `blend`, fitted
+  // geometrically).
+  BestPoint global;
+  std::string best_message = n == 0 ? "no targets" : nothing_free ? "every target locked" : "";
+  bool best_converged = nothing_free, all_converged = true;
+  std::string best_name;
+  bool answered = false;
+  if (options.alpha == 0 && !nothing_free && forced > 0) {
     const double f_anchor = objective.evaluate(anchor);
     if (f_anchor <= tie) {
       global.objective = f_anchor;
@@ -401,25 +419,75 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
       best_name = options.geometric_start ? "geometric" : "initial";
       best_message = "the " + best_name +
                      " start reproduces the reference to within the perceptual tie: nothing to fit";
-      best_converged = true;
-      planned_runs = 0;
+      best_converged = answered = true;
     }
   }
 
-  const Parametrization param(rig.constraint, limits);
   // Screening: where the metric weighs curvature or saliency (differenced per target, a
-  // Jacobian costs about one feature evaluation per target), the starts are optimised on
-  // the metric's other features first (exact Jacobians, no surface fields), and only the
-  // best point found (by the full metric) is refined on the full metric.
+  // Jacobian costs about one feature evaluation per target), the generic starts are
+  // ranked and optimised on the metric's other features (exact Jacobians, no surface
+  // fields), and only the best point found (by the full metric) is refined on the full
+  // metric.
   std::unique_ptr<PerceptualObjective> screen;
-  if (options.screen && planned_runs > 0 && objective.differences_surface_fields()) {
+  if (options.screen && !answered && !nothing_free && objective.differences_surface_fields()) {
     LearnedMetric cheap = metric;
     for (int j = kNumStatistics * kKMin; j < kNumStatistics * (kSaliency + 1); ++j)
       cheap.weights[j] = 0;
-    auto candidate = std::make_unique<PerceptualObjective>(rig, reference.features, cheap, features,
-                                                           options.alpha, options.fd_step);
+    auto candidate = std::make_unique<PerceptualObjective>(
+        rig, reference.features, cheap, features, options.alpha, options.fd_step, &objective);
     if (candidate->num_residuals() > 0) screen = std::move(candidate);
   }
+
+  // The generic starts: the neutral, the centre of the constraint set, each free target
+  // at full weight; ranked on the screen when there is one (then only those optimised
+  // are evaluated on the full metric), else on the full metric.
+  if (!answered) starts.push_back(make_start("neutral", Eigen::VectorXd::Zero(n)));
+  if (!answered && n > 0) {
+    starts.push_back(make_start(
+        "centre", Eigen::VectorXd::Constant(
+                      n, rig.constraint == WeightConstraint::kSimplex ? 1.0 / (n + 1) : 0.5)));
+    for (int k = 0; k < n; ++k) {
+      if (!limits.locked(k))
+        starts.push_back(make_start("target:" + rig.target_names[k], Eigen::VectorXd::Unit(n, k)));
+    }
+  }
+  std::vector<double> rank(starts.size());
+  for (size_t i = forced; i < starts.size(); ++i) {
+    FitStart& s = starts[i];
+    if (screen) {
+      rank[i] = screen->evaluate(s.weights);
+      s.objective = s.final_objective = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      rank[i] = s.objective = s.final_objective = objective.evaluate(s.weights);
+    }
+  }
+
+  // The forced starts first, then the best of the others.
+  std::vector<size_t> order(starts.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(forced), order.end(),
+                   [&](size_t a, size_t b) { return rank[a] < rank[b]; });
+  const size_t planned_runs =
+      answered || nothing_free
+          ? 0
+          : std::min(order.size(), std::max<size_t>(forced, options.num_starts));
+  for (size_t r = forced; r < planned_runs; ++r) {
+    FitStart& s = starts[order[r]];
+    if (std::isnan(s.objective)) s.objective = s.final_objective = objective.evaluate(s.weights);
+  }
+  if (!answered) {
+    for (const FitStart& s : starts) {
+      if (!std::isnan(s.objective) &&
+          better(s.objective, s.weights, global.objective, global.weights)) {
+        global.objective = s.objective;
+        global.weights = s.weights;
+        best_name = s.name;
+      }
+    }
+  }
+  if (best_name.empty() && !starts.empty()) best_name = starts[order[0]].name;
+
+  const Parametrization param(rig.constraint, limits);
   FitProgress progress;
   progress.num_starts = static_cast<int>(planned_runs) + (screen ? 1 : 0);
   progress.max_iterations = options.max_iterations;
@@ -514,8 +582,10 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
     progress.start = static_cast<int>(planned_runs);
     ceres::Solver::Summary summary;
     int iterations = 0;
+    objective.set_secant(options.secant_refinement);
     const auto [f_run, w_run] =
         solve(objective, global.weights, global.objective, iterations, summary);
+    objective.set_secant(false);
     out.iterations += iterations;
     out.cancelled = options.cancel && options.cancel->load();
     for (FitStart& s : starts) {
@@ -538,16 +608,18 @@ PerceptualFitSummary fit_perceptual(const Rig& rig, const FitReference& referenc
   out.best_start = best_name;
   out.best_start_objective = std::numeric_limits<double>::infinity();
   for (const FitStart& s : starts)
-    out.best_start_objective = std::min(out.best_start_objective, s.objective);
+    if (!std::isnan(s.objective))
+      out.best_start_objective = std::min(out.best_start_objective, s.objective);
   out.distance = objective.distance(out.weights);
   out.nonzero = static_cast<int>((out.weights.array() > 0).count());
   if (reference.has_positions())
     out.vertex_rms = vertex_rms_error(rig, out.weights, reference.positions, feature_vertices(rig));
   out.evaluations = objective.evaluations() + (screen ? screen->evaluations() : 0);
   out.screened = screen != nullptr;
+  out.differenced_jacobians = objective.differenced_jacobians();
   // When no run improved on a start, the answer is that start and the runs from it
   // found nothing better: converged means they all stopped on a tolerance.
-  out.converged = best_message.empty() ? all_converged && runs > 0 : best_converged;
+  out.converged = best_message.empty() ? all_converged && planned_runs > 0 : best_converged;
   out.message = out.cancelled          ? "cancelled"
                 : best_message.empty() ? "no run improved on the start '" + best_name + "'"
                                        : best_message;

@@ -90,7 +90,8 @@ std::vector<int> surface_region(const Rig& rig) {
   return region;
 }
 
-FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options)
+FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options,
+                                   const RegionFeatures* prepared)
     : rig_(rig),
       options_(options),
       region_(surface_region(rig)),
@@ -128,8 +129,9 @@ FeatureExtractor::FeatureExtractor(const Rig& rig, const FeatureOptions& options
   surface_options_.compute_saliency = options.compute_saliency;
   attributes_.resize(static_cast<Eigen::Index>(landmark_local_.size()), kNumAttributes);
   if (options.region_features) {
-    region_features_ =
-        std::make_unique<RegionFeatures>(rig, region_, transform_.scale, analyzer_.topology());
+    region_features_ = prepared ? std::make_unique<RegionFeatures>(*prepared)
+                                : std::make_unique<RegionFeatures>(rig, region_, transform_.scale,
+                                                                   analyzer_.topology());
   }
 }
 

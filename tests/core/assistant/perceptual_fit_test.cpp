@@ -113,6 +113,85 @@ TEST(PerceptualFit, AMetricOnCurvatureAndSaliencyIsScreenedAndStillReachesTheTru
   EXPECT_FALSE(fit_perceptual(rig, ref, shape_metric(rig), {}).screened);
 }
 
+// Secant mode: the first Jacobian is the differenced one; the next keeps the exact rows
+// (displacement, normals) and makes the others satisfy Broyden's secant equation
+// J1 (w1 - w0) = r(w1) - r(w0) (the residuals are linear in the features: min-max
+// ranges, no soft clamp), at the cost of one differenced Jacobian instead of two.
+TEST(PerceptualFit, TheSecantJacobianKeepsTheExactRowsAndSatisfiesTheSecantEquation) {
+  const Rig rig = make_sample_face();
+  const LearnedMetric metric = metric_on(rig, first_features(kNumFeatures));
+  const FitReference ref = reference_from_positions(rig, blend(rig, sample_weights()), {}, "ref");
+  PerceptualObjective secant(rig, ref.features, metric, {}, 0.0),
+      full(rig, ref.features, metric, {}, 0.0);
+  secant.set_secant(true);
+  Eigen::VectorXd w0(5), w1(5), r0, r1, r1_full;
+  w0 << 0.1, 0.2, 0.05, 0.1, 0.1;
+  w1 = w0 + Eigen::VectorXd((Eigen::VectorXd(5) << 0.02, -0.01, 0.03, 0.0, 0.01).finished());
+  Eigen::MatrixXd j0, j0_full, j1, j1_full;
+  secant.residuals(w0, r0, &j0);
+  full.residuals(w0, r0, &j0_full);
+  EXPECT_EQ(j0, j0_full);
+  secant.residuals(w1, r1, &j1);
+  full.residuals(w1, r1_full, &j1_full);
+  EXPECT_EQ(r1, r1_full);
+  EXPECT_EQ(secant.differenced_jacobians(), 1);
+  EXPECT_EQ(full.differenced_jacobians(), 2);
+  const Eigen::VectorXd step = w1 - w0, change = r1 - r0;
+  int exact = 0, updated = 0;
+  for (Eigen::Index i = 0; i < j1.rows(); ++i) {
+    if (j1.row(i) == j1_full.row(i)) {
+      ++exact;
+      continue;
+    }
+    ++updated;
+    EXPECT_NEAR(j1.row(i).dot(step), change[i], 1e-9 * (1 + std::abs(change[i]))) << i;
+  }
+  EXPECT_GE(exact, 6 * kNumStatistics - 6);  // the displacement and normal rows
+  EXPECT_GE(updated, 10);
+  // (No closeness to the Jacobian differenced at w1 is claimed: over this step the
+  // medians and moments of the curvature and saliency change which landmarks lead them,
+  // and the differenced Jacobian itself moves by about its own size.)
+}
+
+// The fit's refinement with the secant Jacobian differences once and ends as close as
+// the refinement that differences every Jacobian; the generic starts are ranked on the
+// screen, so those not optimised were never evaluated on the full metric (NaN).
+TEST(PerceptualFit, TheSecantRefinementDifferencesOnceAndEndsAsClose) {
+  const Rig rig = make_sample_face();
+  LearnedMetric all;
+  all.feature_names = all_feature_names();
+  all.weights = Eigen::VectorXd::Ones(kNumAllFeatures);
+  all.ranges = {all_feature_names(), Eigen::VectorXd::Zero(kNumAllFeatures),
+                Eigen::VectorXd::Ones(kNumAllFeatures), FeatureScaling::kRigSpan};
+  const LearnedMetric metric = adapt_metric(all, rig, {});
+  const FitReference ref =
+      reference_from_positions(rig, testing::off_span_blend(rig, sample_weights()),
+                               metric_feature_options(metric, {}), "off span");
+  PerceptualFitOptions secant;
+  secant.geometric_start = fit_geometric(rig, ref.positions).weights;
+  PerceptualFitOptions full = secant;
+  full.secant_refinement = false;
+  const PerceptualFitSummary a = fit_perceptual(rig, ref, metric, {}, secant);
+  const PerceptualFitSummary b = fit_perceptual(rig, ref, metric, {}, full);
+  ASSERT_TRUE(a.screened);
+  EXPECT_EQ(a.differenced_jacobians, 1);
+  EXPECT_GT(b.differenced_jacobians, 1);
+  EXPECT_LT(a.objective, a.best_start_objective);
+  EXPECT_LE(a.objective, b.objective * (1 + 1e-2))
+      << "secant " << a.objective << ", full " << b.objective;
+  int optimized = 0;
+  for (const FitStart& s : a.starts) {
+    if (s.optimized) {
+      ++optimized;
+      EXPECT_TRUE(std::isfinite(s.objective)) << s.name;
+      EXPECT_LE(a.objective, s.objective) << s.name;
+    } else if (s.name != "geometric") {
+      EXPECT_TRUE(std::isnan(s.objective)) << s.name << " was evaluated on the full metric";
+    }
+  }
+  EXPECT_EQ(optimized, secant.num_starts);
+}
+
 TEST(PerceptualFit, DefaultMetricFitIsNeverWorseThanItsStartsAndStaysFeasibleOnABoxRig) {
   Rig rig = make_sample_face();
   rig.constraint = WeightConstraint::kBox;
@@ -151,7 +230,8 @@ TEST(PerceptualFit, AReferenceTheGeometricStartReproducesIsAnsweredWithoutARun) 
   EXPECT_EQ(fit.best_start, "geometric");
   EXPECT_TRUE(fit.converged);
   EXPECT_NE(fit.message.find("reproduces the reference"), std::string::npos) << fit.message;
-  for (const FitStart& s : fit.starts) EXPECT_FALSE(s.optimized) << s.name;
+  ASSERT_EQ(fit.starts.size(), 1u) << "no other start is evaluated";
+  EXPECT_FALSE(fit.starts[0].optimized);
   EXPECT_LT((fit.weights - sample_weights()).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(fit.weights[2], 0.0) << "rounding-level weights snapped";
 

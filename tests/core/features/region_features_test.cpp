@@ -225,6 +225,23 @@ TEST(RegionFeatures, ALiftedVertexBendsByItsHeightAndItsNeighboursBySixths) {
               (h * h + 6 * h * h / 36) / 64 / (rf.bend_scale() * rf.bend_scale()), 1e-12);
 }
 
+// An extractor given another's region set-up (the fit's screen) computes the same
+// region features as one that sets them up itself, with other field options.
+TEST(RegionFeatures, APreparedSetUpGivesTheSameFeatures) {
+  const Rig rig = make_sample_face();
+  FeatureOptions all;
+  all.region_features = true;
+  FeatureOptions cheap = all;
+  cheap.compute_curvature = cheap.compute_saliency = false;
+  FeatureExtractor source(rig, all), own(rig, cheap), copied(rig, cheap, source.region_features());
+  Eigen::VectorXd w(rig.num_targets());
+  w.setLinSpaced(0.1, 0.6);
+  const Eigen::VectorXd a = own.compute(w), b = copied.compute(w);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(own.region_features()->jacobian(), copied.region_features()->jacobian());
+  EXPECT_GT(a.tail(kNumRegionFeatures).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(RigSpan, CentreIsTheNeutralAndSpanTheRootMeanSquare) {
   Eigen::MatrixXd f(3, 3);
   f << 1.0, 5.0, 0.0,  // the neutral

@@ -24,19 +24,24 @@
 //
 // Screening: where the metric weighs curvature or saliency features, whose Jacobian
 // differences the surface fields once per target (about one feature evaluation each),
-// the starts are optimised on the metric's other features (displacement, normals,
-// regions: exact Jacobians, no surface fields), and the best point found, by the full
-// metric, is then refined on the full metric (its iterations count to the start it came
-// from). The default metric has no such features and is never screened.
+// the generic starts are ranked and all starts optimised on the metric's other features
+// (displacement, normals, regions: exact Jacobians, no surface fields), and the best
+// point found, by the full metric, is then refined on the full metric (its iterations
+// count to the start it came from). The refinement differences the surface fields for
+// its first Jacobian only and then updates those rows by Broyden's rule (secant
+// refinement), so each of its steps costs one feature evaluation. The default metric
+// has no such features and is never screened.
 //
 // Robustness: every candidate start — the caller's initial weights, the geometric
 // least-squares answer when the reference has the rig's topology, the neutral, the
-// centre of the constraint set and each target at full weight — is evaluated; the best
-// `num_starts` of them (the geometric and initial ones always among them) are
-// optimised, and the result is the best point evaluated anywhere, so it is never worse
-// than the best start (up to kPerceptualTie, which breaks ties toward the anchor). With
+// centre of the constraint set and each target at full weight — is evaluated (the
+// generic ones on the screen when screening); the best `num_starts` of them (the
+// geometric and initial ones always among them) are optimised, and the result is the
+// best point evaluated anywhere, so it is never worse than the best start evaluated on
+// the full metric (up to kPerceptualTie, which breaks ties toward the anchor). With
 // alpha = 0, an anchor (geometric, else initial) within the tie of D = 0 is the answer
-// every run would return, so no run is made (iterations 0, the message says so).
+// every run would return, so no other start is evaluated and no run is made
+// (iterations 0, the message says so).
 //
 // Threads: fit_perceptual runs on the calling thread (its feature evaluations and
 // per-target differences also on FeatureOptions::threads, with the same results) and
@@ -95,6 +100,10 @@ struct PerceptualFitOptions {
   // Screening (above) where the metric weighs curvature or saliency; false optimises
   // every start on the full metric (slower, for comparison).
   bool screen = true;
+  // The refinement after screening differences the curvature and saliency rows of its
+  // first Jacobian only and updates them by Broyden's rule after that
+  // (PerceptualObjective::set_secant); false differences every Jacobian in full.
+  bool secant_refinement = true;
   // Extra starts: the weights the user has now (the "before" of the summary) and a
   // geometric answer (fit_geometric); both optional, checked against the constraint.
   std::optional<Eigen::VectorXd> initial_weights;
@@ -109,7 +118,9 @@ struct PerceptualFitOptions {
 struct FitStart {
   std::string name;  // "initial", "geometric", "neutral", "centre", "target:<name>"
   Eigen::VectorXd weights;
-  double objective = 0;  // Eq. 8 at the start
+  // Eq. 8 at the start; NaN for a generic start that screening ranked on the screen
+  // metric and did not optimise (never evaluated on the full metric).
+  double objective = 0;
   bool optimized = false;
   double final_objective = 0;  // after optimising from it (= objective if not optimised)
   int iterations = 0;
@@ -126,6 +137,9 @@ struct PerceptualFitSummary {
   int nonzero = 0;         // weights > 0
   int iterations = 0;      // Levenberg-Marquardt iterations, all starts and the refinement
   int evaluations = 0;     // feature evaluations (value and gradient), screening included
+  // Jacobians whose curvature and saliency rows were differenced per target (about one
+  // feature evaluation per target each); 0 for a metric without those features.
+  int differenced_jacobians = 0;
   double seconds = 0;
   bool converged = false;  // a Ceres tolerance ended the run the answer came from
   // The starts were screened (see above): optimised without the curvature and saliency
@@ -142,9 +156,11 @@ struct PerceptualFitSummary {
 // computed). Not thread-safe (one per thread).
 class PerceptualObjective {
  public:
+  // `share` (optional): an objective on the same rig and reference whose region-feature
+  // set-up is copied instead of built again (the fit's screen).
   PerceptualObjective(const Rig& rig, const Eigen::VectorXd& reference_features,
                       const LearnedMetric& metric, const FeatureOptions& features, double alpha,
-                      double fd_step = 1e-5);
+                      double fd_step = 1e-5, const PerceptualObjective* share = nullptr);
   // Eq. 6 exactly.
   double distance(const Eigen::VectorXd& weights);
   // Eq. 8 with the exact D; with `gradient`, d/dw (n entries; D guarded as
@@ -161,6 +177,15 @@ class PerceptualObjective {
   // Whether the Jacobian differences surface fields (the metric weighs curvature or
   // saliency): then it costs about one feature evaluation per target.
   bool differences_surface_fields() const;
+  // Secant mode: the next Jacobian differences the curvature and saliency rows in full;
+  // each later one updates them by Broyden's rank-one rule from the change of those
+  // features since the previous Jacobian (dF += (y - dF s) s^T / s^T s, s the step in
+  // the weights, y the features' change), so it costs one feature evaluation instead of
+  // one per target. The other rows stay exact. Off (the default) every Jacobian
+  // differences in full. Switching it on restarts from a full difference.
+  void set_secant(bool on);
+  // Jacobians whose curvature and saliency rows were differenced per target.
+  int differenced_jacobians() const { return differenced_jacobians_; }
 
  private:
   const Rig& rig_;
@@ -168,16 +193,27 @@ class PerceptualObjective {
   FeatureExtractor extractor_;
   FeatureJacobian jacobian_;
   double normalized(size_t active_index, double raw) const;
+  // dF/dw (the 55 features) at `weights`, whose features are `features`: in full, or
+  // in secant mode with the Broyden rows.
+  const Eigen::MatrixXd& feature_jacobian(const Eigen::VectorXd& weights,
+                                          const Eigen::VectorXd& features);
 
   std::vector<int> active_;           // features with weight > 0 and a non-empty range
   std::vector<double> root_weights_;  // sqrt(W_j) for those
   std::vector<double> minimum_, range_;
   std::vector<char> soft_;     // soft-clamped (rig-span, not a region feature)
   Eigen::VectorXd reference_;  // normalised reference features of the active ones
-  Eigen::VectorXd scratch_;
+  Eigen::VectorXd scratch_, last_weights_, last_features_;
   Eigen::MatrixXd scratch_jacobian_;
   double alpha_, fd_step_;
   int evaluations_ = 0;
+  // Secant mode: the Broyden rows (curvature and saliency features x targets), and the
+  // weights and those features where they were last updated.
+  bool secant_ = false;
+  AttributeMask exact_attributes_{};  // attributes_ without curvature and saliency
+  Eigen::MatrixXd secant_rows_, combined_;
+  Eigen::VectorXd secant_weights_, secant_features_;
+  int differenced_jacobians_ = 0;
 };
 
 // Minimises Eq. 8 (see above). Throws InputError if the metric is not a 55-feature

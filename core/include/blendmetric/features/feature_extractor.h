@@ -87,8 +87,11 @@ const std::vector<std::string>& feature_names(const FeatureOptions& options);
 class FeatureExtractor {
  public:
   // Prepares the feature region, landmarks and per-rig transform. The rig must outlive
-  // the extractor.
-  explicit FeatureExtractor(const Rig& rig, const FeatureOptions& options = {});
+  // the extractor. `prepared` (optional): the region features of another extractor of
+  // the same rig, copied instead of set up again (the costly part of the set-up on a
+  // large rig: the principal modes); options may differ in the fields and threads only.
+  explicit FeatureExtractor(const Rig& rig, const FeatureOptions& options = {},
+                            const RegionFeatures* prepared = nullptr);
   // Not copyable: the surface options point into the extractor's own landmark list.
   FeatureExtractor(const FeatureExtractor&) = delete;
   FeatureExtractor& operator=(const FeatureExtractor&) = delete;
