@@ -46,7 +46,7 @@ void print_table1(const EvaluationResult& r) {
         "%d + %d triplets; lambda %g by cross-validation)\n",
         r.repeats, r.train_tuples, r.test_tuples, r.chosen_lambda);
   } else {
-    std::printf("(%d seeded 70/30 splits of %d + %d triplets; lambda %g by cross-validation)\n",
+    std::printf("(%d seeded splits of the triplets, %d + %d; lambda %g by cross-validation)\n",
                 r.repeats, r.train_tuples, r.test_tuples, r.chosen_lambda);
   }
 }
@@ -58,6 +58,7 @@ struct EvalArgs {
   unsigned long seed = 1;
   std::string features = "all";
   double euclidean_floor = 0;
+  double train_share = 0.7;
 };
 
 void add_eval_args(CLI::App& cmd, EvalArgs& a) {
@@ -70,9 +71,12 @@ void add_eval_args(CLI::App& cmd, EvalArgs& a) {
       ->check(CLI::IsMember({"paper", "regions", "all"}));
   cmd.add_option("--lambda-grid", a.lambdas,
                  "Comma-separated lambdas chosen among by cross-validation (default 0.1)");
-  cmd.add_option("--repeats", a.repeats, "Seeded 70/30 splits to average over (default 10)");
+  cmd.add_option("--repeats", a.repeats, "Seeded splits to average over (default 10)");
   cmd.add_option("--folds", a.folds, "Cross-validation folds on each training part (default 5)");
   cmd.add_option("--seed", a.seed, "Seed (default 1)");
+  cmd.add_option("--train-share", a.train_share,
+                 "Share of the triplets (or with --hold-out expressions, of the expressions) that "
+                 "trains in each split (default 0.7, the paper's)");
   add_euclidean_floor_option(cmd, a.euclidean_floor);
 }
 
@@ -84,6 +88,10 @@ EvaluationOptions eval_options(const EvalArgs& a) {
   o.repeats = a.repeats;
   o.folds = a.folds;
   o.seed = a.seed;
+  if (!(a.train_share > 0 && a.train_share < 1))
+    throw InputError("--train-share: must be between 0 and 1 (exclusive)");
+  o.train_share = a.train_share;
+  o.expression_train_share = a.train_share;
   if (a.euclidean_floor > 0 && a.features == "paper") {
     throw InputError(
         "--euclidean-floor: needs --features regions or all; the whole-face modes are region "
@@ -119,7 +127,7 @@ void register_study_commands(CLI::App& app) {
     auto score = std::make_shared<std::string>();
     cmd->add_option("--hold-out", *hold_out,
                     "What a split holds out: triplets (the paper's 70/30, the default) or "
-                    "expressions (70% of the "
+                    "expressions (--train-share of the "
                     "expressions train; test triplets are made only of the others)")
         ->check(CLI::IsMember({"triplets", "expressions"}));
     cmd->add_option("--panel", *panels,
