@@ -106,6 +106,20 @@ TEST(StudyCli, StepByStepPipeline) {
     EXPECT_GE(t1.number(r, 1), 0.0);
     EXPECT_LE(t1.number(r, 1), 1.0);
   }
+  // --train-share: a larger share of the expressions trains on more triplets; a share
+  // outside (0, 1) is refused.
+  auto trained = [&](const std::string& share) {
+    const auto r = run_cli("evaluate " + p("e.csv") + " --labels " + p("labels.csv") +
+                           " --hold-out expressions --repeats 2 --train-share " + share);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const size_t at = r.out.find("on average ");
+    return at == std::string::npos ? -1 : std::stoi(r.out.substr(at + 11));
+  };
+  EXPECT_GT(trained("0.7"), trained("0.5"));
+  const auto bad =
+      run_cli("evaluate " + p("e.csv") + " --labels " + p("labels.csv") + " --train-share 1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--train-share"), std::string::npos) << bad.err;
 }
 
 TEST(StudyCli, ExperimentWritesTheReport) {
