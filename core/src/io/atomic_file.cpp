@@ -28,24 +28,59 @@ void fsync_path(const std::filesystem::path& p, int flags) {
 
 }  // namespace
 
+bool is_stream_target(const std::filesystem::path& target) {
+  // /dev/stdout or /dev/fd/N redirected to a file is still no place for a temporary
+  // file and a rename: under /dev and /proc every target is written in place.
+  const std::string p = target.lexically_normal().string();
+  if (p.rfind("/dev/", 0) == 0 || p.rfind("/proc/", 0) == 0) return true;
+  std::error_code ec;
+  const auto type = std::filesystem::status(target, ec).type();
+  using std::filesystem::file_type;
+  return !ec && (type == file_type::character || type == file_type::block ||
+                 type == file_type::fifo || type == file_type::socket);
+}
+
+void write_to_stream_target(const std::filesystem::path& target, const std::string& content) {
+  std::ofstream out(target, std::ios::binary);
+  if (!out) throw InputError(target.string(), 0, "cannot open for writing");
+  out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  out.flush();
+  if (!out) throw InputError(target.string(), 0, "write failed");
+}
+
 AtomicFile::AtomicFile(std::filesystem::path target)
-    : target_(std::move(target)), temp_(temp_name(target_)) {
-  out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError(target_.string(), 0, "cannot open for writing");
+    : target_(std::move(target)), to_stream_(is_stream_target(target_)) {
+  if (to_stream_) {
+    out_ = &kept_;
+    return;
+  }
+  temp_ = temp_name(target_);
+  file_.open(temp_, std::ios::binary | std::ios::trunc);
+  if (!file_) throw InputError(target_.string(), 0, "cannot open for writing");
+  out_ = &file_;
 }
 
 AtomicFile::~AtomicFile() {
-  if (!committed_) {
-    out_.close();
+  if (!committed_ && !to_stream_) {
+    file_.close();
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  const bool ok = static_cast<bool>(out_);
-  out_.close();
+  if (to_stream_) {
+    if (OutputBatch* batch = OutputBatch::current()) {
+      batch->add_stream(kept_.str(), target_);
+    } else {
+      write_to_stream_target(target_, kept_.str());
+    }
+    committed_ = true;
+    return;
+  }
+  file_.flush();
+  const bool ok = static_cast<bool>(file_);
+  file_.close();
   if (!ok) throw InputError(target_.string(), 0, "write failed");
   fsync_path(temp_, O_RDONLY);
   if (OutputBatch* batch = OutputBatch::current()) {
@@ -71,16 +106,20 @@ OutputBatch::OutputBatch() : outer_(current_batch) { current_batch = this; }
 OutputBatch::~OutputBatch() {
   current_batch = outer_;
   if (committed_) return;
-  for (const auto& [temp, target] : files_) {
+  for (const Output& o : files_) {
     std::error_code ec;
-    std::filesystem::remove(temp, ec);
+    if (!o.temp.empty()) std::filesystem::remove(o.temp, ec);
   }
 }
 
 OutputBatch* OutputBatch::current() { return current_batch; }
 
+void OutputBatch::add_stream(std::string content, const std::filesystem::path& target) {
+  files_.push_back({{}, target, std::move(content)});
+}
+
 void OutputBatch::add(const std::filesystem::path& temp, const std::filesystem::path& target) {
-  files_.emplace_back(temp, target);
+  files_.push_back({temp, target, {}});
   std::error_code ec;
   if (std::filesystem::is_directory(target, ec)) {
     throw InputError(target.string(), 0, "is a folder; cannot write a file there");
@@ -88,17 +127,33 @@ void OutputBatch::add(const std::filesystem::path& temp, const std::filesystem::
 }
 
 void OutputBatch::commit() {
-  for (size_t i = 0; i < files_.size(); ++i) {
+  auto drop_from = [&](size_t i) {
     std::error_code ec;
-    std::filesystem::rename(files_[i].first, files_[i].second, ec);
+    for (size_t j = i; j < files_.size(); ++j) {
+      if (!files_[j].temp.empty()) std::filesystem::remove(files_[j].temp, ec);
+    }
+    committed_ = true;
+  };
+  for (size_t i = 0; i < files_.size(); ++i) {
+    const Output& o = files_[i];
+    if (o.temp.empty()) {
+      try {
+        write_to_stream_target(o.target, o.content);
+      } catch (...) {
+        drop_from(i + 1);
+        throw;
+      }
+      continue;
+    }
+    std::error_code ec;
+    std::filesystem::rename(o.temp, o.target, ec);
     if (ec) {
       const std::string why = ec.message();
-      for (size_t j = i; j < files_.size(); ++j) std::filesystem::remove(files_[j].first, ec);
-      committed_ = true;
-      throw InputError(files_[i].second.string(), 0, "cannot rename into place: " + why);
+      drop_from(i);
+      throw InputError(o.target.string(), 0, "cannot rename into place: " + why);
     }
-    const auto dir = files_[i].second.parent_path().empty() ? std::filesystem::path(".")
-                                                            : files_[i].second.parent_path();
+    const auto dir =
+        o.target.parent_path().empty() ? std::filesystem::path(".") : o.target.parent_path();
     fsync_path(dir, O_RDONLY | O_DIRECTORY);
   }
   committed_ = true;

@@ -2,6 +2,8 @@
 // and features, and every bad-input case ending with one line, exit code 2 and no output.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/features/feature_ranges_io.h"
 #include "blendmetric/geometry/mesh_io.h"
@@ -96,6 +98,33 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
                 .exit_code,
             0);
   EXPECT_EQ(static_cast<int>(read_csv(dir / "s.csv").rows.size()), rig.num_vertices());
+}
+
+// An output given as the standard output gets the output alone (the messages go to
+// standard error), whether stdout is a file or a pipe, and /dev/stdout stays a link
+// (an atomic rename onto it used to replace it with a file, printing nothing).
+TEST(Cli, AnOutputToStandardOutputIsTheOutputAlone) {
+  const auto file = run_cli("blend --weights 0.3,0,0,0,0 -o /dev/stdout");
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_NE(file.out.find("\nv "), std::string::npos) << file.out.substr(0, 200);
+  EXPECT_EQ(file.out.find("wrote"), std::string::npos);
+  EXPECT_NE(file.err.find("wrote"), std::string::npos) << file.err;
+  // Through a pipe (popen: run_cli's own redirections would apply to a pipeline's end).
+  std::FILE* pipe = ::popen(
+      (std::string(BLENDMETRIC_CLI) + " blend --weights 0.3,0,0,0,0 -o /dev/stdout 2>/dev/null")
+          .c_str(),
+      "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string piped;
+  char buffer[4096];
+  for (size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
+    piped.append(buffer, got);
+  EXPECT_EQ(::pclose(pipe), 0);
+  EXPECT_EQ(piped, file.out) << "the same mesh through a pipe as into a file";
+  const auto csv = run_cli("features --weights 0,0.5,0,0,0 --output=/dev/stdout");
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_EQ(csv.out.rfind("id,disp_x.mean", 0), 0u) << csv.out.substr(0, 200);
+  EXPECT_TRUE(std::filesystem::is_symlink("/dev/stdout"));
 }
 
 // Runs a failing command: exit code 2, exactly one line on stderr containing `needle`,

@@ -1,11 +1,16 @@
 // Atomic file output: everything is written to a temporary file beside the target and
 // renamed over it only on commit(), so a failed or interrupted run never leaves a
-// partial output file behind.
+// partial output file behind. A target that is a stream rather than a file — a
+// character device, FIFO or socket, such as /dev/stdout, /dev/null or a named pipe —
+// cannot be renamed over (that would replace the device node with a file): its
+// output is kept in memory and written to it on commit, so it too sees nothing of a
+// run that fails.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,16 +24,26 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  std::ostream& stream() { return out_; }
-  // Flushes, fsyncs and renames onto the target. Throws InputError naming the target
-  // when the file cannot be written.
+  std::ostream& stream() { return *out_; }
+  // Flushes, fsyncs and renames onto the target (a stream target: writes the kept
+  // output to it). Throws InputError naming the target when it cannot be written.
   void commit();
 
  private:
   std::filesystem::path target_, temp_;
-  std::ofstream out_;
+  bool to_stream_ = false;  // the target is a device, FIFO or socket
+  std::ofstream file_;
+  std::ostringstream kept_;
+  std::ostream* out_ = nullptr;
   bool committed_ = false;
 };
+
+// Whether `target` is a stream (character or block device, FIFO or socket, symbolic
+// links followed) rather than a regular file or folder, or lies under /dev or /proc
+// (/dev/stdout redirected to a file).
+bool is_stream_target(const std::filesystem::path& target);
+// Writes `content` to a stream target; throws InputError naming it on failure.
+void write_to_stream_target(const std::filesystem::path& target, const std::string& content);
 
 // Writes a whole file atomically through `write`, which fills the stream.
 void write_file_atomically(const std::filesystem::path& target,
@@ -49,10 +64,16 @@ class OutputBatch {
   void commit();
   // For AtomicFile: takes over a written temporary file.
   void add(const std::filesystem::path& temp, const std::filesystem::path& target);
+  // For AtomicFile: the output for a stream target, written to it on commit().
+  void add_stream(std::string content, const std::filesystem::path& target);
   static OutputBatch* current();
 
  private:
-  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> files_;  // temp, target
+  struct Output {
+    std::filesystem::path temp, target;  // temp empty: a stream target
+    std::string content;
+  };
+  std::vector<Output> files_;
   OutputBatch* outer_;
   bool committed_ = false;
 };

@@ -1,0 +1,104 @@
+// Atomic outputs: a file appears whole or not at all; a stream target (a device, a FIFO)
+// gets the output written to it and stays what it was.
+#include "blendmetric/io/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <fcntl.h>
+#include <unistd.h>
+#include "blendmetric/io/input_error.h"
+
+#include "support/cli_runner.h"
+
+namespace blendmetric {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// No file but the target itself in `dir`.
+void expect_only(const fs::path& dir, const std::string& name) {
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string(), name) << "left behind: " << e.path();
+}
+
+TEST(AtomicFile, AFileAppearsWholeOnCommitAndNotAtAllWithout) {
+  testing::TempDir dir;
+  const fs::path target = dir / "out.txt";
+  {
+    AtomicFile f(target);
+    f.stream() << "half";
+    EXPECT_FALSE(fs::exists(target));
+  }  // not committed
+  EXPECT_FALSE(fs::exists(target));
+  expect_only(dir.path(), "none");
+  write_file_atomically(target, [](std::ostream& o) { o << "whole"; });
+  EXPECT_EQ(read_all(target), "whole");
+  expect_only(dir.path(), "out.txt");
+}
+
+TEST(AtomicFile, ADeviceStaysADevice) {
+  ASSERT_TRUE(is_stream_target("/dev/null"));
+  EXPECT_FALSE(is_stream_target("/etc/hostname"));
+  EXPECT_FALSE(is_stream_target("/nonexistent/x"));
+  write_file_atomically("/dev/null", [](std::ostream& o) { o << "discarded"; });
+  EXPECT_EQ(fs::status("/dev/null").type(), fs::file_type::character);
+  EXPECT_FALSE(fs::exists("/dev/null.tmp." + std::to_string(::getpid()) + ".0"));
+}
+
+// A named pipe: the reader gets the whole output, once the run commits, and the pipe
+// is still a pipe (renaming a file over it would have replaced it).
+TEST(AtomicFile, APipeGetsTheOutputOnCommit) {
+  testing::TempDir dir;
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] { got = read_all(fifo); });
+  {
+    OutputBatch batch;
+    write_file_atomically(fifo, [](std::ostream& o) { o << "line 1\nline 2\n"; });
+    write_file_atomically(dir / "beside.txt", [](std::ostream& o) { o << "x"; });
+    batch.commit();
+  }
+  reader.join();
+  EXPECT_EQ(got, "line 1\nline 2\n");
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+  EXPECT_EQ(read_all(dir / "beside.txt"), "x");
+}
+
+// A batch that fails before commit writes nothing to a stream target either.
+TEST(AtomicFile, AFailedBatchWritesNothingToAStream) {
+  testing::TempDir dir;
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    OutputBatch batch;
+    write_file_atomically(fifo, [](std::ostream& o) { o << "never"; });
+    throw std::runtime_error("the run fails");
+  } catch (const std::runtime_error&) {
+  }
+  // Nothing was opened on the pipe: opening it for reading without blocking sees no
+  // writer and no data.
+  const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(fd, 0);
+  char c;
+  EXPECT_EQ(::read(fd, &c, 1), 0);
+  ::close(fd);
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+}
+
+}  // namespace
+}  // namespace blendmetric
