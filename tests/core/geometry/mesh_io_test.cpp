@@ -1,9 +1,12 @@
 #include "blendmetric/geometry/mesh_io.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <fstream>
+#include <string>
 #include <thread>
 
 #include "blendmetric/io/input_error.h"
@@ -74,8 +77,20 @@ TEST(MeshIo, APipeIsReadAsObjText) {
     std::ofstream out(fifo);
     out << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0.5 0.5 2\nf 1 2 3\nf 1 2 4\n";
   });
-  const Mesh m = read_mesh(fifo);
+  // The writer is joined whatever the reader does (a thread destroyed unjoined would
+  // terminate the test binary); a reader that failed before opening the pipe is
+  // replaced by one that lets the writer finish.
+  Mesh m;
+  std::string error;
+  try {
+    m = read_mesh(fifo);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  const int unblock = error.empty() ? -1 : ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
   writer.join();
+  if (unblock >= 0) ::close(unblock);
+  ASSERT_TRUE(error.empty()) << error;
   EXPECT_EQ(m.num_vertices(), 4);
   EXPECT_EQ(m.num_polygons(), 2);
   EXPECT_DOUBLE_EQ(m.vertices(3, 2), 2.0);
