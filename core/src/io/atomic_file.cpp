@@ -30,9 +30,11 @@ void fsync_path(const std::filesystem::path& p, int flags) {
 
 bool is_stream_target(const std::filesystem::path& target) {
   // /dev/stdout or /dev/fd/N redirected to a file is still no place for a temporary
-  // file and a rename: under /dev and /proc every target is written in place.
+  // file and a rename: under /dev (but for the shared-memory file system /dev/shm) and
+  // /proc every target is written in place.
   const std::string p = target.lexically_normal().string();
-  if (p.rfind("/dev/", 0) == 0 || p.rfind("/proc/", 0) == 0) return true;
+  if ((p.rfind("/dev/", 0) == 0 && p.rfind("/dev/shm/", 0) != 0) || p.rfind("/proc/", 0) == 0)
+    return true;
   std::error_code ec;
   const auto type = std::filesystem::status(target, ec).type();
   using std::filesystem::file_type;

@@ -54,6 +54,8 @@ TEST(AtomicFile, ADeviceStaysADevice) {
   ASSERT_TRUE(is_stream_target("/dev/null"));
   EXPECT_FALSE(is_stream_target("/etc/hostname"));
   EXPECT_FALSE(is_stream_target("/nonexistent/x"));
+  EXPECT_TRUE(is_stream_target("/dev/fd/1"));          // whatever it is redirected to
+  EXPECT_FALSE(is_stream_target("/dev/shm/out.csv"));  // a file system: renamed as usual
   write_file_atomically("/dev/null", [](std::ostream& o) { o << "discarded"; });
   EXPECT_EQ(fs::status("/dev/null").type(), fs::file_type::character);
   EXPECT_FALSE(fs::exists("/dev/null.tmp." + std::to_string(::getpid()) + ".0"));

@@ -39,8 +39,8 @@ class AtomicFile {
 };
 
 // Whether `target` is a stream (character or block device, FIFO or socket, symbolic
-// links followed) rather than a regular file or folder, or lies under /dev or /proc
-// (/dev/stdout redirected to a file).
+// links followed) rather than a regular file or folder, or lies under /dev (not
+// /dev/shm) or /proc (/dev/stdout redirected to a file).
 bool is_stream_target(const std::filesystem::path& target);
 // Writes `content` to a stream target; throws InputError naming it on failure.
 void write_to_stream_target(const std::filesystem::path& target, const std::string& content);
