@@ -251,12 +251,16 @@ TEST(StudioUi, FitButtonRecoversAReferenceOfTheRig) {
   host.frame();
   EXPECT_GT(host.app().distances().perceptual, 0.0);
   EXPECT_NE(host.app().metric_label().find("AI-observer panel"), std::string::npos);
+  // The button is found once the background work (sensitivities) is done and drawn, so
+  // the layout cannot move under the click.
+  host.app().wait_for_work();
+  host.frame();
   const auto fit = host.app().widget("button:fit");
   ASSERT_TRUE(fit);
   host.click(fit->cx(), fit->cy());
   host.app().wait_for_work();
   host.frame();
-  ASSERT_TRUE(host.app().fit_result());
+  ASSERT_TRUE(host.app().fit_result()) << "status: " << host.app().status();
   const auto& r = *host.app().fit_result();
   EXPECT_LE(r.perceptual.distance, 1e-3);
   EXPECT_LT(r.perceptual.distance, r.perceptual.distance_before);
