@@ -317,11 +317,7 @@ std::vector<QualificationItem> read_qualification(const std::filesystem::path& p
     auto fail = [&](int col, const std::string& what) {
       throw InputError(t.file, t.row_lines[row], "column '" + t.header[col] + "': " + what);
     };
-    auto lookup = [&](int col) {
-      const int i = e.index_of(t.rows[row][col]);
-      if (i < 0) fail(col, "unknown expression id '" + t.rows[row][col] + "'");
-      return i;
-    };
+    auto lookup = [&](int col) { return expression_in_cell(e, t, row, col); };
     QualificationItem q;
     q.id = t.rows[row][ci];
     if (q.id.empty()) fail(ci, "empty");

@@ -54,15 +54,7 @@ std::vector<Triplet> read_triplets(const std::filesystem::path& path, const Expr
             ca = t.require_column("a"), cc = t.require_column("c");
   std::vector<Triplet> out;
   std::set<std::string> seen;
-  auto lookup = [&](size_t row, int col) {
-    const int i = e.index_of(t.rows[row][col]);
-    if (i < 0) {
-      throw InputError(
-          t.file, t.row_lines[row],
-          "column '" + t.header[col] + "': unknown expression id '" + t.rows[row][col] + "'");
-    }
-    return i;
-  };
+  auto lookup = [&](size_t row, int col) { return expression_in_cell(e, t, row, col); };
   for (size_t r = 0; r < t.rows.size(); ++r) {
     Triplet q{lookup(r, cr), lookup(r, ca), lookup(r, cc)};
     if (q.ref == q.a || q.ref == q.c || q.a == q.c) {

@@ -24,15 +24,7 @@ std::vector<LabeledTriplet> read_labels(const std::filesystem::path& path, const
   const int cva = t.column("votes_a"), cvc = t.column("votes_c");
   std::vector<LabeledTriplet> out;
   for (size_t row = 0; row < t.rows.size(); ++row) {
-    auto id = [&](int col) {
-      const int i = e.index_of(t.rows[row][col]);
-      if (i < 0) {
-        throw InputError(
-            t.file, t.row_lines[row],
-            "column '" + t.header[col] + "': unknown expression id '" + t.rows[row][col] + "'");
-      }
-      return i;
-    };
+    auto id = [&](int col) { return expression_in_cell(e, t, row, col); };
     LabeledTriplet l{id(cr), id(ca), id(cc), 0, 0, 0};
     if (l.ref == l.a || l.ref == l.c || l.a == l.c) {
       throw InputError(t.file, t.row_lines[row], "a triplet needs three different expressions");

@@ -112,6 +112,17 @@ bool is_capture_take(const CsvTable& table) {
          table.column("BlendShapeCount") >= 0;
 }
 
+int expression_in_cell(const ExpressionSet& set, const CsvTable& table, size_t row, int col) {
+  const std::string& id = table.rows[row][static_cast<size_t>(col)];
+  const int i = set.index_of(id);
+  if (i < 0) {
+    throw InputError(table.file, table.row_lines[row],
+                     "column '" + table.header[static_cast<size_t>(col)] +
+                         "': unknown expression id '" + id + "'");
+  }
+  return i;
+}
+
 namespace {
 
 // Levenshtein distance of a and b, stopping early: > 1 is reported as 2.

@@ -4,7 +4,11 @@
 
 #include <cmath>
 
+#include "blendmetric/experiment/hit_design.h"
+#include "blendmetric/experiment/triplets.h"
+#include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/judgments/labels.h"
 #include "support/cli_runner.h"
 #include "support/test_rigs.h"
 
@@ -47,6 +51,37 @@ TEST(ExpressionSet, BadFilesNameLineAndColumn) {
   EXPECT_EQ(err("id,push_x\na,0.1\na,0.2\n"), ":3: duplicate id 'a'");
   EXPECT_EQ(err("push_x\n0.1\n"), ":1: missing column 'id'");
   EXPECT_EQ(err("id,push_x\na,abc\n"), ":2: column 'push_x': 'abc' is not a finite number");
+}
+
+// Triplet, label and qualification files name their expressions by id: an unknown id is
+// refused with the file, the line and the column, by one lookup that all of them share.
+TEST(ExpressionSet, AnUnknownIdInATableNamesFileLineAndColumn) {
+  testing::TempDir dir;
+  const Rig rig = testing::sphere_rig(1);
+  testing::write_text(dir / "e.csv", "id,push_x\na,0.1\nb,0.2\nc,0.3\n");
+  const ExpressionSet set = read_expression_set(dir / "e.csv", rig);
+  testing::write_text(dir / "t.csv", "ref,a,c\na,b,c\nc,a,zed\n");
+  const CsvTable table = read_csv(dir / "t.csv");
+  EXPECT_EQ(expression_in_cell(set, table, 0, 1), 1);
+  EXPECT_EQ(expression_in_cell(set, table, 1, 0), 2);
+  const std::string expected =
+      (dir / "t.csv").string() + ":3: column 'c': unknown expression id 'zed'";
+  auto message = [](auto&& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message([&] { expression_in_cell(set, table, 1, 2); }), expected);
+  testing::write_text(dir / "t.csv", "triplet,ref,a,c\nt1,a,b,c\nt2,c,a,zed\n");
+  EXPECT_EQ(message([&] { read_triplets(dir / "t.csv", set); }),
+            (dir / "t.csv").string() + ":3: column 'c': unknown expression id 'zed'");
+  testing::write_text(dir / "t.csv", "ref,a,c,r,votes_a,votes_c\na,b,c,1,2,0\nc,a,zed,0,0,2\n");
+  EXPECT_EQ(message([&] { read_labels(dir / "t.csv", set); }), expected);
+  testing::write_text(dir / "t.csv", "item,ref,a,c,answer\nq1,a,b,c,a\nq2,c,a,zed,a\n");
+  EXPECT_EQ(message([&] { read_qualification(dir / "t.csv", set); }), expected);
 }
 
 TEST(ExpressionSet, OtherColumnsAreKeptAsDataAndWrittenBack) {

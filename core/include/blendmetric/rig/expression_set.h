@@ -59,6 +59,11 @@ struct CsvTable;
 // True for a capture app's take (no id column; Timecode and BlendShapeCount columns).
 bool is_capture_take(const CsvTable& table);
 
+// The index in `set` of the expression id in cell (row, col) of `table` (a triplets,
+// labels or qualification CSV). Throws InputError naming the file, line and column when
+// the id is not in the set.
+int expression_in_cell(const ExpressionSet& set, const CsvTable& table, size_t row, int col);
+
 // Writes `id,<target names>,<extra columns>,<text columns>` rows atomically (an unknown
 // extra value as an empty cell).
 void write_expression_set(const std::filesystem::path& path, const Rig& rig,
