@@ -31,26 +31,32 @@ constexpr int kIctFaceLast = 9408;  // ICT-FaceKit face area: vertices 0-9408
 
 json parse_json_file(const fs::path& p) { return detail::parse_json(read_file(p), p.string()); }
 
-// Reads the meshes in parallel (parsing dominates loading a 53-target rig).
+// Reads the meshes in parallel (parsing dominates loading a 53-target rig). After a file
+// fails, no further file is started, and the error reported is that of the first bad
+// file in `files` whichever thread met it first (files are started in order, so every file
+// before a bad one has been started, and is read to the end).
 std::vector<Mesh> read_meshes(const std::vector<fs::path>& files) {
   std::vector<Mesh> meshes(files.size());
+  std::vector<std::exception_ptr> errors(files.size());
   const unsigned threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
   std::vector<std::future<void>> jobs;
   std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
   for (unsigned t = 0; t < threads; ++t) {
     jobs.push_back(std::async(std::launch::async, [&] {
-      for (size_t i = next++; i < files.size(); i = next++) meshes[i] = read_mesh(files[i]);
+      for (size_t i = next++; i < files.size() && !failed; i = next++) {
+        try {
+          meshes[i] = read_mesh(files[i]);
+        } catch (...) {
+          errors[i] = std::current_exception();
+          failed = true;
+        }
+      }
     }));
   }
-  std::exception_ptr error;
-  for (auto& j : jobs) {
-    try {
-      j.get();
-    } catch (...) {
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
+  for (auto& j : jobs) j.get();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   return meshes;
 }
 

@@ -4,6 +4,7 @@
 
 #include "blendmetric/geometry/mesh_io.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 #include "blendmetric/rig/derived_targets.h"
 #include "blendmetric/rig/sample_face.h"
 #include "support/cli_runner.h"
@@ -65,6 +66,26 @@ TEST(RigIo, BadRigsNameTheFileOrField) {
   EXPECT_NE(load_error(dir / "rig").find("constraint must be 'simplex' or 'box'"),
             std::string::npos);
   EXPECT_NE(load_error(dir / "missing").find("no such rig folder"), std::string::npos);
+}
+
+// The target files are read on several threads; with two bad files the error names the
+// first in the rig's order, even when a later one fails sooner (here: a short file that
+// is bad from its first line, after a long one that is bad only at its end).
+TEST(RigIo, OfTwoBadTargetsTheFirstIsNamed) {
+  testing::TempDir dir;
+  const Rig rig = testing::sphere_rig(3);
+  save_rig(rig, dir / "rig");
+  ASSERT_EQ(rig.num_targets(), 3);
+  const std::string second = rig.target_names[1], third = rig.target_names[2];
+  std::string text = read_file(dir / "rig" / (second + ".obj"));
+  for (int i = 0; i < 20; ++i) text += text.substr(0, text.find("\nf "));
+  testing::write_text(dir / "rig" / (second + ".obj"), text + "v 1 2 three\n");
+  testing::write_text(dir / "rig" / (third + ".obj"), "v 1 2 three\n");
+  for (int run = 0; run < 10; ++run) {
+    const std::string error = load_error(dir / "rig");
+    EXPECT_NE(error.find(second + ".obj"), std::string::npos) << error;
+    EXPECT_EQ(error.find(third + ".obj"), std::string::npos) << error;
+  }
 }
 
 TEST(RigIo, BasesThatFormACycleAreRefusedNotFollowed) {
