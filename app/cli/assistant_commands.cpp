@@ -215,7 +215,7 @@ void run_fit(const FitArgs& a) {
                 geometric ? std::to_string(geometric->weights[k]).c_str() : "-");
   }
   std::printf("%s\n", fit.brief_report().c_str());
-  std::printf("wrote %s%s%s%s%s\n", a.out.c_str(), a.write_obj.empty() ? "" : " and ",
+  std::printf("wrote %s%s%s%s%s\n", shown_output(a.out).c_str(), a.write_obj.empty() ? "" : " and ",
               a.write_obj.c_str(), a.write_gltf.empty() ? "" : " and ", a.write_gltf.c_str());
 }
 
@@ -250,17 +250,19 @@ void run_prune(const PruneArgs& a) {
   const ExpressionSet kept = e.subset(s.kept);  // with the file's other columns
   std::filesystem::path assignment = a.out;
   assignment.replace_extension(".assignment.csv");
+  const auto assigned = side_output(a.out, assignment, "the assignment CSV");
   OutputBatch outputs;  // kept.csv and its assignment together or not at all
   write_expression_set(a.out, rig, kept);
-  write_file_atomically(assignment, [&](std::ostream& o) {
-    o << "id,kept,representative,distance\n";
-    for (int i = 0; i < e.size(); ++i) {
-      const int r = s.representative[static_cast<size_t>(i)];
-      o << csv_escape(e.ids[static_cast<size_t>(i)]) << "," << (r == i ? 1 : 0) << ","
-        << csv_escape(e.ids[static_cast<size_t>(r)]) << "," << s.distance[static_cast<size_t>(i)]
-        << "\n";
-    }
-  });
+  if (assigned)
+    write_file_atomically(*assigned, [&](std::ostream& o) {
+      o << "id,kept,representative,distance\n";
+      for (int i = 0; i < e.size(); ++i) {
+        const int r = s.representative[static_cast<size_t>(i)];
+        o << csv_escape(e.ids[static_cast<size_t>(i)]) << "," << (r == i ? 1 : 0) << ","
+          << csv_escape(e.ids[static_cast<size_t>(r)]) << "," << s.distance[static_cast<size_t>(i)]
+          << "\n";
+      }
+    });
   outputs.commit();
   const size_t removed = static_cast<size_t>(e.size()) - s.kept.size();
   // A stored expression is a mesh's positions: N vertices x 3 float32.
@@ -275,7 +277,8 @@ void run_prune(const PruneArgs& a) {
       "storage saved: %zu expressions (%.1f%%), %.1f KB as float32 vertex positions (%d vertices "
       "each)\n",
       removed, 100.0 * static_cast<double>(removed) / e.size(), bytes / 1024, rig.num_vertices());
-  std::printf("wrote %s and %s\n", a.out.c_str(), assignment.c_str());
+  std::printf("wrote %s%s%s\n", shown_output(a.out).c_str(), assigned ? " and " : "",
+              assigned ? assigned->c_str() : "");
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 
+#include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/resolved_path.h"
@@ -191,6 +193,32 @@ void refuse_outputs_over_inputs(const CommandInputs& inputs,
 std::filesystem::path beside(const std::string& path, const std::string& suffix) {
   std::filesystem::path p = path;
   return p.parent_path() / (p.stem().string() + suffix);
+}
+
+namespace {
+std::map<std::string, std::string>& shown_outputs() {
+  static std::map<std::string, std::string> names;
+  return names;
+}
+}  // namespace
+
+void set_shown_output(const std::string& path, const std::string& shown) {
+  shown_outputs()[path] = shown;
+}
+
+std::string shown_output(const std::string& path) {
+  const auto it = shown_outputs().find(path);
+  return it == shown_outputs().end() ? path : it->second;
+}
+
+std::optional<std::filesystem::path> side_output(const std::string& output,
+                                                 const std::filesystem::path& side,
+                                                 const std::string& what) {
+  if (!is_stream_target(output)) return side;
+  std::fprintf(stderr,
+               "blendmetric: %s not written: the output %s is a stream; give -o FILE for it\n",
+               what.c_str(), shown_output(output).c_str());
+  return std::nullopt;
 }
 
 void add_euclidean_floor_option(CLI::App& cmd, double& floor) {

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "blendmetric/features/feature_extractor.h"
@@ -50,6 +51,20 @@ FeatureOptions feature_options(const FeatureArgs& args, Rig& rig);
 // `path` with its extension replaced by `suffix`: beside("out/r.csv", ".quality.json")
 // is "out/r.quality.json" (files written next to a main output).
 std::filesystem::path beside(const std::string& path, const std::string& suffix);
+
+// How messages name an output: main() sends -o /dev/stdout to a duplicate /dev/fd/N of
+// the standard output (set_shown_output records it); shown_output gives the name the
+// user wrote for such a path, any other path as it is.
+void set_shown_output(const std::string& path, const std::string& shown);
+std::string shown_output(const std::string& path);
+
+// A side output written beside the main output `output` (a matrix's SVG, a quality
+// report, ...): `side`, or nothing when `output` is a stream (-o /dev/stdout, a FIFO, a
+// device), which has no folder to put it in; then one line on stderr says that `what`
+// was not written.
+std::optional<std::filesystem::path> side_output(const std::string& output,
+                                                 const std::filesystem::path& side,
+                                                 const std::string& what);
 
 // What a command reads: files, and folders whose whole contents it depends on (a rig
 // folder — its rig.json's folder —, a study folder).

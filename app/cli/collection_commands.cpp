@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -182,23 +183,31 @@ void register_study_export(CLI::App& study) {
     if (plan.type == StudyType::kTriplet) {
       const auto rows = server::export_responses(plan, store);
       write_responses(*out, rows);
+      std::optional<fs::path> key;
       if (fs::is_regular_file(d / "qualification.csv")) {
-        const std::string key = read_file(d / "qualification.csv");
-        write_file_atomically(beside(*out, ".qualification.csv"),
-                              [&](std::ostream& o) { o << key; });
+        key = side_output(*out, beside(*out, ".qualification.csv"), "the qualification key");
+        if (key) {
+          const std::string text = read_file(d / "qualification.csv");
+          write_file_atomically(*key, [&](std::ostream& o) { o << text; });
+        }
       }
       outputs.commit();
-      std::printf("%zu responses written to %s (qualification key %s; triplets: %s)\n", rows.size(),
-                  out->c_str(), beside(*out, ".qualification.csv").c_str(),
-                  (d / "triplets.csv").c_str());
+      std::printf("%zu responses written to %s (%s%s; triplets: %s)\n", rows.size(),
+                  shown_output(*out).c_str(), key ? "qualification key " : "no qualification key",
+                  key ? key->c_str() : "", (d / "triplets.csv").c_str());
     } else {
       const auto rows = server::export_categorisation(plan, store);
       write_file_atomically(*out, [&](std::ostream& o) { o << server::categorisation_csv(rows); });
-      write_file_atomically(beside(*out, ".clusters.csv"),
-                            [&](std::ostream& o) { o << server::clusters_csv(plan, rows); });
+      const auto clusters =
+          side_output(*out, beside(*out, ".clusters.csv"), "the majority clusters");
+      if (clusters) {
+        write_file_atomically(*clusters,
+                              [&](std::ostream& o) { o << server::clusters_csv(plan, rows); });
+      }
       outputs.commit();
-      std::printf("%zu categorisation answers written to %s, majority clusters to %s\n",
-                  rows.size(), out->c_str(), beside(*out, ".clusters.csv").c_str());
+      std::printf("%zu categorisation answers written to %s%s%s\n", rows.size(),
+                  shown_output(*out).c_str(), clusters ? ", majority clusters to " : "",
+                  clusters ? clusters->c_str() : "");
     }
   });
 }
@@ -393,16 +402,20 @@ void register_cblearn_export(CLI::App& app) {
   cmd->callback([=] {
     const ExpressionSet e = label_expressions(*labels);
     const auto l = read_labels(*labels, e);
+    const auto ids = side_output(*out, beside(*out, ".ids.csv"), "the ids (.ids.csv)");
     OutputBatch outputs;  // the triplets and their ids together or not at all
     write_cblearn_triplets(*out, l);
-    write_file_atomically(beside(*out, ".ids.csv"), [&](std::ostream& o) {
-      o << "index,id\n";
-      for (int i = 0; i < e.size(); ++i)
-        o << i << ',' << csv_escape(e.ids[static_cast<size_t>(i)]) << '\n';
-    });
+    if (ids) {
+      write_file_atomically(*ids, [&](std::ostream& o) {
+        o << "index,id\n";
+        for (int i = 0; i < e.size(); ++i)
+          o << i << ',' << csv_escape(e.ids[static_cast<size_t>(i)]) << '\n';
+      });
+    }
     outputs.commit();
-    std::printf("%zu triplets over %d expressions written to %s (ids in %s)\n", l.size(), e.size(),
-                out->c_str(), beside(*out, ".ids.csv").c_str());
+    std::printf("%zu triplets over %d expressions written to %s%s%s%s\n", l.size(), e.size(),
+                shown_output(*out).c_str(), ids ? " (ids in " : "", ids ? ids->c_str() : "",
+                ids ? ")" : "");
   });
 }
 

@@ -48,13 +48,16 @@ void register_crowd_commands(CLI::App& app) {
       q.seed = opt->seed;
       const auto qual = qualification_test(model.distances(e.weights), q);
       const SimulatedStudy study = simulate_triplet_study(e, model, t, ids, qual, *opt);
-      const auto key = beside(*out, ".qualification.csv");
-      write_qualification(key, e, qual);
+      const auto key =
+          side_output(*out, beside(*out, ".qualification.csv"), "the qualification key");
+      OutputBatch outputs;  // the responses and their key together or not at all
+      if (key) write_qualification(*key, e, qual);
       write_responses(*out, study.responses);
-      std::printf(
-          "%zu responses of %zu simulated observers to %zu triplets written to %s (qualification "
-          "key %s)\n",
-          study.responses.size(), study.observers.size(), t.size(), out->c_str(), key.c_str());
+      outputs.commit();
+      std::printf("%zu responses of %zu simulated observers to %zu triplets written to %s%s%s%s\n",
+                  study.responses.size(), study.observers.size(), t.size(),
+                  shown_output(*out).c_str(), key ? " (qualification key " : "",
+                  key ? key->c_str() : "", key ? ")" : "");
     });
   }
   {
@@ -122,12 +125,14 @@ void register_crowd_commands(CLI::App& app) {
       }
       const AggregationResult result =
           aggregate_responses(rows, rt.expressions, rt.triplets, rt.triplet_ids, key, o);
+      const auto report =
+          side_output(*out, beside(*out, ".quality.json"), "the quality report (.quality.json)");
       OutputBatch outputs;  // the labels and their quality report together or not at all
       write_labels(*out, rt.expressions, result.labels);
-      write_quality_report(beside(*out, ".quality.json"), result.report);
+      if (report) write_quality_report(*report, result.report);
       outputs.commit();
       std::cout << quality_report_text(result.report);
-      std::printf("%zu labels written to %s\n", result.labels.size(), out->c_str());
+      std::printf("%zu labels written to %s\n", result.labels.size(), shown_output(*out).c_str());
     });
   }
 }

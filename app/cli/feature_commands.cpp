@@ -148,8 +148,8 @@ void register_feature_commands(CLI::App& app) {
       header.insert(header.end(), names.begin(), names.end());
       write_table(*out, header, set.ids, values);
       print_summary(set.ids, values);
-      std::cout << "wrote " << *out << ": " << set.size() << " expressions x " << names.size()
-                << " features\n";
+      std::cout << "wrote " << shown_output(*out) << ": " << set.size() << " expressions x "
+                << names.size() << " features\n";
     });
   }
   {
@@ -171,7 +171,7 @@ void register_feature_commands(CLI::App& app) {
       Eigen::MatrixXd v(mesh.num_vertices(), 4);
       v << f.curvature.k_min, f.curvature.k_max, f.k_mean, f.k_gauss;
       write_table(*out, {"vertex", "k_min", "k_max", "mean", "gaussian"}, vertex_ids(v.rows()), v);
-      std::cout << "wrote " << *out << ": " << v.rows() << " vertices\n";
+      std::cout << "wrote " << shown_output(*out) << ": " << v.rows() << " vertices\n";
     });
   }
   {
@@ -190,7 +190,7 @@ void register_feature_commands(CLI::App& app) {
       SurfaceAnalyzer analyzer(mesh.triangles, mesh.num_vertices());
       const SurfaceFields& f = analyze(mesh, analyzer, *radius, true);
       write_table(*out, {"vertex", "saliency"}, vertex_ids(mesh.num_vertices()), f.saliency);
-      std::cout << "wrote " << *out << ": " << mesh.num_vertices() << " vertices\n";
+      std::cout << "wrote " << shown_output(*out) << ": " << mesh.num_vertices() << " vertices\n";
     });
   }
 }

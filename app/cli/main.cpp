@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
         if (fd < 0 || ::dup2(2, 1) < 0) break;
         duplicate = "/dev/fd/" + std::to_string(fd);
       }
+      blendmetric::cli::set_shown_output(duplicate, n);
       a.replace(at, n.size(), duplicate);
     }
   }

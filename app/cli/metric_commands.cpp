@@ -146,7 +146,7 @@ void register_metric_commands(CLI::App& app) {
           "tuples%s\n",
           summary.objective, summary.iterations, summary.seconds, summary.nonzero, f.names.size(),
           l.size(), summary.converged ? "" : " (not converged)");
-      std::printf("wrote %s\n", out->c_str());
+      std::printf("wrote %s\n", shown_output(*out).c_str());
     });
   }
   {
@@ -211,12 +211,16 @@ void register_metric_commands(CLI::App& app) {
       const Eigen::MatrixXd d = distance_matrix(
           rig, e.weights, *metric, opt, &label,
           RunControl{[&](const std::string&, double f) { bar.step(static_cast<long>(f * 1000)); }});
+      const auto heat_map = side_output(*out, svg, "the SVG heat map");
       OutputBatch outputs;  // the CSV and its heat map together or not at all
       write_feature_table(*out, "id", FeatureTable{e.ids, e.ids, d});
-      write_file_atomically(svg, [&](std::ostream& o) { o << svg_heatmap(label, d, e.ids); });
+      if (heat_map)
+        write_file_atomically(*heat_map,
+                              [&](std::ostream& o) { o << svg_heatmap(label, d, e.ids); });
       outputs.commit();
-      std::printf("%s: %d x %d written to %s and %s\n", label.c_str(), e.size(), e.size(),
-                  out->c_str(), svg.c_str());
+      std::printf("%s: %d x %d written to %s%s%s\n", label.c_str(), e.size(), e.size(),
+                  shown_output(*out).c_str(), heat_map ? " and " : "",
+                  heat_map ? heat_map->c_str() : "");
     });
   }
 }

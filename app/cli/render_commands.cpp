@@ -116,7 +116,7 @@ void register_render_commands(CLI::App& app) {
       }
       render::FaceRenderer renderer(rig, o);
       render::write_png(*out, renderer.render(wv, ref_positions));
-      std::cout << "wrote " << *out << " (" << o.width << "x" << o.height;
+      std::cout << "wrote " << shown_output(*out) << " (" << o.width << "x" << o.height;
       if (o.overlay != OverlayField::kNone) {
         std::cout << ", " << to_string(o.overlay) << " " << renderer.last_range().min << " to "
                   << renderer.last_range().max;

@@ -26,7 +26,7 @@ void register_rig_commands(CLI::App& app) {
     cmd->callback([out] {
       const Rig rig = make_sample_face();
       save_rig(rig, *out);
-      std::cout << "wrote " << *out << ": " << rig.num_vertices() << " vertices, "
+      std::cout << "wrote " << shown_output(*out) << ": " << rig.num_vertices() << " vertices, "
                 << rig.num_targets() << " targets\n";
     });
   }
@@ -107,7 +107,7 @@ void register_rig_commands(CLI::App& app) {
       if (!gltf->empty()) write_gltf_pose(rig, w, *gltf);
       outputs.commit();
       for (const std::string* f : {out.get(), gltf.get()})
-        if (!f->empty()) std::cout << "wrote " << *f << "\n";
+        if (!f->empty()) std::cout << "wrote " << shown_output(*f) << "\n";
     });
   }
   {
@@ -130,8 +130,8 @@ void register_rig_commands(CLI::App& app) {
       const Rig rig = load_rig_args(*rig_args);
       const ExpressionSet set = read_expressions(*expressions, rig);
       write_gltf_animation(rig, set, *seconds, *out);
-      std::cout << "wrote " << *out << ": " << set.size() << " keyframes, " << set.size() * *seconds
-                << " s\n";
+      std::cout << "wrote " << shown_output(*out) << ": " << set.size() << " keyframes, "
+                << set.size() * *seconds << " s\n";
     });
   }
 }

@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <memory>
 #include <system_error>
 
 #include "blendmetric/io/input_error.h"
@@ -42,12 +45,63 @@ bool is_stream_target(const std::filesystem::path& target) {
                  type == file_type::fifo || type == file_type::socket);
 }
 
+namespace {
+
+// The descriptor a path names directly, or -1: /dev/stdout, /dev/stderr, /dev/fd/N and
+// /proc/self/fd/N.
+int named_descriptor(const std::filesystem::path& target) {
+  const std::string p = target.lexically_normal().string();
+  if (p == "/dev/stdout") return 1;
+  if (p == "/dev/stderr") return 2;
+  for (const std::string prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    if (p.size() <= prefix.size() || p.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = p.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stoi(digits);
+  }
+  return -1;
+}
+
+}  // namespace
+
+StreamTarget::StreamTarget(const std::filesystem::path& target) : target_(target) {
+  if (const int fd = named_descriptor(target); fd >= 0) {
+    if (::fcntl(fd, F_GETFL) == -1)
+      throw InputError(target.string(), 0, "not an open file descriptor");
+    fd_ = fd;
+    return;
+  }
+  // Never O_CREAT: under /dev and /proc a name that is not there is an error, not a new
+  // regular file (such as /dev/null.svg beside an output sent to /dev/null).
+  fd_ = ::open(target.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd_ < 0) {
+    const int error = errno;
+    throw InputError(target.string(), 0,
+                     error == ENOENT
+                         ? "no such device or stream (nothing is created there)"
+                         : "cannot open for writing: " + std::string(std::strerror(error)));
+  }
+  owned_ = true;
+}
+
+StreamTarget::~StreamTarget() {
+  if (owned_) ::close(fd_);
+}
+
+void StreamTarget::write(const std::string& content) {
+  for (size_t done = 0; done < content.size();) {
+    const ssize_t n = ::write(fd_, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      throw InputError(target_.string(), 0,
+                       "write failed: " + std::string(std::strerror(n < 0 ? errno : EIO)));
+    }
+    done += static_cast<size_t>(n);
+  }
+}
+
 void write_to_stream_target(const std::filesystem::path& target, const std::string& content) {
-  std::ofstream out(target, std::ios::binary);
-  if (!out) throw InputError(target.string(), 0, "cannot open for writing");
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.flush();
-  if (!out) throw InputError(target.string(), 0, "write failed");
+  StreamTarget(target).write(content);
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target)
@@ -136,11 +190,23 @@ void OutputBatch::commit() {
     }
     committed_ = true;
   };
+  // Every stream target is opened before anything is written or renamed, so one that
+  // cannot be opened fails the batch with no output at all.
+  std::vector<std::unique_ptr<StreamTarget>> streams(files_.size());
+  for (size_t i = 0; i < files_.size(); ++i) {
+    if (!files_[i].temp.empty()) continue;
+    try {
+      streams[i] = std::make_unique<StreamTarget>(files_[i].target);
+    } catch (...) {
+      drop_from(0);
+      throw;
+    }
+  }
   for (size_t i = 0; i < files_.size(); ++i) {
     const Output& o = files_[i];
     if (o.temp.empty()) {
       try {
-        write_to_stream_target(o.target, o.content);
+        streams[i]->write(o.content);
       } catch (...) {
         drop_from(i + 1);
         throw;

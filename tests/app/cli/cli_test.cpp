@@ -127,6 +127,32 @@ TEST(Cli, AnOutputToStandardOutputIsTheOutputAlone) {
   EXPECT_TRUE(std::filesystem::is_symlink("/dev/stdout"));
 }
 
+// A command that writes files beside its output (matrix: an SVG heat map) sent to a
+// stream writes the output alone, says on stderr what it left out, and never creates a
+// file under /dev (before: /dev/null.svg appeared, and -o /dev/stdout printed the CSV
+// and then failed with exit 2 on /dev/fd/N.svg).
+TEST(Cli, SideOutputsOfAStreamOutputAreLeftOutAndSaid) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("grid --step 0.5 -o " + (dir / "g.csv").string()).exit_code, 0);
+  const std::string grid = (dir / "g.csv").string();
+  const auto to_stdout = run_cli("matrix " + grid + " --metric euclidean -o /dev/stdout");
+  ASSERT_EQ(to_stdout.exit_code, 0) << to_stdout.err;
+  EXPECT_EQ(to_stdout.out.rfind("id,g01,g02", 0), 0u) << to_stdout.out.substr(0, 100);
+  EXPECT_NE(to_stdout.err.find("the SVG heat map not written: the output /dev/stdout is a stream"),
+            std::string::npos)
+      << to_stdout.err;
+  EXPECT_NE(to_stdout.err.find("written to /dev/stdout\n"), std::string::npos) << to_stdout.err;
+  const auto to_null = run_cli("matrix " + grid + " --metric euclidean -o /dev/null");
+  ASSERT_EQ(to_null.exit_code, 0) << to_null.err;
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status("/dev/null.svg")));
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status("/dev/stdout.svg")));
+  // Into a file the heat map is there as before.
+  ASSERT_EQ(
+      run_cli("matrix " + grid + " --metric euclidean -o " + (dir / "m.csv").string()).exit_code,
+      0);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "m.svg"));
+}
+
 // Runs a failing command: exit code 2, exactly one line on stderr containing `needle`,
 // and no file at `output` (nor a temporary beside it).
 TEST(Cli, BadInputGivesOneLineExitTwoAndNoOutput) {

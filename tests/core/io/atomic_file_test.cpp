@@ -102,5 +102,52 @@ TEST(AtomicFile, AFailedBatchWritesNothingToAStream) {
   EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
 }
 
+// A batch whose second stream target cannot be opened writes nothing to the first: every
+// stream is opened before any is written.
+TEST(AtomicFile, ABatchWithAStreamThatCannotBeOpenedWritesNoStream) {
+  testing::TempDir dir;
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got = "(not read)";
+  std::thread reader([&] { got = read_all(fifo); });
+  const fs::path missing = "/dev/blendmetric-test-no-such-device-" + std::to_string(::getpid());
+  std::string error;
+  try {
+    OutputBatch batch;
+    write_file_atomically(fifo, [](std::ostream& o) { o << "never"; });
+    write_file_atomically(missing, [](std::ostream& o) { o << "never"; });
+    batch.commit();
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  reader.join();
+  EXPECT_EQ(got, "");
+  EXPECT_EQ(error, missing.string() + ": no such device or stream (nothing is created there)");
+}
+
+// Under /dev nothing is ever created: a name that is not there is an error (before, a
+// matrix sent to /dev/null left a regular file /dev/null.svg beside it when run as root).
+TEST(AtomicFile, NoFileIsCreatedUnderDev) {
+  const fs::path missing = "/dev/null.blendmetric-test-" + std::to_string(::getpid());
+  EXPECT_THROW(write_file_atomically(missing, [](std::ostream& o) { o << "x"; }), InputError);
+  EXPECT_FALSE(fs::exists(fs::symlink_status(missing)));
+}
+
+// /dev/fd/N is the open descriptor itself: a file opened for appending keeps what it had
+// (reopening the path would truncate it, as `cmd -o /dev/stdout >> log` must not).
+TEST(AtomicFile, AnOpenDescriptorIsWrittenWhereItStands) {
+  testing::TempDir dir;
+  const fs::path log = dir / "log.txt";
+  testing::write_text(log, "before\n");
+  const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(fd, 0);
+  write_file_atomically("/dev/fd/" + std::to_string(fd), [](std::ostream& o) { o << "one\n"; });
+  write_to_stream_target("/proc/self/fd/" + std::to_string(fd), "two\n");
+  ::close(fd);
+  EXPECT_EQ(read_all(log), "before\none\ntwo\n");
+  EXPECT_EQ(fs::status(log).type(), fs::file_type::regular);
+  EXPECT_THROW(write_to_stream_target("/dev/fd/987654", "x"), InputError);
+}
+
 }  // namespace
 }  // namespace blendmetric

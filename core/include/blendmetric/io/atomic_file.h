@@ -42,7 +42,27 @@ class AtomicFile {
 // links followed) rather than a regular file or folder, or lies under /dev (not
 // /dev/shm) or /proc (/dev/stdout redirected to a file).
 bool is_stream_target(const std::filesystem::path& target);
-// Writes `content` to a stream target; throws InputError naming it on failure.
+// A stream target open for writing. /dev/stdout, /dev/stderr, /dev/fd/N and
+// /proc/self/fd/N write to that descriptor itself (its offset and append mode shared, as
+// a shell's redirection set them); any other target is opened without being created, so
+// a name under /dev or /proc that is not there is an error, never a new regular file.
+// Throws InputError naming the target when it cannot be opened or written.
+class StreamTarget {
+ public:
+  explicit StreamTarget(const std::filesystem::path& target);
+  ~StreamTarget();
+  StreamTarget(const StreamTarget&) = delete;
+  StreamTarget& operator=(const StreamTarget&) = delete;
+  void write(const std::string& content);
+
+ private:
+  std::filesystem::path target_;
+  int fd_ = -1;
+  bool owned_ = false;
+};
+
+// Writes `content` to a stream target (StreamTarget); throws InputError naming it on
+// failure.
 void write_to_stream_target(const std::filesystem::path& target, const std::string& content);
 
 // Writes a whole file atomically through `write`, which fills the stream.
@@ -60,7 +80,8 @@ class OutputBatch {
   ~OutputBatch();
   OutputBatch(const OutputBatch&) = delete;
   OutputBatch& operator=(const OutputBatch&) = delete;
-  // Renames every file into place, in the order they were committed.
+  // Opens every stream target (if one cannot be opened, nothing is written), then renames
+  // every file into place and writes every stream, in the order they were committed.
   void commit();
   // For AtomicFile: takes over a written temporary file.
   void add(const std::filesystem::path& temp, const std::filesystem::path& target);
