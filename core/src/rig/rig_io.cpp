@@ -33,8 +33,7 @@ json parse_json_file(const fs::path& p) { return detail::parse_json(read_file(p)
 
 // Reads the meshes in parallel (parsing dominates loading a 53-target rig). After a file
 // fails, no further file is started, and the error reported is that of the first bad
-// file in `files` whichever thread met it first (files are started in order, so every file
-// before a bad one has been started, and is read to the end).
+// file in `files`, whichever thread met it first.
 std::vector<Mesh> read_meshes(const std::vector<fs::path>& files) {
   std::vector<Mesh> meshes(files.size());
   std::vector<std::exception_ptr> errors(files.size());
@@ -44,7 +43,11 @@ std::vector<Mesh> read_meshes(const std::vector<fs::path>& files) {
   std::atomic<bool> failed{false};
   for (unsigned t = 0; t < threads; ++t) {
     jobs.push_back(std::async(std::launch::async, [&] {
-      for (size_t i = next++; i < files.size() && !failed; i = next++) {
+      // A file once taken is read, whatever happens meanwhile: so when file j fails, every
+      // file before it (taken before it) is read too.
+      while (!failed) {
+        const size_t i = next++;
+        if (i >= files.size()) break;
         try {
           meshes[i] = read_mesh(files[i]);
         } catch (...) {
