@@ -123,6 +123,7 @@ TEST(AtomicFile, ABatchWithAStreamThatCannotBeOpenedWritesNoStream) {
   reader.join();
   EXPECT_EQ(got, "");
   EXPECT_EQ(error, missing.string() + ": no such device or stream (nothing is created there)");
+  EXPECT_FALSE(fs::exists(fs::symlink_status(missing)));
 }
 
 // Under /dev nothing is ever created: a name that is not there is an error (before, a
