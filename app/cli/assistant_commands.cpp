@@ -295,7 +295,8 @@ void register_assistant_commands(CLI::App& app) {
                     "--weights, "
                     "or FILE.csv with --id")
         ->required();
-    cmd->add_option("--weights", a->weights, "Weights of the expression of RIG2 (comma-separated)");
+    cmd->add_option("--weights", a->weights,
+                    std::string("Weights of the expression of RIG2: ") + kWeightsSyntax);
     cmd->add_option("--id", a->id, "Row of the expressions file to fit");
     cmd->add_option("--reference-neutral", a->reference_neutral,
                     "The neutral of a reference mesh of another topology (its features are "

@@ -109,7 +109,8 @@ void register_feature_commands(CLI::App& app) {
     auto feature_set = std::make_shared<std::string>("paper");
     add_rig_args(*cmd, *rig_args);
     add_feature_args(*cmd, *feat);
-    auto* w = cmd->add_option("--weights", *weights, "One expression: comma-separated weights");
+    auto* w = cmd->add_option("--weights", *weights,
+                              std::string("One expression's weights: ") + kWeightsSyntax);
     auto* e =
         cmd->add_option("--expressions", *expressions, "Expression set CSV: id,<target names>");
     w->excludes(e);

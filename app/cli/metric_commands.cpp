@@ -162,8 +162,9 @@ void register_metric_commands(CLI::App& app) {
         "--metric", *metric,
         "metric.json of a learned perceptual metric (default: the shipped metric learned from an "
         "AI-observer panel on ICT-FaceKit)");
-    cmd->add_option("--a", *a, "Weights of the first expression")->required();
-    cmd->add_option("--b", *b, "Weights of the second expression")->required();
+    cmd->add_option("--a", *a, std::string("Weights of the first expression: ") + kWeightsSyntax)
+        ->required();
+    cmd->add_option("--b", *b, "Weights of the second expression, as --a")->required();
     cmd->callback([=] {
       Rig rig = load_rig_args(*rig_args);
       const FeatureOptions opt = feature_options(*feat, rig);

@@ -55,7 +55,7 @@ void register_render_commands(CLI::App& app) {
     add_rig_args(*cmd, *rig_args);
     add_image_args(*cmd, *img);
     auto* w = cmd->add_option("--weights", *weights,
-                              "Comma-separated weights, one per target (default: neutral)");
+                              std::string("Weights: ") + kWeightsSyntax + " (default: neutral)");
     auto* e =
         cmd->add_option("--expressions", *expressions, "Expression set CSV to take --id from");
     w->excludes(e);

@@ -89,7 +89,7 @@ void register_rig_commands(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     auto gltf = std::make_shared<std::string>();
     add_rig_args(*cmd, *rig_args);
-    cmd->add_option("--weights", *weights, "Comma-separated weights, one per target")->required();
+    cmd->add_option("--weights", *weights, std::string("Weights: ") + kWeightsSyntax)->required();
     cmd->add_option("-o,--output", *out, "Output OBJ");
     cmd->add_option("--write-gltf", *gltf,
                     "Write the rig posed with the weights as .glb/.gltf (a glTF rig: its own file "

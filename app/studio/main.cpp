@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   cli.add_option("--metric", o.metric,
                  "metric.json (default: the shipped metric learned from an AI-observer panel)");
   cli.add_option("--expressions", o.expressions, "Expression set for the matrix panel");
-  cli.add_option("--weights", o.weights, "Start from these weights (comma-separated)");
+  cli.add_option("--weights", o.weights,
+                 std::string("Start from these weights: ") + blendmetric::kWeightsSyntax);
   cli.add_option("--overlay", o.overlay,
                  "none, saliency, k_mean, k_gauss, k_min, k_max, displacement, distance");
   cli.add_option("--screenshot", screenshot,

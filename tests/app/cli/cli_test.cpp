@@ -48,6 +48,18 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
   const Mesh mix = read_mesh(dir / "mix.obj");
   EXPECT_LT((mix.vertices - blend(rig, w)).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(mix.polygon_indices, rig.neutral.polygon_indices);
+  // The same weights by name write the same face; a misspelt name is a one-line error.
+  const auto named =
+      run_cli("blend " + (dir / "face").string() + " --weights happy=0.5,surprised=0.25 -o " +
+              (dir / "named.obj").string());
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(testing::read_text(dir / "named.obj"), testing::read_text(dir / "mix.obj"));
+  const auto misspelt = run_cli("blend " + (dir / "face").string() + " --weights hapy=0.5 -o " +
+                                (dir / "bad.obj").string());
+  EXPECT_EQ(misspelt.exit_code, 2);
+  EXPECT_NE(misspelt.err.find("--weights: 'hapy' matches no target"), std::string::npos)
+      << misspelt.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.obj"));
 
   // features of an expressions file: header, ids, and the values the library computes.
   testing::write_text(dir / "e.csv",
