@@ -8,6 +8,7 @@
 
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
+#include "rig_description.h"
 #include "tinygltf_config.h"
 
 namespace blendmetric {
@@ -100,6 +101,8 @@ tg::Model model_of(const Rig& rig) {
   mesh.primitives.push_back(p);
   tg::Value::Object extras;
   extras["targetNames"] = tg::Value(names);
+  // So that the file loads back as this rig (constraint, feature region, regions).
+  extras["blendmetric"] = gltf_detail::rig_description_value(detail::rig_description(rig));
   mesh.extras = tg::Value(extras);
   m.meshes.push_back(mesh);
   tg::Node node;

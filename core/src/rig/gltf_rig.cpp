@@ -10,6 +10,7 @@
 #include <map>
 
 #include "blendmetric/io/input_error.h"
+#include "rig_description.h"
 #include "tinygltf_config.h"
 
 namespace blendmetric {
@@ -28,6 +29,7 @@ class Reader {
   Reader(const tg::Model& model, std::string file) : m_(model), file_(std::move(file)) {}
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(file_, 0, what); }
+  const std::string& file() const { return file_; }
 
   // Accessor `index` as count x comps values (normalised integers mapped to [0,1] or
   // [-1,1], sparse substitutions applied).
@@ -456,6 +458,20 @@ Rig rig_from_model(const tg::Model& m, const fs::path& file, const GltfRigOption
                         cands[static_cast<size_t>(main)].name + "' only)");
     rig.feature_region.resize(main_vertices);
     for (size_t i = 0; i < main_vertices; ++i) rig.feature_region[i] = static_cast<int>(i);
+  }
+  // A file Blendmetric wrote describes the rig it came from (rig_description.h).
+  const nlohmann::json description = gltf_detail::rig_description_of(main_mesh, r.file());
+  if (!description.is_null()) {
+    try {
+      detail::apply_rig_description(description, rig);
+    } catch (const InputError& e) {
+      r.fail("mesh '" + main_mesh.name + "' extras.blendmetric: " + e.what());
+    }
+    std::string fields;
+    for (const char* f : {"constraint", "feature_region", "landmarks", "regions"})
+      if (description.contains(f)) fields += (fields.empty() ? "" : ", ") + std::string(f);
+    rig.notes.push_back("rig description from extras.blendmetric (written by blendmetric): " +
+                        fields);
   }
   int other = 0;
   for (const auto& c : cands) other += c.targets > 0 && c.vertices > 0;

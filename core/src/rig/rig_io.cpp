@@ -20,6 +20,7 @@
 #include "blendmetric/rig/face_regions.h"
 #include "blendmetric/rig/gltf_rig.h"
 #include "blendmetric/rig/sample_face.h"
+#include "rig_description.h"
 
 namespace blendmetric {
 namespace fs = std::filesystem;
@@ -118,31 +119,6 @@ void apply_identity(Rig& rig, const fs::path& dir, const std::vector<double>& id
   rig.name = "ict-facekit (identity " + coefficients + ")";
 }
 
-std::vector<int> vertex_set_from_json(const json& j, int num_vertices, const std::string& field) {
-  std::vector<int> out;
-  if (!j.is_array()) throw InputError(field + ": expected an array");
-  for (const auto& item : j) {
-    long a = 0, b = 0;
-    if (item.is_array() && item.size() == 2 && item[0].is_number_integer() &&
-        item[1].is_number_integer()) {
-      a = item[0].get<long>();
-      b = item[1].get<long>();
-    } else if (item.is_number_integer()) {
-      a = b = item.get<long>();
-    } else {
-      throw InputError(field + ": entries must be vertex indices or [first, last] ranges");
-    }
-    if (a < 0 || b < a || b >= num_vertices) {
-      throw InputError(field + ": range [" + std::to_string(a) + ", " + std::to_string(b) +
-                       "] outside the mesh's " + std::to_string(num_vertices) + " vertices");
-    }
-    for (long i = a; i <= b; ++i) out.push_back(static_cast<int>(i));
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
 std::string get_string(const json& j, const char* key, const std::string& file) {
   if (!j.contains(key) || !j[key].is_string()) detail::fail_field(file, key, "must be a string");
   return j[key].get<std::string>();
@@ -184,35 +160,8 @@ Rig load_rig_json_unchecked(const fs::path& file) {
     rig = derive_targets(rig, load_derived_preset(preset));
   }
   if (j.contains("name") && j["name"].is_string()) rig.name = j["name"].get<std::string>();
-  if (j.contains("constraint")) {
-    rig.constraint = parse_constraint(get_string(j, "constraint", f), f + ": field 'constraint'");
-  }
   try {
-    if (j.contains("feature_region")) {
-      rig.feature_region =
-          vertex_set_from_json(j["feature_region"], rig.num_vertices(), "field 'feature_region'");
-    }
-    if (j.contains("landmarks")) {
-      rig.landmarks = vertex_set_from_json(j["landmarks"], rig.num_vertices(), "field 'landmarks'");
-    }
-    if (j.contains("regions")) {
-      // {"brow": [[first, last], ...], "mouth": ...}: the rig's own face regions.
-      if (!j["regions"].is_object())
-        throw InputError("field 'regions': must be an object of region: vertices");
-      rig.regions.assign(static_cast<size_t>(rig.num_vertices()), -1);
-      const auto& names = region_group_names();
-      for (const auto& [name, vertices] : j["regions"].items()) {
-        const auto it = std::find(names.begin(), names.end(), name);
-        if (it == names.end()) {
-          throw InputError("field 'regions': unknown region '" + name +
-                           "' (brow, eye, cheek, nose, jaw, mouth)");
-        }
-        for (int v :
-             vertex_set_from_json(vertices, rig.num_vertices(), "field 'regions." + name + "'")) {
-          rig.regions[static_cast<size_t>(v)] = static_cast<int>(it - names.begin());
-        }
-      }
-    }
+    detail::apply_rig_description(j, rig);
   } catch (const InputError& e) {
     throw InputError(f, 0, e.what());
   }
@@ -223,18 +172,6 @@ Rig load_rig_json_unchecked(const fs::path& file) {
       throw InputError(f, 0, "duplicate target name '" + names[i] + "'");
   }
   return rig;
-}
-
-// Sorted indices as inclusive [first, last] runs, the compact form of rig.json.
-json as_ranges(const std::vector<int>& sorted) {
-  json out = json::array();
-  for (size_t i = 0; i < sorted.size();) {
-    size_t j = i;
-    while (j + 1 < sorted.size() && sorted[j + 1] == sorted[j] + 1) ++j;
-    out.push_back({sorted[i], sorted[j]});
-    i = j + 1;
-  }
-  return out;
 }
 
 // The rig.json files being loaded on this thread, outermost first: a "base" naming one of
@@ -280,7 +217,7 @@ std::vector<int> parse_vertex_set(const std::string& json_text, int num_vertices
   } catch (const json::exception&) {
     throw InputError(field + ": invalid JSON");
   }
-  return vertex_set_from_json(j, num_vertices, field);
+  return detail::vertex_set_from_json(j, num_vertices, field);
 }
 
 bool is_ict_facekit(const fs::path& folder) {
@@ -369,7 +306,6 @@ void save_rig(const Rig& rig, const fs::path& folder) {
     j["version"] = 1;
     j["name"] = rig.name;
     j["neutral"] = "neutral.obj";
-    j["constraint"] = to_string(rig.constraint);
     write_obj(temp / "neutral.obj", rig.neutral);
     json targets = json::array();
     for (int k = 0; k < rig.num_targets(); ++k) {
@@ -380,20 +316,7 @@ void save_rig(const Rig& rig, const fs::path& folder) {
       targets.push_back({{"name", rig.target_names[k]}, {"file", file}});
     }
     j["targets"] = targets;
-    if (!rig.feature_region.empty()) j["feature_region"] = as_ranges(rig.feature_region);
-    if (!rig.landmarks.empty()) j["landmarks"] = rig.landmarks;
-    if (!rig.regions.empty()) {
-      json regions = json::object();
-      for (int g = 0; g < kNumRegionGroups; ++g) {
-        std::vector<int> members;
-        for (int v = 0; v < rig.num_vertices(); ++v) {
-          if (rig.regions[static_cast<size_t>(v)] == g) members.push_back(v);
-        }
-        if (!members.empty())
-          regions[region_group_names()[static_cast<size_t>(g)]] = as_ranges(members);
-      }
-      j["regions"] = regions;
-    }
+    j.update(detail::rig_description(rig));
     std::ofstream out(temp / "rig.json");
     out << j.dump(2) << "\n";
     out.close();

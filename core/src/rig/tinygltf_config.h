@@ -8,6 +8,7 @@
 #include <tiny_gltf.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,13 @@ int morph_target_count(const tinygltf::Mesh& mesh);
 // extras.targetNames of the mesh (or of its first primitive) when it names all `count`
 // targets with strings; else empty.
 std::vector<std::string> declared_target_names(const tinygltf::Mesh& mesh, int count);
+
+// The rig description (rig_description.h) Blendmetric writes into a new glTF file, as
+// mesh.extras.blendmetric = {"version": 1, "constraint": ..., ...}: the value to write,
+// and the description a mesh holds (null when it has none). Throws InputError naming
+// `source` and the mesh for a malformed one.
+tinygltf::Value rig_description_value(const nlohmann::json& description);
+nlohmann::json rig_description_of(const tinygltf::Mesh& mesh, const std::string& source);
 
 // Refuses meshes compressed with extensions blendmetric does not decode.
 void refuse_compression(const tinygltf::Model& model, const std::string& file);

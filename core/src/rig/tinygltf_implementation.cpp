@@ -136,6 +136,71 @@ std::vector<std::string> declared_target_names(const tinygltf::Mesh& mesh, int c
   return {};
 }
 
+namespace {
+
+constexpr int kDescriptionVersion = 1;
+constexpr int kMaxDescriptionDepth = 8;  // the description nests 4 deep; a file may nest more
+
+tinygltf::Value value_of(const nlohmann::json& j) {
+  if (j.is_object()) {
+    tinygltf::Value::Object o;
+    for (const auto& [key, item] : j.items()) o[key] = value_of(item);
+    return tinygltf::Value(std::move(o));
+  }
+  if (j.is_array()) {
+    tinygltf::Value::Array a;
+    for (const auto& item : j) a.push_back(value_of(item));
+    return tinygltf::Value(std::move(a));
+  }
+  if (j.is_string()) return tinygltf::Value(j.get<std::string>());
+  if (j.is_boolean()) return tinygltf::Value(j.get<bool>());
+  if (j.is_number_integer()) return tinygltf::Value(j.get<int>());
+  if (j.is_number()) return tinygltf::Value(j.get<double>());
+  return tinygltf::Value();
+}
+
+nlohmann::json json_of(const tinygltf::Value& v, int depth, const std::string& where) {
+  if (depth > kMaxDescriptionDepth) throw InputError(where + ": nested too deeply");
+  if (v.IsObject()) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const std::string& key : v.Keys()) o[key] = json_of(v.Get(key), depth + 1, where);
+    return o;
+  }
+  if (v.IsArray()) {
+    nlohmann::json a = nlohmann::json::array();
+    for (size_t i = 0; i < v.ArrayLen(); ++i)
+      a.push_back(json_of(v.Get(static_cast<int>(i)), depth + 1, where));
+    return a;
+  }
+  if (v.IsString()) return v.Get<std::string>();
+  if (v.IsBool()) return v.Get<bool>();
+  if (v.IsInt()) return v.Get<int>();
+  if (v.IsReal()) return v.Get<double>();
+  return nullptr;
+}
+
+}  // namespace
+
+tinygltf::Value rig_description_value(const nlohmann::json& description) {
+  nlohmann::json j = description;
+  j["version"] = kDescriptionVersion;
+  return value_of(j);
+}
+
+nlohmann::json rig_description_of(const tinygltf::Mesh& mesh, const std::string& source) {
+  if (!mesh.extras.IsObject() || !mesh.extras.Has("blendmetric")) return nullptr;
+  const std::string where = "mesh '" + mesh.name + "' extras.blendmetric";
+  const nlohmann::json j = json_of(mesh.extras.Get("blendmetric"), 0, source + ": " + where);
+  if (!j.is_object() || !j.contains("version") || !j["version"].is_number_integer())
+    throw InputError(source, 0, where + ": must be an object with an integer 'version'");
+  if (j["version"].get<long>() != kDescriptionVersion) {
+    throw InputError(source, 0,
+                     where + ": version " + std::to_string(j["version"].get<long>()) +
+                         " is not one this build reads (1)");
+  }
+  return j;
+}
+
 void refuse_compression(const tinygltf::Model& model, const std::string& file) {
   for (const char* ext :
        {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"}) {

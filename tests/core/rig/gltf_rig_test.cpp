@@ -250,6 +250,52 @@ TEST(GltfRig, APoseWrittenBackLoadsWithItsWeights) {
   EXPECT_THROW(write_gltf_pose(source, w, dir / "x.obj"), InputError);
 }
 
+// A new file carries what rig.json would: it loads back as the same rig, so distances on
+// it are the same (the sample face is simplex with its own regions; a glTF rig is box
+// and has neither unless told).
+TEST(GltfRig, ANewFileKeepsTheRigsConstraintRegionLandmarksAndRegions) {
+  testing::TempDir dir;
+  Rig source = make_sample_face();
+  ASSERT_EQ(source.constraint, WeightConstraint::kSimplex);
+  ASSERT_FALSE(source.regions.empty());
+  source.feature_region.clear();
+  for (int v = 0; v < 3000; ++v) source.feature_region.push_back(v);
+  source.landmarks = {3, 5, 6, 7, 2999};
+  write_gltf_pose(source, Eigen::VectorXd::Zero(source.num_targets()), dir / "new.glb");
+  const Rig back = load_rig(dir / "new.glb");
+  EXPECT_EQ(back.constraint, WeightConstraint::kSimplex);
+  EXPECT_EQ(back.feature_region, source.feature_region);
+  EXPECT_EQ(back.landmarks, source.landmarks);
+  EXPECT_EQ(back.regions, source.regions);
+  EXPECT_NE(std::find_if(back.notes.begin(), back.notes.end(),
+                         [](const std::string& n) {
+                           return n.find("extras.blendmetric") != std::string::npos;
+                         }),
+            back.notes.end());
+
+  // A description this build cannot read, or one that does not fit the mesh, is a
+  // one-line error naming the file, the mesh and the field.
+  const std::string glb = read_file(dir / "new.glb");
+  const std::string json = json_of(glb);
+  ASSERT_NE(json.find("\"feature_region\":[[0,2999]]"), std::string::npos) << json.substr(0, 600);
+  const std::string later =
+      error_of(with_json(glb, replace_once(json, "\"version\":1", "\"version\":2")));
+  EXPECT_NE(later.find("bad.glb: mesh 'sample-face' extras.blendmetric: version 2 is not one this "
+                       "build reads"),
+            std::string::npos)
+      << later;
+  const std::string outside = error_of(with_json(
+      glb, replace_once(json, "\"feature_region\":[[0,2999]]", "\"feature_region\":[[0,99999]]")));
+  EXPECT_NE(outside.find("bad.glb: mesh 'sample-face' extras.blendmetric: field 'feature_region': "
+                         "range [0, 99999] outside the mesh's"),
+            std::string::npos)
+      << outside;
+  EXPECT_NE(
+      error_of(with_json(glb, replace_once(json, "\"constraint\":\"simplex\"", "\"constraint\":7")))
+          .find("field 'constraint': must be a string"),
+      std::string::npos);
+}
+
 TEST(GltfRig, AnExpressionSetBecomesOneKeyframePerRow) {
   testing::TempDir dir;
   const Rig rig = make_sample_face();
