@@ -165,13 +165,31 @@ void register_metric_commands(CLI::App& app) {
     cmd->add_option("--a", *a, std::string("Weights of the first expression: ") + kWeightsSyntax)
         ->required();
     cmd->add_option("--b", *b, "Weights of the second expression, as --a")->required();
+    auto expressions = std::make_shared<std::string>();
+    cmd->add_option("--expressions", *expressions,
+                    "Expression set CSV: --a and --b may then be its ids (an id before weights)");
     cmd->callback([=] {
       Rig rig = load_rig_args(*rig_args);
+      const ExpressionSet set =
+          expressions->empty() ? ExpressionSet{} : read_expressions(*expressions, rig);
+      // An id of the set, else weights in any form parse_weights takes.
+      auto weights_of = [&](const std::string& text, const std::string& field) {
+        const auto it = std::find(set.ids.begin(), set.ids.end(), text);
+        if (it != set.ids.end())
+          return Eigen::VectorXd(set.weights.row(it - set.ids.begin()).transpose());
+        try {
+          return parse_weights(text, rig, field);
+        } catch (const InputError& e) {
+          if (expressions->empty()) throw;
+          throw InputError(field + ": '" + text + "' is no id of " + *expressions +
+                           " and not weights (" + e.what() + ")");
+        }
+      };
+      const Eigen::VectorXd wa = weights_of(*a, "--a"), wb = weights_of(*b, "--b");
       const FeatureOptions opt = feature_options(*feat, rig);
       bool refit = false;
       const LearnedMetric m =
           adapt_metric(metric->empty() ? default_metric() : load_metric(*metric), rig, opt, &refit);
-      const Eigen::VectorXd wa = parse_weights(*a, rig, "--a"), wb = parse_weights(*b, rig, "--b");
       FeatureExtractor fx(rig, metric_feature_options(m, opt));
       const Eigen::VectorXd fa = metric_input(m, fx.compute(wa), wa, rig, *metric);
       const Eigen::VectorXd fb = metric_input(m, fx.compute(wb), wb, rig, *metric);

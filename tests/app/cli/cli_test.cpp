@@ -64,6 +64,19 @@ TEST(Cli, RoundTripSampleFaceBlendFeatures) {
   // features of an expressions file: header, ids, and the values the library computes.
   testing::write_text(dir / "e.csv",
                       "id,happy,angry,sad,surprised,bored\nn,0,0,0,0,0\nx,0.5,0,0,0.25,0\n");
+  // distance takes the set's ids for --a and --b, the same as their weights given.
+  const auto by_id = run_cli("distance " + (dir / "face").string() + " --expressions " +
+                             (dir / "e.csv").string() + " --a n --b x");
+  ASSERT_EQ(by_id.exit_code, 0) << by_id.err;
+  const auto by_weights =
+      run_cli("distance " + (dir / "face").string() + " --a neutral --b happy=0.5,surprised=0.25");
+  ASSERT_EQ(by_weights.exit_code, 0) << by_weights.err;
+  EXPECT_EQ(by_id.out, by_weights.out);
+  EXPECT_NE(by_id.out.find("parametric  0.559017"), std::string::npos) << by_id.out;  // |(.5,.25)|
+  const auto no_id = run_cli("distance " + (dir / "face").string() + " --expressions " +
+                             (dir / "e.csv").string() + " --a n --b y");
+  EXPECT_EQ(no_id.exit_code, 2);
+  EXPECT_NE(no_id.err.find("--b: 'y' is no id of "), std::string::npos) << no_id.err;
   const auto f = run_cli("features " + (dir / "face").string() + " --expressions " +
                          (dir / "e.csv").string() + " -o " + (dir / "f.csv").string());
   ASSERT_EQ(f.exit_code, 0) << f.err;
