@@ -312,7 +312,8 @@ void register_assistant_commands(CLI::App& app) {
     cmd->add_option(
         "--lock", a->locks,
         "Fit part of the face: hold targets at a value, NAMES[=VALUE] (default 0); NAMES is a "
-        "target, a glob ('brow*') or a region (brow, eye, cheek, nose, jaw, mouth). Repeatable");
+        "target, a glob ('brow*'), a region (brow, eye, cheek, nose, jaw, mouth) or an ARKit shape "
+        "(eyeBlinkLeft; eyeBlink: both halves). Repeatable");
     cmd->add_option(
         "--limit", a->limits,
         "Keep targets within limits, NAMES=LO:HI inside [0, 1] (e.g. jawOpen=0:0.3). Repeatable");

@@ -1,5 +1,6 @@
 #include "blendmetric/rig/weight_limits.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "blendmetric/io/csv.h"
@@ -64,9 +65,16 @@ std::vector<int> targets_named(const Rig& rig, const std::string& spec, const st
     if (glob_match(spec, name) || arkit_region(name) == spec) out.push_back(k);
   }
   if (out.empty()) {
-    throw InputError(
-        field + ": '" + spec + "' matches no target of rig '" + rig.name +
-        "' (a name, a glob such as 'mouth*', or a region: brow, eye, cheek, nose, jaw, mouth)");
+    // An ARKit shape in another spelling (eyeBlinkLeft for ICT's eyeBlink_L) or without
+    // its side (eyeBlink: both halves); not one half standing for a whole target.
+    for (const auto& [k, coefficient] : resolve_arkit_target(rig, spec))
+      if (coefficient == 1.0) out.push_back(k);
+    std::sort(out.begin(), out.end());
+  }
+  if (out.empty()) {
+    throw InputError(field + ": '" + spec + "' matches no target of rig '" + rig.name +
+                     "' (a name, a glob such as 'mouth*', a region: brow, eye, cheek, nose, "
+                     "jaw, mouth, or an ARKit shape such as eyeBlinkLeft)");
   }
   return out;
 }

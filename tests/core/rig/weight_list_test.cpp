@@ -51,6 +51,9 @@ TEST(WeightList, NamedWeightsLeaveTheOthersAtZero) {
   EXPECT_EQ(parse_weights("*=0.1,mouthSmile_L=0.9", rig, "--weights"),
             vec({0.1, 0.9, 0.1, 0.1, 0.1}));
   EXPECT_EQ(parse_weights("neutral", rig, "--weights"), Eigen::VectorXd::Zero(5));
+  // ARKit shapes in Apple's spelling, and an unsided shape for both of the rig's halves.
+  EXPECT_EQ(parse_weights("eyeBlinkLeft=1,jawOpen=0.2", rig, "--weights"), vec({0.2, 0, 0, 1, 0}));
+  EXPECT_EQ(parse_weights("mouthSmile=0.6", rig, "--weights"), vec({0, 0.6, 0.6, 0, 0}));
 }
 
 TEST(WeightList, ABadNamedItemIsNamed) {

@@ -34,10 +34,12 @@ struct WeightLimits {
 Eigen::VectorXd project_weights(const Rig& rig, const WeightLimits& limits,
                                 const Eigen::VectorXd& weights);
 
-// Targets a spec names: a target name, a glob over the names ('mouth*', '*_L'), or a face
+// Targets a spec names: a target name, a glob over the names ('mouth*', '*_L'), a face
 // region of the ARKit vocabulary ("brow", "eye", "cheek", "nose", "jaw", "mouth",
-// "tongue": every target arkit_region() places there). Sorted, unique; InputError naming
-// `field` when the spec matches no target.
+// "tongue": every target arkit_region() places there); failing those, an ARKit shape in
+// any spelling (arkit_names.h: "eyeBlinkLeft" is ICT's "eyeBlink_L", an unsided
+// "eyeBlink" both halves). Sorted, unique; InputError naming `field` when the spec
+// matches no target.
 std::vector<int> targets_named(const Rig& rig, const std::string& spec, const std::string& field);
 
 // Applies command-line specs to `limits`: each of `locks` is NAMES[=VALUE] (held at VALUE,
