@@ -174,9 +174,8 @@ void register_metric_commands(CLI::App& app) {
           expressions->empty() ? ExpressionSet{} : read_expressions(*expressions, rig);
       // An id of the set, else weights in any form parse_weights takes.
       auto weights_of = [&](const std::string& text, const std::string& field) {
-        const auto it = std::find(set.ids.begin(), set.ids.end(), text);
-        if (it != set.ids.end())
-          return Eigen::VectorXd(set.weights.row(it - set.ids.begin()).transpose());
+        if (const int row = set.index_of(text); row >= 0)
+          return Eigen::VectorXd(set.weights.row(row).transpose());
         try {
           return parse_weights(text, rig, field);
         } catch (const InputError& e) {

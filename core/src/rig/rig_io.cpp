@@ -17,7 +17,6 @@
 #include "blendmetric/io/input_error.h"
 #include "blendmetric/io/read_file.h"
 #include "blendmetric/rig/derived_targets.h"
-#include "blendmetric/rig/face_regions.h"
 #include "blendmetric/rig/gltf_rig.h"
 #include "blendmetric/rig/sample_face.h"
 #include "rig_description.h"

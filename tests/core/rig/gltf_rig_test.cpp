@@ -250,9 +250,9 @@ TEST(GltfRig, APoseWrittenBackLoadsWithItsWeights) {
   EXPECT_THROW(write_gltf_pose(source, w, dir / "x.obj"), InputError);
 }
 
-// A new file carries what rig.json would: it loads back as the same rig, so distances on
-// it are the same (the sample face is simplex with its own regions; a glTF rig is box
-// and has neither unless told).
+// A new file carries what rig.json would, so it loads back with the fields the features
+// and distances depend on (the sample face is simplex with its own regions; a glTF rig
+// is box and has neither unless told).
 TEST(GltfRig, ANewFileKeepsTheRigsConstraintRegionLandmarksAndRegions) {
   testing::TempDir dir;
   Rig source = make_sample_face();
