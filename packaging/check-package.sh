@@ -9,7 +9,7 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 cmake --install "$build" --prefix "$scratch/usr" >/dev/null
 for f in bin/blendmetric bin/blendmetric-studio share/blendmetric/shaders/mesh.frag \
-         share/blendmetric/assets/metrics/ict-panels-v3.json share/applications/blendmetric-studio.desktop \
+         share/blendmetric/assets/metrics/ict-panels-v4.json share/applications/blendmetric-studio.desktop \
          share/icons/hicolor/scalable/apps/blendmetric-studio.svg; do
   [ -e "$scratch/usr/$f" ] || { echo "install lacks $f"; exit 1; }
 done

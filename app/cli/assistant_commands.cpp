@@ -101,18 +101,17 @@ void run_fit(const FitArgs& a) {
   // results do not depend on the number of threads).
   opt.threads = hardware_threads();
   const LearnedMetric stored = a.metric.empty() ? default_metric() : load_metric(a.metric);
-  const std::string metric_source = a.metric.empty() ? "default (ict-panels-v3)" : a.metric;
+  const std::string metric_source = a.metric.empty() ? "default (ict-panels-v4)" : a.metric;
   check_metric_matches(stored, rig, metric_source);
   if (stored.num_features() != kNumFeatures && stored.num_features() != kNumAllFeatures) {
     throw InputError(metric_source, 0,
                      "a perceptual + parametric metric cannot fit a reference; use a metric on the "
                      "features alone");
   }
-  const FitReference ref = load_reference(a, rig, metric_feature_options(stored, opt));
-  bool refit = false;
-  const LearnedMetric metric = adapt_metric(stored, rig, opt, &refit);
-  std::printf("metric: %s%s\n", metric_provenance(metric).c_str(),
-              refit ? "; feature ranges refit on this rig" : "");
+  bool refit = false, other_mesh = false;
+  const LearnedMetric metric = adapt_metric(stored, rig, opt, &refit, &other_mesh);
+  const FitReference ref = load_reference(a, rig, metric_feature_options(metric, opt));
+  std::printf("metric: %s\n", adapted_metric_name(metric, refit, other_mesh).c_str());
   std::printf("reference: %s\n", ref.description.c_str());
 
   ReferenceFitOptions fo;
@@ -139,7 +138,8 @@ void run_fit(const FitArgs& a) {
   j["metric"] = {{"source", metric_source},
                  {"provenance", metric_provenance(metric)},
                  {"observers", metric.observers},
-                 {"ranges_refit", refit}};
+                 {"ranges_refit", refit},
+                 {"for_other_meshes", other_mesh}};
   j["solver"] = a.solver;
   j["alpha"] = a.alpha;
   if (fo.limits) {

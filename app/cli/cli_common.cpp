@@ -229,4 +229,10 @@ void add_euclidean_floor_option(CLI::App& cmd, double& floor) {
       ->check(CLI::NonNegativeNumber);
 }
 
+void add_without_option(CLI::App& cmd, std::string& attributes) {
+  cmd.add_option("--without", attributes,
+                 "Attributes whose statistics get no weight, comma-separated (disp_x ... k_gauss, "
+                 "saliency; e.g. saliency, three quarters of the feature time on ICT-FaceKit)");
+}
+
 }  // namespace blendmetric::cli

@@ -79,6 +79,9 @@ void add_rig_input(CommandInputs& inputs, const RigArgs& rig);
 // --euclidean-floor A: the weight added to the whole-face modes of a learned region-aware
 // metric (use_region_learning); checked >= 0.
 void add_euclidean_floor_option(CLI::App& cmd, double& floor);
+// --without A,...: attributes (disp_x ... saliency) whose five statistics the learned
+// metric may not weigh (parse_attribute_list reads it).
+void add_without_option(CLI::App& cmd, std::string& attributes);
 // Refuses, before anything is written, an output that resolves (symlinks and ".."
 // included) to one of the inputs or into one of the input folders: InputError naming the
 // output and the input, so the input is never destroyed. Empty paths are ignored.

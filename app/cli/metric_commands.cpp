@@ -71,12 +71,22 @@ void register_metric_commands(CLI::App& app) {
                     "The rig the features came from, fingerprinted into metric.json");
     cmd->add_option("--observers", *observers,
                     "Who made the labels, stored as provenance (e.g. 'simulated observers')");
+    auto without = std::make_shared<std::string>();
+    add_without_option(*cmd, *without);
+    auto other_meshes = std::make_shared<std::string>();
+    cmd->add_option("--other-meshes", *other_meshes,
+                    "metric.json applied instead of the learned metric on rigs of another mesh "
+                    "than --rig's (statistics pooled over one mesh's landmarks do not carry over "
+                    "to another; needs --rig)");
     cmd->add_option("-o,--output", *out, "Output metric.json")->required();
     cmd->callback([=] {
-      CommandInputs in{{*labels, *features, *parametric}, {}};
+      CommandInputs in{{*labels, *features, *parametric, *other_meshes}, {}};
       if (!rig_path->empty()) add_rig_input(in, rig_at(*rig_path));
       refuse_outputs_over_inputs(in, {*out});
       if (!(*lambda >= 0)) throw InputError("--lambda: must be >= 0");
+      const AttributeMask no_weight = parse_attribute_list(*without, "--without");
+      if (*weigh == "regions" && !without->empty())
+        throw InputError("--without: needs --weigh paper or all; regions weighs no statistics");
       FeatureTable f = read_feature_table(*features);
       const bool regions =
           f.names.size() >= all_feature_names().size() &&
@@ -100,6 +110,14 @@ void register_metric_commands(CLI::App& app) {
       const bool span = *scaling == "rig-span";
       if (span && rig_path->empty())
         throw InputError("--scaling rig-span: give --rig, the rig the features came from");
+      if (!other_meshes->empty() && rig_path->empty())
+        throw InputError("--other-meshes: give --rig, the rig whose mesh the metric is for");
+      std::shared_ptr<const LearnedMetric> other;
+      if (!other_meshes->empty()) {
+        other = std::make_shared<const LearnedMetric>(load_metric(*other_meshes));
+        if (other->other_meshes)
+          throw InputError(*other_meshes, 0, "has a metric for other meshes of its own");
+      }
       std::unique_ptr<Rig> rig;
       if (!rig_path->empty()) rig = std::make_unique<Rig>(load_rig_args(rig_at(*rig_path)));
       if (!parametric->empty()) {
@@ -129,7 +147,8 @@ void register_metric_commands(CLI::App& app) {
       }
       Eigen::MatrixXd normalized = f.values;
       apply_ranges(ranges, normalized);
-      zero_unweighed_columns(normalized, f.names, parse_learned_features(*weigh, "--weigh"));
+      zero_unweighed_columns(normalized, f.names, parse_learned_features(*weigh, "--weigh"),
+                             no_weight);
       MetricLearningOptions opt;
       opt.lambda = *lambda;
       opt.seed = *seed;
@@ -140,6 +159,10 @@ void register_metric_commands(CLI::App& app) {
       metric.ranges = ranges;
       metric.observers = *observers;
       if (rig) metric.rig_fingerprint = rig_fingerprint(*rig);
+      if (other) {
+        metric.mesh_fingerprint = mesh_fingerprint(*rig);
+        metric.other_meshes = other;
+      }
       save_metric(metric, *out);
       std::printf(
           "objective %.6g after %d iterations in %.3f s; %d of %zu weights non-zero; %zu "
@@ -186,14 +209,14 @@ void register_metric_commands(CLI::App& app) {
       };
       const Eigen::VectorXd wa = weights_of(*a, "--a"), wb = weights_of(*b, "--b");
       const FeatureOptions opt = feature_options(*feat, rig);
-      bool refit = false;
-      const LearnedMetric m =
-          adapt_metric(metric->empty() ? default_metric() : load_metric(*metric), rig, opt, &refit);
+      bool refit = false, other_mesh = false;
+      const LearnedMetric m = adapt_metric(
+          metric->empty() ? default_metric() : load_metric(*metric), rig, opt, &refit, &other_mesh);
       FeatureExtractor fx(rig, metric_feature_options(m, opt));
       const Eigen::VectorXd fa = metric_input(m, fx.compute(wa), wa, rig, *metric);
       const Eigen::VectorXd fb = metric_input(m, fx.compute(wb), wb, rig, *metric);
-      std::printf("perceptual  %.6g   (%s%s)\n", m.distance(fa, fb), metric_provenance(m).c_str(),
-                  refit ? "; feature ranges refit on this rig" : "");
+      std::printf("perceptual  %.6g   (%s)\n", m.distance(fa, fb),
+                  adapted_metric_name(m, refit, other_mesh).c_str());
       std::printf("euclidean   %.6g   (mean vertex distance, unit-box units)\n",
                   VertexDistance(rig)(wa, wb));
       std::printf("parametric  %.6g   (distance between weight vectors)\n", (wa - wb).norm());

@@ -142,8 +142,13 @@ void register_study_commands(CLI::App& app) {
                     "Also score this metric.json (or 'default') as it is on all the labels, beside "
                     "the Euclidean "
                     "distance: a metric learned on another panel, tested on this one");
+    auto without = std::make_shared<std::string>();
+    add_without_option(*cmd, *without);
     cmd->add_option("-o,--output", *out, "Table 1 as CSV");
     cmd->callback([=] {
+      const AttributeMask no_weight = parse_attribute_list(*without, "--without");
+      if (ev->features == "regions" && !without->empty())
+        throw InputError("--without: needs --features paper or all; regions weighs no statistics");
       Rig rig = load_rig_args(*rig_args);
       const FeatureOptions fo = feature_options(*feat, rig);
       EvaluationOptions eo = eval_options(*ev);
@@ -185,6 +190,7 @@ void register_study_commands(CLI::App& app) {
                               : f.stem().string());
       }
       StudyData d = study_data(rig, e, fo, parse_learned_features(ev->features, "--features"));
+      d.without = no_weight;
       // Several panels: the parametric description is the rig's weights (their extra
       // columns, e.g. emo_*, are read but need not agree).
       d.params = e.weights;

@@ -23,7 +23,7 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
   const std::string& metric_path = doc.metric_path();
   ImGui::TextWrapped("%s", doc.metric_label().c_str());
   ImGui::TextDisabled("%s", metric_path.empty()
-                                ? "shipped default (assets/metrics/ict-panels-v3.json)"
+                                ? "shipped default (assets/metrics/ict-panels-v4.json)"
                                 : metric_path.c_str());
   if (ImGui::BeginTable("prov", 2, ImGuiTableFlags_BordersInnerH)) {
     ImGui::TableSetupColumn("key", ImGuiTableColumnFlags_WidthStretch, 0.42f);
@@ -106,7 +106,7 @@ void MetricPanel::draw(const RigDocument& doc, PanelContext& ctx) {
     }
     text = &quality_text_;
   } else if (metric_path.empty()) {
-    if (const std::string* q = find_embedded_asset("metrics/ict-panels-v3.quality.txt")) text = q;
+    if (const std::string* q = find_embedded_asset("metrics/ict-panels-v4.quality.txt")) text = q;
   }
   if (text) {
     // At least 12 lines high (the tab scrolls to it), long lines wrapped to the panel.

@@ -15,6 +15,15 @@ std::uint64_t next_stamp() {
   return ++counter;
 }
 
+// The live distances of `metric` adapted to `rig`; `label` receives how it is named.
+std::unique_ptr<LiveDistances> live_distances(const Rig& rig, const LearnedMetric& metric,
+                                              std::string& label) {
+  bool other_mesh = false;
+  LearnedMetric adapted = adapt_metric(metric, rig, FeatureOptions{}, nullptr, &other_mesh);
+  label = adapted_metric_name(adapted, false, other_mesh);
+  return std::make_unique<LiveDistances>(rig, std::move(adapted));
+}
+
 }  // namespace
 
 RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metric,
@@ -25,8 +34,7 @@ RigDocument::RigDocument(Rig rig, std::string source, const LearnedMetric& metri
       editor_(rig_),
       limits_(rig_.num_targets()),
       metric_path_(std::move(metric_path)),
-      metric_label_(metric_provenance(metric)),
-      live_(std::make_unique<LiveDistances>(rig_, adapt_metric(metric, rig_, FeatureOptions{}))),
+      live_(live_distances(rig_, metric, metric_label_)),
       typical_(std::make_unique<TypicalScale>(rig_)),
       current_view_(rig_),
       reference_view_(rig_),
@@ -139,8 +147,8 @@ void RigDocument::load_pair(int reference_row, int other_row) {
 void RigDocument::load_metric(const std::string& path) {
   const LearnedMetric m = path.empty() ? default_metric() : blendmetric::load_metric(path);
   check_metric_matches(m, rig_, path.empty() ? "default metric" : path);
-  std::string label = metric_provenance(m);
-  auto live = std::make_unique<LiveDistances>(rig_, adapt_metric(m, rig_, FeatureOptions{}));
+  std::string label;
+  auto live = live_distances(rig_, m, label);
   if (reference_weights_.size() > 0) {
     live->set_reference(reference_weights_);
   } else {

@@ -137,12 +137,38 @@ LearnedFeatures parse_learned_features(const std::string& text, const std::strin
   throw InputError(field + ": must be paper, regions or all, not '" + text + "'");
 }
 
+AttributeMask parse_attribute_list(const std::string& text, const std::string& field) {
+  AttributeMask mask{};
+  if (text.empty()) return mask;
+  const std::vector<std::string>& names = feature_names();
+  // Every item between commas counts, so "saliency," names an empty attribute.
+  for (size_t start = 0; start <= text.size();) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string name = text.substr(start, end - start);
+    int found = -1;
+    for (int a = 0; a < kNumAttributes && found < 0; ++a) {
+      const std::string& first = names[static_cast<size_t>(a * kNumStatistics)];  // "<a>.mean"
+      if (first.substr(0, first.find('.')) == name) found = a;
+    }
+    if (found < 0) {
+      throw InputError(field + ": '" + name +
+                       "' is no attribute (disp_x, disp_y, disp_z, normal_x, normal_y, normal_z, "
+                       "k_min, k_max, k_mean, k_gauss, saliency)");
+    }
+    mask[static_cast<size_t>(found)] = true;
+    start = end + 1;
+  }
+  return mask;
+}
+
 void zero_unweighed_columns(Eigen::MatrixXd& normalized, const std::vector<std::string>& names,
-                            LearnedFeatures which) {
+                            LearnedFeatures which, const AttributeMask& without) {
   for (size_t j = 0; j < names.size() && static_cast<Eigen::Index>(j) < normalized.cols(); ++j) {
     const bool region = is_region_feature(names[j]);
+    const bool dropped =
+        j < static_cast<size_t>(kNumFeatures) && without[j / static_cast<size_t>(kNumStatistics)];
     if ((which == LearnedFeatures::kPaper && region) ||
-        (which == LearnedFeatures::kRegions && !region)) {
+        (which == LearnedFeatures::kRegions && !region) || dropped) {
       normalized.col(static_cast<Eigen::Index>(j)).setZero();
     }
   }
@@ -160,7 +186,7 @@ Eigen::MatrixXd normalized_features(const StudyData& d) {
   } else {
     f = normalized_features(d.features);
   }
-  zero_unweighed_columns(f, d.feature_names, d.learned);
+  zero_unweighed_columns(f, d.feature_names, d.learned, d.without);
   return f;
 }
 

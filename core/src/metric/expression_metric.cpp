@@ -43,9 +43,9 @@ void check_metric_matches(const LearnedMetric& m, const Rig& rig, const std::str
 }
 
 LearnedMetric default_metric() {
-  const std::string* text = find_embedded_asset("metrics/ict-panels-v3.json");
+  const std::string* text = find_embedded_asset("metrics/ict-panels-v4.json");
   if (!text) throw InputError("the default metric is missing from this build");
-  return parse_metric(*text, "default metric (ict-panels-v3)");
+  return parse_metric(*text, "default metric (ict-panels-v4)");
 }
 
 std::string metric_provenance(const LearnedMetric& m) {
@@ -57,8 +57,18 @@ std::string metric_provenance(const LearnedMetric& m) {
   return "learned from " + m.observers;
 }
 
+std::string adapted_metric_name(const LearnedMetric& adapted, bool refit, bool other_mesh) {
+  return metric_provenance(adapted) + (other_mesh ? "; its metric for other meshes" : "") +
+         (refit ? "; feature ranges refit on this rig" : "");
+}
+
 LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig,
-                           const FeatureOptions& options, bool* refit) {
+                           const FeatureOptions& options, bool* refit, bool* other_mesh) {
+  if (other_mesh) *other_mesh = false;
+  if (metric.other_meshes && metric.mesh_fingerprint != mesh_fingerprint(rig)) {
+    if (other_mesh) *other_mesh = true;
+    return adapt_metric(*metric.other_meshes, rig, options, refit);
+  }
   check_metric_matches(metric, rig, "metric");
   if (refit) *refit = false;
   if (!metric.rig_fingerprint.empty() && metric.rig_fingerprint == rig_fingerprint(rig))

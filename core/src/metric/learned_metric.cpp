@@ -49,9 +49,10 @@ void insert_bend_features(LearnedMetric& m) {
 }
 
 // The consistency rules shared by saving and loading.
-void validate(const LearnedMetric& m, const std::string& source) {
+// `where` prefixes the fields of a nested metric ("other_meshes").
+void validate(const LearnedMetric& m, const std::string& source, const std::string& where = "") {
   auto fail = [&](const std::string& field, const std::string& what) {
-    detail::fail_field(source, field, what);
+    detail::fail_field(source, where.empty() ? field : where + "." + field, what);
   };
   const auto f = static_cast<Eigen::Index>(m.feature_names.size());
   if (f == 0) fail("feature_names", "must not be empty");
@@ -75,6 +76,14 @@ void validate(const LearnedMetric& m, const std::string& source) {
   if (!std::isfinite(m.training.objective)) fail("objective", "must be finite");
   if (!std::isfinite(m.training.seconds) || m.training.seconds < 0) {
     fail("training.seconds", "must be finite and >= 0");
+  }
+  if (m.other_meshes && m.mesh_fingerprint.empty())
+    fail("mesh_fingerprint", "must be given with other_meshes");
+  if (!m.other_meshes && !m.mesh_fingerprint.empty())
+    fail("other_meshes", "must be given with mesh_fingerprint");
+  if (m.other_meshes) {
+    if (!where.empty()) fail("other_meshes", "a metric for other meshes has none of its own");
+    validate(*m.other_meshes, source, "other_meshes");
   }
 }
 
@@ -107,12 +116,14 @@ double LearnedMetric::distance(const Eigen::VectorXd& fa_raw, const Eigen::Vecto
   return distance_normalized(a, b);
 }
 
-void save_metric(const LearnedMetric& m, const std::filesystem::path& path) {
-  validate(m, path.string());
+namespace {
+
+json metric_json(const LearnedMetric& m) {
   const MetricTraining& t = m.training;
+  const int version = m.other_meshes ? 3 : m.ranges.scaling == FeatureScaling::kRigSpan ? 2 : 1;
   json j = {
       {"format", kFormat},
-      {"version", m.ranges.scaling == FeatureScaling::kRigSpan ? kMetricFormatVersion : 1},
+      {"version", version},
       {"scaling", m.ranges.scaling == FeatureScaling::kRigSpan ? "rig-span" : "min-max"},
       {"feature_names", m.feature_names},
       {"ranges", {{"min", to_array(m.ranges.min)}, {"max", to_array(m.ranges.max)}}},
@@ -133,57 +144,76 @@ void save_metric(const LearnedMetric& m, const std::filesystem::path& path) {
   if (!m.protocol.empty()) j["provenance"]["protocol"] = m.protocol;
   if (!m.created.empty()) j["provenance"]["created"] = m.created;
   for (const auto& [name, value] : m.accuracy) j["provenance"]["accuracy"][name] = value;
+  if (m.other_meshes) {
+    j["mesh_fingerprint"] = m.mesh_fingerprint;
+    j["other_meshes"] = metric_json(*m.other_meshes);
+  }
+  return j;
+}
+
+}  // namespace
+
+void save_metric(const LearnedMetric& m, const std::filesystem::path& path) {
+  validate(m, path.string());
   // dump() writes doubles with the shortest representation that reads back exactly.
-  const std::string text = j.dump(2) + "\n";
+  const std::string text = metric_json(m).dump(2) + "\n";
   write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
-LearnedMetric parse_metric(const std::string& text, const std::string& file_name) {
-  const json j = detail::parse_json(text, file_name);
-  detail::JsonFields in(j, file_name);
-  if (in.text(in.require("format"), "format") != kFormat) {
-    in.fail("format", std::string("must be \"") + kFormat + "\"");
+namespace {
+
+// One metric object; `where` is its path in the document ("" at the top, "other_meshes"
+// for the nested one), so every error names the field as the file spells it.
+LearnedMetric parse_metric_object(const json& j, const std::string& file_name,
+                                  const std::string& where) {
+  detail::JsonFields in(j, file_name, where);
+  if (in.text(in.require("format"), in.path("format")) != kFormat) {
+    in.fail(in.path("format"), std::string("must be \"") + kFormat + "\"");
   }
   const json& version = in.require("version");
-  if (!version.is_number_integer()) in.fail("version", "must be an integer");
+  if (!version.is_number_integer()) in.fail(in.path("version"), "must be an integer");
   if (version.get<long long>() < 1 || version.get<long long>() > kMetricFormatVersion) {
-    in.fail("version", "unsupported version " + version.dump() + " (this build reads 1 to " +
-                           std::to_string(kMetricFormatVersion) + ")");
+    in.fail(in.path("version"), "unsupported version " + version.dump() +
+                                    " (this build reads 1 to " +
+                                    std::to_string(kMetricFormatVersion) + ")");
   }
 
   LearnedMetric m;
-  m.feature_names = in.texts(in.require("feature_names"), "feature_names");
-  if (m.feature_names.empty()) in.fail("feature_names", "must not be empty");
+  const std::string names = in.path("feature_names");
+  m.feature_names = in.texts(in.require("feature_names"), names);
+  if (m.feature_names.empty()) in.fail(names, "must not be empty");
   const size_t f = m.feature_names.size();
   if (!in.require("ranges").is_object())
-    in.fail("ranges", "must be an object with 'min' and 'max'");
+    in.fail(in.path("ranges"), "must be an object with 'min' and 'max'");
   detail::JsonFields ranges = in.object("ranges");
   m.ranges.names = m.feature_names;
-  m.ranges.min = in.numbers(ranges.require("min"), f, "ranges.min", "feature_names");
-  m.ranges.max = in.numbers(ranges.require("max"), f, "ranges.max", "feature_names");
-  m.weights = in.numbers(in.require("weights"), f, "weights", "feature_names");
+  m.ranges.min = in.numbers(ranges.require("min"), f, ranges.path("min"), names);
+  m.ranges.max = in.numbers(ranges.require("max"), f, ranges.path("max"), names);
+  m.weights = in.numbers(in.require("weights"), f, in.path("weights"), names);
   if (const json* v = in.find("scaling")) {
-    const std::string sc = in.text(*v, "scaling");
+    const std::string sc = in.text(*v, in.path("scaling"));
     if (sc == "rig-span") {
       m.ranges.scaling = FeatureScaling::kRigSpan;
     } else if (sc != "min-max") {
-      in.fail("scaling", "must be \"min-max\" or \"rig-span\"");
+      in.fail(in.path("scaling"), "must be \"min-max\" or \"rig-span\"");
     }
   }
-  m.lambda = in.number(in.require("lambda"), "lambda");
+  m.lambda = in.number(in.require("lambda"), in.path("lambda"));
 
-  if (const json* v = in.find("objective")) m.training.objective = in.number(*v, "objective");
+  if (const json* v = in.find("objective"))
+    m.training.objective = in.number(*v, in.path("objective"));
   if (in.find("training") != nullptr) {
     detail::JsonFields t = in.object("training");
     MetricTraining& tr = m.training;
-    if (const json* v = t.find("iterations")) tr.iterations = t.count(*v, "training.iterations");
-    if (const json* v = t.find("seconds")) tr.seconds = t.number(*v, "training.seconds");
-    if (const json* v = t.find("seed")) tr.seed = t.count(*v, "training.seed");
-    if (const json* v = t.find("nonzero")) tr.nonzero = t.count(*v, "training.nonzero");
-    if (const json* v = t.find("tuples")) tr.tuples = t.count(*v, "training.tuples");
+    if (const json* v = t.find("iterations")) tr.iterations = t.count(*v, t.path("iterations"));
+    if (const json* v = t.find("seconds")) tr.seconds = t.number(*v, t.path("seconds"));
+    if (const json* v = t.find("seed")) tr.seed = t.count(*v, t.path("seed"));
+    if (const json* v = t.find("nonzero")) tr.nonzero = t.count(*v, t.path("nonzero"));
+    if (const json* v = t.find("tuples")) tr.tuples = t.count(*v, t.path("tuples"));
     t.flag("converged", tr.converged);
   }
   in.text("rig_fingerprint", m.rig_fingerprint);
+  in.text("mesh_fingerprint", m.mesh_fingerprint);
   if (in.find("provenance") != nullptr) {
     detail::JsonFields p = in.object("provenance");
     p.text("observers", m.observers);
@@ -192,15 +222,28 @@ LearnedMetric parse_metric(const std::string& text, const std::string& file_name
     p.text("protocol", m.protocol);
     p.text("created", m.created);
     if (const json* v = p.find("accuracy")) {
-      if (!v->is_object()) p.fail("provenance.accuracy", "must be an object");
+      if (!v->is_object()) p.fail(p.path("accuracy"), "must be an object");
       for (const auto& [name, value] : v->items()) {
-        m.accuracy.emplace_back(name, p.number(value, "provenance.accuracy." + name));
+        m.accuracy.emplace_back(name, p.number(value, p.path("accuracy") + "." + name));
       }
     }
   }
-  validate(m, file_name);
+  if (const json* v = in.find("other_meshes")) {
+    if (!where.empty())
+      in.fail(in.path("other_meshes"), "a metric for other meshes has none of its own");
+    if (version.get<long long>() < 3) in.fail(in.path("other_meshes"), "needs version 3 or later");
+    m.other_meshes = std::make_shared<const LearnedMetric>(
+        parse_metric_object(*v, file_name, in.path("other_meshes")));
+  }
+  validate(m, file_name, where);
   insert_bend_features(m);
   return m;
+}
+
+}  // namespace
+
+LearnedMetric parse_metric(const std::string& text, const std::string& file_name) {
+  return parse_metric_object(detail::parse_json(text, file_name), file_name, "");
 }
 
 LearnedMetric load_metric(const std::filesystem::path& path) {

@@ -32,6 +32,13 @@ std::uint64_t quantise(double x) {
   return static_cast<std::uint64_t>(static_cast<std::int64_t>(scaled));
 }
 
+std::string hex(std::uint64_t value) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 0; i < 16; ++i) out[15 - i] = kHex[(value >> (4 * i)) & 0xf];
+  return out;
+}
+
 }  // namespace
 
 std::string rig_fingerprint(const Rig& rig) {
@@ -46,11 +53,20 @@ std::string rig_fingerprint(const Rig& rig) {
   for (Eigen::Index i = 0; i < v.rows(); ++i) {
     for (int c = 0; c < 3; ++c) h.u64(quantise(v(i, c)));
   }
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out(16, '0');
-  const std::uint64_t value = h.value();
-  for (int i = 0; i < 16; ++i) out[15 - i] = kHex[(value >> (4 * i)) & 0xf];
-  return out;
+  return hex(h.value());
+}
+
+std::string mesh_fingerprint(const Rig& rig) {
+  Fnv1a64 h;
+  h.u64(static_cast<std::uint64_t>(rig.num_vertices()));
+  const Triangles& t = rig.neutral.triangles;
+  h.u64(static_cast<std::uint64_t>(t.rows()));
+  for (Eigen::Index i = 0; i < t.size(); ++i)
+    h.u64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(t.data()[i])));
+  const std::vector<int> region = feature_vertices(rig);
+  h.u64(region.size());
+  for (int v : region) h.u64(static_cast<std::uint64_t>(v));
+  return hex(h.value());
 }
 
 }  // namespace blendmetric

@@ -16,7 +16,7 @@ TEST(ShippedQualityReport, MatchesAggregateOnThePanel) {
       std::filesystem::path(BLENDMETRIC_SOURCE_DIR) / ".." / "shared" / "panels" / "ict-train-v1";
   if (!std::filesystem::exists(panel / "responses.csv"))
     GTEST_SKIP() << "the ict-train-v1 panel is not in ../shared";
-  const std::string* shipped = find_embedded_asset("metrics/ict-panels-v3.quality.txt");
+  const std::string* shipped = find_embedded_asset("metrics/ict-panels-v4.quality.txt");
   ASSERT_NE(shipped, nullptr);
   testing::TempDir dir;
   const auto r =

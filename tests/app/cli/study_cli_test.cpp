@@ -3,11 +3,15 @@
 // one-command `experiment` report; plus the bad-input cases of the learning steps.
 #include <gtest/gtest.h>
 
+#include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/features/region_features.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/learned_metric.h"
+#include "blendmetric/rig/rig_io.h"
+#include "blendmetric/rig/sample_face.h"
 #include "support/cli_runner.h"
+#include "support/test_rigs.h"
 
 namespace blendmetric {
 namespace {
@@ -69,6 +73,70 @@ TEST(StudyCli, StepByStepPipeline) {
         << m8.feature_names[static_cast<size_t>(j)];
   }
   EXPECT_EQ(floored, kRegionModes);
+  // A metric for the sample face's mesh with one for other meshes (--other-meshes): the
+  // sample face gets the learned metric, a remeshed copy of it the other one, and the
+  // output says which.
+  const auto lo = run_cli(region_learn + " --euclidean-floor 8 --other-meshes " + p("m0.json") +
+                          " -o " + p("mo.json"));
+  ASSERT_EQ(lo.exit_code, 0) << lo.err;
+  const LearnedMetric mo = load_metric(dir / "mo.json");
+  ASSERT_NE(mo.other_meshes, nullptr);
+  EXPECT_EQ(mo.weights, m8.weights);
+  EXPECT_EQ(mo.other_meshes->weights, m0.weights);
+  save_rig(testing::subdivided_rig(make_sample_face()), dir / "remeshed");
+  auto perceptual = [&](const std::string& rig, const char* metric) {
+    const auto r = run_cli("distance " + rig + " --metric " + p(metric) +
+                           " --a neutral --b happy=0.75,sad=0.25");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out.substr(0, r.out.find('\n'));
+  };
+  const std::string own = perceptual("sample-face", "mo.json");
+  EXPECT_EQ(own.find("other meshes"), std::string::npos) << own;
+  EXPECT_EQ(own, perceptual("sample-face", "m8.json"));
+  const std::string remeshed = perceptual(p("remeshed"), "mo.json");
+  EXPECT_NE(remeshed.find("; its metric for other meshes"), std::string::npos) << remeshed;
+  const std::string m0_there = perceptual(p("remeshed"), "m0.json");
+  EXPECT_EQ(remeshed.substr(0, remeshed.find('(')), m0_there.substr(0, m0_there.find('(')));
+  // --other-meshes needs --rig, and a metric with its own metric for other meshes cannot
+  // be one: exit 2, no file.
+  const auto no_rig = run_cli("learn --labels " + p("labels.csv") + " --features " + p("fr.csv") +
+                              " --other-meshes " + p("m0.json") + " -o " + p("mx.json"));
+  EXPECT_EQ(no_rig.exit_code, 2);
+  EXPECT_NE(no_rig.err.find("--other-meshes"), std::string::npos) << no_rig.err;
+  const auto nested =
+      run_cli(region_learn + " --other-meshes " + p("mo.json") + " -o " + p("mx.json"));
+  EXPECT_EQ(nested.exit_code, 2);
+  EXPECT_NE(nested.err.find("mo.json"), std::string::npos) << nested.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "mx.json"));
+  // --without: the five statistics of an attribute get no weight; with --weigh regions
+  // (no statistics to drop) or a name that is no attribute it is refused.
+  const std::string all_learn = "learn --labels " + p("labels.csv") + " --features " + p("fr.csv") +
+                                " --rig sample-face --scaling rig-span --weigh all";
+  ASSERT_EQ(run_cli(all_learn + " -o " + p("mall.json")).exit_code, 0);
+  ASSERT_EQ(run_cli(all_learn + " --without saliency,k_mean -o " + p("mw.json")).exit_code, 0);
+  const LearnedMetric mall = load_metric(dir / "mall.json"), mw = load_metric(dir / "mw.json");
+  double kept = 0, dropped = 0;
+  for (int j = 0; j < kNumFeatures; ++j) {
+    const std::string& name = mall.feature_names[static_cast<size_t>(j)];
+    const bool gone = name.rfind("saliency.", 0) == 0 || name.rfind("k_mean.", 0) == 0;
+    if (gone) {
+      EXPECT_EQ(mw.weights[j], 0.0) << name;
+    }
+    (gone ? dropped : kept) += mall.weights[j];
+  }
+  EXPECT_GT(dropped, 0.0);  // without --without they are weighed, so the check can fail
+  EXPECT_GT(kept, 0.0);
+  for (const std::string& bad :
+       {region_learn + " --without saliency", all_learn + " --without salience"}) {
+    const auto r = run_cli(bad + " -o " + p("mx.json"));
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--without"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "mx.json"));
+  EXPECT_EQ(
+      run_cli("evaluate " + p("e.csv") + " --labels " + p("labels.csv") + " --without normals")
+          .exit_code,
+      2);
   EXPECT_EQ(run_cli(region_learn + " --euclidean-floor -1 -o " + p("mneg.json")).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "mneg.json"));
   // The floor is on region features: refused with the paper's 55 alone.

@@ -12,6 +12,9 @@
 #include <random>
 #include <set>
 
+#include "blendmetric/features/region_features.h"
+#include "blendmetric/io/input_error.h"
+
 namespace blendmetric {
 namespace {
 
@@ -121,6 +124,48 @@ TEST(MetricEvaluation, ProgressRisesToOneAndACancelKeepsTheFinishedSplits) {
   EXPECT_EQ(part.table1[0].test_accuracy.size(), 2u);
   EXPECT_NE(part.brief_report().find("cancelled after 2 of 4 splits"), std::string::npos)
       << part.brief_report();
+}
+
+}  // namespace
+}  // namespace blendmetric
+
+namespace blendmetric {
+namespace {
+
+// What a learned metric may weigh: --features picks paper or region columns, --without
+// drops the five statistics of whole attributes; the other columns stay as they are.
+TEST(MetricEvaluation, UnweighedColumnsAreZeroAndTheOthersUntouched) {
+  const AttributeMask none = parse_attribute_list("", "--without");
+  EXPECT_EQ(std::count(none.begin(), none.end(), true), 0);
+  const AttributeMask drop = parse_attribute_list("saliency,k_gauss", "--without");
+  for (int a = 0; a < kNumAttributes; ++a)
+    EXPECT_EQ(drop[static_cast<size_t>(a)], a == kSaliency || a == kKGauss) << a;
+  for (const char* bad : {"salience", "saliency,", "k_gauss.median", ",disp_x"}) {
+    try {
+      parse_attribute_list(bad, "--without");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--without: '"), std::string::npos) << e.what();
+    }
+  }
+  const std::vector<std::string>& names = all_feature_names();
+  const auto cols = static_cast<Eigen::Index>(names.size());
+  const Eigen::MatrixXd ones = Eigen::MatrixXd::Ones(3, cols);
+  Eigen::MatrixXd f = ones;
+  zero_unweighed_columns(f, names, LearnedFeatures::kAll, drop);
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    const std::string& n = names[static_cast<size_t>(j)];
+    const bool dropped = n.rfind("saliency.", 0) == 0 || n.rfind("k_gauss.", 0) == 0;
+    EXPECT_EQ(f.col(j).sum(), dropped ? 0.0 : 3.0) << n;
+  }
+  f = ones;
+  zero_unweighed_columns(f, names, LearnedFeatures::kRegions, {});
+  EXPECT_EQ(f.leftCols(kNumFeatures).sum(), 0.0);
+  EXPECT_EQ(f.rightCols(cols - kNumFeatures).sum(), 3.0 * static_cast<double>(cols - kNumFeatures));
+  f = ones;
+  zero_unweighed_columns(f, names, LearnedFeatures::kPaper, drop);
+  EXPECT_EQ(f.leftCols(kNumFeatures).sum(), 3.0 * (kNumFeatures - 2 * kNumStatistics));
+  EXPECT_EQ(f.rightCols(cols - kNumFeatures).sum(), 0.0);
 }
 
 }  // namespace

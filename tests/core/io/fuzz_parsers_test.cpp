@@ -83,7 +83,7 @@ TEST(Fuzz, CsvAndResponses) {
 }
 
 TEST(Fuzz, JsonFiles) {
-  const std::string* metric = find_embedded_asset("metrics/ict-panels-v3.json");
+  const std::string* metric = find_embedded_asset("metrics/ict-panels-v4.json");
   const std::string* preset = find_embedded_asset("presets/facs-emotions.json");
   ASSERT_TRUE(metric && preset);
   fuzz(*metric, 1500, [](const std::string& s) { parse_metric(s, "fuzz.json"); });

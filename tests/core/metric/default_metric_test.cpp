@@ -68,6 +68,45 @@ TEST(DefaultMetric, OnTheSampleFaceItIsRescaledByTheFacesOwnSpan) {
   }
 }
 
+// The default weighs the paper's pooled statistics on ICT-FaceKit's mesh, any person of it,
+// and applies its metric for other meshes (the region features alone) elsewhere.
+TEST(DefaultMetric, WeighsThePooledStatisticsOnlyOnTheMeshItWasLearnedOn) {
+  const LearnedMetric stored = default_metric();
+  ASSERT_NE(stored.other_meshes, nullptr);
+  EXPECT_GT(stored.weights.head(kNumFeatures).maxCoeff(), 0);
+  EXPECT_EQ(stored.other_meshes->weights.head(kNumFeatures).maxCoeff(), 0);
+  EXPECT_EQ(metric_provenance(*stored.other_meshes), "learned from an AI-observer panel");
+
+  const Rig sample = make_sample_face();
+  bool refit = false, other_mesh = false;
+  const LearnedMetric on_sample = adapt_metric(stored, sample, {}, &refit, &other_mesh);
+  EXPECT_TRUE(other_mesh);
+  EXPECT_TRUE(refit);
+  EXPECT_EQ(on_sample.weights, stored.other_meshes->weights);
+  EXPECT_EQ(adapted_metric_name(on_sample, refit, other_mesh),
+            "learned from an AI-observer panel; its metric for other meshes; feature ranges "
+            "refit on this rig");
+
+  const auto ict = testing::ict_facekit_path();
+  if (ict.empty()) GTEST_SKIP() << "ICT-FaceKit is not in ../shared";
+  const Rig generic = load_rig(ict);
+  EXPECT_EQ(mesh_fingerprint(generic), stored.mesh_fingerprint);
+  const LearnedMetric on_ict = adapt_metric(stored, generic, {}, &refit, &other_mesh);
+  EXPECT_FALSE(other_mesh);
+  EXPECT_FALSE(refit);  // the rig it was learned on: nothing changes
+  EXPECT_EQ(on_ict.weights, stored.weights);
+  // Another person: the same mesh, another shape, so the same weights, rescaled by its span.
+  RigLoadOptions person;
+  person.identity = {0.5, -0.5};
+  const Rig other = load_rig(ict, person);
+  EXPECT_NE(rig_fingerprint(other), rig_fingerprint(generic));
+  EXPECT_EQ(mesh_fingerprint(other), mesh_fingerprint(generic));
+  const LearnedMetric on_person = adapt_metric(stored, other, {}, &refit, &other_mesh);
+  EXPECT_FALSE(other_mesh);
+  EXPECT_TRUE(refit);
+  EXPECT_EQ(on_person.weights, stored.weights);
+}
+
 // The AI-observer panel, when ../shared holds it and ICT-FaceKit.
 struct Panel {
   Rig rig;

@@ -132,6 +132,66 @@ TEST(LearnedMetric, SaveLoadRoundTripIsExact) {
   EXPECT_EQ(files, 1);
 }
 
+// A metric with a metric for other meshes (version 3) keeps both exactly, and the nested
+// one is checked like the top level, its errors naming the nested field.
+TEST(LearnedMetric, AMetricForOtherMeshesRoundTripsAndIsCheckedFieldByField) {
+  using nlohmann::json;
+  testing::TempDir dir;
+  LearnedMetric m = small_metric();
+  LearnedMetric other = small_metric();
+  other.weights = Eigen::Vector3d(0, 2.5, 0);
+  other.observers = "other observers";
+  m.mesh_fingerprint = "fedcba9876543210";
+  m.other_meshes = std::make_shared<const LearnedMetric>(other);
+  save_metric(m, dir / "metric.json");
+  const LearnedMetric back = load_metric(dir / "metric.json");
+  EXPECT_EQ(back.mesh_fingerprint, "fedcba9876543210");
+  ASSERT_NE(back.other_meshes, nullptr);
+  EXPECT_EQ(back.other_meshes->weights, other.weights);
+  EXPECT_EQ(back.other_meshes->observers, "other observers");
+  EXPECT_EQ(back.other_meshes->other_meshes, nullptr);
+  EXPECT_EQ(back.weights, m.weights);
+  const json valid = json::parse(testing::read_text(dir / "metric.json"));
+  EXPECT_EQ(valid["version"], 3);
+  EXPECT_EQ(valid["other_meshes"]["version"], 1);  // a min-max metric of its own
+
+  // Without either field a metric is written as before.
+  LearnedMetric plain = small_metric();
+  save_metric(plain, dir / "plain.json");
+  EXPECT_EQ(json::parse(testing::read_text(dir / "plain.json"))["version"], 1);
+  EXPECT_FALSE(json::parse(testing::read_text(dir / "plain.json")).contains("other_meshes"));
+
+  struct Case {
+    const char* field;
+    void (*mutate)(json&);
+  };
+  const Case cases[] = {
+      {"other_meshes.weights[1]", [](json& j) { j["other_meshes"]["weights"][1] = -1; }},
+      {"other_meshes.format", [](json& j) { j["other_meshes"]["format"] = "x"; }},
+      {"other_meshes.ranges.min", [](json& j) { j["other_meshes"]["ranges"].erase("min"); }},
+      {"other_meshes.training.tuples",
+       [](json& j) { j["other_meshes"]["training"]["tuples"] = -3; }},
+      {"mesh_fingerprint", [](json& j) { j.erase("mesh_fingerprint"); }},
+      {"other_meshes", [](json& j) { j.erase("other_meshes"); }},
+      {"other_meshes", [](json& j) { j["version"] = 2; }},
+      {"other_meshes.other_meshes", [](json& j) { j["other_meshes"]["other_meshes"] = j; }},
+      {"other_meshes", [](json& j) { j["other_meshes"] = 5; }},
+  };
+  for (const Case& c : cases) {
+    json j = valid;
+    c.mutate(j);
+    const std::string error = load_error(j.dump());
+    EXPECT_NE(error.find(std::string("bad/metric.json: field '") + c.field + "'"),
+              std::string::npos)
+        << c.field << ": " << error;
+  }
+  // Saving refuses the same inconsistencies.
+  LearnedMetric half = small_metric();
+  half.mesh_fingerprint = "fedcba9876543210";
+  EXPECT_THROW(save_metric(half, dir / "half.json"), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "half.json"));
+}
+
 TEST(LearnedMetric, OptionalFieldsMayBeLeftOut) {
   const LearnedMetric m = parse_metric(
       R"({"format": "blendmetric-metric", "version": 1, "feature_names": ["a", "b"],
@@ -169,7 +229,7 @@ TEST(LearnedMetric, BadFilesNameTheFileAndField) {
   const Case cases[] = {
       {"format", [](json& j) { j["format"] = "blendmetric-rig"; }},
       {"format", [](json& j) { j.erase("format"); }},
-      {"version", [](json& j) { j["version"] = 3; }},
+      {"version", [](json& j) { j["version"] = 4; }},
       {"version", [](json& j) { j["version"] = "1"; }},
       {"feature_names", [](json& j) { j["feature_names"] = "abc"; }},
       {"feature_names[1]", [](json& j) { j["feature_names"][1] = 5; }},

@@ -120,7 +120,8 @@ TEST(WholeRig, DefaultMetricOnTheSampleFace) {
 // to the Euclidean distance on any panel. Where the two order a triplet alike they score
 // alike, so their disagreement over the triplets of the paper's protocol on the sample
 // face (grid 0.1, 28 selected, all triplets past the 0.001 threshold) bounds the loss.
-// Measured 2.65% on 2026-12-24 with ict-panels-v3 (README): the 3 points hold.
+// Measured 2.65% on 2026-12-24 with ict-panels-v3, the metric ict-panels-v4 applies on
+// other meshes (README): the 3 points hold.
 TEST(WholeRig, OnTheSampleFaceTheDefaultMetricOrdersThePapersTripletsAsEuclideanDoes) {
   const Rig rig = make_sample_face();
   const ExpressionSet set = select_uniform_by_distance(rig, expression_grid(rig, 0.1), 28);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "blendmetric/evaluation/prediction_accuracy.h"
+#include "blendmetric/features/feature_extractor.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/metric/metric_learning.h"
 #include "blendmetric/run/run_control.h"
@@ -24,10 +25,14 @@ enum class LearnedFeatures { kPaper, kRegions, kAll };
 // "paper", "regions", "all"; parse throws InputError naming `field` otherwise.
 const char* to_string(LearnedFeatures f);
 LearnedFeatures parse_learned_features(const std::string& text, const std::string& field);
-// Sets to 0 the columns of `normalized` (named `names`) that `which` may not weigh: a
-// zero column only pays lambda in Eq. 4, so the solver gives it weight exactly 0.
+// Attributes named in `text`, comma-separated ("saliency", "k_gauss,k_mean"; "" is none).
+// Throws InputError naming `field` and the name that is no attribute.
+AttributeMask parse_attribute_list(const std::string& text, const std::string& field);
+// Sets to 0 the columns of `normalized` (named `names`) that `which` may not weigh, and
+// the paper's statistics of the attributes in `without`: a zero column only pays lambda
+// in Eq. 4, so the solver gives it weight exactly 0.
 void zero_unweighed_columns(Eigen::MatrixXd& normalized, const std::vector<std::string>& names,
-                            LearnedFeatures which);
+                            LearnedFeatures which, const AttributeMask& without = {});
 
 // Everything the evaluation needs about one study.
 struct StudyData {
@@ -43,6 +48,7 @@ struct StudyData {
   // learning groups (learning_groups(feature_names)).
   std::optional<FeatureRanges> ranges;
   LearnedFeatures learned = LearnedFeatures::kPaper;
+  AttributeMask without{};  // attributes whose statistics are not weighed either
   // Optional: where the labels came from (panels learned together): names, and an
   // index into them per label. Table 1 is then also reported per source.
   std::vector<std::string> sources;

@@ -26,13 +26,18 @@ bool uses_region_features(const LearnedMetric& metric);
 // the region features when the metric has them.
 FeatureOptions metric_feature_options(const LearnedMetric& metric, const FeatureOptions& options);
 
-// The shipped default metric (assets/metrics/ict-panels-v3.json): learned from two
+// The shipped default metric (assets/metrics/ict-panels-v4.json): learned from two
 // AI-observer panels' 3,000 judgments on the ICT-FaceKit neutral (the emotion mixes and
-// the ARKit poses), on the region features with a Euclidean floor; provenance inside.
+// the ARKit poses), on the paper's and the region features with a Euclidean floor, for
+// ICT-FaceKit's mesh; on other meshes its metric for other meshes (ict-panels-v3, the
+// region features alone, the same labels) applies. Provenance inside.
 LearnedMetric default_metric();
 // How a metric is named to users: "learned from <observers>", shortened for the
 // AI-observer panel to "learned from an AI-observer panel".
 std::string metric_provenance(const LearnedMetric& metric);
+// The same for a metric adapt_metric returned, with what it did: "...; its metric for
+// other meshes" when `other_mesh`, "...; feature ranges refit on this rig" when `refit`.
+std::string adapted_metric_name(const LearnedMetric& adapted, bool refit, bool other_mesh);
 
 // Applies a metric learned on one face to `rig`. The feature weights carry over. A
 // rig-span metric (FeatureScaling::kRigSpan) is rescaled by `rig`'s own span set
@@ -45,10 +50,13 @@ std::string metric_provenance(const LearnedMetric& metric);
 // uses are computed). A feature whose refit range is below kNegligibleRangeShare of its stored one
 // does not vary on this rig (on a symmetric face the mean left-right displacement is rounding
 // noise) and gets an empty range, so it maps to 0 and drops out of the distance. `refit` receives
-// whether the ranges were refit.
+// whether the ranges were refit. A metric with `other_meshes` applied to a rig whose
+// mesh_fingerprint is not its own is replaced by that metric (adapted the same way) and
+// `other_mesh` receives true.
 inline constexpr double kNegligibleRangeShare = 1e-6;
 LearnedMetric adapt_metric(const LearnedMetric& metric, const Rig& rig,
-                           const FeatureOptions& options, bool* refit = nullptr);
+                           const FeatureOptions& options, bool* refit = nullptr,
+                           bool* other_mesh = nullptr);
 
 // Distance matrix over rows of `weights` by name: "euclidean", "parametric",
 // "dominant", "uniform" (min-max normalised features over these rows, W = I), a path

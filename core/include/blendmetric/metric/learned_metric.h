@@ -14,6 +14,9 @@
 //     "training": {"iterations": 41, "seconds": 0.02,          // optional
 //                  "nonzero": 19, "tuples": 2033, "converged": true},
 //     "rig_fingerprint": "9f3c...",                            // optional, rig_fingerprint()
+//     "mesh_fingerprint": "51ab...",                           // optional, mesh_fingerprint()
+//     "other_meshes": {"format": "blendmetric-metric", ...},   // optional (version 3):
+//                      // the metric applied instead on a rig of another mesh
 //     "provenance": {"observers": "simulated observers",       // optional free text
 //                    "software": "blendmetric 0.1.0"}
 //   }
@@ -21,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,8 +33,9 @@
 namespace blendmetric {
 
 // Version 2 adds "scaling": "rig-span" (features scaled by the rig's own span and
-// refit on every rig, rig_span.h); version 1 files are min-max and still read.
-inline constexpr int kMetricFormatVersion = 2;
+// refit on every rig, rig_span.h); version 1 files are min-max and still read. Version
+// 3 adds "mesh_fingerprint" and "other_meshes"; a metric without them is written as 2.
+inline constexpr int kMetricFormatVersion = 3;
 
 struct MetricTraining {
   double objective = 0;  // L(w) of Eq. 4 at the learned weights
@@ -50,10 +55,16 @@ struct LearnedMetric {
   // Provenance.
   std::string observers;        // who labelled the triplets, free text ("simulated observers")
   std::string rig_fingerprint;  // rig_fingerprint() of the rig the features came from
-  std::string software;         // "blendmetric <version>" that learned it
-  std::string face;             // the face the features came from ("ICT-FaceKit neutral")
-  std::string protocol;         // how the judgments were collected
-  std::string created;          // ISO date
+  // mesh_fingerprint() of that rig, and the metric adapt_metric applies instead on a rig
+  // of another mesh: statistics pooled over one mesh's landmarks (its curvature
+  // medians) are learned for that mesh and do not carry over to another, while the
+  // region features do. Both set or both empty; other_meshes has no other_meshes.
+  std::string mesh_fingerprint;
+  std::shared_ptr<const LearnedMetric> other_meshes;
+  std::string software;  // "blendmetric <version>" that learned it
+  std::string face;      // the face the features came from ("ICT-FaceKit neutral")
+  std::string protocol;  // how the judgments were collected
+  std::string created;   // ISO date
   // Recorded accuracies, e.g. {"perceptual_cv", 0.83}, {"euclidean_cv", 0.80}.
   std::vector<std::pair<std::string, double>> accuracy;
   MetricTraining training;

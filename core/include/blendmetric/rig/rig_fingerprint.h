@@ -1,5 +1,5 @@
-// A short identity for a rig, stored with a learned metric so a metric can be matched
-// to the rig its features came from.
+// Short identities for a rig and for its mesh, stored with a learned metric so a metric
+// can be matched to the rig (and the mesh) its features came from.
 #pragma once
 
 #include <string>
@@ -15,5 +15,12 @@ namespace blendmetric {
 // hex digits. Target shapes, the constraint, the feature region and landmarks are not
 // included: they change the features but not which face the rig is.
 std::string rig_fingerprint(const Rig& rig);
+
+// The mesh a rig's features are computed on, whatever its shape: FNV-1a 64 over the
+// vertex count, the triangle count and every triangle's vertex indices, the feature
+// region's size and vertices (feature_vertices). Another person of ICT-FaceKit
+// (--identity), a derived target set or moved vertices keep it; another mesh, a
+// re-triangulation or another feature region changes it. 16 lowercase hex digits.
+std::string mesh_fingerprint(const Rig& rig);
 
 }  // namespace blendmetric
