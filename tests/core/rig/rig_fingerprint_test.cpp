@@ -44,5 +44,34 @@ TEST(RigFingerprint, ChangesWithIdentityNotWithRoundOff) {
   EXPECT_EQ(rig_fingerprint(noisy), base);
 }
 
+// The mesh's identity: its topology and feature region, not its shape or targets.
+TEST(MeshFingerprint, MatchesFnv1aOfTheSpecifiedBytesAndIgnoresTheShape) {
+  // Three vertices, one triangle (0, 1, 2), no feature region (so all three): the hashed
+  // words are 3 (vertices), 1 (triangles), 0, 1, 2, 3 (region size), 0, 1, 2. FNV-1a 64
+  // of those bytes, computed with an independent Python implementation, is
+  // ad655473255111e4.
+  Rig tri;
+  tri.neutral.vertices = Positions::Zero(3, 3);
+  tri.neutral.triangles.resize(1, 3);
+  tri.neutral.triangles << 0, 1, 2;
+  EXPECT_EQ(mesh_fingerprint(tri), "ad655473255111e4");
+  Rig moved = tri;
+  moved.neutral.vertices(1, 0) = 0.5;
+  moved.target_names = {"a"};
+  moved.deltas = Eigen::MatrixXd::Ones(9, 1);
+  EXPECT_EQ(mesh_fingerprint(moved), "ad655473255111e4");
+  EXPECT_NE(rig_fingerprint(moved), rig_fingerprint(tri));
+  Rig flipped = tri;
+  flipped.neutral.triangles << 0, 2, 1;
+  EXPECT_NE(mesh_fingerprint(flipped), mesh_fingerprint(tri));
+  Rig region = tri;
+  region.feature_region = {0, 1};
+  EXPECT_NE(mesh_fingerprint(region), mesh_fingerprint(tri));
+
+  const Rig sphere = testing::sphere_rig(2);
+  EXPECT_EQ(mesh_fingerprint(testing::sphere_rig(2)), mesh_fingerprint(sphere));
+  EXPECT_NE(mesh_fingerprint(testing::subdivided_rig(sphere)), mesh_fingerprint(sphere));
+}
+
 }  // namespace
 }  // namespace blendmetric

@@ -34,7 +34,8 @@ namespace blendmetric {
 
 // Version 2 adds "scaling": "rig-span" (features scaled by the rig's own span and
 // refit on every rig, rig_span.h); version 1 files are min-max and still read. Version
-// 3 adds "mesh_fingerprint" and "other_meshes"; a metric without them is written as 2.
+// 3 adds "mesh_fingerprint" and "other_meshes"; a metric without them is written as
+// before (1 for min-max, 2 for rig-span).
 inline constexpr int kMetricFormatVersion = 3;
 
 struct MetricTraining {
