@@ -144,10 +144,11 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights,
   }
   const bool uniform = metric == "uniform";
   LearnedMetric m;
+  bool other_mesh = false;
   if (!uniform) {
     m = metric == "default" ? default_metric() : load_metric(metric);
     check_metric_matches(m, rig, metric);
-    m = adapt_metric(m, rig, options);
+    m = adapt_metric(m, rig, options, nullptr, &other_mesh);
   }
   FeatureExtractor fx(rig, uniform ? options : metric_feature_options(m, options));
   Eigen::MatrixXd f(weights.rows(), fx.num_features());
@@ -163,7 +164,7 @@ Eigen::MatrixXd distance_matrix(const Rig& rig, const Eigen::MatrixXd& weights,
     apply_ranges(fit_ranges(f, feature_names()), n);
     return weighted_feature_distance_matrix(n, Eigen::VectorXd::Ones(kNumFeatures));
   }
-  if (label) *label = "Perceptual (" + metric_provenance(m) + ")";
+  if (label) *label = "Perceptual (" + adapted_metric_name(m, false, other_mesh) + ")";
   // Each row normalised once, and only the weighed features kept (times sqrt(w)), so a
   // pair costs one short difference: a 10,000-expression library is 5e7 pairs.
   const Eigen::Index m_rows = weights.rows();

@@ -95,6 +95,14 @@ TEST(StudyCli, StepByStepPipeline) {
   EXPECT_EQ(own, perceptual("sample-face", "m8.json"));
   const std::string remeshed = perceptual(p("remeshed"), "mo.json");
   EXPECT_NE(remeshed.find("; its metric for other meshes"), std::string::npos) << remeshed;
+  const auto mat = run_cli("matrix " + p("remeshed") + " " + p("e.csv") + " --metric " +
+                           p("mo.json") + " -o " + p("dmo.csv"));
+  ASSERT_EQ(mat.exit_code, 0) << mat.err;
+  EXPECT_NE(mat.out.find("its metric for other meshes"), std::string::npos) << mat.out;
+  const auto mat_own =
+      run_cli("matrix " + p("e.csv") + " --metric " + p("mo.json") + " -o " + p("dmo2.csv"));
+  ASSERT_EQ(mat_own.exit_code, 0) << mat_own.err;
+  EXPECT_EQ(mat_own.out.find("other meshes"), std::string::npos) << mat_own.out;
   const std::string m0_there = perceptual(p("remeshed"), "m0.json");
   EXPECT_EQ(remeshed.substr(0, remeshed.find('(')), m0_there.substr(0, m0_there.find('(')));
   // --other-meshes needs --rig, and a metric with its own metric for other meshes cannot
