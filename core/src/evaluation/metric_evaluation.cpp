@@ -151,9 +151,12 @@ AttributeMask parse_attribute_list(const std::string& text, const std::string& f
       if (first.substr(0, first.find('.')) == name) found = a;
     }
     if (found < 0) {
-      throw InputError(field + ": '" + name +
-                       "' is no attribute (disp_x, disp_y, disp_z, normal_x, normal_y, normal_z, "
-                       "k_min, k_max, k_mean, k_gauss, saliency)");
+      std::string known;
+      for (int a = 0; a < kNumAttributes; ++a) {
+        const std::string& first = names[static_cast<size_t>(a * kNumStatistics)];
+        known += (a ? ", " : "") + first.substr(0, first.find('.'));
+      }
+      throw InputError(field + ": '" + name + "' is no attribute (" + known + ")");
     }
     mask[static_cast<size_t>(found)] = true;
     start = end + 1;
