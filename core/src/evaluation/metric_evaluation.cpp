@@ -140,25 +140,23 @@ LearnedFeatures parse_learned_features(const std::string& text, const std::strin
 AttributeMask parse_attribute_list(const std::string& text, const std::string& field) {
   AttributeMask mask{};
   if (text.empty()) return mask;
-  const std::vector<std::string>& names = feature_names();
+  // The attribute names, from the features' "<attribute>.mean" names.
+  std::vector<std::string> attributes;
+  for (int a = 0; a < kNumAttributes; ++a) {
+    const std::string& first = feature_names()[static_cast<size_t>(a * kNumStatistics)];
+    attributes.push_back(first.substr(0, first.find('.')));
+  }
   // Every item between commas counts, so "saliency," names an empty attribute.
   for (size_t start = 0; start <= text.size();) {
     const size_t end = std::min(text.find(',', start), text.size());
     const std::string name = text.substr(start, end - start);
-    int found = -1;
-    for (int a = 0; a < kNumAttributes && found < 0; ++a) {
-      const std::string& first = names[static_cast<size_t>(a * kNumStatistics)];  // "<a>.mean"
-      if (first.substr(0, first.find('.')) == name) found = a;
-    }
-    if (found < 0) {
+    const auto found = std::find(attributes.begin(), attributes.end(), name);
+    if (found == attributes.end()) {
       std::string known;
-      for (int a = 0; a < kNumAttributes; ++a) {
-        const std::string& first = names[static_cast<size_t>(a * kNumStatistics)];
-        known += (a ? ", " : "") + first.substr(0, first.find('.'));
-      }
+      for (const std::string& a : attributes) known += (known.empty() ? "" : ", ") + a;
       throw InputError(field + ": '" + name + "' is no attribute (" + known + ")");
     }
-    mask[static_cast<size_t>(found)] = true;
+    mask[static_cast<size_t>(found - attributes.begin())] = true;
     start = end + 1;
   }
   return mask;
