@@ -112,15 +112,14 @@ ExpressionSet select_uniform_by_distance(const Rig& rig, const ExpressionSet& ca
     picked.push_back(best);
   }
   std::sort(picked.begin(), picked.end());
-  ExpressionSet out;
-  out.weights.resize(count, rig.num_targets());
-  for (int j = 0; j < count; ++j) {
-    const int i = order[picked[j]].second;
-    out.ids.push_back(candidates.ids[i]);
-    out.weights.row(j) = candidates.weights.row(i);
-    if (distances) distances->push_back(order[picked[j]].first);
+  std::vector<int> rows;
+  for (const size_t j : picked) {
+    rows.push_back(order[j].second);
+    if (distances) distances->push_back(order[j].first);
   }
-  return out;
+  // With the candidates' other columns (a parametric description such as emo_*), which
+  // later steps read.
+  return candidates.subset(rows);
 }
 
 }  // namespace blendmetric

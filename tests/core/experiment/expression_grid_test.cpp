@@ -68,6 +68,37 @@ TEST(ExpressionGrid, SelectionIsUniformAlongDistance) {
   }
 }
 
+// The selection keeps each chosen row's other columns: a grid with a parametric
+// description (here a number and a label made from the row index) selected, written and
+// read back has them on the same ids.
+TEST(ExpressionGrid, SelectionKeepsTheCandidatesOtherColumns) {
+  const Rig rig = five_target_rig(WeightConstraint::kSimplex);
+  ExpressionSet g = expression_grid(rig, 0.1);
+  g.extra_names = {"emo_x"};
+  g.extra.resize(g.size(), 1);
+  g.text_names = {"note"};
+  for (int i = 0; i < g.size(); ++i) {
+    g.extra(i, 0) = 0.5 * i;
+    g.text.push_back({"row" + std::to_string(i)});
+  }
+  const ExpressionSet s = select_uniform_by_distance(rig, g, 12);
+  ASSERT_EQ(s.extra_names, g.extra_names);
+  ASSERT_EQ(s.text_names, g.text_names);
+  ASSERT_EQ(s.extra.rows(), 12);
+  testing::TempDir dir;
+  write_expression_set(dir / "s.csv", rig, s);
+  const ExpressionSet back = read_expression_set(dir / "s.csv", rig);
+  ASSERT_EQ(back.size(), 12);
+  ASSERT_EQ(back.extra_names, std::vector<std::string>{"emo_x"});
+  for (int j = 0; j < back.size(); ++j) {
+    const int i = g.index_of(back.ids[j]);
+    ASSERT_GE(i, 0);
+    EXPECT_EQ(back.weights.row(j), g.weights.row(i));
+    EXPECT_DOUBLE_EQ(back.extra(j, 0), 0.5 * i) << back.ids[j];
+    EXPECT_EQ(back.text[j][0], "row" + std::to_string(i));
+  }
+}
+
 TEST(Triplets, CountAndThreshold) {
   const Rig rig = five_target_rig(WeightConstraint::kSimplex);
   const ExpressionSet s = select_uniform_by_distance(rig, expression_grid(rig, 0.1), 28);

@@ -23,6 +23,7 @@ ExpressionSet expression_grid(const Rig& rig, double step, double max_size = 2e6
 // the unused candidate nearest to d_min + j (d_max - d_min) / (count - 1), where d_min
 // and d_max span the candidates other than the neutral itself (the neutral is not
 // selected: a face with no expression is not a stimulus). Selected rows keep their ids
+// and the candidates' other columns (extra and text, e.g. a parametric description)
 // and come out in ascending distance. Throws InputError if there are fewer than `count`
 // non-neutral candidates.
 ExpressionSet select_uniform_by_distance(const Rig& rig, const ExpressionSet& candidates, int count,
