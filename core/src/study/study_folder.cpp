@@ -1,5 +1,6 @@
 #include "blendmetric/study/study_folder.h"
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -84,7 +85,10 @@ StudyCreateSummary create_study(const Rig& rig, const ExpressionSet& e,
       seed_rows.push_back(static_cast<int>(e.size() + s));
     }
     if (shown.extra.cols() > 0) shown.extra.conservativeResize(shown.size(), Eigen::NoChange);
-    if (shown.extra.cols() > 0) shown.extra.bottomRows(seeds.rows()).setZero();
+    // A seed face has no value in the set's data columns (an emotion's weights, say):
+    // unknown, written as an empty cell, not 0.
+    if (shown.extra.cols() > 0)
+      shown.extra.bottomRows(seeds.rows()).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (!shown.text_names.empty())
       shown.text.resize(static_cast<size_t>(shown.size()),
                         std::vector<std::string>(shown.text_names.size()));
