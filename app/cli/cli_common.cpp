@@ -159,7 +159,9 @@ void add_rig_input(CommandInputs& inputs, const RigArgs& rig) {
   // A rig that does not exist is reported by loading it.
   if (rig.rig.empty() || rig.rig == "sample-face" || !std::filesystem::exists(p)) return;
   // A glTF file is one file (outputs beside it are fine); a rig.json is its whole folder.
-  if (!std::filesystem::is_directory(p) && is_gltf_file(p)) {
+  // Any other file (an expressions CSV given where the rig goes) is one file too, so that
+  // loading it says what a rig is rather than its folder being refused as an output.
+  if (!std::filesystem::is_directory(p) && (is_gltf_file(p) || p.extension() != ".json")) {
     inputs.files.push_back(p);
     return;
   }

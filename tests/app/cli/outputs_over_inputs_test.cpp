@@ -58,6 +58,23 @@ TEST(OutputsOverInputs, AreRefusedAndTheInputIsKept) {
       dir / "m.svg");
 }
 
+// A file that is no rig, given where the rig goes (an expressions CSV, a common slip), is
+// reported as such, not as an output refused for lying in that file's folder.
+TEST(OutputsOverInputs, AFileGivenAsTheRigIsNamedAsNoRig) {
+  testing::TempDir dir;
+  ASSERT_EQ(run_cli("grid --step 0.5 -o " + (dir / "e.csv").string()).exit_code, 0);
+  const auto r = run_cli("features " + (dir / "e.csv").string() + " -o " + (dir / "f.csv").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("e.csv: a rig is a folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "f.csv"));
+  // A rig.json still guards its whole folder.
+  ASSERT_EQ(run_cli("sample-face -o " + (dir / "rig").string()).exit_code, 0);
+  expect_refused("features " + (dir / "rig" / "rig.json").string() + " --expressions " +
+                     (dir / "e.csv").string() + " -o " + (dir / "rig" / "f.csv").string(),
+                 dir / "rig" / "rig.json");
+}
+
 TEST(OutputsOverInputs, AStudyExportIntoItsStudyFolderIsRefused) {
   testing::TempDir dir;
   std::filesystem::create_directories(dir / "st");
