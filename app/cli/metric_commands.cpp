@@ -5,11 +5,13 @@
 #include <memory>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
+#include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/feature_table.h"
 #include "blendmetric/features/rig_span.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 #include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/metric/metric_learning.h"
@@ -27,6 +29,21 @@ ExpressionSet ids_of(const FeatureTable& t) {
   ExpressionSet e;
   e.ids = t.ids;
   return e;
+}
+
+// "simulated observers" when the quality report `aggregate` wrote beside the labels
+// (<labels>.quality.json) says every worker was a simulated observer, else "". A report
+// that cannot be read is noted and changes nothing: it is provenance, not an input.
+std::string observers_named_by_report(const std::string& labels) {
+  const std::filesystem::path report = beside(labels, ".quality.json");
+  if (!std::filesystem::exists(report)) return "";
+  try {
+    const ReportedWorkers r = reported_workers(read_file(report), report.string());
+    if (r.workers > 0 && r.simulated == r.workers) return "simulated observers";
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "note: %s; the observers stay unknown\n", e.what());
+  }
+  return "";
 }
 
 }  // namespace
@@ -69,8 +86,11 @@ void register_metric_commands(CLI::App& app) {
                     "+ parametric)");
     cmd->add_option("--rig", *rig_path,
                     "The rig the features came from, fingerprinted into metric.json");
-    cmd->add_option("--observers", *observers,
-                    "Who made the labels, stored as provenance (e.g. 'simulated observers')");
+    CLI::Option* observers_given = cmd->add_option(
+        "--observers", *observers,
+        "Who made the labels, stored as provenance (e.g. 'simulated observers'; default: "
+        "'simulated observers' when the labels' quality report says every worker was one, else "
+        "'unknown observers')");
     auto without = std::make_shared<std::string>();
     add_without_option(*cmd, *without);
     auto other_meshes = std::make_shared<std::string>();
@@ -158,6 +178,10 @@ void register_metric_commands(CLI::App& app) {
       metric.feature_names = f.names;
       metric.ranges = ranges;
       metric.observers = *observers;
+      if (observers_given->count() == 0) {
+        const std::string named = observers_named_by_report(*labels);
+        if (!named.empty()) metric.observers = named;
+      }
       if (rig) metric.rig_fingerprint = rig_fingerprint(*rig);
       if (other) {
         metric.mesh_fingerprint = mesh_fingerprint(*rig);

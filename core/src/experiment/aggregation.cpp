@@ -9,6 +9,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "../io/json_fields.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
 #include "response_index.h"
@@ -475,6 +476,8 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
   rep.responses = static_cast<long>(responses.size());
   rep.triplets = static_cast<int>(triplets.size());
   rep.workers = static_cast<int>(ix.worker_ids.size());
+  for (const std::string_view w : ix.worker_ids)
+    if (w.rfind(kSimulatedWorkerPrefix, 0) == 0) ++rep.simulated_workers;
 
   CheckedRows rows = check_rows(responses, e, triplets, qualification, ix,
                                 look_up_ids(ix, triplet_ids, qualification), rep);
@@ -501,6 +504,18 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
   return res;
 }
 
+ReportedWorkers reported_workers(const std::string& report_json, const std::string& source) {
+  const nlohmann::json j = detail::parse_json(report_json, source);
+  detail::JsonFields top(j, source);
+  ReportedWorkers w;
+  w.workers = top.count(top.require("workers"), "workers");
+  if (const nlohmann::json* s = top.find("simulated_workers"))
+    w.simulated = top.count(*s, "simulated_workers");
+  if (w.simulated > w.workers)
+    top.fail("simulated_workers", "more than the " + std::to_string(w.workers) + " workers");
+  return w;
+}
+
 std::string quality_report_json(const QualityReport& r) {
   nlohmann::ordered_json j;
   j["method"] = r.method;
@@ -508,6 +523,7 @@ std::string quality_report_json(const QualityReport& r) {
   j["qualification_responses"] = r.qualification_responses;
   j["control_responses"] = r.control_responses;
   j["workers"] = r.workers;
+  j["simulated_workers"] = r.simulated_workers;
   j["hits"] = r.hits;
   j["workers_failed_qualification"] = r.workers_failed_qualification;
   j["hits_of_unqualified_workers"] = r.hits_of_unqualified_workers;
@@ -553,7 +569,11 @@ std::string quality_report_json(const QualityReport& r) {
 std::string quality_report_text(const QualityReport& r) {
   std::ostringstream out;
   out << "labels by " << r.method << " vote\n";
-  out << "HITs: " << r.hits << " submitted by " << r.workers << " workers; " << r.hits_rejected
+  out << "HITs: " << r.hits << " submitted by " << r.workers << " workers"
+      << (r.simulated_workers == r.workers && r.workers > 0 ? " (all simulated observers)"
+          : r.simulated_workers > 0 ? " (" + std::to_string(r.simulated_workers) + " simulated)"
+                                    : std::string())
+      << "; " << r.hits_rejected
       << " of " << r.hits_judged << " judged rejected (" << percent(r.hits_rejected_share)
       << "): response time " << r.hits_rejected_response_time << ", controls "
       << r.hits_rejected_controls << " (" << r.hits_rejected_both_rules << " by both)\n";

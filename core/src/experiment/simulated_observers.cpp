@@ -54,7 +54,7 @@ std::vector<SimulatedObserver> draw_observers(int n, const ObserverModelOptions&
   char id[32];
   for (int i = 0; i < n; ++i) {
     SimulatedObserver& ob = out[i];
-    std::snprintf(id, sizeof id, "simulated-%03d", i + 1);
+    std::snprintf(id, sizeof id, "%s%03d", kSimulatedWorkerPrefix, i + 1);
     ob.id = id;
     ob.kind = kinds[i];
     ob.noise = rng.log_normal(o.noise_median, o.noise_log_sd);

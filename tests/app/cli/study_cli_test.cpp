@@ -49,6 +49,18 @@ TEST(StudyCli, StepByStepPipeline) {
   EXPECT_NE(l.out.find("weights non-zero"), std::string::npos);
   const LearnedMetric m = load_metric(dir / "metric.json");
   EXPECT_EQ(m.observers, "simulated observers");
+  // Without --observers the labels' quality report names them (every worker simulated);
+  // given, --observers wins.
+  ASSERT_EQ(run_cli("learn --labels " + p("labels.csv") + " --features " + p("f.csv") + " -o " +
+                    p("named.json"))
+                .exit_code,
+            0);
+  EXPECT_EQ(load_metric(dir / "named.json").observers, "simulated observers");
+  ASSERT_EQ(run_cli("learn --labels " + p("labels.csv") + " --features " + p("f.csv") +
+                    " --observers 'lab panel' -o " + p("named.json"))
+                .exit_code,
+            0);
+  EXPECT_EQ(load_metric(dir / "named.json").observers, "lab panel");
   EXPECT_EQ(m.num_features(), 55);
   EXPECT_FALSE(m.rig_fingerprint.empty());
   // Region-aware learning with and without the Euclidean floor: the same learned weights,

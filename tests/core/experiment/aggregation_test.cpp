@@ -363,6 +363,46 @@ TEST(Aggregation, ReportSerialisesToJsonAndText) {
   EXPECT_NE(text.find("rule qualification not applied"), std::string::npos) << text;
 }
 
+// The report counts the simulated observers among the workers (ids beginning
+// "simulated-"), says so, and reported_workers reads the counts back from its JSON, from a
+// report older than the field (0) and refuses impossible ones naming the field.
+TEST(Aggregation, ReportCountsSimulatedWorkersAndReadsThemBack) {
+  Study s;
+  s.hit("simulated-001", "h1", 0, true, true);
+  s.hit("simulated-002", "h1", 0, true, true);
+  s.hit("W7", "h1", 0, true, true);
+  AggregationResult r = s.run();
+  EXPECT_EQ(r.report.workers, 3);
+  EXPECT_EQ(r.report.simulated_workers, 2);
+  EXPECT_NE(quality_report_text(r.report).find("3 workers (2 simulated)"), std::string::npos)
+      << quality_report_text(r.report);
+  ReportedWorkers w = reported_workers(quality_report_json(r.report), "q.json");
+  EXPECT_EQ(w.workers, 3);
+  EXPECT_EQ(w.simulated, 2);
+
+  Study all;
+  all.hit("simulated-001", "h1", 0, true, true);
+  all.hit("simulated-009", "h2", 10, true, true);
+  r = all.run();
+  EXPECT_EQ(r.report.simulated_workers, 2);
+  EXPECT_NE(quality_report_text(r.report).find("2 workers (all simulated observers)"),
+            std::string::npos);
+
+  w = reported_workers(R"({"workers": 4, "hits": 9})", "old.json");
+  EXPECT_EQ(w.workers, 4);
+  EXPECT_EQ(w.simulated, 0);
+  for (const char* bad : {R"({"workers": 2, "simulated_workers": 3})",
+                          R"({"workers": 2, "simulated_workers": -1})", R"({"workers": "2"})",
+                          R"({"hits": 2})", "[1, 2]", "{"}) {
+    try {
+      reported_workers(bad, "q.json");
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("q.json", 0), 0u) << e.what();
+    }
+  }
+}
+
 TEST(Aggregation, DawidSkeneThroughTheResponses) {
   Study s;
   // Truth: canonical A everywhere. w0..w2 always right; w3..w5 wrong on every odd

@@ -68,6 +68,8 @@ struct QualityReport {
   // Input.
   long responses = 0, qualification_responses = 0, control_responses = 0;
   int workers = 0;  // distinct workers in the responses
+  // Of them, simulated observers (ids beginning kSimulatedWorkerPrefix).
+  int simulated_workers = 0;
   int hits = 0;     // worker submissions of a HIT
   // (a)
   int workers_failed_qualification = 0;
@@ -152,6 +154,16 @@ AggregationResult aggregate_responses(const std::vector<Response>& responses,
 std::string quality_report_json(const QualityReport& report);
 // A short human-readable summary, a few lines, naming skipped rules and why.
 std::string quality_report_text(const QualityReport& report);
+// Who judged, as a quality report (quality_report_json) states it: its "workers" and
+// "simulated_workers" (absent in reports before that field: 0). Reports of any age are
+// read; other fields are not looked at. Throws InputError "<source>: ..." naming the
+// field on bad JSON or a count that is not a whole number >= 0, or more simulated
+// workers than workers.
+struct ReportedWorkers {
+  int workers = 0, simulated = 0;
+};
+ReportedWorkers reported_workers(const std::string& report_json, const std::string& source);
+
 // Writes quality_report_json atomically.
 void write_quality_report(const std::filesystem::path& path, const QualityReport& report);
 
