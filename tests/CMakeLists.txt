@@ -47,7 +47,7 @@ if(BLENDMETRIC_NODE)
   # The participant pages at phone (portrait, landscape) and desktop sizes: refusals,
   # double taps, tabs, timeouts, a server down; bounded to about 3 minutes on 2 cores.
   add_test(NAME web_participant_pages COMMAND ${BLENDMETRIC_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/participant_pages.test.mjs)
-  set_tests_properties(web_participant_pages PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium
+  set_tests_properties(web_participant_pages PROPERTIES TIMEOUT 420 RESOURCE_LOCK chromium
     ENVIRONMENT "BLENDMETRIC_CLI=$<TARGET_FILE:blendmetric>;BLENDMETRIC_WEB_DIR=${BLENDMETRIC_WEB_BUILD_DIR};${LSAN_ENV}")
 else()
   message(STATUS "Node.js not found: the browser tests of the web experiment are not run")

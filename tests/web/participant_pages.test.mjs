@@ -83,7 +83,7 @@ async function checkLayout(page, v) {
   return img.width;
 }
 
-test('the participant pages at phone and desktop sizes', { skip, timeout: 280000 }, async () => {
+test('the participant pages at phone and desktop sizes', { skip, timeout: 400000 }, async () => {
   const { chromium } = playwright();
   const dir = mkdtempSync(join(tmpdir(), 'blendmetric-pages-'));
   const browser = await chromium.launch({ executablePath: chromiumPath, args: ['--no-sandbox'] });
@@ -245,9 +245,11 @@ test('the participant pages at phone and desktop sizes', { skip, timeout: 280000
       assert.deepEqual(page.problems, []);
     }));
 
-    // ---- The HIT timeout (6 s here): a warning first, whose Continue keeps the place, then
-    // the timeout page with advice, also after a reload.
-    const quick = makeStudy(dir, 'quick', (c) => { c.hit_timeout_minutes = 0.1; c.claim_timeout_minutes = 0.1; });
+    // ---- The HIT timeout (18 s here): a warning first, whose Continue keeps the place, then
+    // the timeout page with advice, also after a reload. The page warns in the last quarter
+    // (4.5 s here, polled each second): a shorter limit left a window a loaded machine's
+    // timers could miss, so the page went straight to the timeout page.
+    const quick = makeStudy(dir, 'quick', (c) => { c.hit_timeout_minutes = 0.3; c.claim_timeout_minutes = 0.3; });
     const q = await serve(quick);
     await Promise.all(viewports.map(async (v) => {
       const page = await watchedPage(await context(browser, v));
@@ -255,11 +257,11 @@ test('the participant pages at phone and desktop sizes', { skip, timeout: 280000
       await consent(page);
       await press(page, v, 'text=Start the practice');
       await answerTrial(page, `Practice question 1 of ${key.length}`, key[0].answer, v.touch);
-      await page.waitForSelector('#bm-timeout-warning', { timeout: 8000 });
+      await page.waitForSelector('#bm-timeout-warning', { timeout: 30000 });
       await press(page, v, '#bm-keep');
       await page.waitForSelector('#bm-timeout-warning', { state: 'detached' });
-      await page.waitForSelector('#bm-timeout-warning', { timeout: 8000 });  // the place kept: warned again
-      await page.waitForSelector('#bm-page-timeout', { timeout: 8000 });
+      await page.waitForSelector('#bm-timeout-warning', { timeout: 30000 });  // the place kept: warned again
+      await page.waitForSelector('#bm-page-timeout', { timeout: 30000 });
       assert.match(await page.textContent('#bm-page-timeout'), /return the study/);
       assert.equal(await page.locator('#bm-restart').count(), 1);
       if (shots && v.name === 'portrait') await page.screenshot({ path: join(shots, 'timeout-portrait.png') });
