@@ -4,9 +4,11 @@
 #include <fstream>
 #include <map>
 
+#include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/csv.h"
 #include "blendmetric/io/input_error.h"
+#include "blendmetric/io/read_file.h"
 #include "blendmetric/io/resolved_path.h"
 #include "blendmetric/rig/derived_targets.h"
 #include "blendmetric/rig/gltf_rig.h"
@@ -153,6 +155,18 @@ bool within(const std::filesystem::path& path, const std::filesystem::path& fold
 }
 
 }  // namespace
+
+std::string observers_named_by_report(const std::string& labels) {
+  const std::filesystem::path report = beside(labels, ".quality.json");
+  if (!std::filesystem::exists(report)) return "";
+  try {
+    const ReportedWorkers r = reported_workers(read_file(report), report.string());
+    if (r.workers > 0 && r.simulated == r.workers) return "simulated observers";
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "note: %s; the observers stay unknown\n", e.what());
+  }
+  return "";
+}
 
 void add_rig_input(CommandInputs& inputs, const RigArgs& rig) {
   const std::filesystem::path p = rig.rig;

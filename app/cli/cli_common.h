@@ -48,6 +48,12 @@ CLI::Validator positive_finite();
 // Options for `rig`; an explicit --landmarks file is stored into rig.landmarks.
 FeatureOptions feature_options(const FeatureArgs& args, Rig& rig);
 
+// "simulated observers" when the quality report `aggregate` wrote beside the labels
+// (<labels>.quality.json) says every worker was a simulated observer, else "". A report
+// that cannot be read is noted on stderr and changes nothing: it is provenance, not an
+// input.
+std::string observers_named_by_report(const std::string& labels);
+
 // `path` with its extension replaced by `suffix`: beside("out/r.csv", ".quality.json")
 // is "out/r.quality.json" (files written next to a main output).
 std::filesystem::path beside(const std::string& path, const std::string& suffix);

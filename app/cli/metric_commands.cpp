@@ -5,13 +5,11 @@
 #include <memory>
 
 #include "blendmetric/evaluation/metric_evaluation.h"
-#include "blendmetric/experiment/aggregation.h"
 #include "blendmetric/features/feature_ranges.h"
 #include "blendmetric/features/feature_table.h"
 #include "blendmetric/features/rig_span.h"
 #include "blendmetric/io/atomic_file.h"
 #include "blendmetric/io/input_error.h"
-#include "blendmetric/io/read_file.h"
 #include "blendmetric/judgments/labels.h"
 #include "blendmetric/metric/expression_metric.h"
 #include "blendmetric/metric/metric_learning.h"
@@ -29,21 +27,6 @@ ExpressionSet ids_of(const FeatureTable& t) {
   ExpressionSet e;
   e.ids = t.ids;
   return e;
-}
-
-// "simulated observers" when the quality report `aggregate` wrote beside the labels
-// (<labels>.quality.json) says every worker was a simulated observer, else "". A report
-// that cannot be read is noted and changes nothing: it is provenance, not an input.
-std::string observers_named_by_report(const std::string& labels) {
-  const std::filesystem::path report = beside(labels, ".quality.json");
-  if (!std::filesystem::exists(report)) return "";
-  try {
-    const ReportedWorkers r = reported_workers(read_file(report), report.string());
-    if (r.workers > 0 && r.simulated == r.workers) return "simulated observers";
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "note: %s; the observers stay unknown\n", e.what());
-  }
-  return "";
 }
 
 }  // namespace

@@ -211,6 +211,10 @@ void register_study_commands(CLI::App& app) {
           d, eo,
           RunControl{[&](const std::string&, double f) { bar.step(static_cast<long>(f * 1000)); }});
       print_table1(r);
+      for (const auto& panel : files) {
+        if (const std::string by = observers_named_by_report(panel.second); !by.empty())
+          std::printf("labels %s: by %s (its quality report)\n", panel.second.c_str(), by.c_str());
+      }
       for (const auto& [source, table] : r.by_source) {
         std::printf("%s:", source.c_str());
         for (const auto& m : table) {

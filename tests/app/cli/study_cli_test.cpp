@@ -188,6 +188,7 @@ TEST(StudyCli, StepByStepPipeline) {
   const auto ev = run_cli("evaluate " + p("e.csv") + " --labels " + p("labels.csv") +
                           " --repeats 3 -o " + p("t1.csv"));
   ASSERT_EQ(ev.exit_code, 0) << ev.err;
+  EXPECT_NE(ev.out.find("labels.csv: by simulated observers"), std::string::npos) << ev.out;
   const CsvTable t1 = read_csv(dir / "t1.csv");
   ASSERT_EQ(t1.rows.size(), 6u);
   for (size_t r = 0; r < 6; ++r) {
