@@ -573,10 +573,10 @@ std::string quality_report_text(const QualityReport& r) {
       << (r.simulated_workers == r.workers && r.workers > 0 ? " (all simulated observers)"
           : r.simulated_workers > 0 ? " (" + std::to_string(r.simulated_workers) + " simulated)"
                                     : std::string())
-      << "; " << r.hits_rejected
-      << " of " << r.hits_judged << " judged rejected (" << percent(r.hits_rejected_share)
-      << "): response time " << r.hits_rejected_response_time << ", controls "
-      << r.hits_rejected_controls << " (" << r.hits_rejected_both_rules << " by both)\n";
+      << "; " << r.hits_rejected << " of " << r.hits_judged << " judged rejected ("
+      << percent(r.hits_rejected_share) << "): response time " << r.hits_rejected_response_time
+      << ", controls " << r.hits_rejected_controls << " (" << r.hits_rejected_both_rules
+      << " by both)\n";
   out << "workers: " << r.workers_failed_qualification << " failed the qualification ("
       << r.hits_of_unqualified_workers << " HITs), " << r.workers_dropped
       << " dropped for rejected HITs (" << r.hits_of_dropped_workers << " more HITs), "

@@ -63,7 +63,8 @@ TEST(OutputsOverInputs, AreRefusedAndTheInputIsKept) {
 TEST(OutputsOverInputs, AFileGivenAsTheRigIsNamedAsNoRig) {
   testing::TempDir dir;
   ASSERT_EQ(run_cli("grid --step 0.5 -o " + (dir / "e.csv").string()).exit_code, 0);
-  const auto r = run_cli("features " + (dir / "e.csv").string() + " -o " + (dir / "f.csv").string());
+  const auto r =
+      run_cli("features " + (dir / "e.csv").string() + " -o " + (dir / "f.csv").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("e.csv: a rig is a folder"), std::string::npos) << r.err;

@@ -391,9 +391,9 @@ TEST(Aggregation, ReportCountsSimulatedWorkersAndReadsThemBack) {
   w = reported_workers(R"({"workers": 4, "hits": 9})", "old.json");
   EXPECT_EQ(w.workers, 4);
   EXPECT_EQ(w.simulated, 0);
-  for (const char* bad : {R"({"workers": 2, "simulated_workers": 3})",
-                          R"({"workers": 2, "simulated_workers": -1})", R"({"workers": "2"})",
-                          R"({"hits": 2})", "[1, 2]", "{"}) {
+  for (const char* bad :
+       {R"({"workers": 2, "simulated_workers": 3})", R"({"workers": 2, "simulated_workers": -1})",
+        R"({"workers": "2"})", R"({"hits": 2})", "[1, 2]", "{"}) {
     try {
       reported_workers(bad, "q.json");
       ADD_FAILURE() << bad;

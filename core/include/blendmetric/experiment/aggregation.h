@@ -70,7 +70,7 @@ struct QualityReport {
   int workers = 0;  // distinct workers in the responses
   // Of them, simulated observers (ids beginning kSimulatedWorkerPrefix).
   int simulated_workers = 0;
-  int hits = 0;     // worker submissions of a HIT
+  int hits = 0;  // worker submissions of a HIT
   // (a)
   int workers_failed_qualification = 0;
   int hits_of_unqualified_workers = 0;
