@@ -28,9 +28,9 @@ struct Response {
   const std::string& chosen() const { return choice == 'a' ? a : c; }
 };
 
-// Simulated observers' worker ids begin so ("simulated-001", ...), which no crowd
-// platform's ids do: aggregation counts them, so labels and the metrics learned from
-// them can say they came from simulated observers.
+// Simulated observers' worker ids begin so ("simulated-001", ...), unlike Prolific's and
+// Mechanical Turk's: aggregation counts them, so labels and the metrics learned from
+// them can say they came from simulated observers (only when every worker was one).
 inline constexpr const char* kSimulatedWorkerPrefix = "simulated-";
 
 // The exact header written (and the columns required on reading).
